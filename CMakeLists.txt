@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(podia VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PODIA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PODIA_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(xsimd REQUIRED)
+# Debian's xsimd 8.1 config names an xtl target that is not installed.
+set_property(TARGET xsimd PROPERTY INTERFACE_LINK_LIBRARIES "")
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+# Warnings everywhere; GCC 12 warns spuriously inside xsimd's avx512 headers.
+add_library(podia_warnings INTERFACE)
+target_compile_options(podia_warnings INTERFACE -Wall -Wextra -Wno-maybe-uninitialized)
+
+add_subdirectory(kernels)
+add_subdirectory(config)
+add_subdirectory(presets)
+add_subdirectory(analysis)
+add_subdirectory(ensemble)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()
+add_subdirectory(apps)
+
+if(PODIA_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PODIA_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

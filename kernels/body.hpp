@@ -1,0 +1,79 @@
+#pragma once
+/// Equations of motion of the rigid body (MODEL.md §1), in vector form:
+///
+///   mu x''   = -c_x x'    + sum_n F_n v_n.x / l_n
+///   mu y''   = -c_y y'    + sum_n F_n v_n.y / l_n - mg
+///   I beta'' = -c_b beta' + sum_n (P_n - (x, y)) x (F_n v_n / l_n)
+///   W'       = sum_n F_a,n dl_n/dt,   dl_n/dt = v_n . dP_n/dt / l_n   (active work, §4)
+///
+/// with dP_n/dt = (x' - d_n sin beta beta', y' + d_n cos beta beta'). A detached foot
+/// (foot_att = 0) adds nothing. The point mass (I = 0) has inv_I = 0: its tilt stays frozen.
+#include "kernels/foot.hpp"
+#include "kernels/state.hpp"
+#include "kernels/trig.hpp"
+
+namespace podia {
+
+/// The time derivative of the body state, summed over the feet.
+template <class T>
+PODIA_HD inline Body<T> body_rates(const LaneParams<T>& p, int feet, const Feet<T>& f, const Body<T>& s) {
+  T cb, sb;
+  sincos(s.beta, sb, cb);
+  T fx(0), fy(0), torque(0), power(0);
+  for (int n = 0; n < feet; ++n) {
+    const T dn = foot_offset(n, feet, p);
+    const FootGeometry<T> g = foot_geometry(s.x, s.y, cb, sb, dn, f.gx[n], f.gy[n]);
+    const T inv_l = T(1) / g.l;
+    const T att = f.att[n];
+    const T fa = att * active_force(g.l, f.mode[n], f.fmax[n], p);
+    const T force_over_l = (fa - att * p.kp * (g.l - p.l_o)) * inv_l;
+    fx = fx + force_over_l * g.vx;
+    fy = fy + force_over_l * g.vy;
+    torque = torque + force_over_l * (g.ox * g.vy - g.oy * g.vx);
+    const T dpx = s.vx - g.oy * s.w, dpy = s.vy + g.ox * s.w;
+    power = power + fa * (g.vx * dpx + g.vy * dpy) * inv_l;
+  }
+  return {s.vx,
+          s.vy,
+          s.w,
+          (fx - p.cx * s.vx) * p.inv_mu,
+          (fy - p.cy * s.vy - p.mg) * p.inv_mu,
+          (torque - p.cb * s.w) * p.inv_I,
+          power};
+}
+
+/// s + h k, component by component.
+template <class T>
+PODIA_HD inline Body<T> advance(const Body<T>& s, const T& h, const Body<T>& k) {
+  return {s.x + h * k.x, s.y + h * k.y, s.beta + h * k.beta, s.vx + h * k.vx,
+          s.vy + h * k.vy, s.w + h * k.w, s.W + h * k.W};
+}
+
+/// One classical RK4 step of length h (per lane) with the feet held fixed.
+template <class T>
+PODIA_HD inline Body<T> rk4(const LaneParams<T>& p, int feet, const Feet<T>& f, const Body<T>& s, const T& h) {
+  using S = lane::scalar_t<T>;
+  const T half = h * T(S(0.5));
+  const Body<T> k1 = body_rates(p, feet, f, s);
+  const Body<T> k2 = body_rates(p, feet, f, advance(s, half, k1));
+  const Body<T> k3 = body_rates(p, feet, f, advance(s, half, k2));
+  const Body<T> k4 = body_rates(p, feet, f, advance(s, h, k3));
+  const T h6 = h * T(S(1.0 / 6.0));
+  auto comb = [&](const T& y, const T& a, const T& b, const T& c, const T& d) {
+    return y + h6 * (a + T(2) * (b + c) + d);
+  };
+  return {comb(s.x, k1.x, k2.x, k3.x, k4.x),      comb(s.y, k1.y, k2.y, k3.y, k4.y),
+          comb(s.beta, k1.beta, k2.beta, k3.beta, k4.beta), comb(s.vx, k1.vx, k2.vx, k3.vx, k4.vx),
+          comb(s.vy, k1.vy, k2.vy, k3.vy, k4.vy), comb(s.w, k1.w, k2.w, k3.w, k4.w),
+          comb(s.W, k1.W, k2.W, k3.W, k4.W)};
+}
+
+/// Keep `a` where m holds, `b` elsewhere.
+template <class T, class M>
+PODIA_HD inline Body<T> select_body(const M& m, const Body<T>& a, const Body<T>& b) {
+  return {lane::select(m, a.x, b.x),   lane::select(m, a.y, b.y), lane::select(m, a.beta, b.beta),
+          lane::select(m, a.vx, b.vx), lane::select(m, a.vy, b.vy), lane::select(m, a.w, b.w),
+          lane::select(m, a.W, b.W)};
+}
+
+}  // namespace podia

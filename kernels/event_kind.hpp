@@ -1,0 +1,28 @@
+#pragma once
+/// The kinds of event the stepper locates and applies (MODEL.md §1, §6).
+/// Shared by the kernels (which raise them), analysis (which reduces them) and the CLI
+/// (which writes them to events.csv by name).
+#include <string_view>
+
+namespace podia {
+
+enum class EventKind : int {
+  detach = 0,  ///< an attached foot passed l_max and let go (start of the recovery stroke)
+  attach = 1,  ///< a foot planted a new ground point (start of a power stroke)
+  push = 2,    ///< an attached foot switched to pushing (foot behind the body point)
+  pull = 3,    ///< an attached foot switched to pulling (foot ahead of the body point)
+  touch = 4,   ///< a body point reached the terrain: the run fails (MODEL.md §4 clause b)
+};
+
+constexpr std::string_view to_string(EventKind k) {
+  switch (k) {
+    case EventKind::detach: return "detach";
+    case EventKind::attach: return "attach";
+    case EventKind::push: return "push";
+    case EventKind::pull: return "pull";
+    case EventKind::touch: return "touch";
+  }
+  return "?";
+}
+
+}  // namespace podia

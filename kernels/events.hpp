@@ -1,0 +1,140 @@
+#pragma once
+/// Event functions and their location inside a step (MODEL.md §6).
+///
+/// Per foot n, each function is oriented so that its event is the crossing to g > 0:
+///   A  attached:  g = l_n - l_max                                   (detach)
+///      detached:  g = min(t - ready_n, l_max - s_ray(P_n))          (reattach: recovery over and
+///                 the swing ray from P_n at theta+ = e Delta_theta lands within l_max)
+///   B  attached:  g = m_n e sin(theta_n) = -m_n e v_n.x / l_n        (wrong mode: switch push/pull)
+///   C             g = y_t(P_n.x) - P_n.y                             (body point touches terrain)
+/// with rates dA = dl_n/dt = v_n . dP_n/dt / l_n and dB = -m_n e (dP_n.x - v_n.x dA / l_n) / l_n.
+///
+/// Location: from g at the sub-step's ends (g0, g1) and, for A and B of an attached foot, their
+/// rates there, the cubic Hermite interpolant of g is solved by Newton from the secant root;
+/// the other functions use the secant root. A function already >= 0 at the start fires at 0.
+#include "kernels/foot.hpp"
+#include "kernels/state.hpp"
+#include "kernels/trig.hpp"
+
+namespace podia {
+
+/// Sentinel fraction meaning "no event in this step".
+inline constexpr double no_event = 2.0;
+
+template <class T>
+struct FootEvents {
+  T A, B, C, dA, dB;
+};
+
+/// The reattachment ray of a foot at body point (px, py): distance to the terrain along
+/// u = (e sin Delta_theta, -cos Delta_theta).
+template <class T, class Ter>
+PODIA_HD inline T swing_ray(const LaneParams<T>& p, const Ter& terrain, const T& px, const T& py) {
+  return terrain.ray(px, py, p.e * p.sin_dtheta, -p.cos_dtheta, p.l_max);
+}
+
+/// The three event functions of foot n (and the rates of A and B) at body state s, time t.
+template <class T, class Ter>
+PODIA_HD inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, int feet, const Feet<T>& f,
+                                          const Ter& terrain, const Body<T>& s, const T& cb,
+                                          const T& sb, const T& t) {
+  const T dn = foot_offset(n, feet, p);
+  const FootGeometry<T> g = foot_geometry(s.x, s.y, cb, sb, dn, f.gx[n], f.gy[n]);
+  const T inv_l = T(1) / g.l;
+  const T dpx = s.vx - g.oy * s.w, dpy = s.vy + g.ox * s.w;
+  const T dl = (g.vx * dpx + g.vy * dpy) * inv_l;
+  const T me = f.mode[n] * p.e;
+  const auto attached = f.att[n] > T(0.5);
+  FootEvents<T> ev;
+  ev.A = g.l - p.l_max;
+  ev.dA = dl;
+  ev.B = -me * g.vx * inv_l;
+  ev.dB = -me * (dpx - g.vx * dl * inv_l) * inv_l;
+  if (!lane::all(attached)) {  // only lanes with this foot detached pay for the ray
+    const T reach = swing_ray(p, terrain, g.px, g.py);
+    const T attach = lane::min(t - f.ready[n], p.l_max - reach);
+    ev.A = lane::select(attached, ev.A, attach);
+    ev.dA = lane::select(attached, ev.dA, T(0));
+    ev.B = lane::select(attached, ev.B, T(-1));
+    ev.dB = lane::select(attached, ev.dB, T(0));
+  }
+  ev.C = terrain.height(g.px) - g.py;
+  return ev;
+}
+
+/// Writes the event functions at state s (time t) into the scratch: the values a sub-step
+/// starting there compares against.
+template <class T, class Ter>
+PODIA_HD inline void event_values(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
+                                  const Body<T>& s, const T& t, const EventScratch<T>& ev) {
+  T cb, sb;
+  sincos(s.beta, sb, cb);
+  for (int n = 0; n < feet; ++n) {
+    const FootEvents<T> e = foot_events(p, n, feet, f, terrain, s, cb, sb, t);
+    ev.gA[n] = e.A;
+    ev.gB[n] = e.B;
+    ev.gC[n] = e.C;
+    ev.dA[n] = e.dA;
+    ev.dB[n] = e.dB;
+  }
+}
+
+/// Fraction s in [0, 1] of the sub-step at which g crosses zero, given g0 < 0 < g1;
+/// with rates (m0, m1 = h g') it solves the cubic Hermite interpolant.
+template <class T>
+PODIA_HD inline T crossing(const T& g0, const T& g1, const T& m0, const T& m1, bool hermite) {
+  T s = g0 / (g0 - g1);
+  if (hermite) {
+    for (int it = 0; it < 2; ++it) {
+      const T s2 = s * s, s3 = s2 * s;
+      const T H = (T(2) * s3 - T(3) * s2 + T(1)) * g0 + (s3 - T(2) * s2 + s) * m0 +
+                  (T(3) * s2 - T(2) * s3) * g1 + (s3 - s2) * m1;
+      const T dH = (T(6) * s2 - T(6) * s) * (g0 - g1) + (T(3) * s2 - T(4) * s + T(1)) * m0 +
+                   (T(3) * s2 - T(2) * s) * m1;
+      const T next = s - H / dH;
+      s = lane::select(lane::finite(next) && next >= T(0) && next <= T(1), next, s);
+    }
+  }
+  return s;
+}
+
+/// Fraction at which a function fires in the sub-step (no_event if it does not).
+template <class T>
+PODIA_HD inline T fire_fraction(const T& g0, const T& g1, const T& m0, const T& m1, bool hermite) {
+  const T s = lane::select(g0 >= T(0), T(0), crossing(lane::min(g0, T(0)), g1, m0, m1, hermite));
+  return lane::select(g1 > T(0), s, T(no_event));
+}
+
+/// Event stage of a trial sub-step of length h ending in state s1 at time t1: each function's
+/// firing fraction goes to the scratch, the scratch's start values are replaced by the end
+/// values, and the earliest fraction per lane is returned (no_event where none fires).
+template <class T, class Ter>
+PODIA_HD inline T locate_events(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
+                                const Body<T>& s1, const T& t1, const T& h, bool hermite,
+                                const EventScratch<T>& ev) {
+  T cb, sb;
+  sincos(s1.beta, sb, cb);
+  T earliest = T(no_event);
+  for (int n = 0; n < feet; ++n) {
+    const FootEvents<T> e = foot_events(p, n, feet, f, terrain, s1, cb, sb, t1);
+    const auto attached = f.att[n] > T(0.5);
+    // Rates are meaningful for an attached foot's A and B only; elsewhere use the secant.
+    const T fa = lane::select(attached,
+                              fire_fraction(ev.gA[n], e.A, h * ev.dA[n], h * e.dA, hermite),
+                              fire_fraction(ev.gA[n], e.A, T(0), T(0), false));
+    const T fb = fire_fraction(ev.gB[n], e.B, h * ev.dB[n], h * e.dB, hermite);
+    const T fc = fire_fraction(ev.gC[n], e.C, T(0), T(0), false);
+    ev.fracA[n] = fa;
+    ev.fracB[n] = fb;
+    ev.fracC[n] = fc;
+    earliest = lane::min(earliest, lane::min(fa, lane::min(fb, fc)));
+    ev.gA[n] = e.A;
+    ev.gB[n] = e.B;
+    ev.gC[n] = e.C;
+    ev.dA[n] = e.dA;
+    ev.dB[n] = e.dB;
+  }
+  return earliest;
+}
+
+}  // namespace podia

@@ -1,0 +1,88 @@
+#pragma once
+/// Lane types: the physics in kernels/ is written once over a lane type T, which is one of
+///   double, float                      -- the scalar reference (and one CUDA thread's value),
+///   xsimd::batch<double|float, Arch>   -- W instances in lockstep on SIMD lanes.
+/// Everything a kernel needs beyond + - * / and comparisons is here, with one overload per
+/// kind of lane, so the kernels never branch on data: per-lane differences are masks and
+/// `select`, not `if` (STYLE.md §5).
+///
+/// min/max are written as selects so NaN behaves the same on every lane type, and no
+/// libm function appears: sqrt, division and floor are correctly rounded everywhere, which
+/// keeps the SIMD lanes bit-identical to the scalar path.
+#include <cmath>
+#include <cstddef>
+#include <type_traits>
+
+#if defined(__CUDACC__)
+#define PODIA_HD __host__ __device__
+#else
+#define PODIA_HD
+#include <xsimd/xsimd.hpp>
+#endif
+
+namespace podia::lane {
+
+template <class T>
+struct scalar_of {
+  using type = T;
+};
+template <class T>
+inline constexpr std::size_t width = 1;
+#if !defined(__CUDACC__)
+template <class T, class A>
+struct scalar_of<xsimd::batch<T, A>> {
+  using type = T;
+};
+template <class T, class A>
+inline constexpr std::size_t width<xsimd::batch<T, A>> = xsimd::batch<T, A>::size;
+#endif
+/// The floating-point type of one lane.
+template <class T>
+using scalar_t = typename scalar_of<T>::type;
+
+// ---- scalars ---------------------------------------------------------------------------
+template <class S, std::enable_if_t<std::is_floating_point_v<S>, int> = 0>
+PODIA_HD inline S select(bool m, S a, S b) { return m ? a : b; }
+PODIA_HD inline bool any(bool m) { return m; }
+PODIA_HD inline bool all(bool m) { return m; }
+PODIA_HD inline double sqrt(double x) { return ::sqrt(x); }
+PODIA_HD inline float sqrt(float x) { return ::sqrtf(x); }
+PODIA_HD inline double floor(double x) { return ::floor(x); }
+PODIA_HD inline float floor(float x) { return ::floorf(x); }
+PODIA_HD inline double abs(double x) { return ::fabs(x); }
+PODIA_HD inline float abs(float x) { return ::fabsf(x); }
+
+// ---- SIMD batches ----------------------------------------------------------------------
+#if !defined(__CUDACC__)
+template <class T, class A>
+inline xsimd::batch<T, A> select(const xsimd::batch_bool<T, A>& m, const xsimd::batch<T, A>& a,
+                                 const xsimd::batch<T, A>& b) {
+  return xsimd::select(m, a, b);
+}
+template <class T, class A>
+inline bool any(const xsimd::batch_bool<T, A>& m) { return xsimd::any(m); }
+template <class T, class A>
+inline bool all(const xsimd::batch_bool<T, A>& m) { return xsimd::all(m); }
+template <class T, class A>
+inline xsimd::batch<T, A> sqrt(const xsimd::batch<T, A>& x) { return xsimd::sqrt(x); }
+template <class T, class A>
+inline xsimd::batch<T, A> floor(const xsimd::batch<T, A>& x) { return xsimd::floor(x); }
+template <class T, class A>
+inline xsimd::batch<T, A> abs(const xsimd::batch<T, A>& x) { return xsimd::abs(x); }
+#endif
+
+// ---- the same instructions for every lane type ----------------------------------------
+template <class T>
+PODIA_HD inline T min(const T& a, const T& b) { return select(a < b, a, b); }
+template <class T>
+PODIA_HD inline T max(const T& a, const T& b) { return select(a > b, a, b); }
+template <class T>
+PODIA_HD inline T clamp(const T& x, const T& lo, const T& hi) { return min(max(x, lo), hi); }
+/// True where x is neither infinite nor NaN (x - x is 0 only for finite x).
+template <class T>
+PODIA_HD inline auto finite(const T& x) { return (x - x) == T(0); }
+/// 1 where m holds, 0 elsewhere: flags stored as numbers in the state arrays.
+template <class T, class M>
+PODIA_HD inline T flag(const M& m) { return select(m, T(1), T(0)); }
+
+}  // namespace podia::lane

@@ -1,0 +1,87 @@
+#pragma once
+/// Constants of one sea star (MODEL.md §1-2), kept apart from its state (STYLE.md §2).
+///
+///   mu = mg / gamma,  I = 0.04 mu D^2 (D = body length, default N d),
+///   L = l_max - l_min,  Delta = l_max - l_c.
+///
+/// `Model` is one instance's values as the user gives them; `LaneParams<T>` holds the same
+/// values for the W instances of one lane vector, with the derived constants the kernels use.
+/// Every numeric constant is per lane, so one batch may mix the cells of a sweep; only the foot
+/// count and the terrain are shared by a batch.
+#include <cstddef>
+#include <numbers>
+
+#include "kernels/lane.hpp"
+
+namespace podia {
+
+/// One instance's physical constants. Per-foot F_max lives with the feet (it may differ per foot).
+struct Model {
+  int feet = 10;                         ///< N >= 1
+  double spacing = 1.0;                  ///< d; 0 makes a point mass (tilt frozen)
+  double mg = 1.5, gamma = 50.0;         ///< weight and the damping ratio gamma
+  double cx = 1.0, cy = 1.0, cb = 10.0;  ///< damping of x, y, beta
+  double l_min = 1.0, l_max = 2.0, l_o = 1.5, l_c = 1.9;
+  double kp = 1.0;                       ///< passive stiffness
+  double dtheta = std::numbers::pi / 6;  ///< step angle Delta_theta
+  double direction = 1.0;                ///< e = +1 (towards +x) or -1
+  double tau = 0.0;                      ///< recovery-stroke duration
+  double body_length = 10.0;             ///< D (resolved: N d unless given)
+
+  double mu() const { return mg / gamma; }
+  /// Moment of inertia; 0 for the point mass, whose tilt is frozen.
+  double inertia() const { return spacing == 0.0 ? 0.0 : 0.04 * mu() * body_length * body_length; }
+  /// Offset of foot n along the body axis: d_n = (n - (N-1)/2) d.
+  double offset(int n) const { return (n - 0.5 * (feet - 1)) * spacing; }
+};
+
+/// The constants of W instances, one lane each, with what the kernels derive from them.
+template <class T>
+struct LaneParams {
+  T mg, inv_mu, inv_I, cx, cy, cb;
+  T l_min, l_max, l_o, kp;
+  T L, l_mid, half_L;          ///< L = l_max - l_min, its midpoint and half
+  T inv_rise, inv_fall;        ///< 1 / (L - Delta), 1 / Delta: slopes of Phi
+  T sin_dtheta, cos_dtheta;    ///< of the step angle
+  T e, tau, spacing;
+};
+
+/// Fills lane params from W models (pointer to W consecutive models, or one for a scalar).
+template <class T>
+LaneParams<T> load_params(const Model* const* models) {
+  using S = lane::scalar_t<T>;
+  constexpr std::size_t W = lane::width<T>;
+  auto gather = [&](auto f) {
+    if constexpr (W == 1) {
+      return T(S(f(*models[0])));
+    } else {
+      alignas(64) S v[W];
+      for (std::size_t i = 0; i < W; ++i) v[i] = S(f(*models[i]));
+      return T::load_aligned(v);
+    }
+  };
+  LaneParams<T> p;
+  p.mg = gather([](const Model& m) { return m.mg; });
+  p.inv_mu = gather([](const Model& m) { return 1.0 / m.mu(); });
+  p.inv_I = gather([](const Model& m) { return m.inertia() > 0 ? 1.0 / m.inertia() : 0.0; });
+  p.cx = gather([](const Model& m) { return m.cx; });
+  p.cy = gather([](const Model& m) { return m.cy; });
+  p.cb = gather([](const Model& m) { return m.cb; });
+  p.l_min = gather([](const Model& m) { return m.l_min; });
+  p.l_max = gather([](const Model& m) { return m.l_max; });
+  p.l_o = gather([](const Model& m) { return m.l_o; });
+  p.kp = gather([](const Model& m) { return m.kp; });
+  p.L = gather([](const Model& m) { return m.l_max - m.l_min; });
+  p.l_mid = gather([](const Model& m) { return 0.5 * (m.l_max + m.l_min); });
+  p.half_L = gather([](const Model& m) { return 0.5 * (m.l_max - m.l_min); });
+  p.inv_rise = gather([](const Model& m) { return 1.0 / ((m.l_max - m.l_min) - (m.l_max - m.l_c)); });
+  p.inv_fall = gather([](const Model& m) { return 1.0 / (m.l_max - m.l_c); });
+  p.sin_dtheta = gather([](const Model& m) { return std::sin(m.dtheta); });
+  p.cos_dtheta = gather([](const Model& m) { return std::cos(m.dtheta); });
+  p.e = gather([](const Model& m) { return m.direction; });
+  p.tau = gather([](const Model& m) { return m.tau; });
+  p.spacing = gather([](const Model& m) { return m.spacing; });
+  return p;
+}
+
+}  // namespace podia

@@ -1,0 +1,122 @@
+#pragma once
+/// One fixed step of length h for W lanes in lockstep (MODEL.md §6), as stages:
+///
+///   trial    RK4 over what is left of the step, feet held fixed
+///   events   the event functions at the trial's end; each lane's earliest firing fraction
+///   locate   lanes with an event redo RK4 to it (a lane's sub-step length is data)
+///   apply    detach / reattach / switch / touch at the located state; refresh event values
+///   repeat   up to max_events times, then finish what is left with step-end events
+///   checks   non-finite state (clause a: restore and freeze), |beta| > beta_max (clause d)
+///
+/// With locate = false every event is handled at the step's end (first order; kept only to
+/// compare against, MODEL.md §6). Lanes without an event take the whole step through the same
+/// instructions; a fast path skips a stage only when no lane needs it.
+#include "kernels/body.hpp"
+#include "kernels/control.hpp"
+
+namespace podia {
+
+/// How the stepper handles events. Shared by the lanes of a batch.
+struct StepConfig {
+  int max_events = 16;    ///< located events per lane per step before step-end handling
+  bool locate = true;     ///< false: step-end events only (first order)
+  bool hermite = true;    ///< cubic Hermite root for detach / switch (else secant)
+  double beta_max = 0.5;  ///< tilt backstop, clause (d)
+};
+
+/// Sets up the event stage at the lane's current state: call once after the initial state is
+/// built (and after any change made outside `step`).
+template <class T, class Ter>
+PODIA_HD inline void prime_events(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
+                                  const Lanes<T>& lanes, const EventScratch<T>& ev) {
+  event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
+}
+
+/// Applies, for every foot, the events whose fire fraction equals the lane's earliest.
+template <class T, class M, class Ter, class Obs>
+PODIA_HD inline void apply_located(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
+                                   Lanes<T>& lanes, const EventScratch<T>& ev, const M& has,
+                                   const T& earliest, Obs& obs) {
+  T cb, sb;
+  sincos(lanes.body.beta, sb, cb);
+  for (int n = 0; n < feet; ++n) {
+    apply_foot_events(p, n, feet, f, terrain, lanes, cb, sb, has && (ev.fracA[n] == earliest),
+                      has && (ev.fracB[n] == earliest), has && (ev.fracC[n] == earliest), obs);
+  }
+}
+
+/// Applies every event whose function is positive at the current state (step-end handling).
+template <class T, class M, class Ter, class Obs>
+PODIA_HD inline bool apply_pending(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
+                                   Lanes<T>& lanes, const EventScratch<T>& ev, const M& lanes_mask, Obs& obs) {
+  T cb, sb;
+  sincos(lanes.body.beta, sb, cb);
+  bool any_fired = false;
+  for (int n = 0; n < feet; ++n) {
+    const auto a = lanes_mask && (ev.gA[n] > T(0));
+    const auto b = lanes_mask && (ev.gB[n] > T(0));
+    const auto c = lanes_mask && (ev.gC[n] > T(0));
+    if (lane::any(a || b || c)) {
+      any_fired = true;
+      apply_foot_events(p, n, feet, f, terrain, lanes, cb, sb, a, b, c, obs);
+    }
+  }
+  return any_fired;
+}
+
+/// Advances every live lane with h > 0 by h, to the time t_next (exact, so clocks do not drift).
+template <class T, class Ter, class Obs = NoObserver>
+PODIA_HD inline void step(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
+                          const StepConfig& cfg, Lanes<T>& lanes, const EventScratch<T>& ev, const T& h,
+                          const T& t_next, Obs& obs) {
+  using S = lane::scalar_t<T>;
+  const auto stepping = (lanes.alive > T(0.5)) && (h > T(0));
+  if (!lane::any(stepping)) return;
+  const Body<T> start = lanes.body;
+  T rest = lane::select(stepping, h, T(0));
+  const int located = cfg.locate ? cfg.max_events : 0;
+  for (int it = 0; it < located && lane::any(rest > T(0)); ++it) {
+    const auto moving = rest > T(0);
+    // trial
+    const Body<T> trial = rk4(p, feet, f, lanes.body, rest);
+    // events
+    const T earliest = locate_events(p, feet, f, terrain, trial, lanes.t + rest, rest, cfg.hermite, ev);
+    const auto has = moving && (earliest <= T(1));
+    if (!lane::any(has)) {  // fast path: nobody has an event in what is left
+      lanes.body = select_body(moving, trial, lanes.body);
+      lanes.t = lanes.t + rest;
+      rest = T(0);
+      break;
+    }
+    // locate
+    const T sub = lane::select(has, earliest * rest, rest);
+    const Body<T> to_event = rk4(p, feet, f, lanes.body, sub);
+    lanes.body = select_body(moving, to_event, lanes.body);
+    lanes.t = lanes.t + sub;
+    rest = rest - sub;
+    // apply
+    apply_located(p, feet, f, terrain, lanes, ev, has, earliest, obs);
+    rest = lane::select(lanes.alive > T(0.5), rest, T(0));
+    event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
+  }
+  if (lane::any(rest > T(0))) {  // step-end handling of what is left
+    const auto moving = rest > T(0);
+    lanes.body = select_body(moving, rk4(p, feet, f, lanes.body, rest), lanes.body);
+    lanes.t = lanes.t + rest;
+    event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
+    if (apply_pending(p, feet, f, terrain, lanes, ev, moving, obs))
+      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
+  }
+  // checks
+  lanes.t = lane::select(stepping, t_next, lanes.t);
+  const Body<T>& b = lanes.body;
+  const auto bad = stepping && !lane::finite(b.x + b.y + b.beta + b.vx + b.vy + b.w + b.W);
+  const auto tilted = stepping && !bad && (lane::abs(b.beta) > T(S(cfg.beta_max)));
+  const auto first = (bad || tilted) && (lanes.fail == T(0));
+  lanes.fail = lane::select(first, lane::select(bad, T(S(fail_nonfinite)), T(S(fail_tilt))), lanes.fail);
+  lanes.fail_time = lane::select(first, t_next, lanes.fail_time);
+  lanes.alive = lane::select(bad || tilted, T(0), lanes.alive);
+  lanes.body = select_body(bad, start, lanes.body);
+}
+
+}  // namespace podia

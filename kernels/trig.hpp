@@ -1,0 +1,61 @@
+#pragma once
+/// sin and cos over any lane type, written once (Cody-Waite reduction to [-pi/4, pi/4], then
+/// Taylor polynomials through x^15 / x^16, error below 1 ulp of double there).
+/// Why not std::sin / xsimd::sin: the two round differently in the last bit, and a one-bit
+/// difference in the tilt or the wavy terrain would make SIMD lanes drift from the scalar
+/// reference. One polynomial makes every lane type, CUDA included, agree bit for bit.
+/// Only the body tilt beta and the wavy terrain need it; no foot angle is ever a trig input.
+#include <type_traits>
+
+#include "kernels/lane.hpp"
+
+namespace podia {
+
+template <class T>
+PODIA_HD inline void sincos(const T& x, T& s, T& c) {
+  using S = lane::scalar_t<T>;
+  // k = nearest integer to x / (pi/2); r = x - k pi/2 in three exact-ish parts.
+  const T k = lane::floor(x * T(S(0.636619772367581343076)) + T(S(0.5)));
+  T r;
+  if constexpr (std::is_same_v<S, float>) {
+    r = ((x - k * T(1.5703125f)) - k * T(4.837512969970703125e-4f)) - k * T(7.54978995489188216e-8f);
+  } else {
+    r = ((x - k * T(1.57079632673412561417e+00)) - k * T(6.07710050630396597660e-11)) -
+        k * T(2.02226624879595063154e-21);
+  }
+  const T r2 = r * r;
+  // sin r = r (1 - r^2/3! + r^4/5! - ...), cos r = 1 - r^2/2! + ...
+  T ps = T(S(-7.6471637318198164759e-13));  // -1/15!
+  ps = ps * r2 + T(S(1.6059043836821614599e-10));
+  ps = ps * r2 + T(S(-2.5052108385441718775e-8));
+  ps = ps * r2 + T(S(2.7557319223985890653e-6));
+  ps = ps * r2 + T(S(-1.9841269841269841270e-4));
+  ps = ps * r2 + T(S(8.3333333333333333333e-3));
+  ps = ps * r2 + T(S(-1.6666666666666666667e-1));
+  const T sr = r + r * r2 * ps;
+  T pc = T(S(4.7794773323873852974e-14));  // 1/16!
+  pc = pc * r2 + T(S(-1.1470745597729724714e-11));
+  pc = pc * r2 + T(S(2.0876756987868098979e-9));
+  pc = pc * r2 + T(S(-2.7557319223985890653e-7));
+  pc = pc * r2 + T(S(2.4801587301587301587e-5));
+  pc = pc * r2 + T(S(-1.3888888888888888889e-3));
+  pc = pc * r2 + T(S(4.1666666666666666667e-2));
+  pc = pc * r2 + T(S(-0.5));
+  const T cr = T(1) + r2 * pc;
+  // Quadrant q = k mod 4 picks and signs the pair.
+  const T q = k - T(4) * lane::floor(k * T(S(0.25)));
+  const auto odd = (q == T(1)) || (q == T(3));
+  const T s0 = lane::select(odd, cr, sr);
+  const T c0 = lane::select(odd, sr, cr);
+  s = lane::select(q >= T(2), -s0, s0);
+  c = lane::select((q == T(1)) || (q == T(2)), -c0, c0);
+}
+
+template <class T>
+PODIA_HD inline T sin(const T& x) {
+  T s, c;
+  sincos(x, s, c);
+  return s;
+}
+
+}  // namespace podia

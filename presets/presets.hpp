@@ -1,0 +1,17 @@
+#pragma once
+/// The paper's cases (MODEL.md §2-3), written once as TOML and shared by the CLI, the tests
+/// and the benchmarks (STYLE.md §9). A preset is the model table a `--config` file or `--set`
+/// then overrides.
+#include <optional>
+#include <string_view>
+#include <vector>
+
+namespace podia::presets {
+
+/// The TOML text of a run preset (walker2, crawl, bounce, wavy-fine, wavy-long, stairs-wide,
+/// stairs-narrow), or nothing for an unknown name.
+std::optional<std::string_view> run_preset(std::string_view name);
+/// The names of every run preset, in the paper's order.
+std::vector<std::string_view> run_preset_names();
+
+}  // namespace podia::presets

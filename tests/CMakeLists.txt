@@ -1,0 +1,22 @@
+include(GoogleTest)
+# One test executable per source folder; tests/X/foo_test.cpp mirrors X/foo.hpp.
+function(podia_test_folder folder)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  set(target podia_${folder}_test)
+  add_executable(${target} ${srcs})
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main podia_warnings)
+  target_compile_definitions(${target} PRIVATE PODIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               PODIA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+podia_test_folder(kernels podia::kernels podia::presets)
+podia_test_folder(analysis podia::analysis)
+podia_test_folder(ensemble podia::ensemble podia::presets podia::analysis)
+podia_test_folder(apps podia::kernels)
+if(TARGET podia::render)
+  podia_test_folder(render podia::render)
+endif()
