@@ -1,4 +1,5 @@
-/// The `podia` command line: `podia simulate` (one run, the scalar reference path).
+/// The `podia` command line: `podia simulate` (one run, the scalar reference path) and
+/// `podia sweep` (ensembles on SIMD lanes and threads).
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/files.hpp"
+#include "apps/sweep_cmd.hpp"
 #include "config/run_config.hpp"
 #include "ensemble/simulate.hpp"
 #include "presets/presets.hpp"
@@ -130,6 +132,20 @@ int main(int argc, char** argv) {
   sim->add_option("--set", sets, "key=value (TOML value), applied last; repeatable");
   sim->add_option("--out", out, "output folder")->required();
 
+  podia::SweepArgs sw;
+  auto* sweep = app.add_subcommand("sweep", "integrate a parameter sweep or Monte Carlo study; write results.csv, cells.csv, sweep.json");
+  sweep->add_option("config", sw.config, "sweep TOML file")->check(CLI::ExistingFile);
+  sweep->add_option("--preset", sw.preset, "robust-ic, robust-fmax, phase-mg-fmax, phase-gamma-fmax, phase-gamma-mg");
+  sweep->add_option("--set", sw.sets, "table.key=value (TOML value; a bare key means model.key), applied last; repeatable");
+  sweep->add_option("--out", sw.out, "output folder")->required();
+  sweep->add_option("--threads", sw.threads, "worker threads (default: every core)");
+  sweep->add_option("--chunk", sw.chunk, "runs per chunk handed to a thread");
+  sweep->add_option("--isa", sw.isa, "auto, scalar, sse2, avx2, avx512");
+  sweep->add_option("--precision", sw.precision, "double or float");
+  sweep->add_flag("--resume", sw.resume, "skip the runs already written in DIR");
+  sweep->add_flag("--quiet", sw.quiet, "print nothing");
+  sweep->add_flag("!--no-images", sw.images, "do not draw the images");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -137,6 +153,10 @@ int main(int argc, char** argv) {
   }
   try {
     if (*sim) return run_simulate(preset, file, sets, out);
+    if (*sweep) {
+      if (sw.config.empty() == sw.preset.empty()) throw ConfigError("sweep: give a CONFIG.toml or --preset NAME (one of them)");
+      return podia::run_sweep(sw);
+    }
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "podia: error: %s\n", e.what());
     return 2;

@@ -137,4 +137,18 @@ PODIA_HD inline T locate_events(const LaneParams<T>& p, int feet, const Feet<T>&
   return earliest;
 }
 
+/// The lowest body point's height above the terrain: min_n (P_n.y - y_t(P_n.x)).
+template <class T, class Ter>
+PODIA_HD inline T clearance(const LaneParams<T>& p, int feet, const Ter& terrain, const Body<T>& s) {
+  T cb, sb;
+  sincos(s.beta, sb, cb);
+  T low = T(lane::scalar_t<T>(1e30));
+  for (int n = 0; n < feet; ++n) {
+    const T dn = foot_offset(n, feet, p);
+    const T px = s.x + dn * cb, py = s.y + dn * sb;
+    low = lane::min(low, py - terrain.height(px));
+  }
+  return low;
+}
+
 }  // namespace podia

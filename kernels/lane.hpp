@@ -73,9 +73,9 @@ inline xsimd::batch<T, A> abs(const xsimd::batch<T, A>& x) { return xsimd::abs(x
 
 // ---- the same instructions for every lane type ----------------------------------------
 template <class T>
-PODIA_HD inline T min(const T& a, const T& b) { return select(a < b, a, b); }
+PODIA_HD inline T min(const T& a, const T& b) { return lane::select(a < b, a, b); }
 template <class T>
-PODIA_HD inline T max(const T& a, const T& b) { return select(a > b, a, b); }
+PODIA_HD inline T max(const T& a, const T& b) { return lane::select(a > b, a, b); }
 template <class T>
 PODIA_HD inline T clamp(const T& x, const T& lo, const T& hi) { return min(max(x, lo), hi); }
 /// True where x is neither infinite nor NaN (x - x is 0 only for finite x).
@@ -83,6 +83,6 @@ template <class T>
 PODIA_HD inline auto finite(const T& x) { return (x - x) == T(0); }
 /// 1 where m holds, 0 elsewhere: flags stored as numbers in the state arrays.
 template <class T, class M>
-PODIA_HD inline T flag(const M& m) { return select(m, T(1), T(0)); }
+PODIA_HD inline T flag(const M& m) { return lane::select(m, T(1), T(0)); }
 
 }  // namespace podia::lane

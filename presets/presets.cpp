@@ -32,7 +32,44 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 7> kRuns = {
 
 #undef PODIA_TEN_FEET
 
+// Sweeps (MODEL.md §3). The phase planes run K = 8 initial states per cell, because crawl and
+// bounce are both stable and which one a run reaches depends on its start (MODEL.md §5). Their
+// default grids are coarse enough for the README's main job; `--set` refines them.
+constexpr std::array<std::pair<std::string_view, std::string_view>, 5> kSweeps = {{
+    {"robust-ic",
+     "# Robustness to the initial state: the crawl start, theta_n(0) perturbed with std\n"
+     "# 0 .. 0.5 theta_max, 20 runs a level, t = 100.\n"
+     "[model]\npreset = \"crawl\"\n[perturb]\ntheta0_std = {from = 0.0, to = 0.5, steps = 6}\nruns = 20\n"},
+    {"robust-fmax",
+     "# Robustness to F_max: per-foot F_max ~ Normal(1, s), s = 0 .. 0.5, 20 runs a level.\n"
+     "[model]\npreset = \"crawl\"\n[perturb]\nfmax_std = {from = 0.0, to = 0.5, steps = 6}\nruns = 20\n"},
+    {"phase-mg-fmax",
+     "# (mg, F_max) at gamma = 50: unstable / crawl / bounce / unstable; F_max up to 3.\n"
+     "[model]\npreset = \"crawl\"\ngamma = 50.0\n[sweep]\nmg = {from = 0.5, to = 3.0, steps = 11}\n"
+     "fmax = {from = 0.2, to = 3.2, steps = 16}\ninitial_states = 8\n"},
+    {"phase-gamma-fmax",
+     "# (gamma, F_max) at mg = 2.\n"
+     "[model]\npreset = \"crawl\"\nmg = 2.0\n[sweep]\ngamma = {from = 10.0, to = 100.0, steps = 10}\n"
+     "fmax = {from = 0.2, to = 3.2, steps = 16}\ninitial_states = 8\n"},
+    {"phase-gamma-mg",
+     "# (gamma, mg) at F_max = 1.5.\n"
+     "[model]\npreset = \"crawl\"\nfmax = 1.5\n[sweep]\ngamma = {from = 10.0, to = 100.0, steps = 10}\n"
+     "mg = {from = 0.5, to = 3.0, steps = 11}\ninitial_states = 8\n"},
+}};
+
 }  // namespace
+
+std::optional<std::string_view> sweep_preset(std::string_view name) {
+  for (auto&& [n, text] : kSweeps)
+    if (n == name) return text;
+  return std::nullopt;
+}
+
+std::vector<std::string_view> sweep_preset_names() {
+  std::vector<std::string_view> out;
+  for (auto&& [n, text] : kSweeps) out.push_back(n);
+  return out;
+}
 
 std::optional<std::string_view> run_preset(std::string_view name) {
   for (auto&& [n, text] : kRuns)

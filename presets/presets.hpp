@@ -14,4 +14,10 @@ std::optional<std::string_view> run_preset(std::string_view name);
 /// The names of every run preset, in the paper's order.
 std::vector<std::string_view> run_preset_names();
 
+/// The TOML text of a sweep preset (robust-ic, robust-fmax, phase-mg-fmax, phase-gamma-fmax,
+/// phase-gamma-mg), or nothing for an unknown name.
+std::optional<std::string_view> sweep_preset(std::string_view name);
+/// The names of every sweep preset.
+std::vector<std::string_view> sweep_preset_names();
+
 }  // namespace podia::presets

@@ -1,0 +1,161 @@
+#include "ensemble/engine.hpp"
+
+#include <algorithm>
+#include <memory>
+#include <numeric>
+#include <stdexcept>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <xsimd/xsimd.hpp>
+
+#include "ensemble/chunk_impl.hpp"
+
+namespace podia {
+namespace detail {
+void chunk_sse2_f64(const ChunkJob&);
+void chunk_sse2_f32(const ChunkJob&);
+#if PODIA_HAVE_AVX2
+void chunk_avx2_f64(const ChunkJob&);
+void chunk_avx2_f32(const ChunkJob&);
+#endif
+#if PODIA_HAVE_AVX512
+void chunk_avx512_f64(const ChunkJob&);
+void chunk_avx512_f32(const ChunkJob&);
+#endif
+// The scalar reference path, compiled for the baseline target.
+void chunk_scalar_f64(const ChunkJob& job) { run_chunk<double>(job); }
+void chunk_scalar_f32(const ChunkJob& job) { run_chunk<float>(job); }
+}  // namespace detail
+
+std::string to_string(Isa isa) {
+  switch (isa) {
+    case Isa::scalar: return "scalar";
+    case Isa::sse2: return "sse2";
+    case Isa::avx2: return "avx2";
+    case Isa::avx512: return "avx512";
+  }
+  return "?";
+}
+
+Isa best_isa() {
+  const auto have = xsimd::available_architectures();
+#if PODIA_HAVE_AVX512
+  if (have.avx512bw) return Isa::avx512;
+#endif
+#if PODIA_HAVE_AVX2
+  if (have.avx2 && have.fma3_avx2) return Isa::avx2;
+#endif
+  return have.sse2 ? Isa::sse2 : Isa::scalar;
+}
+
+Isa parse_isa(const std::string& name) {
+  if (name == "auto") return best_isa();
+  for (Isa i : {Isa::scalar, Isa::sse2, Isa::avx2, Isa::avx512})
+    if (to_string(i) == name) {
+      const auto have = xsimd::available_architectures();
+      if ((i == Isa::avx512 && !have.avx512bw) || (i == Isa::avx2 && !have.avx2))
+        throw std::invalid_argument("--isa " + name + ": this CPU does not support it");
+      chunk_function(i, Precision::f64);  // throws if not compiled in
+      return i;
+    }
+  throw std::invalid_argument("--isa '" + name + "': must be auto, scalar, sse2, avx2 or avx512");
+}
+
+int lane_width(Isa isa, Precision p) {
+  const int doubles = isa == Isa::scalar ? 1 : isa == Isa::sse2 ? 2 : isa == Isa::avx2 ? 4 : 8;
+  return p == Precision::f64 || isa == Isa::scalar ? doubles : 2 * doubles;
+}
+
+ChunkFn chunk_function(Isa isa, Precision p) {
+  const bool d = p == Precision::f64;
+  switch (isa) {
+    case Isa::scalar: return d ? detail::chunk_scalar_f64 : detail::chunk_scalar_f32;
+    case Isa::sse2: return d ? detail::chunk_sse2_f64 : detail::chunk_sse2_f32;
+#if PODIA_HAVE_AVX2
+    case Isa::avx2: return d ? detail::chunk_avx2_f64 : detail::chunk_avx2_f32;
+#endif
+#if PODIA_HAVE_AVX512
+    case Isa::avx512: return d ? detail::chunk_avx512_f64 : detail::chunk_avx512_f32;
+#endif
+    default: break;
+  }
+  throw std::invalid_argument("instruction set " + to_string(isa) + " is not compiled into this build");
+}
+
+namespace {
+
+/// Everything one thread needs to integrate a chunk, reused across chunks.
+struct ChunkWork {
+  std::vector<Model> models;
+  std::vector<Instance> initial;
+  std::vector<int> refine, order;
+  std::vector<analysis::RunAccumulator> acc;
+  std::vector<double> fail, fail_time, theta;
+};
+
+void integrate_chunk(const EngineConfig& cfg, ChunkFn fn, std::int64_t first, int n,
+                     const std::function<RunInput(std::int64_t)>& make, analysis::RunMeasures* out) {
+  ChunkWork w;
+  w.models.resize(std::size_t(n));
+  w.initial.resize(std::size_t(n));
+  w.refine.resize(std::size_t(n));
+  for (int i = 0; i < n; ++i) {
+    RunInput in = make(first + i);
+    w.models[std::size_t(i)] = in.model;
+    w.initial[std::size_t(i)] = std::move(in.initial);
+    w.refine[std::size_t(i)] = in.refine;
+    w.acc.emplace_back(cfg.feet, in.model.direction, cfg.windows);
+  }
+  // Lanes of a batch should share a step length: order by refinement, stably.
+  w.order.resize(std::size_t(n));
+  std::iota(w.order.begin(), w.order.end(), 0);
+  std::stable_sort(w.order.begin(), w.order.end(), [&](int a, int b) { return w.refine[a] < w.refine[b]; });
+  w.fail.assign(std::size_t(n), 0.0);
+  w.fail_time.assign(std::size_t(n), 0.0);
+  w.theta.assign(16 * std::size_t(cfg.feet), 0.0);
+  ChunkJob job{&cfg, n, w.models.data(), w.initial.data(), w.refine.data(), w.order.data(), w.acc.data(),
+               w.fail.data(), w.fail_time.data(), w.theta.data()};
+  fn(job);
+  for (int i = 0; i < n; ++i) {
+    const int bits = int(w.fail[std::size_t(i)]);
+    const analysis::Failure f = bits & fail_nonfinite ? analysis::Failure::nonfinite
+                                : bits & fail_touch   ? analysis::Failure::touch
+                                : bits & fail_tilt    ? analysis::Failure::tilt
+                                                      : analysis::Failure::none;
+    out[i] = w.acc[std::size_t(i)].finish(f, f == analysis::Failure::none ? std::nan("") : w.fail_time[std::size_t(i)],
+                                          cfg.rule);
+  }
+}
+
+}  // namespace
+
+void run_ensemble(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t first, std::int64_t count,
+                  const std::function<RunInput(std::int64_t)>& make,
+                  const std::function<void(std::int64_t, std::span<const analysis::RunMeasures>)>& done) {
+  if (count <= 0) return;
+  const ChunkFn fn = chunk_function(opt.isa, opt.precision);
+  const int chunk = std::max(1, opt.chunk);
+  const int threads = std::max(1, opt.threads);
+  const std::int64_t block = std::int64_t(chunk) * threads * 4;
+  std::vector<analysis::RunMeasures> results;
+  tbb::task_arena arena(threads);
+  for (std::int64_t b0 = first; b0 < first + count; b0 += block) {
+    const std::int64_t bn = std::min(block, first + count - b0);
+    results.assign(std::size_t(bn), analysis::RunMeasures{});
+    const std::int64_t chunks = (bn + chunk - 1) / chunk;
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, chunks, 1), [&](const tbb::blocked_range<std::int64_t>& r) {
+        for (std::int64_t c = r.begin(); c != r.end(); ++c) {
+          const std::int64_t c0 = c * chunk;
+          const int n = int(std::min<std::int64_t>(chunk, bn - c0));
+          integrate_chunk(cfg, fn, b0 + c0, n, make, results.data() + c0);
+        }
+      });
+    });
+    done(b0, results);
+  }
+}
+
+}  // namespace podia

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs podia's build dependencies from Debian's packages (needs root; skips what is there).
+set -euo pipefail
+pkgs=(build-essential cmake pkg-config git libeigen3-dev libtbb-dev libxsimd-dev libopencv-dev
+      libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libgtest-dev libgmock-dev
+      libbenchmark-dev libboost-dev ffmpeg libopenmpi-dev openmpi-bin)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "podia: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
