@@ -180,6 +180,20 @@ toml::table sweep_table(const std::string& preset, const std::string& file, cons
     t = parse_toml(*text, "preset " + preset);
   }
   if (!file.empty()) merge_into(t, parse_toml_file(file));
+  // Remember the order the axes were written in (toml++ keeps keys sorted) before --set
+  // replaces nodes and their source positions.
+  if (toml::table* sw = t.get_as<toml::table>("sweep"); sw && !sw->contains("order")) {
+    std::vector<std::pair<std::pair<std::uint32_t, std::uint32_t>, std::string>> pos;
+    for (auto&& [k, v] : *sw) {
+      const std::string key(k.str());
+      if (key == "initial_states" || key == "initial_states_file") continue;
+      pos.push_back({{v.source().begin.line, v.source().begin.column}, key});
+    }
+    std::stable_sort(pos.begin(), pos.end());
+    toml::array order;
+    for (auto&& [p, key] : pos) order.push_back(key);
+    if (!order.empty()) sw->insert_or_assign("order", std::move(order));
+  }
   for (const auto& s : sets) {
     // A bare model key (`--set dt=0.005`) means the [model] table.
     const auto eq = s.find('=');
@@ -218,15 +232,24 @@ SweepSpec parse_sweep(const toml::table& doc, const std::string& base_dir) {
   // [sweep]
   bool states_given = false;
   if (const toml::table* sw = doc.get_as<toml::table>("sweep")) {
-    // toml++ iterates keys alphabetically; axes keep the order they were written in
-    // (a --set axis, which has no source position, goes last).
+    // toml++ iterates keys alphabetically; axes follow `order` (which sweep_table fills with
+    // the order they were written in), then any other axis alphabetically.
+    std::vector<std::string> order;
+    if (const toml::node* o = sw->get("order")) {
+      const toml::array* a = o->as_array();
+      if (!a) fail("sweep.order", "must be a list of axis names");
+      for (const toml::node& e : *a) {
+        if (!e.is_string()) fail("sweep.order", "must be a list of axis names");
+        const std::string name = *e.value<std::string>();
+        if (!sw->contains(name)) fail("sweep.order", "names '" + name + "', which is not an axis");
+        order.push_back(name);
+      }
+    }
     std::vector<std::pair<std::string, const toml::node*>> items;
-    for (auto&& [k, v] : *sw) items.emplace_back(std::string(k.str()), &v);
-    auto pos = [](const toml::node* n) {
-      const auto& b = n->source().begin;
-      return b.line == 0 ? std::pair<std::uint32_t, std::uint32_t>{~0u, ~0u} : std::pair<std::uint32_t, std::uint32_t>{b.line, b.column};
-    };
-    std::stable_sort(items.begin(), items.end(), [&](const auto& a, const auto& b) { return pos(a.second) < pos(b.second); });
+    for (const std::string& name : order) items.emplace_back(name, sw->get(name));
+    for (auto&& [k, v] : *sw)
+      if (k.str() != "order" && std::find(order.begin(), order.end(), std::string(k.str())) == order.end())
+        items.emplace_back(std::string(k.str()), &v);
     for (auto&& [key, vp] : items) {
       const toml::node& v = *vp;
       if (key == "initial_states") {
@@ -235,6 +258,7 @@ SweepSpec parse_sweep(const toml::table& doc, const std::string& base_dir) {
         states_given = true;
         continue;
       }
+      if (key == "order") continue;
       if (key == "initial_states_file") {
         if (!v.is_string()) fail("sweep.initial_states_file", "must be a path");
         std::filesystem::path p = *v.value<std::string>();

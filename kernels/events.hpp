@@ -99,10 +99,13 @@ PODIA_HD inline T crossing(const T& g0, const T& g1, const T& m0, const T& m1, b
 }
 
 /// Fraction at which a function fires in the sub-step (no_event if it does not).
+/// Most functions fire in no lane in a given step: they cost one compare.
 template <class T>
 PODIA_HD inline T fire_fraction(const T& g0, const T& g1, const T& m0, const T& m1, bool hermite) {
+  const auto fires = g1 > T(0);
+  if (!lane::any(fires)) return T(no_event);
   const T s = lane::select(g0 >= T(0), T(0), crossing(lane::min(g0, T(0)), g1, m0, m1, hermite));
-  return lane::select(g1 > T(0), s, T(no_event));
+  return lane::select(fires, s, T(no_event));
 }
 
 /// Event stage of a trial sub-step of length h ending in state s1 at time t1: each function's

@@ -1,0 +1,401 @@
+#include "ensemble/distributed.hpp"
+
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#if PODIA_HAVE_MPI
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <type_traits>
+
+#include <mpi.h>
+#include <unistd.h>
+#endif
+
+namespace podia {
+
+std::uint64_t fingerprint(std::string_view text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+std::uint64_t sweep_key(const SweepSpec& spec, Precision precision) {
+  std::string text = spec.to_json().dump();
+  text += precision == Precision::f64 ? "|f64|" : "|f32|";
+  auto bytes = [&](const std::vector<double>& v) {
+    text.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+    text += '|';
+  };
+  for (const auto& s : spec.state_theta) bytes(s);
+  bytes(spec.state_y0);
+  return fingerprint(text);
+}
+
+namespace {
+
+/// Tasks srun started in this step (1 outside Slurm).
+long slurm_tasks() {
+  const char* n = std::getenv("SLURM_STEP_NUM_TASKS");
+  return n ? std::strtol(n, nullptr, 10) : 1;
+}
+
+Distributed g_world;
+
+}  // namespace
+
+#if !PODIA_HAVE_MPI
+
+// ---- one process: the build has no MPI ---------------------------------------------------
+
+bool Distributed::enabled() { return false; }
+Distributed Distributed::world() { return g_world; }
+
+bool mpi_init(int*, char***) {
+  if (slurm_tasks() > 1 && std::getenv("PODIA_MPI") == nullptr)
+    throw std::runtime_error("srun started " + std::to_string(slurm_tasks()) +
+                             " tasks but this podia was built without MPI: each would write the whole sweep "
+                             "(rebuild with PODIA_WITH_MPI=ON, or run one task)");
+  return false;
+}
+
+int mpi_finalize(int rc) { return rc; }
+
+void run_distributed(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t first, std::int64_t count,
+                     const std::function<RunInput(std::int64_t)>& make,
+                     const std::function<void(std::int64_t, std::span<const analysis::RunMeasures>)>& done) {
+  run_ensemble(cfg, opt, first, count, make, done);
+}
+
+void check_same_everywhere(std::uint64_t) {}
+
+#else
+
+// ---- MPI ------------------------------------------------------------------------------------
+
+namespace {
+
+bool g_mpi = false;  // MPI_Init was called by us
+
+/// Whether a launcher says this process is one rank of several (or PODIA_MPI forces it).
+bool launched_by_mpi() {
+  if (const char* f = std::getenv("PODIA_MPI")) return std::strcmp(f, "0") != 0;
+  // Open MPI's mpirun, PMIx (srun --mpi=pmix, prterun), PMI-1/2 (MPICH, Intel MPI, srun --mpi=pmi2)
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+
+constexpr int kTagResult = 1;  // worker -> 0: WireHeader + WireRun x count (count 0: "give me work")
+constexpr int kTagWork = 2;    // 0 -> worker: WireHeader (count 0: "stop")
+
+struct WireHeader {
+  std::int64_t begin, count;
+};
+
+/// One run's measures as raw doubles and ints: the bits rank 0 writes are the bits the worker
+/// computed. The layout is ours, not the compiler's, so padding never travels.
+struct WireRun {
+  double d[14];        // failure_time, then the 13 measures in declaration order
+  std::int32_t i[4];   // failure, gait, steps, strokes
+};
+static_assert(sizeof(WireRun) == 128);
+// A field added to RunMeasures changes its size: add it to WireRun, pack and unpack too.
+static_assert(sizeof(analysis::RunMeasures) == 136, "RunMeasures changed: update WireRun, pack, unpack");
+static_assert(std::is_trivially_copyable_v<WireHeader> && std::is_trivially_copyable_v<WireRun>);
+
+WireRun pack(const analysis::RunMeasures& m) {
+  return {{m.failure_time, m.x_displacement, m.mean_speed, m.mean_height, m.max_abs_beta, m.min_clearance, m.mean_p,
+           m.frequency, m.peak_share, m.y_std, m.band_amplitude, m.cost_of_locomotion, m.cost_of_transport,
+           m.mean_stroke},
+          {std::int32_t(m.failure), std::int32_t(m.gait), m.steps, m.strokes}};
+}
+
+analysis::RunMeasures unpack(const WireRun& w) {
+  analysis::RunMeasures m;
+  m.failure_time = w.d[0];
+  m.x_displacement = w.d[1];
+  m.mean_speed = w.d[2];
+  m.mean_height = w.d[3];
+  m.max_abs_beta = w.d[4];
+  m.min_clearance = w.d[5];
+  m.mean_p = w.d[6];
+  m.frequency = w.d[7];
+  m.peak_share = w.d[8];
+  m.y_std = w.d[9];
+  m.band_amplitude = w.d[10];
+  m.cost_of_locomotion = w.d[11];
+  m.cost_of_transport = w.d[12];
+  m.mean_stroke = w.d[13];
+  m.failure = analysis::Failure(w.i[0]);
+  m.gait = analysis::Gait(w.i[1]);
+  m.steps = w.i[2];
+  m.strokes = w.i[3];
+  return m;
+}
+
+/// A result message: header then runs, in one buffer.
+std::vector<std::byte> result_message(std::int64_t begin, std::span<const analysis::RunMeasures> runs) {
+  std::vector<std::byte> buf(sizeof(WireHeader) + runs.size() * sizeof(WireRun));
+  const WireHeader h{begin, std::int64_t(runs.size())};
+  std::memcpy(buf.data(), &h, sizeof h);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const WireRun w = pack(runs[i]);
+    std::memcpy(buf.data() + sizeof h + i * sizeof w, &w, sizeof w);
+  }
+  return buf;
+}
+
+/// Integrates [begin, begin + n) with this rank's threads into one vector.
+std::vector<analysis::RunMeasures> integrate(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t begin,
+                                             std::int64_t n, const std::function<RunInput(std::int64_t)>& make) {
+  std::vector<analysis::RunMeasures> out(static_cast<std::size_t>(n));
+  run_ensemble(cfg, opt, begin, n, make, [&](std::int64_t b, std::span<const analysis::RunMeasures> blk) {
+    std::copy(blk.begin(), blk.end(), out.begin() + (b - begin));
+  });
+  return out;
+}
+
+// ---- what rank 0 says if it is stopped (a peer died, or the job was cancelled) ----------
+
+std::atomic<std::int64_t> g_saved{-1};  // runs handed to `done` so far (-1: no sweep running)
+
+void put_text(const char* s) { (void)!write(STDERR_FILENO, s, std::strlen(s)); }
+
+extern "C" void on_stop_signal(int sig) {
+  // async-signal-safe only: write(2), no stdio, no allocation
+  char num[24];
+  std::int64_t v = g_saved.load();
+  int n = 0;
+  do {
+    num[sizeof num - 2 - n++] = char('0' + v % 10);
+    v /= 10;
+  } while (v > 0 && n < 20);
+  num[sizeof num - 1] = '\0';
+  put_text("\npodia: rank 0 stopped (a rank of the MPI job failed, or the job was cancelled); the first ");
+  put_text(num + sizeof num - 1 - n);
+  put_text(" runs are saved in the checkpoint: rerun the same command with --resume (any number of ranks)\n");
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+/// Rank 0: hands out blocks, integrates blocks on a helper thread, calls `done` in run order.
+void run_master(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t first, std::int64_t count,
+                const std::function<RunInput(std::int64_t)>& make,
+                const std::function<void(std::int64_t, std::span<const analysis::RunMeasures>)>& done, int size) {
+  // Blocks: a multiple of (chunk x threads), so every thread of a rank has a chunk, and at
+  // most 4 of them (run_ensemble's own block) -- smaller when that leaves fewer than ~8
+  // blocks a rank, since dynamic balance needs several blocks per rank.
+  const std::int64_t unit = std::int64_t(std::max(1, opt.chunk)) * std::max(1, opt.threads);
+  const std::int64_t want = (count + std::int64_t(size) * 8 * unit - 1) / (std::int64_t(size) * 8 * unit);
+  // (a message stays under 128 MiB: MPI counts bytes in an int)
+  const std::int64_t block = std::min<std::int64_t>(unit * std::clamp<std::int64_t>(want, 1, 4), 1 << 20);
+  const std::int64_t blocks = count > 0 ? (count + block - 1) / block : 0;
+  std::atomic<std::int64_t> next{0};  // the next block to hand out, rank 0's helper included
+  auto range = [&](std::int64_t b) {
+    const std::int64_t begin = first + b * block;
+    return WireHeader{begin, std::min(block, first + count - begin)};
+  };
+
+  // blocks that arrived ahead of the prefix, by first run (rank 0 keeps them until it is whole)
+  std::mutex mu;  // guards `arrived`
+  std::map<std::int64_t, std::vector<analysis::RunMeasures>> arrived;
+  auto arrive = [&](std::int64_t begin, std::vector<analysis::RunMeasures> runs) {
+    std::lock_guard lock(mu);
+    arrived.emplace(begin, std::move(runs));
+  };
+
+  // rank 0 computes too: a helper thread takes blocks from the same counter
+  std::atomic<bool> stop{false}, helper_done{false};
+  std::exception_ptr helper_error;
+  std::thread helper([&] {
+    try {
+      for (std::int64_t b; !stop.load() && (b = next.fetch_add(1)) < blocks;) {
+        const WireHeader r = range(b);
+        arrive(r.begin, integrate(cfg, opt, r.begin, r.count, make));
+      }
+    } catch (...) {
+      helper_error = std::current_exception();
+    }
+    helper_done.store(true);
+  });
+  struct Join {  // on any exit: no new blocks for the helper, and wait for its current one
+    std::atomic<bool>& stop;
+    std::thread& t;
+    ~Join() {
+      stop.store(true);
+      if (t.joinable()) t.join();
+    }
+  } join{stop, helper};
+
+  g_saved.store(first);
+  struct sigaction sa {}, old_term{}, old_int{};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGTERM, &sa, &old_term);
+  sigaction(SIGINT, &sa, &old_int);
+  struct Restore {
+    struct sigaction *term, *intr;
+    ~Restore() {
+      sigaction(SIGTERM, term, nullptr);
+      sigaction(SIGINT, intr, nullptr);
+      g_saved.store(-1);
+    }
+  } restore{&old_term, &old_int};
+
+  int working = size - 1;  // ranks not yet told to stop
+  std::int64_t prefix = first;
+  std::vector<std::byte> buf;
+  auto idle = std::chrono::microseconds(50);
+  while (true) {
+    bool busy = false;
+    // 1. a worker returned a block (or asked for its first): keep it, hand it the next one
+    int flag = 0;
+    MPI_Status st;
+    MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &st);
+    if (flag) {
+      busy = true;
+      int bytes = 0;
+      MPI_Get_count(&st, MPI_BYTE, &bytes);
+      buf.resize(std::size_t(bytes));
+      MPI_Recv(buf.data(), bytes, MPI_BYTE, st.MPI_SOURCE, kTagResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      WireHeader h;
+      std::memcpy(&h, buf.data(), sizeof h);
+      if (h.count > 0) {
+        std::vector<analysis::RunMeasures> runs(std::size_t(h.count));
+        for (std::int64_t i = 0; i < h.count; ++i) {
+          WireRun w;
+          std::memcpy(&w, buf.data() + sizeof h + std::size_t(i) * sizeof w, sizeof w);
+          runs[std::size_t(i)] = unpack(w);
+        }
+        arrive(h.begin, std::move(runs));
+      }
+      const std::int64_t b = stop.load() ? blocks : next.fetch_add(1);
+      const WireHeader work = b < blocks ? range(b) : WireHeader{0, 0};
+      MPI_Send(&work, sizeof work, MPI_BYTE, st.MPI_SOURCE, kTagWork, MPI_COMM_WORLD);
+      working -= work.count == 0;
+    }
+    // 2. the blocks that extend the prefix go to `done`, in run order
+    while (true) {
+      std::vector<analysis::RunMeasures> runs;
+      {
+        std::lock_guard lock(mu);
+        auto it = arrived.find(prefix);
+        if (it == arrived.end()) break;
+        runs = std::move(it->second);
+        arrived.erase(it);
+      }
+      busy = true;
+      done(prefix, runs);
+      prefix += std::int64_t(runs.size());
+      g_saved.store(prefix);
+    }
+    if (helper_done.load() && helper_error) std::rethrow_exception(helper_error);
+    if (working == 0 && helper_done.load() && prefix == first + count) break;
+    // Open MPI's blocking receive spins a core; rank 0's cores belong to its helper's threads
+    if (busy) idle = std::chrono::microseconds(50);
+    else {
+      std::this_thread::sleep_for(idle);
+      idle = std::min<std::chrono::microseconds>(2 * idle, std::chrono::milliseconds(2));
+    }
+  }
+}
+
+/// Any rank but 0: asks for a block, integrates it, returns it (the return asks for the next).
+void run_worker(const EngineConfig& cfg, const EngineOptions& opt, const std::function<RunInput(std::int64_t)>& make) {
+  std::vector<std::byte> msg = result_message(0, {});
+  while (true) {
+    MPI_Send(msg.data(), int(msg.size()), MPI_BYTE, 0, kTagResult, MPI_COMM_WORLD);
+    WireHeader work;
+    MPI_Recv(&work, sizeof work, MPI_BYTE, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (work.count == 0) return;
+    msg = result_message(work.begin, integrate(cfg, opt, work.begin, work.count, make));
+  }
+}
+
+}  // namespace
+
+bool Distributed::enabled() { return true; }
+Distributed Distributed::world() { return g_world; }
+
+bool mpi_init(int* argc, char*** argv) {
+  if (!launched_by_mpi()) {
+    if (slurm_tasks() > 1)
+      throw std::runtime_error("srun started " + std::to_string(slurm_tasks()) +
+                               " tasks that MPI cannot see (no PMI): each would write the whole sweep; use "
+                               "srun --mpi=pmix (or pmi2), or mpirun");
+    return false;
+  }
+  // Only the thread that called MPI_Init calls MPI (rank 0's helper and TBB's threads never do).
+  int provided = 0;
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  g_mpi = true;
+  MPI_Comm_rank(MPI_COMM_WORLD, &g_world.rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &g_world.size);
+  if (provided < MPI_THREAD_FUNNELED) {
+    if (g_world.root()) std::fprintf(stderr, "podia: error: this MPI cannot run threads (MPI_THREAD_FUNNELED)\n");
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+  if (g_world.size == 1 && slurm_tasks() > 1)
+    throw std::runtime_error("srun started " + std::to_string(slurm_tasks()) +
+                             " tasks but MPI sees one: use srun --mpi=pmix (or pmi2) matching this MPI");
+  return true;
+}
+
+int mpi_finalize(int rc) {
+  if (!g_mpi) return rc;
+  if (rc != 0 && g_world.size > 1) {
+    std::fflush(stdout);
+    std::fflush(stderr);
+    MPI_Abort(MPI_COMM_WORLD, rc);  // the others may be waiting for this rank: end them all
+  }
+  g_mpi = false;
+  MPI_Finalize();
+  return rc;
+}
+
+void run_distributed(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t first, std::int64_t count,
+                     const std::function<RunInput(std::int64_t)>& make,
+                     const std::function<void(std::int64_t, std::span<const analysis::RunMeasures>)>& done) {
+  const Distributed w = g_world;
+  if (w.size == 1) return run_ensemble(cfg, opt, first, count, make, done);
+  if (w.root()) {
+    run_master(cfg, opt, first, std::max<std::int64_t>(0, count), make, done, w.size);
+  } else {
+    try {
+      run_worker(cfg, opt, make);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "podia: error on rank %d: %s\n", w.rank, e.what());
+      std::fflush(stderr);
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+  }
+}
+
+void check_same_everywhere(std::uint64_t key) {
+  const Distributed w = g_world;
+  if (w.size == 1) return;
+  std::vector<std::uint64_t> keys(w.root() ? std::size_t(w.size) : 1);
+  MPI_Gather(&key, 1, MPI_UINT64_T, keys.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  if (!w.root()) return;  // a mismatch aborts the job from rank 0
+  for (int r = 1; r < w.size; ++r)
+    if (keys[std::size_t(r)] != key)
+      throw std::runtime_error("rank " + std::to_string(r) +
+                               " resolved a different sweep than rank 0 (another config file, preset or --set "
+                               "on that node?)");
+}
+
+#endif
+
+}  // namespace podia

@@ -1,0 +1,56 @@
+#include "render/render.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "render/grid_map.hpp"
+#include "render/movie.hpp"
+#include "render/plot.hpp"
+#include "render/run_figure.hpp"
+#include "render/sweep_figures.hpp"
+
+namespace podia::render {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> render_sweep_dir(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": not a directory");
+  const Sweep s = read_sweep(dir);
+  std::vector<std::string> out;
+  auto save = [&](const cv::Mat& img, const char* name) {
+    const std::string path = (fs::path(dir) / name).string();
+    save_png(img, path);
+    out.push_back(path);
+  };
+  if (s.kind == "montecarlo") {
+    save(robustness_figure(s), "robustness.png");
+  } else if (s.kind == "grid") {
+    if (s.axes.size() == 2) {
+      if (!s.cells) throw std::runtime_error((fs::path(dir) / "cells.csv").string() + ": missing");
+      for (GridQuantity q : {GridQuantity::p, GridQuantity::bounce, GridQuantity::cost_locomotion, GridQuantity::cost_transport})
+        save(draw_grid_map(grid_map_spec(s, q)), grid_map_file(q));
+    } else if (s.axes.size() == 1) {
+      save(line_sweep_figure(s), "sweep_1d.png");
+    }
+  } else {
+    throw std::runtime_error((fs::path(dir) / "sweep.json").string() + ": unknown kind '" + s.kind + "'");
+  }
+  return out;
+}
+
+std::vector<std::string> render_run_dir(const std::string& dir, bool movie, int max_frames) {
+  if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": not a directory");
+  const RunData r = read_run(dir);
+  std::vector<std::string> out;
+  const std::string png = (fs::path(dir) / "run.png").string();
+  save_png(run_figure(r), png);
+  out.push_back(png);
+  if (movie) {
+    MovieOptions o;
+    o.max_frames = max_frames;
+    out.push_back(write_movie(r, o));
+  }
+  return out;
+}
+
+}  // namespace podia::render

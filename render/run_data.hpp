@@ -1,0 +1,46 @@
+#pragma once
+/// One `podia simulate` folder: trajectory.csv, events.csv (optional), run.json (optional),
+/// plus the geometry a picture needs (MODEL.md §1): body points, ground points, terrain.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "render/table.hpp"
+
+namespace podia::render {
+
+struct Terrain {
+  std::string kind = "flat";  // flat | wavy | stairs
+  double amplitude = 0, wavelength = 1, width = 1, height = 0;
+  /// Height of the terrain at x: 0, a sin(2 pi x / lambda), or h floor(x / w).
+  double y(double x) const;
+  /// A polyline of the terrain over [x0, x1] with about `n` samples, risers drawn vertical.
+  void outline(double x0, double x1, int n, std::vector<double>& xs, std::vector<double>& ys) const;
+};
+
+struct RunData {
+  std::string dir;
+  int feet = 0;
+  std::vector<double> t, x, y, beta, W;              // per sample
+  std::vector<std::vector<double>> theta, l, fa;     // [foot][sample]
+  double spacing = 1, body_length = 0, l_min = 1, l_max = 2, direction = 1;
+  Terrain terrain;
+  std::string label;   // preset name or "run"
+  std::string params;  // "feet = 10, mg = 1.5, ..." for titles
+  std::string status;  // "ok" or "failed: touch at t = ..."
+  nlohmann::json run;  // run.json as read (empty object when absent)
+
+  std::size_t samples() const { return t.size(); }
+  /// d_n = (n - (N-1)/2) spacing
+  double offset(int n) const { return (n - 0.5 * (feet - 1)) * spacing; }
+};
+
+/// Reads DIR; throws std::runtime_error on a missing or malformed trajectory.csv.
+RunData read_run(const std::string& dir);
+
+/// Order parameter of one set of angles (MODEL.md §4): sort, a new cluster wherever the gap
+/// to the previous angle exceeds eps, p = min(1, 2 / N_c). NaN angles are skipped.
+double order_parameter(std::vector<double> angles, double eps);
+
+}  // namespace podia::render

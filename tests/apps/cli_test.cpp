@@ -1,0 +1,165 @@
+// apps/podia.cpp: `podia simulate` end to end, run as a child process. Good input writes
+// trajectory.csv, events.csv and run.json; bad input exits with code 2, one stderr line naming
+// the key, and writes nothing.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string podia_bin = std::string(PODIA_BINARY_DIR) + "/apps/podia";
+
+/// A fresh scratch folder for one test (removed at the end).
+struct Scratch {
+  fs::path root;
+  explicit Scratch(const std::string& name) {
+    root = fs::temp_directory_path() / ("podia_cli_test_" + std::to_string(::getpid()) + "_" + name);
+    fs::remove_all(root);
+    fs::create_directories(root);
+  }
+  ~Scratch() { fs::remove_all(root); }
+};
+
+/// Runs `podia ARGS`, stdout and stderr to files; returns the exit code.
+int run_podia(const std::string& args, const fs::path& out, const fs::path& err) {
+  const std::string cmd = "'" + podia_bin + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::vector<std::string> lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+std::vector<std::string> split(const std::string& s, char c) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string f; std::getline(ss, f, c);) out.push_back(f);
+  return out;
+}
+
+TEST(Cli, BinaryExists) { ASSERT_TRUE(fs::exists(podia_bin)) << podia_bin << " (build the podia target)"; }
+
+TEST(Cli, SimulateWalkerWritesTheThreeFiles) {
+  Scratch s("ok");
+  const fs::path dir = s.root / "out";
+  ASSERT_EQ(run_podia("simulate --preset walker2 --set t_end=5 --out '" + dir.string() + "'", s.root / "stdout",
+                      s.root / "stderr"),
+            0)
+      << lines(s.root / "stderr").size();
+  // trajectory.csv: header, then t_end / sample_dt + 1 = 5 / 0.05 + 1 = 101 rows from t = 0 to 5
+  const auto traj = lines(dir / "trajectory.csv");
+  ASSERT_FALSE(traj.empty());
+  EXPECT_EQ(traj[0], "t,x,y,beta,W,theta_0,theta_1,l_0,l_1,fa_0,fa_1");
+  EXPECT_EQ(traj.size(), 1u + 101u);
+  const auto first = split(traj[1], ','), last = split(traj.back(), ',');
+  ASSERT_EQ(first.size(), 11u);
+  ASSERT_EQ(last.size(), 11u);
+  EXPECT_EQ(std::stod(first[0]), 0.0);
+  EXPECT_EQ(std::stod(first[1]), 0.0);  // x(0) = 0, y(0) = y0 = 1
+  EXPECT_EQ(std::stod(first[2]), 1.0);
+  EXPECT_NEAR(std::stod(first[5]), 0.5235987755982988, 1e-15);  // theta_0(0) = pi/6
+  EXPECT_NEAR(std::stod(last[0]), 5.0, 1e-12);
+  EXPECT_GT(std::stod(last[1]), 1.0);  // it walked forward
+  for (std::size_t i = 2; i < traj.size(); ++i)
+    EXPECT_GT(std::stod(split(traj[i], ',')[0]), std::stod(split(traj[i - 1], ',')[0]));
+  // events.csv: header t,foot,kind; kinds from the five names; feet 0 or 1
+  const auto ev = lines(dir / "events.csv");
+  ASSERT_GT(ev.size(), 5u);
+  EXPECT_EQ(ev[0], "t,foot,kind");
+  const std::set<std::string> kinds = {"detach", "attach", "push", "pull", "touch"};
+  std::set<std::string> seen;
+  for (std::size_t i = 1; i < ev.size(); ++i) {
+    const auto f = split(ev[i], ',');
+    ASSERT_EQ(f.size(), 3u) << ev[i];
+    EXPECT_TRUE(kinds.count(f[2])) << ev[i];
+    EXPECT_TRUE(f[1] == "0" || f[1] == "1") << ev[i];
+    seen.insert(f[2]);
+  }
+  EXPECT_TRUE(seen.count("detach") && seen.count("attach") && seen.count("push") && seen.count("pull"));
+  EXPECT_FALSE(seen.count("touch"));
+  // run.json
+  std::ifstream jin(dir / "run.json");
+  const nlohmann::json j = nlohmann::json::parse(jin);
+  for (const char* key : {"parameters", "seed", "podia_version", "final_state"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["parameters"]["t_end"], 5.0);
+  EXPECT_EQ(j["parameters"]["feet"], 2);
+  EXPECT_EQ(j["final_state"]["t"], 5.0);
+  EXPECT_NEAR(j["final_state"]["x"].get<double>(), std::stod(last[1]), 1e-12);
+  EXPECT_FALSE(j["status"]["failed"].get<bool>());
+  EXPECT_FALSE(j["podia_version"].get<std::string>().empty());
+  // nothing else (no leftover temporaries)
+  std::set<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir)) files.insert(e.path().filename().string());
+  EXPECT_EQ(files, (std::set<std::string>{"trajectory.csv", "events.csv", "run.json"}));
+}
+
+TEST(Cli, LayeringPresetThenFileThenSet) {
+  Scratch s("layers");
+  const fs::path dir = s.root / "out", cfg = s.root / "c.toml";
+  std::ofstream(cfg) << "t_end = 3.0\nmg = 1.2\n";
+  ASSERT_EQ(run_podia("simulate --preset walker2 --config '" + cfg.string() + "' --set t_end=2 --out '" +
+                          dir.string() + "'",
+                      s.root / "stdout", s.root / "stderr"),
+            0);
+  std::ifstream jin(dir / "run.json");
+  const nlohmann::json j = nlohmann::json::parse(jin);
+  EXPECT_EQ(j["parameters"]["t_end"], 2.0);  // --set beats the file
+  EXPECT_EQ(j["parameters"]["mg"], 1.2);     // the file beats the preset (1.0)
+  EXPECT_EQ(j["parameters"]["fmax"][0], 2.0);  // the preset beats the default (1.0)
+  EXPECT_EQ(lines(dir / "trajectory.csv").size(), 1u + 41u);  // 2 / 0.05 + 1
+}
+
+struct BadInput {
+  const char* args;
+  const char* key;
+};
+
+class CliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(CliBadInput, ExitsTwoNamesTheKeyAndWritesNothing) {
+  Scratch s("bad");
+  const fs::path dir = s.root / "out";
+  const int rc = run_podia("simulate --preset walker2 " + std::string(GetParam().args) + " --out '" + dir.string() + "'",
+                           s.root / "stdout", s.root / "stderr");
+  EXPECT_EQ(rc, 2);
+  const auto err = lines(s.root / "stderr");
+  ASSERT_EQ(err.size(), 1u) << "stderr must be one line";
+  EXPECT_NE(err[0].find(GetParam().key), std::string::npos) << err[0];
+  EXPECT_TRUE(!fs::exists(dir) || fs::is_empty(dir)) << dir;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cli, CliBadInput,
+                         ::testing::Values(BadInput{"--set foo=1", "foo"}, BadInput{"--set dt=-1", "dt"},
+                                           BadInput{"--set 'theta0=[0.1]'", "theta0"},
+                                           BadInput{"--set t_end=5 --set fmax=[1,2,3]", "fmax"},
+                                           BadInput{"--set feet=0", "feet"},
+                                           BadInput{"--set mg=0.5 --set 'stiffness=\"refuse\"' --set gamma=500",
+                                                    "dt"}));
+
+TEST(Cli, UnknownPresetExitsTwo) {
+  Scratch s("preset");
+  const fs::path dir = s.root / "out";
+  EXPECT_EQ(run_podia("simulate --preset nosuch --out '" + dir.string() + "'", s.root / "stdout", s.root / "stderr"), 2);
+  const auto err = lines(s.root / "stderr");
+  ASSERT_EQ(err.size(), 1u);
+  EXPECT_NE(err[0].find("nosuch"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir) && !fs::is_empty(dir));
+}
+
+}  // namespace

@@ -1,0 +1,229 @@
+// config/run_config.hpp: TOML keys -> RunConfig, with one-line errors that name the key;
+// `--set` assignments; the layering preset < file < set; every preset resolves.
+#include "config/run_config.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "presets/presets.hpp"
+
+namespace podia {
+namespace {
+
+/// The message of the ConfigError that resolving `text` raises ("" if none).
+std::string error_of(const std::string& text) {
+  try {
+    (void)resolve_run(parse_toml(text, "test"));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+#define EXPECT_ERROR_NAMES(text, key)                                          \
+  do {                                                                         \
+    const std::string msg_ = error_of(text);                                   \
+    EXPECT_NE(msg_.find("'" key "'"), std::string::npos) << "[" << msg_ << "]"; \
+    EXPECT_EQ(msg_.find('\n'), std::string::npos) << msg_;                     \
+  } while (0)
+
+TEST(RunConfig, DefaultsAreTheCrawlModel) {
+  const RunConfig c = resolve_run(toml::table{});
+  EXPECT_EQ(c.model.feet, 10);
+  EXPECT_EQ(c.model.mg, 1.5);
+  EXPECT_EQ(c.model.gamma, 50.0);
+  EXPECT_EQ(c.model.body_length, 10.0);  // D = N d
+  EXPECT_EQ(c.fmax, std::vector<double>(10, 1.0));
+  EXPECT_FALSE(c.theta0.has_value());
+  EXPECT_EQ(c.dt, 0.01);
+  EXPECT_TRUE(c.step.locate);
+  EXPECT_EQ(c.stiffness, StiffnessPolicy::refine);
+}
+
+TEST(RunConfig, UnknownKeyIsNamed) {
+  EXPECT_ERROR_NAMES("feet = 2\nfmaxx = 1.0\n", "fmaxx");
+  EXPECT_ERROR_NAMES("colour = \"red\"\n", "colour");
+  // `where` prefixes the name
+  try {
+    (void)resolve_run(parse_toml("bogus = 1", "t"), "model.");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'model.bogus'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RunConfig, ListLengthsMustMatchTheFeet) {
+  EXPECT_ERROR_NAMES("feet = 2\ntheta0 = [0.1]\n", "theta0");
+  EXPECT_ERROR_NAMES("feet = 2\ntheta0 = [0.1, 0.2, 0.3]\n", "theta0");
+  EXPECT_ERROR_NAMES("feet = 2\nfmax = [1.0, 1.0, 1.0]\n", "fmax");
+  EXPECT_ERROR_NAMES("feet = 3\nfmax = [1.0, 1.0]\n", "fmax");
+  EXPECT_ERROR_NAMES("feet = 2\nfmax = [1.0, -1.0]\n", "fmax");
+  EXPECT_ERROR_NAMES("feet = 2\ntheta0 = [0.1, 2.0]\n", "theta0");  // |theta| >= pi/2
+  // one value broadcasts; N values are per foot
+  EXPECT_EQ(resolve_run(parse_toml("feet = 3\nfmax = 1.2", "t")).fmax, std::vector<double>(3, 1.2));
+  EXPECT_EQ(resolve_run(parse_toml("feet = 2\nfmax = [1.0, 2]", "t")).fmax, (std::vector<double>{1.0, 2.0}));
+  const RunConfig c = resolve_run(parse_toml("feet = 2\ntheta0 = [0.5, -0.5]", "t"));
+  ASSERT_TRUE(c.theta0.has_value());
+  EXPECT_EQ(*c.theta0, (std::vector<double>{0.5, -0.5}));
+}
+
+TEST(RunConfig, BadValuesAreNamed) {
+  EXPECT_ERROR_NAMES("dt = 0.0\n", "dt");
+  EXPECT_ERROR_NAMES("dt = -0.01\n", "dt");
+  EXPECT_ERROR_NAMES("feet = 0\n", "feet");
+  EXPECT_ERROR_NAMES("feet = -3\n", "feet");
+  EXPECT_ERROR_NAMES("feet = 2.5\n", "feet");
+  EXPECT_ERROR_NAMES("l_min = 2.0\nl_max = 2.0\n", "l_min");
+  EXPECT_ERROR_NAMES("l_min = 2.5\nl_max = 2.0\n", "l_min");
+  EXPECT_ERROR_NAMES("l_c = 2.0\n", "l_c");
+  EXPECT_ERROR_NAMES("mg = 0\n", "mg");
+  EXPECT_ERROR_NAMES("tau = -1\n", "tau");
+  EXPECT_ERROR_NAMES("direction = 0.5\n", "direction");
+  EXPECT_ERROR_NAMES("terrain = \"ice\"\n", "terrain");
+  EXPECT_ERROR_NAMES("mg = \"heavy\"\n", "mg");
+  EXPECT_ERROR_NAMES("events = \"sometimes\"\n", "events");
+  EXPECT_ERROR_NAMES("stiffness = \"maybe\"\n", "stiffness");
+  EXPECT_ERROR_NAMES("t_end = 1.005\n", "t_end");      // not a whole number of steps
+  EXPECT_ERROR_NAMES("sample_dt = 0.015\n", "sample_dt");
+  EXPECT_ERROR_NAMES("y0 = 0\n", "y0");
+}
+
+TEST(RunConfig, StiffnessRefuseNamesDtAndTheBound) {
+  // mg = 0.5, gamma = 50, N = 10, d = 1: mu = 0.01, I / c_b = 0.04 * 0.01 * 100 / 10 = 0.004.
+  const std::string msg = error_of("mg = 0.5\nstiffness = \"refuse\"\n");
+  EXPECT_NE(msg.find("'dt'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("0.004"), std::string::npos) << msg;
+  Model m;
+  m.mg = 0.5;
+  EXPECT_NEAR(stiff_time(m), 0.004, 1e-15);
+  EXPECT_EQ(stiffness_refinement(m, 0.01, StiffnessPolicy::refine, 1.0), 2);  // 0.01 -> 0.0025
+  EXPECT_EQ(stiffness_refinement(m, 0.004, StiffnessPolicy::refine, 1.0), 0);
+  EXPECT_EQ(stiffness_refinement(m, 0.01, StiffnessPolicy::off, 1.0), 0);
+  EXPECT_EQ(stiffness_refinement(m, 0.01, StiffnessPolicy::refine, 0.5), 3);  // bound 0.002 -> 0.00125
+  EXPECT_THROW(stiffness_refinement(m, 0.01, StiffnessPolicy::refuse, 1.0), ConfigError);
+}
+
+TEST(RunConfig, TerrainsAndTheStairsTilt) {
+  const RunConfig w = resolve_run(parse_toml("terrain = \"wavy\"\nwave_amplitude = 0.3\nwave_length = 5", "t"));
+  ASSERT_TRUE(std::holds_alternative<WavyTerrain>(w.terrain));
+  EXPECT_EQ(std::get<WavyTerrain>(w.terrain).amplitude, 0.3);
+  EXPECT_EQ(std::get<WavyTerrain>(w.terrain).wavelength, 5.0);
+  const RunConfig s = resolve_run(parse_toml("terrain = \"stairs\"\nstair_width = 1\nstair_height = 0.25", "t"));
+  ASSERT_TRUE(std::holds_alternative<StairsTerrain>(s.terrain));
+  EXPECT_NEAR(s.beta0, std::atan(0.25), 1e-15);  // starts tilted to the slope (MODEL.md §2)
+}
+
+TEST(ApplySet, DottedKeysAndTomlValues) {
+  toml::table t;
+  apply_set(t, "theta0=[0.5,-0.5]");
+  apply_set(t, "t_end = 5");
+  apply_set(t, "terrain=wavy");  // a bare word is a string
+  apply_set(t, "events=\"step-end\"");
+  apply_set(t, "model.inner.mg=2.5");
+  const toml::array* th = t["theta0"].as_array();
+  ASSERT_NE(th, nullptr);
+  ASSERT_EQ(th->size(), 2u);
+  EXPECT_EQ(th->get(0)->value<double>(), 0.5);
+  EXPECT_EQ(th->get(1)->value<double>(), -0.5);
+  EXPECT_EQ(t["t_end"].value<std::int64_t>(), 5);
+  EXPECT_EQ(t["terrain"].value<std::string>(), "wavy");
+  EXPECT_EQ(t["events"].value<std::string>(), "step-end");
+  EXPECT_EQ(t["model"]["inner"]["mg"].value<double>(), 2.5);
+  // a later --set overrides an earlier one
+  apply_set(t, "t_end=7.5");
+  EXPECT_EQ(t["t_end"].value<double>(), 7.5);
+  // errors
+  EXPECT_THROW(apply_set(t, "no_equals_sign"), ConfigError);
+  EXPECT_THROW(apply_set(t, "=3"), ConfigError);
+  EXPECT_THROW(apply_set(t, "theta0=[0.5,"), ConfigError);
+  EXPECT_THROW(apply_set(t, "t_end.sub=1"), ConfigError);  // t_end is not a table
+  try {
+    apply_set(t, "fmax=[1,");
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'fmax'"), std::string::npos) << e.what();
+  }
+  // --set values resolve like file values
+  toml::table u;
+  apply_set(u, "feet=2");
+  apply_set(u, "theta0=[0.5,-0.5]");
+  apply_set(u, "terrain=flat");
+  const RunConfig c = resolve_run(u);
+  EXPECT_EQ(c.model.feet, 2);
+  EXPECT_EQ(*c.theta0, (std::vector<double>{0.5, -0.5}));
+}
+
+TEST(Layering, PresetThenFileThenSet) {
+  // The CLI's order: preset, merged with the file, then each --set.
+  toml::table t = parse_toml(*presets::run_preset("walker2"), "preset walker2");
+  merge_into(t, parse_toml("t_end = 20.0\nmg = 2.0\ngamma = 20.0\n", "file.toml"));
+  apply_set(t, "t_end=5");
+  const RunConfig c = resolve_run(t);
+  EXPECT_EQ(c.t_end, 5.0);        // set beats file beats preset (50)
+  EXPECT_EQ(c.model.mg, 2.0);     // file beats preset (1)
+  EXPECT_EQ(c.model.gamma, 20.0);
+  EXPECT_EQ(c.fmax, (std::vector<double>{2.0, 2.0}));  // preset beats the default (1)
+  EXPECT_EQ(c.model.feet, 2);
+  EXPECT_EQ(c.model.spacing, 0.0);
+  // merge_into merges nested tables key by key
+  toml::table a = parse_toml("[x]\np = 1\nq = 2\n", "a"), b = parse_toml("[x]\nq = 3\n", "b");
+  merge_into(a, b);
+  EXPECT_EQ(a["x"]["p"].value<std::int64_t>(), 1);
+  EXPECT_EQ(a["x"]["q"].value<std::int64_t>(), 3);
+}
+
+TEST(Parse, SyntaxErrorNamesOriginAndLine) {
+  try {
+    (void)parse_toml("feet = 2\nmg = = 3\n", "my.toml");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("my.toml:2"), std::string::npos) << m;
+  }
+  EXPECT_THROW(parse_toml_file("/nonexistent/podia.toml"), ConfigError);
+}
+
+TEST(Presets, EveryPresetResolvesToItsCase) {
+  const auto names = presets::run_preset_names();
+  EXPECT_EQ(names.size(), 7u);
+  for (auto n : names) {
+    const auto text = presets::run_preset(n);
+    ASSERT_TRUE(text.has_value()) << n;
+    EXPECT_NO_THROW((void)resolve_run(parse_toml(*text, n))) << n;
+  }
+  EXPECT_FALSE(presets::run_preset("nope").has_value());
+  const RunConfig w = resolve_run(parse_toml(*presets::run_preset("walker2"), "w"));
+  EXPECT_EQ(w.model.feet, 2);
+  EXPECT_EQ(w.model.mg, 1.0);
+  EXPECT_EQ(w.model.gamma, 10.0);
+  ASSERT_TRUE(w.theta0.has_value());
+  EXPECT_NEAR((*w.theta0)[0], std::numbers::pi / 6, 1e-15);
+  EXPECT_NEAR((*w.theta0)[1], -std::numbers::pi / 6, 1e-15);
+  const RunConfig b = resolve_run(parse_toml(*presets::run_preset("bounce"), "b"));
+  EXPECT_EQ(b.fmax, std::vector<double>(10, 1.35));
+  EXPECT_EQ(b.seed, 14u);
+}
+
+TEST(Json, RecordsTheResolvedParameters) {
+  const RunConfig c = resolve_run(parse_toml("feet = 2\ntheta0 = [0.1, -0.1]\nterrain = \"wavy\"\ntau = 0.5", "t"));
+  const nlohmann::json j = to_json(c);
+  EXPECT_EQ(j["feet"], 2);
+  EXPECT_EQ(j["tau"], 0.5);
+  EXPECT_EQ(j["terrain"], "wavy");
+  EXPECT_EQ(j["wave_amplitude"], 0.2);
+  EXPECT_EQ(j["theta0"].size(), 2u);
+  EXPECT_EQ(j["stiffness"], "refine");
+  EXPECT_EQ(j["events"], "located");
+  // every key the resolver accepts appears (except theta0 when drawn and the terrain-specific ones)
+  const nlohmann::json d = to_json(resolve_run(toml::table{}));
+  for (auto&& [k, help] : model_keys()) {
+    const std::string key(k);
+    if (key == "theta0" || key.rfind("wave_", 0) == 0 || key.rfind("stair_", 0) == 0) continue;
+    EXPECT_TRUE(d.contains(key)) << key;
+  }
+}
+
+}  // namespace
+}  // namespace podia

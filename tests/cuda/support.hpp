@@ -1,0 +1,129 @@
+#pragma once
+// Shared helpers of the CUDA backend's tests: scenarios from the presets, the CPU reference,
+// and field-by-field comparison of run measures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "analysis/run_measures.hpp"
+#include "config/run_config.hpp"
+#include "cuda/backend.hpp"
+#include "ensemble/engine.hpp"
+#include "ensemble/simulate.hpp"
+#include "ensemble/sweep.hpp"
+#include "presets/presets.hpp"
+
+namespace podia::cuda::test {
+
+/// Skips the calling test with the reason when no GPU is usable.
+#define PODIA_REQUIRE_GPU()                                                       \
+  do {                                                                            \
+    std::string why_;                                                             \
+    if (!::podia::cuda::cuda_available(&why_)) GTEST_SKIP() << "no GPU: " << why_; \
+  } while (0)
+
+/// A run preset resolved, with the keys of `extra` (TOML, e.g. "t_end = 20.0") overriding it.
+inline RunConfig run_preset(const std::string& name, const std::string& extra = "") {
+  const auto text = presets::run_preset(name);
+  EXPECT_TRUE(text) << name;
+  toml::table t = parse_toml(*text, name);
+  merge_into(t, parse_toml(extra, "extra"));
+  return resolve_run(t);
+}
+
+/// The EngineConfig of a single-run config (windows scaled into [0, t_end] when it is short).
+inline EngineConfig engine_of(const RunConfig& c) {
+  EngineConfig e;
+  e.feet = c.model.feet;
+  e.terrain = c.terrain;
+  e.step = c.step;
+  e.dt = c.dt;
+  e.t_end = c.t_end;
+  e.windows.sample_dt = c.sample_dt;
+  if (c.t_end < 100) {
+    e.windows.metric_from = 0.8 * c.t_end;
+    e.windows.metric_to = c.t_end;
+    e.windows.spectrum_from = e.windows.stroke_from = 0.5 * c.t_end;
+    e.windows.spectrum_to = e.windows.stroke_to = c.t_end;
+  }
+  e.rule.beta_max = c.step.beta_max;
+  return e;
+}
+
+inline RunInput input_of(const RunConfig& c, std::uint64_t run) {
+  RunInput in;
+  in.model = c.model;
+  in.initial = initial_state(c, initial_angles(c, run));
+  in.refine = stiffness_refinement(c.model, c.dt, c.stiffness, c.stiffness_factor);
+  return in;
+}
+
+/// A sweep preset with `--set`s.
+inline SweepSpec sweep(const std::string& preset, const std::vector<std::string>& sets) {
+  return parse_sweep(sweep_table(preset, "", sets));
+}
+
+/// The CPU engine's measures of every run of a sweep (widest ISA, every core).
+inline std::vector<analysis::RunMeasures> cpu_measures(const SweepSpec& s, Isa isa = best_isa()) {
+  EngineOptions opt;
+  opt.isa = isa;
+  opt.threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<analysis::RunMeasures> out;
+  run_ensemble(s.engine(), opt, 0, s.runs(), [&](std::int64_t r) { return s.make(r); },
+               [&](std::int64_t, std::span<const analysis::RunMeasures> b) { out.insert(out.end(), b.begin(), b.end()); });
+  return out;
+}
+
+/// Measures of every run of a sweep on the CUDA backend's executor.
+inline std::vector<analysis::RunMeasures> cuda_measures(const SweepSpec& s, Executor ex, std::int64_t max_block = 0) {
+  std::vector<analysis::RunMeasures> out;
+  run_ensemble_on(ex, s.engine(), 0, s.runs(), [&](std::int64_t r) { return s.make(r); },
+                  [&](std::int64_t first, std::span<const analysis::RunMeasures> b) {
+                    EXPECT_EQ(first, std::int64_t(out.size())) << "blocks arrive in run order";
+                    out.insert(out.end(), b.begin(), b.end());
+                  },
+                  max_block);
+  return out;
+}
+
+/// a and b agree to `rel` relative (both NaN counts as agreement; rel = 0: bit for bit).
+inline bool close(double a, double b, double rel) {
+  if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+  if (rel == 0) return a == b;
+  return std::fabs(a - b) <= rel * std::max({std::fabs(a), std::fabs(b), 1e-300}) || std::fabs(a - b) <= 1e-15;
+}
+
+/// Every field of two run measures agrees (names the first that does not).
+inline ::testing::AssertionResult same_measures(const analysis::RunMeasures& a, const analysis::RunMeasures& b,
+                                                double rel) {
+  if (a.failure != b.failure)
+    return ::testing::AssertionFailure() << "failure " << to_string(a.failure) << " vs " << to_string(b.failure);
+  if (a.gait != b.gait) return ::testing::AssertionFailure() << "gait " << to_string(a.gait) << " vs " << to_string(b.gait);
+  if (a.steps != b.steps) return ::testing::AssertionFailure() << "steps " << a.steps << " vs " << b.steps;
+  if (a.strokes != b.strokes) return ::testing::AssertionFailure() << "strokes " << a.strokes << " vs " << b.strokes;
+  const std::pair<const char*, std::pair<double, double>> fields[] = {
+      {"failure_time", {a.failure_time, b.failure_time}},
+      {"x_displacement", {a.x_displacement, b.x_displacement}},
+      {"mean_speed", {a.mean_speed, b.mean_speed}},
+      {"mean_height", {a.mean_height, b.mean_height}},
+      {"max_abs_beta", {a.max_abs_beta, b.max_abs_beta}},
+      {"min_clearance", {a.min_clearance, b.min_clearance}},
+      {"mean_p", {a.mean_p, b.mean_p}},
+      {"frequency", {a.frequency, b.frequency}},
+      {"peak_share", {a.peak_share, b.peak_share}},
+      {"y_std", {a.y_std, b.y_std}},
+      {"band_amplitude", {a.band_amplitude, b.band_amplitude}},
+      {"cost_of_locomotion", {a.cost_of_locomotion, b.cost_of_locomotion}},
+      {"cost_of_transport", {a.cost_of_transport, b.cost_of_transport}},
+      {"mean_stroke", {a.mean_stroke, b.mean_stroke}},
+  };
+  for (const auto& [name, v] : fields)
+    if (!close(v.first, v.second, rel))
+      return ::testing::AssertionFailure() << name << " " << v.first << " vs " << v.second;
+  return ::testing::AssertionSuccess();
+}
+
+}  // namespace podia::cuda::test

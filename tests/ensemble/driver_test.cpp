@@ -1,0 +1,297 @@
+// ensemble/driver.hpp: run_batch. Convergence order of the fixed step with located and with
+// step-end events (MODEL.md §6); SIMD lanes bit-identical to the scalar path, independent of
+// lane position and of neighbours' stiffness refinement.
+#include "ensemble/driver.hpp"
+
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "ensemble/simulate.hpp"
+#include "support.hpp"
+
+namespace podia {
+namespace {
+
+using test::preset_config;
+
+// ---- convergence ------------------------------------------------------------------------
+
+/// x and y of the walker at t = 0.5, 1, ..., 20.
+std::vector<double> walker_xy(double dt, const std::string& events) {
+  const RunConfig c = preset_config("walker2", {"t_end=20", "sample_dt=0.5", "dt=" + std::to_string(dt),
+                                                "events=\"" + events + "\""});
+  EXPECT_EQ(c.dt, dt);
+  const SimulateResult r = simulate(c);
+  EXPECT_EQ(r.final.fail, 0.0);
+  EXPECT_EQ(r.rows(), 41u);
+  std::vector<double> xy;
+  for (std::size_t i = 1; i < r.rows(); ++i) {
+    xy.push_back(r.samples[i * r.columns() + 1]);
+    xy.push_back(r.samples[i * r.columns() + 2]);
+  }
+  return xy;
+}
+
+/// Least-squares slope of log(error) against log(dt), error = max over samples of |dx| + |dy|.
+double convergence_slope(const std::string& events, const std::vector<double>& ref) {
+  const std::vector<double> dts = {0.02, 0.01, 0.005, 0.0025};
+  std::vector<double> lx, ly;
+  for (double dt : dts) {
+    const std::vector<double> xy = walker_xy(dt, events);
+    double err = 0;
+    for (std::size_t i = 0; i + 1 < xy.size(); i += 2)
+      err = std::max(err, std::abs(xy[i] - ref[i]) + std::abs(xy[i + 1] - ref[i + 1]));
+    std::printf("  %-9s dt = %-7g error = %.4g\n", events.c_str(), dt, err);
+    lx.push_back(std::log(dt));
+    ly.push_back(std::log(err));
+  }
+  const double n = double(lx.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < lx.size(); ++i) {
+    sx += lx[i];
+    sy += ly[i];
+    sxx += lx[i] * lx[i];
+    sxy += lx[i] * ly[i];
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+TEST(Convergence, LocatedEventsAreSecondOrderStepEndIsFirst) {
+  // The walker to t = 20 (12 strokes, each a detach + reattach and a push/pull switch), against a
+  // located-event run at dt = 5e-5; error = max over 40 samples of |dx| + |dy|.
+  // Why t = 20 and not 10: Phi's kinks (l = l_min, the peak, l_max) are not events, so each
+  // crossing leaves an O(J h^2) error, J = F_max / Delta = 20, whose size and sign depend on where
+  // the kink falls inside its step. Single halvings then gain anywhere from 1x to 10x (here
+  // dt 0.005 -> 0.0025 gains 1.3x at t = 20, nothing at t = 10), and with only 6 strokes the
+  // four-point slope is 1.3-1.6 depending on the sampling; over 12 strokes it is about 1.9.
+  const std::vector<double> ref = walker_xy(5e-5, "located");
+  const double located = convergence_slope("located", ref);
+  const double step_end = convergence_slope("step-end", ref);
+  std::printf("convergence slopes: located %.3f, step-end %.3f\n", located, step_end);
+  EXPECT_GE(located, 1.7);
+  EXPECT_LT(step_end, 1.5);
+  EXPECT_GT(step_end, 0.5);  // it does converge
+}
+
+// ---- SIMD lanes against the scalar path ---------------------------------------------------
+
+/// What one instance's run leaves: every sample of the body, the final instance, its events.
+struct LaneRecord {
+  std::vector<double> samples;  // t, x, y, beta, vx, vy, w, W, then per foot gx, gy, mode, att
+  Instance final;
+  std::vector<EventRecord> events;
+};
+
+/// Per-lane event recorder: a lane's events go to its own list.
+template <class T>
+struct LaneRecorder {
+  std::vector<LaneRecord>* out;
+  const std::vector<int>* slot;  // lane -> instance (-1: padding)
+  template <class M>
+  void on_event(const M& m, int n, EventKind k, const T& t) {
+    for (std::size_t i = 0; i < lane::width<T>; ++i) {
+      const bool on = lane::get(lane::select(m, T(1), T(0)), i) > 0.5;
+      if (on && (*slot)[i] >= 0) (*out)[std::size_t((*slot)[i])].events.push_back({double(lane::get(t, i)), n, k});
+    }
+  }
+};
+
+struct Case {
+  std::vector<Model> models;
+  std::vector<Instance> inits;
+  std::vector<int> refine;
+  Terrain terrain;
+  StepConfig step;
+  Clock clock;
+};
+
+/// A batch of crawl-like instances (feet, terrain from `preset`) differing in seed, F_max, mg.
+Case make_case(const std::string& preset, int count, double t_end, bool light_first = false) {
+  Case c;
+  for (int i = 0; i < count; ++i) {
+    const bool light = light_first && i == 0;
+    const RunConfig rc = preset_config(
+        preset, {"t_end=" + std::to_string(t_end), "sample_dt=0.5", "seed=" + std::to_string(3 + 5 * i),
+                 "fmax=" + std::to_string(0.85 + 0.04 * i), "mg=" + std::to_string(light ? 0.5 : 1.5 + 0.1 * i)});
+    c.models.push_back(rc.model);
+    c.inits.push_back(initial_state(rc, initial_angles(rc, 0)));
+    c.refine.push_back(stiffness_refinement(rc.model, rc.dt, rc.stiffness, rc.stiffness_factor));
+    c.terrain = rc.terrain;
+    c.step = rc.step;
+    c.clock = Clock{rc.dt, whole_steps(rc.t_end, rc.dt, "t_end"), whole_steps(rc.sample_dt, rc.dt, "sample_dt")};
+  }
+  return c;
+}
+
+void record_sample(LaneRecord& r, const Instance& s, double t) {
+  r.samples.insert(r.samples.end(), {t, s.body.x, s.body.y, s.body.beta, s.body.vx, s.body.vy, s.body.w, s.body.W});
+  for (std::size_t n = 0; n < s.gx.size(); ++n) r.samples.insert(r.samples.end(), {s.gx[n], s.gy[n], s.mode[n], s.att[n]});
+}
+
+/// Runs instances `order[0..]` through run_batch on lane type T, W at a time; the last batch
+/// is padded by repeating its first instance. Results are returned by instance index.
+template <class T>
+std::vector<LaneRecord> run_lanes(const Case& c, const std::vector<int>& order) {
+  constexpr std::size_t W = lane::width<T>;
+  const int feet = c.models.front().feet;
+  std::vector<LaneRecord> out(c.models.size());
+  for (std::size_t start = 0; start < order.size(); start += W) {
+    std::vector<int> slot(W, -1);
+    std::vector<int> idx(W);
+    for (std::size_t i = 0; i < W; ++i) {
+      const bool real = start + i < order.size();
+      idx[i] = order[real ? start + i : start];
+      if (real) slot[i] = idx[i];
+    }
+    BatchStorage<T> b(feet);
+    const Model* mp[W];
+    int refine[W];
+    for (std::size_t i = 0; i < W; ++i) {
+      pack(b, i, c.inits[std::size_t(idx[i])]);
+      mp[i] = &c.models[std::size_t(idx[i])];
+      refine[i] = c.refine[std::size_t(idx[i])];
+    }
+    const LaneParams<T> p = load_params<T>(mp);
+    LaneRecorder<T> rec{&out, &slot};
+    Instance now;
+    std::visit(
+        [&](const auto& ter) {
+          run_batch(p, b, ter, c.step, c.clock, refine, rec, [&](double t) {
+            for (std::size_t i = 0; i < W; ++i) {
+              if (slot[i] < 0) continue;
+              unpack(b, i, now);
+              record_sample(out[std::size_t(slot[i])], now, t);
+            }
+          });
+        },
+        c.terrain);
+    for (std::size_t i = 0; i < W; ++i)
+      if (slot[i] >= 0) unpack(b, i, out[std::size_t(slot[i])].final);
+  }
+  return out;
+}
+
+std::vector<int> identity(std::size_t n) {
+  std::vector<int> o(n);
+  for (std::size_t i = 0; i < n; ++i) o[i] = int(i);
+  return o;
+}
+
+bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+
+/// Counts values that differ in any bit between two records; also the largest relative difference.
+std::size_t differences(const LaneRecord& a, const LaneRecord& b, double& worst_rel) {
+  std::size_t d = 0;
+  auto cmp = [&](double x, double y) {
+    if (same_bits(x, y) || (std::isnan(x) && std::isnan(y))) return;
+    ++d;
+    worst_rel = std::max(worst_rel, std::abs(x - y) / std::max(1.0, std::abs(y)));
+  };
+  if (a.samples.size() != b.samples.size()) return 1000000;
+  for (std::size_t i = 0; i < a.samples.size(); ++i) cmp(a.samples[i], b.samples[i]);
+  const Instance &s = a.final, &q = b.final;
+  for (auto [x, y] : {std::pair{s.body.x, q.body.x}, {s.body.y, q.body.y}, {s.body.beta, q.body.beta},
+                      {s.body.vx, q.body.vx}, {s.body.vy, q.body.vy}, {s.body.w, q.body.w}, {s.body.W, q.body.W},
+                      {s.t, q.t}, {s.alive, q.alive}, {s.fail, q.fail}, {s.fail_time, q.fail_time}})
+    cmp(x, y);
+  for (std::size_t n = 0; n < s.gx.size(); ++n) {
+    cmp(s.gx[n], q.gx[n]);
+    cmp(s.gy[n], q.gy[n]);
+    cmp(s.mode[n], q.mode[n]);
+    cmp(s.att[n], q.att[n]);
+    cmp(s.ready[n], q.ready[n]);
+  }
+  if (a.events.size() != b.events.size()) return d + 1000000;
+  for (std::size_t i = 0; i < a.events.size(); ++i) {
+    cmp(a.events[i].t, b.events[i].t);
+    d += a.events[i].foot != b.events[i].foot || a.events[i].kind != b.events[i].kind;
+  }
+  return d;
+}
+
+/// Every instance of `lanes` against the same instance alone on `scalar`.
+void expect_identical(const std::vector<LaneRecord>& lanes, const std::vector<LaneRecord>& scalar, const char* what) {
+  ASSERT_EQ(lanes.size(), scalar.size());
+  for (std::size_t i = 0; i < lanes.size(); ++i) {
+    double worst = 0;
+    const std::size_t d = differences(lanes[i], scalar[i], worst);
+    EXPECT_EQ(d, 0u) << what << ": instance " << i << " differs in " << d << " values, worst relative " << worst;
+    EXPECT_LT(worst, 1e-12) << what << ": instance " << i;
+  }
+}
+
+using DoubleDefault = xsimd::batch<double>;
+using DoubleSse2 = xsimd::batch<double, xsimd::sse2>;
+using FloatDefault = xsimd::batch<float>;
+using FloatSse2 = xsimd::batch<float, xsimd::sse2>;
+
+TEST(Simd, CrawlLanesAreBitIdenticalToScalar) {
+  // 13 instances: not a multiple of 2, 4 or 8 lanes, so the last batch is padded.
+  const Case c = make_case("crawl", 13, 20.0);
+  for (int j : c.refine) ASSERT_EQ(j, 0);
+  const std::vector<int> order = identity(13);
+  const std::vector<LaneRecord> scalar = run_lanes<double>(c, order);
+  int events = 0, failed = 0;
+  for (const LaneRecord& r : scalar) {
+    events += int(r.events.size());
+    failed += r.final.fail != 0;
+  }
+  std::printf("13 crawl instances to t = 20: %d events, %d failed; lanes: double %zu/%zu, float %zu/%zu\n", events,
+              failed, DoubleDefault::size, DoubleSse2::size, FloatDefault::size, FloatSse2::size);
+  ASSERT_GT(events, 13 * 20);
+  expect_identical(run_lanes<DoubleDefault>(c, order), scalar, "batch<double>");
+  expect_identical(run_lanes<DoubleSse2>(c, order), scalar, "batch<double, sse2>");
+  const std::vector<LaneRecord> fscalar = run_lanes<float>(c, order);
+  expect_identical(run_lanes<FloatDefault>(c, order), fscalar, "batch<float>");
+  expect_identical(run_lanes<FloatSse2>(c, order), fscalar, "batch<float, sse2>");
+  // float is a different computation: it must differ from double somewhere (the test can tell)
+  double worst = 0;
+  EXPECT_GT(differences(fscalar[0], scalar[0], worst), 0u);
+}
+
+TEST(Simd, WavyLanesAreBitIdenticalToScalar) {
+  // The wavy ray's advancement loop stops lane by lane: a lane's result must not depend on the others.
+  const Case c = make_case("wavy-fine", 7, 10.0);
+  const std::vector<int> order = identity(7);
+  const std::vector<LaneRecord> scalar = run_lanes<double>(c, order);
+  expect_identical(run_lanes<DoubleDefault>(c, order), scalar, "wavy batch<double>");
+  expect_identical(run_lanes<FloatDefault>(c, order), run_lanes<float>(c, order), "wavy batch<float>");
+}
+
+TEST(Simd, ResultsDoNotDependOnLanePosition) {
+  const Case c = make_case("crawl", 7, 10.0);
+  const std::vector<LaneRecord> base = run_lanes<DoubleDefault>(c, identity(7));
+  const std::vector<int> reversed = {6, 5, 4, 3, 2, 1, 0}, shuffled = {3, 0, 6, 2, 5, 1, 4};
+  expect_identical(run_lanes<DoubleDefault>(c, reversed), base, "reversed");
+  expect_identical(run_lanes<DoubleDefault>(c, shuffled), base, "shuffled");
+  expect_identical(run_lanes<FloatDefault>(c, shuffled), run_lanes<FloatDefault>(c, identity(7)), "float shuffled");
+}
+
+TEST(Simd, MixedStiffnessRefinementMatchesEachInstanceAlone) {
+  // Instance 0 is a light star (mg = 0.5: bound 0.004, j = 2, dt / 4) beside ordinary crawls (j = 0).
+  const Case c = make_case("crawl", 5, 10.0, true);
+  ASSERT_EQ(c.refine[0], 2);
+  for (std::size_t i = 1; i < c.refine.size(); ++i) ASSERT_EQ(c.refine[i], 0);
+  for (const std::vector<int>& order : {identity(5), std::vector<int>{1, 0, 2, 3, 4}, std::vector<int>{4, 3, 2, 1, 0}}) {
+    const std::vector<LaneRecord> scalar = run_lanes<double>(c, order);
+    expect_identical(run_lanes<DoubleDefault>(c, order), scalar, "mixed refinement, double");
+    expect_identical(run_lanes<FloatDefault>(c, order), run_lanes<float>(c, order), "mixed refinement, float");
+  }
+  // The scalar driver alone is simulate(): the light star's lane equals its own simulate() run.
+  const RunConfig rc = preset_config("crawl", {"t_end=10", "sample_dt=0.5", "seed=3", "fmax=" + std::to_string(0.85),
+                                               "mg=0.5"});
+  const SimulateResult r = simulate(rc);
+  const std::vector<LaneRecord> lanes = run_lanes<DoubleDefault>(c, identity(5));
+  EXPECT_EQ(r.refine, 2);
+  EXPECT_TRUE(same_bits(r.final.body.x, lanes[0].final.body.x)) << r.final.body.x << " vs " << lanes[0].final.body.x;
+  EXPECT_TRUE(same_bits(r.final.body.y, lanes[0].final.body.y));
+}
+
+}  // namespace
+}  // namespace podia

@@ -1,0 +1,190 @@
+// Tests of ensemble/sweep.hpp and ensemble/engine.hpp: expansion, determinism across threads,
+// chunks and instruction sets, the poisoned lane, verdicts of the paper's cases.
+#include "ensemble/sweep.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include "analysis/run_measures.hpp"
+#include "ensemble/engine.hpp"
+
+namespace podia {
+namespace {
+
+using analysis::RunMeasures;
+
+SweepSpec small_grid(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> sets = {"sweep.mg={from=1.0,to=2.0,steps=2}", "sweep.fmax=[0.4,1.0,1.35]",
+                                   "sweep.initial_states=3", "model.t_end=30", "measure.metric_from=20",
+                                   "measure.metric_to=30", "measure.spectrum_from=10", "measure.spectrum_to=30",
+                                   "measure.stroke_from=10", "measure.stroke_to=30"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return parse_sweep(sweep_table("phase-mg-fmax", "", sets));
+}
+
+std::vector<RunMeasures> run_all(const SweepSpec& s, const EngineOptions& opt) {
+  std::vector<RunMeasures> out;
+  run_ensemble(s.engine(), opt, 0, s.runs(), [&](std::int64_t r) { return s.make(r); },
+               [&](std::int64_t first, std::span<const RunMeasures> block) {
+                 EXPECT_EQ(first, std::int64_t(out.size()));  // blocks arrive in run order
+                 out.insert(out.end(), block.begin(), block.end());
+               });
+  return out;
+}
+
+/// Bitwise equality of every field (NaN equals NaN).
+bool same(const RunMeasures& a, const RunMeasures& b) {
+  auto eq = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  return a.failure == b.failure && a.gait == b.gait && eq(a.failure_time, b.failure_time) &&
+         eq(a.x_displacement, b.x_displacement) && eq(a.mean_speed, b.mean_speed) && eq(a.mean_height, b.mean_height) &&
+         eq(a.max_abs_beta, b.max_abs_beta) && eq(a.min_clearance, b.min_clearance) && eq(a.mean_p, b.mean_p) &&
+         eq(a.frequency, b.frequency) && eq(a.y_std, b.y_std) && eq(a.cost_of_locomotion, b.cost_of_locomotion) &&
+         eq(a.cost_of_transport, b.cost_of_transport) && eq(a.mean_stroke, b.mean_stroke) && a.steps == b.steps &&
+         a.strokes == b.strokes;
+}
+
+TEST(Sweep, ExpandsGridCellMajorWithAxesInWrittenOrder) {
+  const SweepSpec s = small_grid();
+  ASSERT_EQ(s.axes.size(), 2u);
+  EXPECT_EQ(s.axes[0].name, "mg");  // written first in the preset
+  EXPECT_EQ(s.axes[1].name, "fmax");
+  EXPECT_EQ(s.cells(), 6);
+  EXPECT_EQ(s.runs(), 18);
+  EXPECT_EQ(s.coords(0), (std::vector<double>{1.0, 0.4}));
+  EXPECT_EQ(s.coords(4), (std::vector<double>{2.0, 1.0}));
+  // run 13 = cell 4, state 1: mg = 2, every foot F_max = 1
+  const RunInput in = s.make(13);
+  EXPECT_EQ(in.model.mg, 2.0);
+  for (double f : in.initial.fmax) EXPECT_EQ(f, 1.0);
+  // every cell sees the same K starts: state 1 of cell 0 and of cell 4 share their angles
+  const RunInput a = s.make(1), b = s.make(13);
+  EXPECT_EQ(a.initial.gx, b.initial.gx);
+  EXPECT_NE(s.make(0).initial.gx, a.initial.gx);
+}
+
+TEST(Sweep, BitIdenticalForAnyThreadsChunkAndInstructionSet) {
+  const SweepSpec s = small_grid();
+  EngineOptions ref;
+  ref.isa = Isa::scalar;
+  ref.threads = 1;
+  ref.chunk = 64;
+  const auto base = run_all(s, ref);
+  ASSERT_EQ(base.size(), std::size_t(s.runs()));
+  std::vector<Isa> isas = {Isa::scalar, Isa::sse2};
+  if (best_isa() == Isa::avx512 || best_isa() == Isa::avx2) isas.push_back(Isa::avx2);
+  if (best_isa() == Isa::avx512) isas.push_back(Isa::avx512);
+  for (Isa isa : isas)
+    for (int threads : {1, 2})
+      for (int chunk : {1, 5, 64}) {
+        EngineOptions o{isa, Precision::f64, threads, chunk};
+        const auto got = run_all(s, o);
+        ASSERT_EQ(got.size(), base.size());
+        for (std::size_t i = 0; i < got.size(); ++i)
+          EXPECT_TRUE(same(got[i], base[i])) << "run " << i << " isa " << to_string(isa) << " threads " << threads
+                                             << " chunk " << chunk;
+      }
+}
+
+TEST(Sweep, FloatLanesAgreeAcrossInstructionSets) {
+  const SweepSpec s = small_grid();
+  const auto base = run_all(s, {Isa::scalar, Precision::f32, 1, 64});
+  const auto sse = run_all(s, {Isa::sse2, Precision::f32, 2, 7});
+  for (std::size_t i = 0; i < base.size(); ++i) EXPECT_TRUE(same(sse[i], base[i])) << "run " << i;
+  if (best_isa() == Isa::avx512) {
+    const auto wide = run_all(s, {Isa::avx512, Precision::f32, 1, 64});
+    for (std::size_t i = 0; i < base.size(); ++i) EXPECT_TRUE(same(wide[i], base[i])) << "run " << i;
+  }
+}
+
+TEST(Sweep, PoisonedLaneFailsAloneAndNeighboursAreUnaffected) {
+  const SweepSpec s = small_grid();
+  const EngineOptions opt{best_isa(), Precision::f64, 1, 64};
+  const auto clean = run_all(s, opt);
+  const std::int64_t poisoned = 4;
+  std::vector<RunMeasures> dirty;
+  run_ensemble(
+      s.engine(), opt, 0, s.runs(),
+      [&](std::int64_t r) {
+        RunInput in = s.make(r);
+        if (r == poisoned) in.initial.body.vx = std::numeric_limits<double>::quiet_NaN();
+        return in;
+      },
+      [&](std::int64_t, std::span<const RunMeasures> b) { dirty.insert(dirty.end(), b.begin(), b.end()); });
+  ASSERT_EQ(dirty.size(), clean.size());
+  EXPECT_EQ(dirty[poisoned].failure, analysis::Failure::nonfinite);
+  EXPECT_EQ(dirty[poisoned].gait, analysis::Gait::unstable);
+  EXPECT_LE(dirty[poisoned].failure_time, s.base.dt + 1e-12);  // caught on its first step
+  for (std::size_t i = 0; i < clean.size(); ++i)
+    if (std::int64_t(i) != poisoned) {
+      EXPECT_TRUE(same(dirty[i], clean[i])) << "run " << i;
+    }
+}
+
+TEST(Sweep, PaperCasesGetTheirVerdicts) {
+  // The crawl and bounce presets (one run each, t = 100) and a low-F_max stall (clause c).
+  auto one = [](const std::string& fmax) {
+    const SweepSpec s = parse_sweep(sweep_table("", "", {"model.preset=\"crawl\"", "model.fmax=" + fmax}));
+    EXPECT_EQ(s.runs(), 1);
+    std::vector<RunMeasures> out;
+    run_ensemble(s.engine(), {best_isa(), Precision::f64, 1, 8}, 0, 1, [&](std::int64_t r) { return s.make(r); },
+                 [&](std::int64_t, std::span<const RunMeasures> b) { out.assign(b.begin(), b.end()); });
+    return out.at(0);
+  };
+  const RunMeasures crawl = one("1.0"), bounce = one("1.35"), stall = one("0.3");
+  EXPECT_EQ(crawl.gait, analysis::Gait::crawl);
+  EXPECT_GT(crawl.mean_p, 0.2);
+  EXPECT_LT(crawl.mean_p, 0.5);  // MODEL.md §3: order parameter about 0.3
+  EXPECT_GT(crawl.mean_speed, 0.5);
+  EXPECT_EQ(bounce.gait, analysis::Gait::bounce);
+  EXPECT_GT(bounce.mean_p, 0.95);
+  EXPECT_GT(bounce.y_std, 1.5 * crawl.y_std);  // large vertical oscillation
+  EXPECT_GT(bounce.peak_share, crawl.peak_share);  // a dominant frequency
+  EXPECT_LT(bounce.mean_stroke, crawl.mean_stroke);  // shorter power stroke (paper: ~35%)
+  EXPECT_EQ(stall.failure, analysis::Failure::stall);
+  EXPECT_EQ(stall.gait, analysis::Gait::unstable);
+  EXPECT_LT(std::abs(stall.mean_speed), 0.05);
+}
+
+TEST(Sweep, BadSweepFilesNameTheField) {
+  auto message = [](std::vector<std::string> sets) {
+    try {
+      parse_sweep(sweep_table("phase-mg-fmax", "", sets));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message({"sweep.bogus=[1,2]"}).find("sweep.bogus"), std::string::npos);
+  EXPECT_NE(message({"sweep.mg=[]"}).find("sweep.mg"), std::string::npos);
+  EXPECT_NE(message({"sweep.mg={from=1,to=2,steps=0}"}).find("sweep.mg.steps"), std::string::npos);
+  EXPECT_NE(message({"sweep.feet=[2,4]"}).find("cannot be swept"), std::string::npos);
+  EXPECT_NE(message({"measure.metric_to=200"}).find("measure.metric"), std::string::npos);
+  EXPECT_NE(message({"sweep.mg=[-1,1]"}).find("sweep.mg"), std::string::npos);
+  EXPECT_NE(message({"model.dt=-0.01"}).find("model.dt"), std::string::npos);
+  EXPECT_NE(message({"rule.nope=1"}).find("rule.nope"), std::string::npos);
+  EXPECT_NE(message({"extra.x=1"}).find("extra"), std::string::npos);
+}
+
+TEST(Sweep, MonteCarloLevelsPerturbTheBaseStart) {
+  const SweepSpec s = parse_sweep(sweep_table("robust-ic", "", {"perturb.runs=4"}));
+  ASSERT_EQ(s.axes.size(), 1u);
+  EXPECT_EQ(s.axes[0].name, "theta0_std");
+  EXPECT_EQ(s.runs(), 24);
+  // level 0: every run is the base start; level > 0: runs differ from it and from each other
+  EXPECT_EQ(s.make(0).initial.gx, s.make(3).initial.gx);
+  EXPECT_NE(s.make(4).initial.gx, s.make(0).initial.gx);
+  EXPECT_NE(s.make(4).initial.gx, s.make(5).initial.gx);
+  // a run reproduces alone
+  EXPECT_EQ(s.make(17).initial.gx, s.make(17).initial.gx);
+  const SweepSpec f = parse_sweep(sweep_table("robust-fmax", "", {"perturb.runs=4"}));
+  EXPECT_EQ(f.make(0).initial.fmax, f.make(1).initial.fmax);
+  EXPECT_NE(f.make(20).initial.fmax, f.make(0).initial.fmax);
+  EXPECT_EQ(f.make(20).initial.gx, f.make(0).initial.gx);  // the start itself is not perturbed
+}
+
+}  // namespace
+}  // namespace podia

@@ -1,0 +1,154 @@
+// kernels/body.hpp: the equations of motion. A single vertical foot settles to the root of the
+// vertical equation worked out by hand; body_rates of a hand-built two-foot state; RK4 on the
+// linear free fall.
+#include "kernels/body.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "support.hpp"
+
+namespace podia {
+namespace {
+
+/// One vertical foot under a point mass on flat ground, at rest at y0 = 1 (so G = (0, 0)).
+test::ScalarRun vertical_foot(double fmax, double mg, double gamma) {
+  test::ScalarRun r;
+  r.model.feet = 1;
+  r.model.spacing = 0;
+  r.model.body_length = 0;
+  r.model.mg = mg;
+  r.model.gamma = gamma;
+  const std::vector<double> theta0{0.0}, fm{fmax};
+  r.state = initial_instance(r.model, r.terrain, 1.0, 0.0, theta0, fm);
+  return r;
+}
+
+TEST(Body, VerticalFootStartsPlantedBelowTheBody) {
+  test::ScalarRun r = vertical_foot(0.45, 0.3, 1.0);
+  EXPECT_EQ(r.state.gx[0], 0.0);
+  EXPECT_EQ(r.state.gy[0], 0.0);
+  EXPECT_EQ(r.state.att[0], 1.0);
+  EXPECT_EQ(r.state.mode[0], 1.0);  // sin theta = 0 is not "ahead": push
+}
+
+TEST(Body, VerticalFootSettlesOnTheRisingRamp) {
+  // Vertical equation at rest, l = y, push: F_max Phi(y - l_min) - k_p (y - l_o) = mg.
+  // F_max = 0.45, mg = 0.3 on the rising ramp s = y - 1 in [0, 0.9):
+  //   0.45 s / 0.9 - (s - 0.5) = 0.3  ->  0.5 - 0.5 s = 0.3  ->  s = 0.4,  y* = 1.4.
+  // (It is the only root: for s < 0 the left side is 0.5 - s > 0.3, and on the falling ramp it
+  // is below 0.05.) The slope F_max / 0.9 - k_p = -0.5 < 0 makes it stable; with gamma = 1
+  // (mu = 0.3, c_y = 1) the slowest mode decays like exp(-0.61 t), so t = 40 leaves < 1e-9.
+  // (The example F_max = 1, mg = 0.3 has no rising-ramp root: (y-1)/0.9 - (y-1.5) = 0.3
+  // gives y = -0.8, and a rising-ramp root with F_max / 0.9 > k_p would be unstable anyway;
+  // its root is on the falling ramp, the next test.)
+  test::ScalarRun r = vertical_foot(0.45, 0.3, 1.0);
+  r.run(0.01, 4000);
+  EXPECT_NEAR(r.state.body.y, 1.4, 1e-6);
+  EXPECT_NEAR(r.state.body.vy, 0.0, 1e-6);
+  EXPECT_EQ(r.state.body.x, 0.0);  // no x force from a vertical foot, exactly
+  EXPECT_EQ(r.state.att[0], 1.0);
+  EXPECT_EQ(r.state.alive, 1.0);
+  EXPECT_TRUE(r.rec.events.empty());  // nothing switches or detaches
+}
+
+TEST(Body, VerticalFootSettlesOnTheFallingRamp) {
+  // F_max = 1, mg = 0.3: on the falling ramp s in [0.9, 1): 10 (1 - s) - (s - 0.5) = 0.3
+  //   -> 10.2 = 11 s -> s = 10.2 / 11,  y* = 1 + 10.2 / 11 = 1.92727...   (stable: slope -11).
+  // The rising ramp 0.5 + s / 9 stays above 0.3, so the body climbs there from y = 1.
+  test::ScalarRun r = vertical_foot(1.0, 0.3, 1.0);
+  r.run(0.01, 4000);
+  EXPECT_NEAR(r.state.body.y, 1.0 + 10.2 / 11.0, 1e-6);
+  EXPECT_NEAR(r.state.body.vy, 0.0, 1e-6);
+  EXPECT_EQ(r.state.att[0], 1.0);  // it never passed l_max
+  EXPECT_TRUE(r.rec.events.empty());
+}
+
+/// A hand-built two-foot state (feet at d_n = -0.5, +0.5, beta = 0), chosen with 3-4-5 triangles:
+///   body (0, 1.5), velocity (0.2, -0.1), beta' = 0.3;  mg = 1, gamma = 10 (mu = 0.1),
+///   c = (1, 1, 10), D = 2 (I = 0.04 * 0.1 * 4 = 0.016).
+///   foot 0: P = (-0.5, 1.5), G = (0.4, 0.3): v = (-0.9, 1.2), l = 1.5, pulling, F_max = 0.9
+///           F_a = -0.9 Phi(2 - 1.5) = -0.9 * 0.5 / 0.9 = -0.5; spring 0; F = -0.5
+///           force on body F v / l = -0.5 (-0.6, 0.8) = (0.3, -0.4); torque -0.5 * -0.4 = 0.2
+///   foot 1: P = (0.5, 1.5), G = (-0.46, 0.22): v = (0.96, 1.28), l = 1.6, pushing, F_max = 1.5
+///           F_a = 1.5 Phi(0.6) = 1.5 * 2/3 = 1; spring -(1.6 - 1.5) = -0.1; F = 0.9
+///           force 0.9 (0.6, 0.8) = (0.54, 0.72); torque 0.5 * 0.72 = 0.36
+struct TwoFeet {
+  Model m;
+  BatchStorage<double> b{2};
+  Body<double> s{0.0, 1.5, 0.0, 0.2, -0.1, 0.3, 0.0};
+  TwoFeet() {
+    m.feet = 2;
+    m.spacing = 1.0;
+    m.body_length = 2.0;
+    m.mg = 1.0;
+    m.gamma = 10.0;
+    b.gx = {0.4, -0.46};
+    b.gy = {0.3, 0.22};
+    b.mode = {-1.0, 1.0};
+    b.att = {1.0, 1.0};
+    b.fmax = {0.9, 1.5};
+  }
+};
+
+TEST(Body, RatesOfAHandBuiltTwoFootState) {
+  TwoFeet c;
+  const Body<double> r = body_rates(test::params_of(c.m), 2, c.b.view(), c.s);
+  EXPECT_EQ(r.x, 0.2);
+  EXPECT_EQ(r.y, -0.1);
+  EXPECT_EQ(r.beta, 0.3);
+  // x'' = (0.3 + 0.54 - 1 * 0.2) / 0.1 = 6.4
+  EXPECT_NEAR(r.vx, 6.4, 1e-12);
+  // y'' = (-0.4 + 0.72 - 1 * (-0.1) - 1) / 0.1 = -5.8
+  EXPECT_NEAR(r.vy, -5.8, 1e-12);
+  // beta'' = (0.2 + 0.36 - 10 * 0.3) / 0.016 = -152.5  (torque = cross product of offset and force)
+  EXPECT_NEAR(r.w, -152.5, 1e-10);
+  // W' = sum F_a dl/dt, dP = (vx - d sin(beta) beta', vy + d cos(beta) beta'):
+  //   foot 0: dP = (0.2, -0.25), dl = (-0.9 * 0.2 + 1.2 * -0.25) / 1.5 = -0.32, F_a dl = 0.16
+  //   foot 1: dP = (0.2, 0.05),  dl = (0.96 * 0.2 + 1.28 * 0.05) / 1.6 = 0.16, F_a dl = 0.16
+  EXPECT_NEAR(r.W, 0.32, 1e-12);
+}
+
+TEST(Body, DetachedFootExertsNoForce) {
+  TwoFeet c;
+  c.b.att[1] = 0.0;  // foot 1 in recovery: only foot 0 remains
+  const Body<double> r = body_rates(test::params_of(c.m), 2, c.b.view(), c.s);
+  EXPECT_NEAR(r.vx, (0.3 - 0.2) / 0.1, 1e-12);
+  EXPECT_NEAR(r.vy, (-0.4 + 0.1 - 1.0) / 0.1, 1e-12);
+  EXPECT_NEAR(r.w, (0.2 - 3.0) / 0.016, 1e-10);
+  EXPECT_NEAR(r.W, 0.16, 1e-12);
+  c.b.att[0] = 0.0;  // both detached: damping and weight only
+  const Body<double> q = body_rates(test::params_of(c.m), 2, c.b.view(), c.s);
+  EXPECT_NEAR(q.vx, -0.2 / 0.1, 1e-12);
+  EXPECT_NEAR(q.vy, (0.1 - 1.0) / 0.1, 1e-12);
+  EXPECT_NEAR(q.w, -3.0 / 0.016, 1e-10);
+  EXPECT_EQ(q.W, 0.0);
+}
+
+TEST(Body, PointMassKeepsItsTiltFrozen) {
+  TwoFeet c;
+  c.m.spacing = 0.0;  // I = 0 -> inv_I = 0
+  const Body<double> r = body_rates(test::params_of(c.m), 2, c.b.view(), c.s);
+  EXPECT_EQ(r.w, 0.0);
+}
+
+TEST(Body, Rk4MatchesTheLinearFreeFall) {
+  // All feet detached: mu vy' = -c_y vy - mg, from rest: vy(t) = -(mg/c_y)(1 - exp(-t c_y/mu)),
+  // y(t) = y0 - (mg/c_y) t + (mg/c_y)(mu/c_y)(1 - exp(-t c_y/mu)); mu = 0.1, mg = 1, c_y = 1.
+  // RK4's local error is (h/tau)^5 / 120 ~ 8e-8 for h = 0.01, tau = 0.1.
+  TwoFeet c;
+  c.b.att = {0.0, 0.0};
+  const LaneParams<double> p = test::params_of(c.m);
+  Body<double> s{0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  const double h = 0.01;
+  for (int i = 0; i < 50; ++i) s = rk4(p, 2, c.b.view(), s, h);
+  const double t = 0.5, tau = 0.1;
+  EXPECT_NEAR(s.vy, -(1 - std::exp(-t / tau)), 1e-6);
+  EXPECT_NEAR(s.y, 1.0 - t + tau * (1 - std::exp(-t / tau)), 1e-7);
+  EXPECT_EQ(s.x, 0.0);
+}
+
+}  // namespace
+}  // namespace podia

@@ -1,0 +1,148 @@
+// kernels/foot.hpp: Phi, the active force in both modes, the total force F = F_a - k_p (l - l_o),
+// the body-point geometry and the foot offsets, with the paper's lengths
+// l_min = 1, l_max = 2, l_o = 1.5, l_c = 1.9 (L = 1, Delta = 0.1, L - Delta = 0.9).
+#include "kernels/foot.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "kernels/body.hpp"
+
+namespace podia {
+namespace {
+
+constexpr double tol = 1e-12;
+
+LaneParams<double> params_of(const Model& m) {
+  const Model* mp = &m;
+  return load_params<double>(&mp);
+}
+
+TEST(Foot, PhiHasItsThreePieces) {
+  const LaneParams<double> p = params_of(Model{});
+  // rising ramp s / 0.9 on [0, 0.9)
+  EXPECT_NEAR(phi(0.0, p), 0.0, tol);
+  EXPECT_NEAR(phi(0.45, p), 0.5, tol);
+  EXPECT_NEAR(phi(0.3, p), 1.0 / 3.0, tol);
+  // peak 1 at s = L - Delta = 0.9
+  EXPECT_NEAR(phi(0.9, p), 1.0, tol);
+  // falling ramp (1 - s) / 0.1 on [0.9, 1)
+  EXPECT_NEAR(phi(0.95, p), 0.5, tol);
+  EXPECT_NEAR(phi(0.99, p), 0.1, 1e-11);
+  EXPECT_NEAR(phi(1.0, p), 0.0, tol);
+  // zero outside [0, L]
+  EXPECT_EQ(phi(-0.2, p), 0.0);
+  EXPECT_EQ(phi(1.3, p), 0.0);
+  EXPECT_EQ(phi(-1e-9, p), 0.0);
+}
+
+TEST(Foot, PushForcePeaksAtLcAndRampsLinearly) {
+  const LaneParams<double> p = params_of(Model{});
+  const double fmax = 2.0, push = +1.0;
+  // F_a = F_max Phi(l - l_min)
+  EXPECT_NEAR(active_force(1.9, push, fmax, p), fmax, tol);              // l = l_c: the peak
+  EXPECT_NEAR(active_force(1.45, push, fmax, p), fmax * 0.45 / 0.9, tol);  // rising: 0.45 / 0.9
+  EXPECT_NEAR(active_force(1.18, push, fmax, p), fmax * 0.18 / 0.9, tol);
+  EXPECT_NEAR(active_force(1.95, push, fmax, p), fmax * 0.05 / 0.1, tol);  // falling: (1 - 0.95) / 0.1
+  EXPECT_NEAR(active_force(1.0, push, fmax, p), 0.0, tol);               // l_min
+  EXPECT_NEAR(active_force(2.0, push, fmax, p), 0.0, tol);               // l_max
+  EXPECT_EQ(active_force(0.8, push, fmax, p), 0.0);                      // shorter than l_min
+  EXPECT_EQ(active_force(2.3, push, fmax, p), 0.0);                      // longer than l_max
+  // linear in F_max
+  EXPECT_NEAR(active_force(1.45, push, 0.7, p), 0.7 * 0.5, tol);
+}
+
+TEST(Foot, PullForcePeaksAtOnePointOneAndIsNegative) {
+  const LaneParams<double> p = params_of(Model{});
+  const double fmax = 1.5, pull = -1.0;
+  // F_a = -F_max Phi(l_max - l): the peak at l_max - 0.9 = 1.1
+  EXPECT_NEAR(active_force(1.1, pull, fmax, p), -fmax, tol);
+  EXPECT_NEAR(active_force(1.55, pull, fmax, p), -fmax * 0.45 / 0.9, tol);  // s = 2 - 1.55 = 0.45
+  EXPECT_NEAR(active_force(1.8, pull, fmax, p), -fmax * 0.2 / 0.9, tol);    // s = 0.2
+  EXPECT_NEAR(active_force(1.05, pull, fmax, p), -fmax * 0.05 / 0.1, tol);  // s = 0.95, falling
+  EXPECT_NEAR(active_force(2.0, pull, fmax, p), 0.0, tol);                  // l_max: s = 0
+  EXPECT_NEAR(active_force(1.0, pull, fmax, p), 0.0, tol);                  // l_min: s = L
+  EXPECT_EQ(active_force(0.9, pull, fmax, p), 0.0);
+  EXPECT_EQ(active_force(2.2, pull, fmax, p), 0.0);
+}
+
+TEST(Foot, OtherLengthsMoveThePeaks) {
+  // l_min = 0.5, l_max = 2.5, l_c = 2.0: L = 2, Delta = 0.5, rise over L - Delta = 1.5.
+  Model m;
+  m.l_min = 0.5;
+  m.l_max = 2.5;
+  m.l_c = 2.0;
+  const LaneParams<double> p = params_of(m);
+  EXPECT_NEAR(active_force(2.0, 1.0, 1.0, p), 1.0, tol);    // push peak at l_c
+  EXPECT_NEAR(active_force(1.25, 1.0, 1.0, p), 0.5, tol);   // s = 0.75 of 1.5
+  EXPECT_NEAR(active_force(2.25, 1.0, 1.0, p), 0.5, tol);   // (2 - 1.75) / 0.5
+  EXPECT_NEAR(active_force(1.0, -1.0, 1.0, p), -1.0, tol);  // pull peak at l_max - 1.5 = 1.0
+}
+
+/// Total force of one vertical attached foot of length l, read off body_rates:
+/// the body sits at (0, l) over G = (0, 0), so mu y'' = F - mg with vy = 0, i.e. F = mu y'' + mg.
+double total_force(const Model& m, double l, double mode, double fmax) {
+  const LaneParams<double> p = params_of(m);
+  BatchStorage<double> b(1);
+  b.gx[0] = 0;
+  b.gy[0] = 0;
+  b.mode[0] = mode;
+  b.att[0] = 1;
+  b.fmax[0] = fmax;
+  const Body<double> s{0.0, l, 0.0, 0.0, 0.0, 0.0, 0.0};
+  const Body<double> r = body_rates(p, 1, b.view(), s);
+  EXPECT_EQ(r.vx, 0.0);  // a vertical foot has no x force
+  return r.vy * m.mu() + m.mg;
+}
+
+TEST(Foot, TotalForceIsActiveMinusPassiveSpring) {
+  Model m;
+  m.feet = 1;
+  m.spacing = 0;
+  m.mg = 1;
+  m.gamma = 10;
+  // push, l = 1.45, F_max = 2: F_a = 2 * 0.5 = 1, passive -(1.45 - 1.5) = +0.05 -> F = 1.05
+  EXPECT_NEAR(total_force(m, 1.45, 1.0, 2.0), 1.05, 1e-12);
+  // push at l_c = 1.9: F = 2 - 0.4 = 1.6
+  EXPECT_NEAR(total_force(m, 1.9, 1.0, 2.0), 1.6, 1e-12);
+  // pull, l = 1.1, F_max = 2: F = -2 - (1.1 - 1.5) = -1.6
+  EXPECT_NEAR(total_force(m, 1.1, -1.0, 2.0), -1.6, 1e-12);
+  // the rest length with no active force: F = 0
+  EXPECT_NEAR(total_force(m, 1.5, 1.0, 0.0), 0.0, 1e-12);
+  // k_p scales only the spring: k_p = 3, l = 1.8, F_max = 0: F = -3 * 0.3 = -0.9
+  m.kp = 3;
+  EXPECT_NEAR(total_force(m, 1.8, 1.0, 0.0), -0.9, 1e-12);
+}
+
+TEST(Foot, GeometryOfABodyPoint) {
+  // beta with cos = 0.6, sin = 0.8, d_n = 2: P = (1 + 1.2, 2 + 1.6); G = (0.2, 0.6) -> v = (2, 3)
+  const FootGeometry<double> g = foot_geometry(1.0, 2.0, 0.6, 0.8, 2.0, 0.2, 0.6);
+  EXPECT_NEAR(g.ox, 1.2, tol);
+  EXPECT_NEAR(g.oy, 1.6, tol);
+  EXPECT_NEAR(g.px, 2.2, tol);
+  EXPECT_NEAR(g.py, 3.6, tol);
+  EXPECT_NEAR(g.vx, 2.0, tol);
+  EXPECT_NEAR(g.vy, 3.0, tol);
+  EXPECT_NEAR(g.l, std::sqrt(13.0), tol);
+}
+
+TEST(Foot, OffsetsAreCentredAndSpacedByD) {
+  Model m;
+  m.spacing = 1.0;
+  const LaneParams<double> p = params_of(m);
+  // d_n = (n - (N-1)/2) d
+  EXPECT_EQ(foot_offset(0, 10, p), -4.5);
+  EXPECT_EQ(foot_offset(9, 10, p), 4.5);
+  EXPECT_EQ(foot_offset(4, 10, p), -0.5);
+  EXPECT_EQ(foot_offset(0, 1, p), 0.0);
+  EXPECT_EQ(foot_offset(0, 2, p), -0.5);
+  m.spacing = 0.0;  // the point mass
+  EXPECT_EQ(foot_offset(1, 2, params_of(m)), 0.0);
+  m.feet = 10;
+  m.spacing = 1.0;
+  EXPECT_EQ(m.offset(0), -4.5);  // Model::offset agrees
+}
+
+}  // namespace
+}  // namespace podia

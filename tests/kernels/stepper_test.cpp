@@ -1,0 +1,173 @@
+// kernels/stepper.hpp: a whole step with its events, on cases with answers known by hand:
+// free fall until the swing rays land, the recovery duration tau, a touch that fails the run,
+// the non-finite and tilt clauses, idle lanes and the exact clock.
+#include "kernels/stepper.hpp"
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "support.hpp"
+
+namespace podia {
+namespace {
+
+const double pi = std::numbers::pi;
+
+/// The two-foot walker's model (presets: walker2): point mass, F_max = 2, mg = 1, gamma = 10.
+Model walker_model() {
+  Model m;
+  m.feet = 2;
+  m.spacing = 0;
+  m.body_length = 0;
+  m.mg = 1;
+  m.gamma = 10;
+  m.cx = m.cy = 1;
+  return m;
+}
+
+test::ScalarRun walker(double y0, double fmax, double tau = 0.0) {
+  test::ScalarRun r;
+  r.model = walker_model();
+  r.model.tau = tau;
+  const std::vector<double> theta0{pi / 6, -pi / 6}, fm{fmax, fmax};
+  r.state = initial_instance(r.model, r.terrain, y0, 0.0, theta0, fm);
+  return r;
+}
+
+/// Free fall with linear damping from rest at y0 (mu = 0.1, mg = c_y = 1, tau_d = mu / c_y = 0.1):
+///   y(t) = y0 - t + 0.1 (1 - exp(-10 t)).
+double fall_y(double y0, double t) { return y0 - t + 0.1 * (1 - std::exp(-10 * t)); }
+/// The time free fall from y0 reaches height h (Newton; y' = -(1 - exp(-10 t)) < 0).
+double fall_time(double y0, double h) {
+  double t = y0 - h + 0.1;
+  for (int i = 0; i < 50; ++i) t -= (fall_y(y0, t) - h) / (-(1 - std::exp(-10 * t)));
+  return t;
+}
+
+TEST(Stepper, FeetStartDetachedAndLandWhenTheRayReachesTheGround) {
+  // From y0 = 3 the rays along +-pi/6 are 3 / cos(pi/6) = 3.46 > l_max: both feet start in
+  // recovery; the body falls freely (no foot force) until the swing ray from P = (0, y) is
+  // l_max long: y = l_max cos(pi/6) = sqrt(3). Both feet then plant at G = (l_max sin(pi/6), 0) = (1, 0).
+  test::ScalarRun r = walker(3.0, 2.0);
+  ASSERT_EQ(r.state.att[0], 0.0);
+  ASSERT_EQ(r.state.att[1], 0.0);
+  const double t_land = fall_time(3.0, std::sqrt(3.0));  // about 1.368
+  double max_err = 0;
+  r.run(0.01, 130, [&](const Instance& s) {  // to t = 1.30, still falling
+    max_err = std::max(max_err, std::abs(s.body.y - fall_y(3.0, s.t)));
+    EXPECT_EQ(s.body.x, 0.0);
+  });
+  EXPECT_LT(max_err, 1e-7);  // detached feet exert no force: the fall is the analytic one
+  EXPECT_TRUE(r.rec.events.empty());
+  r.run(0.01, 20);  // to t = 1.5
+  ASSERT_GE(r.rec.events.size(), 2u);
+  for (int n = 0; n < 2; ++n) {
+    EXPECT_EQ(r.rec.events[n].kind, EventKind::attach);
+    EXPECT_NEAR(r.rec.events[n].t, t_land, 1e-7);
+  }
+  EXPECT_EQ(r.state.att[0], 1.0);
+  EXPECT_EQ(r.state.att[1], 1.0);
+  EXPECT_NEAR(r.state.gx[0], 1.0, 1e-6);
+  EXPECT_NEAR(r.state.gy[0], 0.0, 1e-6);
+}
+
+TEST(Stepper, RecoveryLastsTau) {
+  // Walker with tau = 0.5: each foot that detaches at t_d reattaches no earlier than t_d + tau,
+  // and at t_d + tau (located, to rounding) when its swing ray lands then; while detached it
+  // stays detached in every step.
+  const double tau = 0.5;
+  test::ScalarRun r = walker(1.0, 2.0, tau);
+  std::vector<std::vector<double>> att(2);
+  std::vector<double> times;
+  // (to t = 20: with tau = 0.5 the walker loses height and touches at t ~ 22.7)
+  r.run(0.01, 2000, [&](const Instance& s) {
+    times.push_back(s.t);
+    for (int n = 0; n < 2; ++n) att[n].push_back(s.att[n]);
+  });
+  std::map<int, double> detached_at;
+  int strokes = 0;
+  for (const test::Event& e : r.rec.events) {
+    if (e.kind == EventKind::detach) detached_at[e.foot] = e.t;
+    if (e.kind == EventKind::attach && detached_at.count(e.foot)) {
+      const double td = detached_at[e.foot];
+      EXPECT_GE(e.t, td + tau - 1e-9) << "foot " << e.foot << " detached at " << td;
+      EXPECT_NEAR(e.t, td + tau, 1e-9) << "foot " << e.foot << " detached at " << td;
+      for (std::size_t i = 0; i < times.size(); ++i) {
+        if (times[i] > td + 1e-9 && times[i] < td + tau - 1e-9) {
+          EXPECT_EQ(att[e.foot][i], 0.0) << times[i];
+        }
+      }
+      detached_at.erase(e.foot);
+      ++strokes;
+    }
+  }
+  EXPECT_GE(strokes, 4);
+  EXPECT_EQ(r.state.fail, 0.0);
+}
+
+TEST(Stepper, TouchFailsTheRunWhenTheBodyReachesTheGround) {
+  // k_p = 0 and F_max = 0: the planted feet exert no force at all, so the body falls freely
+  // from y0 = 0.5 and touches y = 0 at the root of 0.5 - t + 0.1 (1 - exp(-10 t)) (t ~ 0.6).
+  test::ScalarRun r = walker(0.5, 0.0);
+  r.model.kp = 0;
+  r.run(0.01, 200);
+  EXPECT_EQ(r.state.fail, double(fail_touch));
+  EXPECT_EQ(r.state.alive, 0.0);
+  const double t_touch = fall_time(0.5, 0.0);
+  EXPECT_NEAR(r.state.fail_time, t_touch, 1e-3);
+  EXPECT_NEAR(r.state.fail_time, t_touch, 1e-6);  // located by the secant on a near-linear fall
+  EXPECT_NEAR(r.state.body.y, 0.0, 1e-6);          // frozen where it touched
+  ASSERT_FALSE(r.rec.events.empty());
+  EXPECT_EQ(r.rec.events.back().kind, EventKind::touch);
+}
+
+TEST(Stepper, NonFiniteStateRestoresTheStepStartAndFreezes) {
+  // A foot planted at its own body point has l = 0: its direction v / l is 0/0.
+  test::ScalarRun r = walker(1.0, 2.0);
+  r.state.gx[0] = 0.0;
+  r.state.gy[0] = 1.0;
+  const Body<double> start = r.state.body;
+  r.run(0.01, 5);
+  EXPECT_EQ(r.state.fail, double(fail_nonfinite));
+  EXPECT_EQ(r.state.alive, 0.0);
+  EXPECT_EQ(r.state.fail_time, 0.01);
+  EXPECT_EQ(r.state.body.y, start.y);
+  EXPECT_EQ(r.state.body.x, start.x);
+}
+
+TEST(Stepper, TiltBeyondBetaMaxFails) {
+  test::ScalarRun r;
+  r.model.feet = 2;
+  r.model.spacing = 1;
+  r.model.body_length = 2;
+  const std::vector<double> theta0{0.0, 0.0}, fm{1.0, 1.0};
+  r.state = initial_instance(r.model, r.terrain, 1.0, 0.6, theta0, fm);  // beta0 = 0.6 > 0.5
+  r.run(0.01, 3);
+  EXPECT_EQ(r.state.fail, double(fail_tilt));
+  EXPECT_EQ(r.state.fail_time, 0.01);
+  EXPECT_EQ(r.state.alive, 0.0);
+}
+
+TEST(Stepper, ZeroLengthStepLeavesTheLaneAloneAndTheClockIsExact) {
+  test::ScalarRun r = walker(1.0, 2.0);
+  BatchStorage<double> b(2);
+  pack(b, 0, r.state);
+  const LaneParams<double> p = test::params_of(r.model);
+  const EventScratch<double> ev = b.scratch();
+  prime_events(p, 2, b.view(), FlatTerrain{}, b.lanes, ev);
+  const Body<double> before = b.lanes.body;
+  step(p, 2, b.view(), FlatTerrain{}, StepConfig{}, b.lanes, ev, 0.0, 0.01, r.rec);
+  EXPECT_EQ(b.lanes.body.x, before.x);
+  EXPECT_EQ(b.lanes.body.y, before.y);
+  EXPECT_EQ(b.lanes.t, 0.0);
+  // 1000 steps of 0.01 end at exactly t = 10 (t_next is given, not accumulated)
+  for (int i = 0; i < 1000; ++i) step(p, 2, b.view(), FlatTerrain{}, StepConfig{}, b.lanes, ev, 0.01, (i + 1) * 0.01, r.rec);
+  EXPECT_EQ(b.lanes.t, 10.0);
+}
+
+}  // namespace
+}  // namespace podia
