@@ -1,6 +1,7 @@
 /// The `podia` command line: `podia simulate` (one run, the scalar reference path) and
 /// `podia sweep` (ensembles on SIMD lanes and threads).
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -11,6 +12,9 @@
 
 #include "apps/files.hpp"
 #include "apps/sweep_cmd.hpp"
+#if PODIA_HAVE_RENDER
+#include "render/render.hpp"
+#endif
 #include "config/run_config.hpp"
 #include "ensemble/simulate.hpp"
 #include "presets/presets.hpp"
@@ -64,7 +68,7 @@ std::string fail_name(double bits) {
 }
 
 int run_simulate(const std::string& preset, const std::string& file, const std::vector<std::string>& sets,
-                 const std::string& out) {
+                 const std::string& out, bool images, bool movie) {
   const toml::table table = layered_config(preset, file, sets);
   const podia::RunConfig cfg = podia::resolve_run(table);
   const auto t0 = std::chrono::steady_clock::now();
@@ -110,6 +114,12 @@ int run_simulate(const std::string& preset, const std::string& file, const std::
     files.open("run.json") << j.dump(2) << '\n';
   }
   files.commit();
+#if PODIA_HAVE_RENDER
+  if (images || movie) podia::render::render_run_dir(out, movie);
+#else
+  (void)images;
+  (void)movie;
+#endif
   std::printf("podia simulate: %s t = %g, x = %.4f, y = %.4f, %zu events, %s (%.3f s) -> %s\n",
               preset.empty() ? "config" : preset.c_str(), r.final.t, r.final.body.x, r.final.body.y,
               r.events.size(), r.final.fail != 0 ? ("failed: " + fail_name(r.final.fail)).c_str() : "ok", wall,
@@ -131,6 +141,15 @@ int main(int argc, char** argv) {
   sim->add_option("--config", file, "a TOML file of parameter keys")->check(CLI::ExistingFile);
   sim->add_option("--set", sets, "key=value (TOML value), applied last; repeatable");
   sim->add_option("--out", out, "output folder")->required();
+  bool sim_images = true, sim_movie = false;
+  sim->add_flag("!--no-images", sim_images, "do not draw run.png");
+  sim->add_flag("--movie", sim_movie, "also write run.mp4 (H.264; run.avi if that fails)");
+
+  std::string render_dir;
+  bool render_movie = false;
+  auto* render_cmd = app.add_subcommand("render", "redraw the images of a sweep or run folder without rerunning");
+  render_cmd->add_option("DIR", render_dir, "a podia sweep or podia simulate output folder")->required();
+  render_cmd->add_flag("--movie", render_movie, "for a run folder, also write run.mp4");
 
   podia::SweepArgs sw;
   auto* sweep = app.add_subcommand("sweep", "integrate a parameter sweep or Monte Carlo study; write results.csv, cells.csv, sweep.json");
@@ -142,6 +161,7 @@ int main(int argc, char** argv) {
   sweep->add_option("--chunk", sw.chunk, "runs per chunk handed to a thread");
   sweep->add_option("--isa", sw.isa, "auto, scalar, sse2, avx2, avx512");
   sweep->add_option("--precision", sw.precision, "double or float");
+  sweep->add_option("--backend", sw.backend, "cpu, cuda, or auto (cuda when a usable GPU is present)");
   sweep->add_flag("--resume", sw.resume, "skip the runs already written in DIR");
   sweep->add_flag("--quiet", sw.quiet, "print nothing");
   sweep->add_flag("!--no-images", sw.images, "do not draw the images");
@@ -152,7 +172,21 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    if (*sim) return run_simulate(preset, file, sets, out);
+    if (*sim) return run_simulate(preset, file, sets, out, sim_images, sim_movie);
+    if (*render_cmd) {
+#if PODIA_HAVE_RENDER
+      namespace fs = std::filesystem;
+      if (!fs::is_directory(render_dir)) throw ConfigError("render: '" + render_dir + "' is not a folder");
+      std::vector<std::string> made;
+      if (fs::exists(fs::path(render_dir) / "results.csv")) made = podia::render::render_sweep_dir(render_dir);
+      else if (fs::exists(fs::path(render_dir) / "trajectory.csv")) made = podia::render::render_run_dir(render_dir, render_movie);
+      else throw ConfigError("render: '" + render_dir + "' holds neither a sweep (results.csv) nor a run (trajectory.csv)");
+      for (const auto& f : made) std::printf("%s\n", f.c_str());
+      return 0;
+#else
+      throw ConfigError("render: this build has no render/ (OpenCV)");
+#endif
+    }
     if (*sweep) {
       if (sw.config.empty() == sw.preset.empty()) throw ConfigError("sweep: give a CONFIG.toml or --preset NAME (one of them)");
       return podia::run_sweep(sw);

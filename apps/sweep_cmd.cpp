@@ -19,6 +19,9 @@
 #if PODIA_HAVE_RENDER
 #include "render/render.hpp"
 #endif
+#if PODIA_HAVE_CUDA
+#include "cuda/backend.hpp"
+#endif
 
 namespace podia {
 
@@ -42,6 +45,23 @@ int run_sweep(const SweepArgs& a) {
   opt.chunk = a.chunk;
   const EngineConfig ecfg = spec.engine();
   const std::int64_t total = spec.runs();
+  // --backend: the CUDA backend integrates in double precision, one GPU thread a run.
+  bool use_cuda = false;
+  if (a.backend == "cuda" || a.backend == "auto") {
+#if PODIA_HAVE_CUDA
+    std::string why;
+    const bool gpu = cuda::cuda_available(&why);
+    if (a.backend == "cuda" && !gpu) throw ConfigError("--backend cuda: " + why);
+    if (a.backend == "cuda" && opt.precision != Precision::f64)
+      throw ConfigError("--backend cuda: runs in double precision only (drop --precision float)");
+    use_cuda = gpu && opt.precision == Precision::f64;
+#else
+    if (a.backend == "cuda")
+      throw ConfigError("--backend cuda: this podia was built without CUDA (configure with -DPODIA_WITH_CUDA=ON where nvcc is installed)");
+#endif
+  } else if (a.backend != "cpu") {
+    throw ConfigError("--backend '" + a.backend + "': must be cpu, cuda or auto");
+  }
 
   const fs::path dir(a.out);
   const fs::path partial = dir / ".results.csv.partial";
@@ -67,15 +87,20 @@ int run_sweep(const SweepArgs& a) {
   all.reserve(std::size_t(total));
   Progress progress(total, a.quiet, skip);
   std::ofstream p(partial, std::ios::app);
-  run_ensemble(ecfg, opt, skip, total - skip, [&](std::int64_t r) { return spec.make(r); },
-               [&](std::int64_t first, std::span<const analysis::RunMeasures> block) {
-                 std::string text;
-                 for (std::size_t i = 0; i < block.size(); ++i) append_result(text, spec, first + std::int64_t(i), block[i]);
-                 p << text;
-                 p.flush();  // a checkpoint: every row here is whole
-                 all.insert(all.end(), block.begin(), block.end());
-                 progress.advance(std::int64_t(block.size()));
-               });
+  const auto make = [&](std::int64_t r) { return spec.make(r); };
+  const auto on_block = [&](std::int64_t first, std::span<const analysis::RunMeasures> block) {
+    std::string text;
+    for (std::size_t i = 0; i < block.size(); ++i) append_result(text, spec, first + std::int64_t(i), block[i]);
+    p << text;
+    p.flush();  // a checkpoint: every row here is whole
+    all.insert(all.end(), block.begin(), block.end());
+    progress.advance(std::int64_t(block.size()));
+  };
+#if PODIA_HAVE_CUDA
+  if (use_cuda) cuda::run_ensemble_cuda(ecfg, skip, total - skip, make, on_block);
+  else
+#endif
+    run_ensemble(ecfg, opt, skip, total - skip, make, on_block);
   p.close();
   const double wall = progress.elapsed();
 
@@ -93,6 +118,10 @@ int run_sweep(const SweepArgs& a) {
   j["config_file"] = a.config;
   j["preset"] = a.preset;
   j["set"] = a.sets;
+  j["backend"] = use_cuda ? "cuda" : "cpu";
+#if PODIA_HAVE_CUDA
+  if (use_cuda) j["device"] = cuda::device_description();
+#endif
   j["isa"] = to_string(opt.isa);
   j["precision"] = a.precision;
   j["lanes"] = lane_width(opt.isa, opt.precision);
@@ -126,7 +155,8 @@ int run_sweep(const SweepArgs& a) {
     std::printf("podia sweep: %lld runs (%lld cells x %d) in %.2f s, %.0f runs/s, %s x%d lanes, %d threads: "
                 "%lld failed, %lld bounce -> %s\n",
                 (long long)total, (long long)spec.cells(), spec.states, wall, j["runs_per_second"].get<double>(),
-                to_string(opt.isa).c_str(), lane_width(opt.isa, opt.precision), opt.threads, (long long)failed,
+                use_cuda ? "cuda" : to_string(opt.isa).c_str(), use_cuda ? 1 : lane_width(opt.isa, opt.precision),
+                opt.threads, (long long)failed,
                 (long long)bounced, a.out.c_str());
     if (grid2) {
       const auto& up = j["limits"]["upper"];

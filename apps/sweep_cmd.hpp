@@ -6,6 +6,7 @@ namespace podia {
 
 struct SweepArgs {
   std::string config, preset, out, isa = "auto", precision = "double";
+  std::string backend = "cpu";  ///< cpu, cuda, or auto (cuda when a usable GPU is present)
   std::vector<std::string> sets;
   int threads = 0;  ///< 0: every core
   int chunk = 64;

@@ -33,6 +33,8 @@ struct AccumulatorObserver {
   }
 };
 
+/// Integrates a chunk's runs W lanes at a time; a lane whose run finishes or fails takes the
+/// next run of the chunk at once, so short (failed) runs leave no lane idle.
 template <class T>
 void run_chunk(const ChunkJob& job) {
   using S = lane::scalar_t<T>;
@@ -42,76 +44,99 @@ void run_chunk(const ChunkJob& job) {
   const Clock clock{cfg.dt, std::llround(cfg.t_end / cfg.dt),
                     std::max<std::int64_t>(1, std::llround(cfg.windows.sample_dt / cfg.dt))};
   BatchStorage<T> b(N);
-  alignas(64) S bx[W], by[W], bb[W], bw[W], clr[W], alive[W], ft[W];
-  alignas(64) S px[W], py[W], gx[W], gy[W], att[W];
-  for (int start = 0; start < job.runs; start += int(W)) {
-    int lane_run[W];
-    const Model* models[W];
-    int refine[W];
-    for (std::size_t k = 0; k < W; ++k) {
-      const int slot = start + int(k);
-      const int run = job.order[slot < job.runs ? slot : job.runs - 1];
-      lane_run[k] = slot < job.runs ? run : -1;
-      models[k] = &job.models[run];
-      refine[k] = job.refine[run];
-      pack(b, k, job.initial[run]);
+  LaneSchedule<W> sched;
+  int lane_run[W];
+  const Model* models[W];
+  int next = 0;
+  // Puts the chunk's next run into lane k (false when none is left).
+  auto fill = [&](std::size_t k) {
+    if (next >= job.runs) {
+      lane_run[k] = -1;
+      return false;
     }
-    const LaneParams<T> p = load_params<T>(models);
-    AccumulatorObserver<T> obs{job.acc, lane_run};
-    auto sample = [&](double t) {
-      const Body<T>& s = b.lanes.body;
-      const T c = std::visit([&](const auto& ter) { return clearance(p, N, ter, s); }, cfg.terrain);
-      if constexpr (W == 1) {
-        bx[0] = s.x; by[0] = s.y; bb[0] = s.beta; bw[0] = s.W; clr[0] = c; alive[0] = b.lanes.alive;
-        ft[0] = b.lanes.fail_time;
-      } else {
-        s.x.store_aligned(bx); s.y.store_aligned(by); s.beta.store_aligned(bb); s.W.store_aligned(bw);
-        c.store_aligned(clr); b.lanes.alive.store_aligned(alive); b.lanes.fail_time.store_aligned(ft);
-      }
-      const bool angles = t >= cfg.windows.metric_from - 1e-9 && t <= cfg.windows.metric_to + 1e-9;
+    const int run = job.order[next++];
+    lane_run[k] = run;
+    models[k] = &job.models[run];
+    sched.refine[k] = job.refine[run];
+    pack(b, k, job.initial[run]);
+    return true;
+  };
+  for (std::size_t k = 0; k < W; ++k) {
+    sched.active[k] = fill(k);
+    if (!sched.active[k]) {  // padding: a valid state that never moves (rest = 0)
+      models[k] = &job.models[job.order[0]];
+      pack(b, k, job.initial[job.order[0]]);
+    }
+  }
+  LaneParams<T> p = load_params<T>(models);
+  AccumulatorObserver<T> obs{job.acc, lane_run};
+  alignas(64) S bx[W], by[W], bb[W], bw[W], clr[W];
+  alignas(64) S px[W], py[W], gx[W], gy[W], att[W];
+  auto put = [](const T& v, S* a) {
+    if constexpr (W == 1) a[0] = v;
+    else v.store_aligned(a);
+  };
+  // Feeds the accumulators of the lanes that reached a sample time (each at its own time).
+  auto sample = [&](const double* t, const bool* which) {
+    const Body<T>& s = b.lanes.body;
+    const T c = std::visit([&](const auto& ter) { return clearance(p, N, ter, s); }, cfg.terrain);
+    put(s.x, bx); put(s.y, by); put(s.beta, bb); put(s.W, bw); put(c, clr);
+    bool angles = false;
+    for (std::size_t k = 0; k < W; ++k)
+      angles = angles || (which[k] && t[k] >= cfg.windows.metric_from - 1e-9 && t[k] <= cfg.windows.metric_to + 1e-9);
+    if (angles) {  // foot angles feed only the order parameter, over the metric window
       T cbeta, sbeta;
       sincos(s.beta, sbeta, cbeta);
-      for (int n = 0; angles && n < N; ++n) {
+      for (int n = 0; n < N; ++n) {
         const T dn = foot_offset(n, N, p);
-        const T pxn = s.x + dn * cbeta, pyn = s.y + dn * sbeta;
-        if constexpr (W == 1) {
-          px[0] = pxn; py[0] = pyn; gx[0] = b.gx[n]; gy[0] = b.gy[n]; att[0] = b.att[n];
-        } else {
-          pxn.store_aligned(px); pyn.store_aligned(py); b.gx[n].store_aligned(gx); b.gy[n].store_aligned(gy);
-          b.att[n].store_aligned(att);
-        }
+        put(s.x + dn * cbeta, px); put(s.y + dn * sbeta, py);
+        put(b.gx[n], gx); put(b.gy[n], gy); put(b.att[n], att);
         for (std::size_t k = 0; k < W; ++k) {
           const int run = lane_run[k];
-          if (run < 0) continue;
+          if (!which[k] || run < 0) continue;
           job.theta[k * std::size_t(N) + std::size_t(n)] =
               att[k] > S(0.5) ? std::atan2(double(gx[k]) - double(px[k]), double(py[k]) - double(gy[k]))
                               : job.models[run].direction * job.models[run].dtheta;
         }
       }
-      for (std::size_t k = 0; k < W; ++k) {
-        const int run = lane_run[k];
-        if (run < 0 || (alive[k] < S(0.5) && double(ft[k]) < t)) continue;  // frozen: its record ends
-        job.acc[run].sample(t, double(bx[k]), double(by[k]), double(bb[k]), double(bw[k]),
-                            std::span<const double>(job.theta + k * std::size_t(N), std::size_t(N)),
-                            double(clr[k]));
-      }
-    };
-    sample(0.0);
-    std::visit([&](const auto& ter) { run_batch(p, b, ter, cfg.step, clock, refine, obs, sample); }, cfg.terrain);
-    alignas(64) S fb[W], fts[W];
-    if constexpr (W == 1) {
-      fb[0] = b.lanes.fail;
-      fts[0] = b.lanes.fail_time;
-    } else {
-      b.lanes.fail.store_aligned(fb);
-      b.lanes.fail_time.store_aligned(fts);
     }
     for (std::size_t k = 0; k < W; ++k) {
-      if (lane_run[k] < 0) continue;
-      job.fail[lane_run[k]] = double(fb[k]);
-      job.fail_time[lane_run[k]] = double(fts[k]);
+      const int run = lane_run[k];
+      if (!which[k] || run < 0) continue;
+      job.acc[run].sample(t[k], double(bx[k]), double(by[k]), double(bb[k]), double(bw[k]),
+                          std::span<const double>(job.theta + k * std::size_t(N), std::size_t(N)), double(clr[k]));
     }
+  };
+  // A lane's run is over: keep its failure, then refill the lane.
+  auto finish = [&](std::size_t k) {
+    const int run = lane_run[k];
+    job.fail[run] = double(lane::get(b.lanes.fail, k));
+    job.fail_time[run] = double(lane::get(b.lanes.fail_time, k));
+    if (!fill(k)) return false;
+    p = load_params<T>(models);
+    return true;
+  };
+  // every run's first sample, at t = 0
+  {
+    double t0[W];
+    bool first[W];
+    for (std::size_t k = 0; k < W; ++k) {
+      t0[k] = 0.0;
+      first[k] = sched.active[k];
+    }
+    sample(t0, first);
   }
+  std::visit([&](const auto& ter) { run_lanes(p, b, ter, cfg.step, clock, sched, obs, sample, [&](std::size_t k) {
+               const bool again = finish(k);
+               if (again) {  // the new run's first sample
+                 double t0[W] = {};
+                 bool only[W] = {};
+                 only[k] = true;
+                 sample(t0, only);
+               }
+               return again;
+             }); },
+             cfg.terrain);
 }
 
 }  // namespace podia::detail

@@ -1,15 +1,17 @@
 #pragma once
-/// Integrates one batch of W lanes from its current time to t_end: the fixed-step loop around
-/// `podia::step`, with each lane's own step length.
+/// Integrates W lanes to t_end, each lane on its own clock: the loop around `step_round`.
 ///
-/// A lane whose step must be shorter than the base dt (stiffness, MODEL.md §6) takes
-/// dt_lane = dt / 2^j. The batch ticks at the finest dt / 2^jmax; a lane steps on every
-/// 2^(jmax - j)-th tick and idles (h = 0, the same instructions) in between, so each lane
-/// follows exactly the steps it would take alone: results never depend on lane neighbours.
+/// A round advances every lane through the same instructions, but lanes need not be in the
+/// same step: a lane whose step ended starts its next one at once instead of idling while a
+/// neighbour works through its events (STYLE.md §5: a lane's progress is data). Each lane takes
+/// steps of dt_lane = dt / 2^j, j its stiffness refinement (MODEL.md §6), and is sampled every
+/// sample_dt of its own time. A lane that finishes or fails may be refilled with a new run.
+/// Every lane follows exactly the operations it would follow alone, so results never depend
+/// on lane neighbours, their refinement, or when they were refilled.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "kernels/instance.hpp"
 #include "kernels/stepper.hpp"
@@ -18,56 +20,128 @@ namespace podia {
 
 /// Step counts of a run: t_end and sample_dt as whole numbers of base steps.
 struct Clock {
-  double dt = 0.01;            ///< base step
-  std::int64_t steps = 0;      ///< t_end / dt
+  double dt = 0.01;               ///< base step
+  std::int64_t steps = 0;         ///< t_end / dt
   std::int64_t sample_every = 1;  ///< sample_dt / dt
 };
 
+/// Per-lane bookkeeping of `run_lanes` (plain scalars: it runs once per lane per round).
+template <std::size_t W>
+struct LaneSchedule {
+  bool active[W] = {};             ///< holds a run that is not finished
+  int refine[W] = {};              ///< j: the lane steps with dt / 2^j
+  std::int64_t done[W] = {};       ///< steps completed
+};
+
+/// Integrates the runs in the lanes of `b` (those marked active in `sched`) to t_end.
+///   on_sample(const double* t, const bool* which): lanes `which` reached a sample time t[k]
+///   on_finish(k) -> bool: lane k finished (t_end reached or failed); return true after packing
+///     a new run into lane k (and setting sched.refine[k] and `p` for it) to keep it busy.
+template <class T, class Ter, class Obs, class Sample, class Finish>
+void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const StepConfig& cfg, const Clock& clock,
+               LaneSchedule<lane::width<T>>& sched, Obs& obs, Sample&& on_sample, Finish&& on_finish) {
+  using S = lane::scalar_t<T>;
+  constexpr std::size_t W = lane::width<T>;
+  const Feet<T> f = b.view();
+  const EventScratch<T> ev = b.scratch();
+  auto load = [](const S* a) {
+    if constexpr (W == 1) return T(a[0]);
+    else return T::load_aligned(a);
+  };
+  auto store = [](const T& v, S* a) {
+    if constexpr (W == 1) a[0] = v;
+    else v.store_aligned(a);
+  };
+  alignas(64) S rest[W], t_next[W], alive[W], ended[W];
+  bool fresh[W], which[W];
+  double when[W];
+  StepProgress<T> prog;
+  auto dt_of = [&](std::size_t k) { return std::ldexp(clock.dt, -sched.refine[k]); };
+  // Begins the next step of each lane in `fresh` (new runs: their first).
+  auto begin_steps = [&]() {
+    for (std::size_t k = 0; k < W; ++k) {
+      rest[k] = sched.active[k] ? S(dt_of(k)) : S(0);
+      t_next[k] = S(double(sched.done[k] + 1) * dt_of(k));
+    }
+    T m_rest = load(rest), m_next = load(t_next);
+    alignas(64) S f_arr[W];
+    for (std::size_t k = 0; k < W; ++k) f_arr[k] = fresh[k] ? S(1) : S(0);
+    const auto mask = load(f_arr) > T(0.5);
+    prog.rest = lane::select(mask, m_rest, prog.rest);
+    prog.t_next = lane::select(mask, m_next, prog.t_next);
+    prog.rounds = lane::select(mask, T(0), prog.rounds);
+    prog.start = select_body(mask, b.lanes.body, prog.start);
+  };
+  prog = {T(0), T(0), T(0), b.lanes.body};
+  std::fill(fresh, fresh + W, true);
+  begin_steps();
+  prime_events(p, b.feet, f, terrain, b.lanes, ev);
+  for (;;) {
+    const auto ended_mask = step_round(p, b.feet, f, terrain, cfg, b.lanes, ev, prog, obs);
+    store(lane::select(ended_mask, T(1), T(0)), ended);
+    store(b.lanes.alive, alive);
+    bool any_sample = false, any_fresh = false, any_active = false, refilled = false;
+    for (std::size_t k = 0; k < W; ++k) {
+      fresh[k] = false;
+      which[k] = false;
+      if (!sched.active[k]) continue;
+      if (ended[k] != S(0)) {
+        ++sched.done[k];
+        const std::int64_t per_sample = clock.sample_every << sched.refine[k];
+        if (sched.done[k] % per_sample == 0) {
+          which[k] = any_sample = true;
+          when[k] = double(sched.done[k]) * dt_of(k);
+        }
+      }
+    }
+    if (any_sample) on_sample(when, which);
+    for (std::size_t k = 0; k < W; ++k) {
+      if (!sched.active[k]) continue;
+      const bool failed = alive[k] < S(0.5);
+      const bool finished = sched.done[k] >= (clock.steps << sched.refine[k]);
+      if (failed || finished) {
+        sched.active[k] = false;
+        if (on_finish(k)) {  // a new run in lane k
+          sched.active[k] = true;
+          sched.done[k] = 0;
+          fresh[k] = any_fresh = refilled = true;
+        }
+      } else if (ended[k] != S(0)) {
+        fresh[k] = any_fresh = true;
+      }
+      any_active = any_active || sched.active[k];
+    }
+    if (!any_active) break;
+    if (any_fresh) begin_steps();
+    if (refilled) {  // the new runs' event values; the other lanes keep theirs
+      alignas(64) S r_arr[W];
+      for (std::size_t k = 0; k < W; ++k) r_arr[k] = fresh[k] && sched.done[k] == 0 ? S(1) : S(0);
+      event_values_where(p, b.feet, f, terrain, b.lanes.body, b.lanes.t, ev, load(r_arr) > T(0.5));
+    }
+  }
+}
+
+/// Integrates one batch, no refills. `on_sample(double t)` suits one lane (the scalar path);
+/// lane vectors take `on_sample(const double* t, const bool* which)`.
 template <class T, class Ter, class Obs, class Sample>
 void run_batch(const LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const StepConfig& cfg,
                const Clock& clock, const int* refine /* W exponents j */, Obs& obs, Sample&& on_sample) {
-  using S = lane::scalar_t<T>;
   constexpr std::size_t W = lane::width<T>;
-  int jmax = 0;
-  for (std::size_t i = 0; i < W; ++i) jmax = std::max(jmax, refine[i]);
-  const std::int64_t ticks_per_step = std::int64_t(1) << jmax;
-  const double dt_min = std::ldexp(clock.dt, -jmax);
-  std::array<std::int64_t, W> period{};
-  bool uniform = true;
-  for (std::size_t i = 0; i < W; ++i) {
-    period[i] = std::int64_t(1) << (jmax - refine[i]);
-    uniform = uniform && period[i] == period[0];
+  LaneSchedule<W> sched;
+  for (std::size_t k = 0; k < W; ++k) {
+    sched.active[k] = true;
+    sched.refine[k] = refine[k];
   }
-  const Feet<T> f = b.view();
-  const EventScratch<T> ev = b.scratch();
-  prime_events(p, b.feet, f, terrain, b.lanes, ev);
-  const std::int64_t ticks = clock.steps * ticks_per_step;
-  const std::int64_t sample_ticks = clock.sample_every * ticks_per_step;
-  alignas(64) S h_arr[W], t_arr[W];
-  for (std::int64_t i = 0; i < ticks; ++i) {
-    T h, t_next;
-    if (uniform) {
-      if (i % period[0] != 0) continue;
-      h = T(S(std::ldexp(clock.dt, -refine[0])));
-      t_next = T(S(double(i + period[0]) * dt_min));
+  LaneParams<T> lp = p;
+  auto sample = [&](const double* t, const bool* which) {
+    if constexpr (std::is_invocable_v<Sample, const double*, const bool*>) {
+      on_sample(t, which);
     } else {
-      for (std::size_t k = 0; k < W; ++k) {
-        const bool active = i % period[k] == 0;
-        h_arr[k] = active ? S(std::ldexp(clock.dt, -refine[k])) : S(0);
-        t_arr[k] = S(double(i + period[k]) * dt_min);
-      }
-      if constexpr (W == 1) {
-        h = h_arr[0];
-        t_next = t_arr[0];
-      } else {
-        h = T::load_aligned(h_arr);
-        t_next = T::load_aligned(t_arr);
-      }
+      static_assert(W == 1, "lane vectors sample lanes at their own times: take (const double*, const bool*)");
+      if (which[0]) on_sample(t[0]);
     }
-    step(p, b.feet, f, terrain, cfg, b.lanes, ev, h, t_next, obs);
-    if ((i + 1) % sample_ticks == 0) on_sample(double(i + 1) * dt_min);
-    if (!lane::any(b.lanes.alive > T(0.5))) break;  // every lane failed: nothing left to do
-  }
+  };
+  run_lanes(lp, b, terrain, cfg, clock, sched, obs, sample, [](std::size_t) { return false; });
 }
 
 }  // namespace podia

@@ -79,6 +79,23 @@ PODIA_HD inline void event_values(const LaneParams<T>& p, int feet, const Feet<T
   }
 }
 
+/// The same, only for the lanes of `where` (a lane refilled with a new run); the others keep
+/// their values bit for bit.
+template <class T, class Ter, class M>
+PODIA_HD inline void event_values_where(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
+                                        const Body<T>& s, const T& t, const EventScratch<T>& ev, const M& where) {
+  T cb, sb;
+  sincos(s.beta, sb, cb);
+  for (int n = 0; n < feet; ++n) {
+    const FootEvents<T> e = foot_events(p, n, feet, f, terrain, s, cb, sb, t);
+    ev.gA[n] = lane::select(where, e.A, ev.gA[n]);
+    ev.gB[n] = lane::select(where, e.B, ev.gB[n]);
+    ev.gC[n] = lane::select(where, e.C, ev.gC[n]);
+    ev.dA[n] = lane::select(where, e.dA, ev.dA[n]);
+    ev.dB[n] = lane::select(where, e.dB, ev.dB[n]);
+  }
+}
+
 /// Fraction s in [0, 1] of the sub-step at which g crosses zero, given g0 < 0 < g1;
 /// with rates (m0, m1 = h g') it solves the cubic Hermite interpolant.
 template <class T>

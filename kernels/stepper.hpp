@@ -64,59 +64,88 @@ PODIA_HD inline bool apply_pending(const LaneParams<T>& p, int feet, const Feet<
   return any_fired;
 }
 
-/// Advances every live lane with h > 0 by h, to the time t_next (exact, so clocks do not drift).
+/// Where each lane is inside its current step: what is left of it, how many located event
+/// rounds it has used, where it ends (exact), and the state it started from.
+template <class T>
+struct StepProgress {
+  T rest;
+  T rounds;
+  T t_next;
+  Body<T> start;
+};
+
+/// One round for every lane still inside a step (rest > 0): trial RK4 over what is left,
+/// the event stage, a sub-step to the earliest event where a lane has one, and its events
+/// applied; a lane that has used max_events rounds finishes its step with step-end events.
+/// Returns the lanes whose step ended this round (clock snapped to t_next, checks done).
+/// Lanes need not be in the same step: each lane's sequence of operations depends on it alone.
+template <class T, class Ter, class Obs = NoObserver>
+PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
+                                const StepConfig& cfg, Lanes<T>& lanes, const EventScratch<T>& ev,
+                                StepProgress<T>& prog, Obs& obs) {
+  using S = lane::scalar_t<T>;
+  const auto moving = (lanes.alive > T(0.5)) && (prog.rest > T(0));
+  if (!lane::any(moving)) return moving;
+  const T located = T(S(cfg.locate ? cfg.max_events : 0));
+  const auto exhausted = moving && (prog.rounds >= located);
+  // trial
+  const Body<T> trial = rk4(p, feet, f, lanes.body, prog.rest);
+  if (!lane::any(moving && !exhausted)) {
+    // every moving lane takes the trial and handles its events at the step's end
+    lanes.body = select_body(moving, trial, lanes.body);
+    lanes.t = lanes.t + lane::select(moving, prog.rest, T(0));
+    prog.rest = lane::select(moving, T(0), prog.rest);
+    event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
+  } else {
+    // events
+    const T earliest = locate_events(p, feet, f, terrain, trial, lanes.t + prog.rest, prog.rest, cfg.hermite, ev);
+    const auto has = moving && !exhausted && (earliest <= T(1));
+    if (!lane::any(has)) {  // fast path: nobody has an event in what is left
+      lanes.body = select_body(moving, trial, lanes.body);
+      lanes.t = lanes.t + lane::select(moving, prog.rest, T(0));
+      prog.rest = lane::select(moving, T(0), prog.rest);
+    } else {
+      // locate
+      const T sub = lane::select(has, earliest * prog.rest, lane::select(moving, prog.rest, T(0)));
+      const Body<T> to_event = rk4(p, feet, f, lanes.body, sub);
+      lanes.body = select_body(moving, to_event, lanes.body);
+      lanes.t = lanes.t + sub;
+      prog.rest = prog.rest - sub;
+      prog.rounds = prog.rounds + lane::select(has, T(1), T(0));
+      // apply
+      apply_located(p, feet, f, terrain, lanes, ev, has, earliest, obs);
+      prog.rest = lane::select(lanes.alive > T(0.5), prog.rest, T(0));
+      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
+    }
+  }
+  if (lane::any(exhausted)) {  // step-end handling for lanes out of located rounds
+    if (apply_pending(p, feet, f, terrain, lanes, ev, exhausted && (lanes.alive > T(0.5)), obs))
+      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
+  }
+  // checks, for the lanes whose step ended
+  const auto ended = moving && (lanes.alive > T(0.5)) && (prog.rest == T(0));
+  lanes.t = lane::select(ended, prog.t_next, lanes.t);
+  const Body<T>& b = lanes.body;
+  const auto bad = ended && !lane::finite(b.x + b.y + b.beta + b.vx + b.vy + b.w + b.W);
+  const auto tilted = ended && !bad && (lane::abs(b.beta) > T(S(cfg.beta_max)));
+  const auto first = (bad || tilted) && (lanes.fail == T(0));
+  lanes.fail = lane::select(first, lane::select(bad, T(S(fail_nonfinite)), T(S(fail_tilt))), lanes.fail);
+  lanes.fail_time = lane::select(first, prog.t_next, lanes.fail_time);
+  lanes.alive = lane::select(bad || tilted, T(0), lanes.alive);
+  lanes.body = select_body(bad, prog.start, lanes.body);
+  return ended;
+}
+
+/// Advances every live lane with h > 0 by one step of length h, ending at t_next (exact, so
+/// clocks do not drift): rounds until no lane has anything left of the step.
 template <class T, class Ter, class Obs = NoObserver>
 PODIA_HD inline void step(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
                           const StepConfig& cfg, Lanes<T>& lanes, const EventScratch<T>& ev, const T& h,
                           const T& t_next, Obs& obs) {
-  using S = lane::scalar_t<T>;
   const auto stepping = (lanes.alive > T(0.5)) && (h > T(0));
   if (!lane::any(stepping)) return;
-  const Body<T> start = lanes.body;
-  T rest = lane::select(stepping, h, T(0));
-  const int located = cfg.locate ? cfg.max_events : 0;
-  for (int it = 0; it < located && lane::any(rest > T(0)); ++it) {
-    const auto moving = rest > T(0);
-    // trial
-    const Body<T> trial = rk4(p, feet, f, lanes.body, rest);
-    // events
-    const T earliest = locate_events(p, feet, f, terrain, trial, lanes.t + rest, rest, cfg.hermite, ev);
-    const auto has = moving && (earliest <= T(1));
-    if (!lane::any(has)) {  // fast path: nobody has an event in what is left
-      lanes.body = select_body(moving, trial, lanes.body);
-      lanes.t = lanes.t + rest;
-      rest = T(0);
-      break;
-    }
-    // locate
-    const T sub = lane::select(has, earliest * rest, rest);
-    const Body<T> to_event = rk4(p, feet, f, lanes.body, sub);
-    lanes.body = select_body(moving, to_event, lanes.body);
-    lanes.t = lanes.t + sub;
-    rest = rest - sub;
-    // apply
-    apply_located(p, feet, f, terrain, lanes, ev, has, earliest, obs);
-    rest = lane::select(lanes.alive > T(0.5), rest, T(0));
-    event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
-  }
-  if (lane::any(rest > T(0))) {  // step-end handling of what is left
-    const auto moving = rest > T(0);
-    lanes.body = select_body(moving, rk4(p, feet, f, lanes.body, rest), lanes.body);
-    lanes.t = lanes.t + rest;
-    event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
-    if (apply_pending(p, feet, f, terrain, lanes, ev, moving, obs))
-      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
-  }
-  // checks
-  lanes.t = lane::select(stepping, t_next, lanes.t);
-  const Body<T>& b = lanes.body;
-  const auto bad = stepping && !lane::finite(b.x + b.y + b.beta + b.vx + b.vy + b.w + b.W);
-  const auto tilted = stepping && !bad && (lane::abs(b.beta) > T(S(cfg.beta_max)));
-  const auto first = (bad || tilted) && (lanes.fail == T(0));
-  lanes.fail = lane::select(first, lane::select(bad, T(S(fail_nonfinite)), T(S(fail_tilt))), lanes.fail);
-  lanes.fail_time = lane::select(first, t_next, lanes.fail_time);
-  lanes.alive = lane::select(bad || tilted, T(0), lanes.alive);
-  lanes.body = select_body(bad, start, lanes.body);
+  StepProgress<T> prog{lane::select(stepping, h, T(0)), T(0), t_next, lanes.body};
+  while (lane::any((lanes.alive > T(0.5)) && (prog.rest > T(0)))) step_round(p, feet, f, terrain, cfg, lanes, ev, prog, obs);
 }
 
 }  // namespace podia

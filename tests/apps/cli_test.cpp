@@ -106,7 +106,12 @@ TEST(Cli, SimulateWalkerWritesTheThreeFiles) {
   // nothing else (no leftover temporaries)
   std::set<std::string> files;
   for (const auto& e : fs::directory_iterator(dir)) files.insert(e.path().filename().string());
+  // the three tables, and the run figure (drawn by default; --no-images skips it)
+#if PODIA_HAVE_RENDER
+  EXPECT_EQ(files, (std::set<std::string>{"trajectory.csv", "events.csv", "run.json", "run.png"}));
+#else
   EXPECT_EQ(files, (std::set<std::string>{"trajectory.csv", "events.csv", "run.json"}));
+#endif
 }
 
 TEST(Cli, LayeringPresetThenFileThenSet) {

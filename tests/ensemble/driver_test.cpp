@@ -162,11 +162,11 @@ std::vector<LaneRecord> run_lanes(const Case& c, const std::vector<int>& order) 
     Instance now;
     std::visit(
         [&](const auto& ter) {
-          run_batch(p, b, ter, c.step, c.clock, refine, rec, [&](double t) {
-            for (std::size_t i = 0; i < W; ++i) {
-              if (slot[i] < 0) continue;
+          run_batch(p, b, ter, c.step, c.clock, refine, rec, [&](const double* t, const bool* which) {
+            for (std::size_t i = 0; i < W; ++i) {  // each lane reaches its sample times on its own round
+              if (slot[i] < 0 || !which[i]) continue;
               unpack(b, i, now);
-              record_sample(out[std::size_t(slot[i])], now, t);
+              record_sample(out[std::size_t(slot[i])], now, t[i]);
             }
           });
         },
