@@ -49,12 +49,15 @@ PODIA_HD inline Body<T> advance(const Body<T>& s, const T& h, const Body<T>& k) 
           s.vy + h * k.vy, s.w + h * k.w, s.W + h * k.W};
 }
 
-/// One classical RK4 step of length h (per lane) with the feet held fixed.
+/// One classical RK4 step of length h (per lane) with the feet held fixed; the rates at its
+/// start go to *rates_at_start when asked for (dense output, `hermite_state`).
 template <class T>
-PODIA_HD inline Body<T> rk4(const LaneParams<T>& p, int feet, const Feet<T>& f, const Body<T>& s, const T& h) {
+PODIA_HD inline Body<T> rk4(const LaneParams<T>& p, int feet, const Feet<T>& f, const Body<T>& s, const T& h,
+                            Body<T>* rates_at_start = nullptr) {
   using S = lane::scalar_t<T>;
   const T half = h * T(S(0.5));
   const Body<T> k1 = body_rates(p, feet, f, s);
+  if (rates_at_start) *rates_at_start = k1;
   const Body<T> k2 = body_rates(p, feet, f, advance(s, half, k1));
   const Body<T> k3 = body_rates(p, feet, f, advance(s, half, k2));
   const Body<T> k4 = body_rates(p, feet, f, advance(s, h, k3));
@@ -66,6 +69,21 @@ PODIA_HD inline Body<T> rk4(const LaneParams<T>& p, int feet, const Feet<T>& f, 
           comb(s.beta, k1.beta, k2.beta, k3.beta, k4.beta), comb(s.vx, k1.vx, k2.vx, k3.vx, k4.vx),
           comb(s.vy, k1.vy, k2.vy, k3.vy, k4.vy), comb(s.w, k1.w, k2.w, k3.w, k4.w),
           comb(s.W, k1.W, k2.W, k3.W, k4.W)};
+}
+
+/// The state at fraction u of a step of length h from its two ends and their rates: the cubic
+/// Hermite interpolant, componentwise (error O(h^4)). It stands in for a second RK4 from the
+/// start to a located event, at the cost of one rate evaluation at the step's end.
+template <class T>
+PODIA_HD inline Body<T> hermite_state(const Body<T>& y0, const Body<T>& k0, const Body<T>& y1, const Body<T>& k1,
+                                      const T& h, const T& u) {
+  const T u2 = u * u, u3 = u2 * u;
+  const T h00 = T(2) * u3 - T(3) * u2 + T(1), h01 = T(3) * u2 - T(2) * u3;
+  const T h10 = (u3 - T(2) * u2 + u) * h, h11 = (u3 - u2) * h;
+  auto mix = [&](const T& a, const T& da, const T& b, const T& db) { return h00 * a + h10 * da + h01 * b + h11 * db; };
+  return {mix(y0.x, k0.x, y1.x, k1.x),       mix(y0.y, k0.y, y1.y, k1.y),    mix(y0.beta, k0.beta, y1.beta, k1.beta),
+          mix(y0.vx, k0.vx, y1.vx, k1.vx),   mix(y0.vy, k0.vy, y1.vy, k1.vy), mix(y0.w, k0.w, y1.w, k1.w),
+          mix(y0.W, k0.W, y1.W, k1.W)};
 }
 
 /// Keep `a` where m holds, `b` elsewhere.

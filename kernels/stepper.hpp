@@ -3,7 +3,7 @@
 ///
 ///   trial    RK4 over what is left of the step, feet held fixed
 ///   events   the event functions at the trial's end; each lane's earliest firing fraction
-///   locate   lanes with an event redo RK4 to it (a lane's sub-step length is data)
+///   locate   lanes with an event move to it along the trial's cubic Hermite dense output
 ///   apply    detach / reattach / switch / touch at the located state; refresh event values
 ///   repeat   up to max_events times, then finish what is left with step-end events
 ///   checks   non-finite state (clause a: restore and freeze), |beta| > beta_max (clause d)
@@ -89,7 +89,8 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
   const T located = T(S(cfg.locate ? cfg.max_events : 0));
   const auto exhausted = moving && (prog.rounds >= located);
   // trial
-  const Body<T> trial = rk4(p, feet, f, lanes.body, prog.rest);
+  Body<T> rates0;
+  const Body<T> trial = rk4(p, feet, f, lanes.body, prog.rest, &rates0);
   if (!lane::any(moving && !exhausted)) {
     // every moving lane takes the trial and handles its events at the step's end
     lanes.body = select_body(moving, trial, lanes.body);
@@ -105,10 +106,11 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
       lanes.t = lanes.t + lane::select(moving, prog.rest, T(0));
       prog.rest = lane::select(moving, T(0), prog.rest);
     } else {
-      // locate
+      // locate: the state at the event from the trial's dense output
       const T sub = lane::select(has, earliest * prog.rest, lane::select(moving, prog.rest, T(0)));
-      const Body<T> to_event = rk4(p, feet, f, lanes.body, sub);
-      lanes.body = select_body(moving, to_event, lanes.body);
+      const Body<T> rates1 = body_rates(p, feet, f, trial);
+      const Body<T> at_event = hermite_state(lanes.body, rates0, trial, rates1, prog.rest, earliest);
+      lanes.body = select_body(has, at_event, select_body(moving, trial, lanes.body));
       lanes.t = lanes.t + sub;
       prog.rest = prog.rest - sub;
       prog.rounds = prog.rounds + lane::select(has, T(1), T(0));
