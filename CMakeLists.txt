@@ -24,6 +24,14 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# MPI is optional: without it `podia sweep` runs in one process, as before.
+option(PODIA_WITH_MPI "Distribute podia sweep across MPI ranks (mpirun, srun) when MPI is found" ON)
+if(PODIA_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "podia: MPI not found, sweeps run in one process (PODIA_WITH_MPI has no effect)")
+  endif()
+endif()
 
 # No fused multiply-add unless written: the SIMD lanes stay bit-identical to the scalar path.
 add_compile_options(-ffp-contract=off)

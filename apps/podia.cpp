@@ -16,6 +16,7 @@
 #include "render/render.hpp"
 #endif
 #include "config/run_config.hpp"
+#include "ensemble/distributed.hpp"
 #include "ensemble/simulate.hpp"
 #include "presets/presets.hpp"
 
@@ -129,7 +130,7 @@ int run_simulate(const std::string& preset, const std::string& file, const std::
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int podia_main(int argc, char** argv) {
   CLI::App app{"podia: ensemble simulator of sea-star locomotion (Heydari et al.)"};
   app.set_version_flag("--version", PODIA_VERSION);
   app.require_subcommand(1);
@@ -171,6 +172,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  // only sweeps are spread over MPI ranks: the other ranks leave everything else to rank 0
+  if (!*sweep && !podia::Distributed::world().root()) return 0;
   try {
     if (*sim) return run_simulate(preset, file, sets, out, sim_images, sim_movie);
     if (*render_cmd) {
@@ -199,4 +202,15 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+/// Under mpirun/srun every rank runs this; `podia sweep` spreads its runs across them.
+int main(int argc, char** argv) {
+  try {
+    podia::mpi_init(&argc, &argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "podia: error: %s\n", e.what());
+    return 2;
+  }
+  return podia::mpi_finalize(podia_main(argc, argv));  // a failed rank aborts the whole job
 }

@@ -10,6 +10,7 @@
 #include "analysis/cells.hpp"
 #include "apps/files.hpp"
 #include "apps/progress.hpp"
+#include "ensemble/distributed.hpp"
 #include "ensemble/results_io.hpp"
 #include "ensemble/sweep.hpp"
 
@@ -62,6 +63,17 @@ int run_sweep(const SweepArgs& a) {
   } else if (a.backend != "cpu") {
     throw ConfigError("--backend '" + a.backend + "': must be cpu, cuda or auto");
   }
+  const Distributed world = Distributed::world();
+  if (world.size > 1 && use_cuda) {  // MPI ranks integrate on their CPUs (for now)
+    if (a.backend == "cuda") throw ConfigError("--backend cuda: not with several MPI ranks (use --backend cpu)");
+    use_cuda = false;
+  }
+  check_same_everywhere(sweep_key(spec, opt.precision));  // before anything is written
+  if (!world.root()) {
+    // another rank of an MPI job: integrate the blocks rank 0 hands out; write nothing
+    run_distributed(ecfg, opt, 0, 0, [&](std::int64_t r) { return spec.make(r); }, {});
+    return 0;
+  }
 
   const fs::path dir(a.out);
   const fs::path partial = dir / ".results.csv.partial";
@@ -100,7 +112,7 @@ int run_sweep(const SweepArgs& a) {
   if (use_cuda) cuda::run_ensemble_cuda(ecfg, skip, total - skip, make, on_block);
   else
 #endif
-    run_ensemble(ecfg, opt, skip, total - skip, make, on_block);
+    run_distributed(ecfg, opt, skip, total - skip, make, on_block);  // run_ensemble with one rank
   p.close();
   const double wall = progress.elapsed();
 
@@ -126,6 +138,7 @@ int run_sweep(const SweepArgs& a) {
   j["precision"] = a.precision;
   j["lanes"] = lane_width(opt.isa, opt.precision);
   j["threads"] = opt.threads;
+  if (world.size > 1) j["ranks"] = world.size;  // MPI ranks, each with `threads` threads
   j["chunk"] = opt.chunk;
   j["resumed_runs"] = skip;
   j["wall_seconds"] = wall;
@@ -152,11 +165,12 @@ int run_sweep(const SweepArgs& a) {
   if (a.images) render::render_sweep_dir(dir.string());
 #endif
   if (!a.quiet) {
-    std::printf("podia sweep: %lld runs (%lld cells x %d) in %.2f s, %.0f runs/s, %s x%d lanes, %d threads: "
+    const std::string ranks = world.size > 1 ? " x " + std::to_string(world.size) + " ranks" : "";
+    std::printf("podia sweep: %lld runs (%lld cells x %d) in %.2f s, %.0f runs/s, %s x%d lanes, %d threads%s: "
                 "%lld failed, %lld bounce -> %s\n",
                 (long long)total, (long long)spec.cells(), spec.states, wall, j["runs_per_second"].get<double>(),
                 use_cuda ? "cuda" : to_string(opt.isa).c_str(), use_cuda ? 1 : lane_width(opt.isa, opt.precision),
-                opt.threads, (long long)failed,
+                opt.threads, ranks.c_str(), (long long)failed,
                 (long long)bounced, a.out.c_str());
     if (grid2) {
       const auto& up = j["limits"]["upper"];

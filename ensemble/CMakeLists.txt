@@ -2,7 +2,7 @@
 #
 # Each SIMD width is compiled in its own file with its own flags, and chosen at run time
 # (engine.cpp), so one binary runs on SSE2, AVX2 and AVX-512 machines alike.
-add_library(podia_ensemble simulate.cpp engine.cpp runner_sse2.cpp sweep.cpp results_io.cpp)
+add_library(podia_ensemble simulate.cpp engine.cpp runner_sse2.cpp sweep.cpp results_io.cpp distributed.cpp)
 add_library(podia::ensemble ALIAS podia_ensemble)
 target_include_directories(podia_ensemble PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(podia_ensemble PUBLIC podia::kernels podia::config podia::analysis podia::presets TBB::tbb
@@ -13,4 +13,9 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(runner_avx512.cpp PROPERTIES COMPILE_OPTIONS
                               "-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-mavx512vl")
   target_compile_definitions(podia_ensemble PUBLIC PODIA_HAVE_AVX2=1 PODIA_HAVE_AVX512=1)
+endif()
+# distributed.cpp is one process without MPI, and master/worker over MPI ranks with it.
+if(PODIA_WITH_MPI AND TARGET MPI::MPI_CXX)
+  target_link_libraries(podia_ensemble PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(distributed.cpp PROPERTIES COMPILE_DEFINITIONS PODIA_HAVE_MPI=1)
 endif()

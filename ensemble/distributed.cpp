@@ -1,5 +1,6 @@
 #include "ensemble/distributed.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
@@ -7,7 +8,6 @@
 #include <vector>
 
 #if PODIA_HAVE_MPI
-#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -44,10 +44,18 @@ std::uint64_t sweep_key(const SweepSpec& spec, Precision precision) {
 
 namespace {
 
-/// Tasks srun started in this step (1 outside Slurm).
-long slurm_tasks() {
-  const char* n = std::getenv("SLURM_STEP_NUM_TASKS");
-  return n ? std::strtol(n, nullptr, 10) : 1;
+/// PODIA_MPI=0: never start MPI (and trust the user that this is one task).
+bool mpi_refused() {
+  const char* f = std::getenv("PODIA_MPI");
+  return f && std::strcmp(f, "0") == 0;
+}
+
+/// How many processes a launcher says it started (1 when none says): mpirun, PMI, srun.
+long launched_tasks() {
+  long n = 1;
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "SLURM_STEP_NUM_TASKS"})
+    if (const char* x = std::getenv(v)) n = std::max(n, std::strtol(x, nullptr, 10));
+  return n;
 }
 
 Distributed g_world;
@@ -62,9 +70,9 @@ bool Distributed::enabled() { return false; }
 Distributed Distributed::world() { return g_world; }
 
 bool mpi_init(int*, char***) {
-  if (slurm_tasks() > 1 && std::getenv("PODIA_MPI") == nullptr)
-    throw std::runtime_error("srun started " + std::to_string(slurm_tasks()) +
-                             " tasks but this podia was built without MPI: each would write the whole sweep "
+  if (!mpi_refused() && launched_tasks() > 1)
+    throw std::runtime_error("started as " + std::to_string(launched_tasks()) +
+                             " tasks, but this podia was built without MPI: each would write the whole sweep "
                              "(rebuild with PODIA_WITH_MPI=ON, or run one task)");
   return false;
 }
@@ -87,7 +95,7 @@ namespace {
 
 bool g_mpi = false;  // MPI_Init was called by us
 
-/// Whether a launcher says this process is one rank of several (or PODIA_MPI forces it).
+/// Whether an MPI launcher started this process (or PODIA_MPI=1 says so).
 bool launched_by_mpi() {
   if (const char* f = std::getenv("PODIA_MPI")) return std::strcmp(f, "0") != 0;
   // Open MPI's mpirun, PMIx (srun --mpi=pmix, prterun), PMI-1/2 (MPICH, Intel MPI, srun --mpi=pmi2)
@@ -330,9 +338,10 @@ bool Distributed::enabled() { return true; }
 Distributed Distributed::world() { return g_world; }
 
 bool mpi_init(int* argc, char*** argv) {
+  if (mpi_refused()) return false;
   if (!launched_by_mpi()) {
-    if (slurm_tasks() > 1)
-      throw std::runtime_error("srun started " + std::to_string(slurm_tasks()) +
+    if (launched_tasks() > 1)
+      throw std::runtime_error("srun started " + std::to_string(launched_tasks()) +
                                " tasks that MPI cannot see (no PMI): each would write the whole sweep; use "
                                "srun --mpi=pmix (or pmi2), or mpirun");
     return false;
@@ -347,8 +356,8 @@ bool mpi_init(int* argc, char*** argv) {
     if (g_world.root()) std::fprintf(stderr, "podia: error: this MPI cannot run threads (MPI_THREAD_FUNNELED)\n");
     MPI_Abort(MPI_COMM_WORLD, 1);
   }
-  if (g_world.size == 1 && slurm_tasks() > 1)
-    throw std::runtime_error("srun started " + std::to_string(slurm_tasks()) +
+  if (g_world.size == 1 && launched_tasks() > 1)
+    throw std::runtime_error("started as " + std::to_string(launched_tasks()) +
                              " tasks but MPI sees one: use srun --mpi=pmix (or pmi2) matching this MPI");
   return true;
 }

@@ -36,8 +36,9 @@ struct Distributed {
 /// Starts MPI if this process was started by an MPI launcher (mpirun/mpiexec, or srun with a
 /// PMI plugin), else does nothing: a plain `podia` never pays MPI's start-up (about 1 s for an
 /// Open MPI singleton). Set PODIA_MPI=0 to never start it, PODIA_MPI=1 to always. Returns
-/// whether MPI is running. Throws std::runtime_error when srun started several tasks that
-/// MPI cannot see (no PMI), since each would then write the whole sweep.
+/// whether MPI is running. Throws std::runtime_error when a launcher started several tasks
+/// that cannot see each other (srun without a PMI plugin, or a build without MPI), since each
+/// would then write the whole sweep.
 bool mpi_init(int* argc, char*** argv);
 
 /// Ends MPI and returns `rc` for main to return. A nonzero `rc` in a job of several ranks
