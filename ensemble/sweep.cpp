@@ -286,7 +286,7 @@ SweepSpec parse_sweep(const toml::table& doc, const std::string& base_dir) {
     }
   }
   if (!s.states_file.empty()) {
-    if (states_given) fail("sweep.initial_states_file", "give initial_states or initial_states_file, not both");
+    // a file of starts overrides a count (e.g. a preset's initial_states)
     s.state_theta = read_states(s.states_file, N, s.state_y0);
     s.states = int(s.state_theta.size());
     for (double y : s.state_y0)
@@ -317,9 +317,17 @@ SweepSpec parse_sweep(const toml::table& doc, const std::string& base_dir) {
     s.states = runs > 0 ? runs : 20;
   }
 
-  // [measure], [rule]
+  // [measure], [rule]. Default windows are the paper's for t_end = 100 ([80, 100] and [50, 100]),
+  // scaled to other end times: the last fifth, and the second half.
+  {
+    const double T = s.base.t_end;
+    s.windows.metric_from = 0.8 * T;
+    s.windows.metric_to = T;
+    s.windows.spectrum_from = s.windows.stroke_from = 0.5 * T;
+    s.windows.spectrum_to = s.windows.stroke_to = T;
+  }
   if (const toml::table* m = doc.get_as<toml::table>("measure"))
-    s.windows = numbers_table(*m, analysis::to_json(analysis::Windows{}), "measure").get<analysis::Windows>();
+    s.windows = numbers_table(*m, analysis::to_json(s.windows), "measure").get<analysis::Windows>();
   if (const toml::table* r = doc.get_as<toml::table>("rule"))
     s.rule = numbers_table(*r, analysis::to_json(analysis::Rule{}), "rule").get<analysis::Rule>();
   const analysis::Windows& w = s.windows;

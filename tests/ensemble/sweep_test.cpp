@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <vector>
 
@@ -184,6 +186,26 @@ TEST(Sweep, MonteCarloLevelsPerturbTheBaseStart) {
   EXPECT_EQ(f.make(0).initial.fmax, f.make(1).initial.fmax);
   EXPECT_NE(f.make(20).initial.fmax, f.make(0).initial.fmax);
   EXPECT_EQ(f.make(20).initial.gx, f.make(0).initial.gx);  // the start itself is not perturbed
+}
+
+TEST(Sweep, InitialStatesFileGivesOneStateARow) {
+  const auto path = std::filesystem::temp_directory_path() / "podia_sweep_states_test.csv";
+  {
+    std::ofstream f(path);
+    f << "y0,theta_1,theta_0\n1.2,0.25,-0.5\n0.9,0.0,0.5\n";  // any column order
+  }
+  const SweepSpec s = parse_sweep(sweep_table("", "", {"model.preset=\"walker2\"", "sweep.fmax=[1.5,2.0]",
+                                                       "sweep.initial_states_file=\"" + path.string() + "\""}));
+  std::filesystem::remove(path);
+  EXPECT_EQ(s.states, 2);
+  EXPECT_EQ(s.runs(), 4);
+  // run 3 = cell 1 (F_max 2), state 1: y0 = 0.9, theta = (0.5, 0.0)
+  const RunInput in = s.make(3);
+  EXPECT_DOUBLE_EQ(in.initial.body.y, 0.9);
+  // foot 0 along theta = 0.5 from (0, 0.9): lands at x = 0.9 tan(0.5)
+  EXPECT_NEAR(in.initial.gx[0], 0.9 * std::tan(0.5), 1e-12);
+  EXPECT_NEAR(in.initial.gx[1], 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(s.make(0).initial.body.y, 1.2);
 }
 
 }  // namespace

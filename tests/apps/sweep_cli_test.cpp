@@ -1,0 +1,146 @@
+// apps/sweep_cmd.cpp: `podia sweep` end to end, run as a child process: the three tables,
+// resume after a cut checkpoint, determinism across --threads and --chunk, and bad sweep files
+// (exit 2, one line naming the field, nothing written).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string podia_bin = std::string(PODIA_BINARY_DIR) + "/apps/podia";
+// A small (mg, F_max) plane: 3 x 4 cells x 3 starts, t = 40 with windows inside it.
+const std::string small =
+    "--preset phase-mg-fmax --set 'sweep.mg={from=0.75,to=2.25,steps=3}' --set 'sweep.fmax=[0.3,1.0,1.35,3.0]' "
+    "--set sweep.initial_states=3 --set model.t_end=40 --set measure.metric_from=30 --set measure.metric_to=40 "
+    "--set measure.spectrum_from=20 --set measure.spectrum_to=40 --set measure.stroke_from=20 "
+    "--set measure.stroke_to=40 --no-images --quiet";
+
+struct Scratch {
+  fs::path root;
+  explicit Scratch(const std::string& name) {
+    root = fs::temp_directory_path() / ("podia_sweep_cli_" + std::to_string(::getpid()) + "_" + name);
+    fs::remove_all(root);
+    fs::create_directories(root);
+  }
+  ~Scratch() { fs::remove_all(root); }
+};
+
+int run_podia(const std::string& args, const fs::path& err) {
+  const std::string cmd = "'" + podia_bin + "' " + args + " >/dev/null 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(SweepCli, WritesTablesAndIsIdenticalForAnyThreadsAndChunk) {
+  Scratch s("tables");
+  ASSERT_EQ(run_podia("sweep " + small + " --threads 1 --out '" + (s.root / "a").string() + "'", s.root / "err"), 0)
+      << slurp(s.root / "err");
+  ASSERT_EQ(run_podia("sweep " + small + " --threads 2 --chunk 5 --out '" + (s.root / "b").string() + "'", s.root / "err"), 0);
+  const std::string a = slurp(s.root / "a" / "results.csv");
+  EXPECT_EQ(a, slurp(s.root / "b" / "results.csv"));
+  EXPECT_EQ(slurp(s.root / "a" / "cells.csv"), slurp(s.root / "b" / "cells.csv"));
+  // 36 runs and a header; the swept keys named after themselves
+  std::istringstream in(a);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("run,cell,mg,fmax,state,status,failure,failure_time,gait,", 0), 0u) << header;
+  int rows = 0;
+  for (std::string l; std::getline(in, l);) ++rows;
+  EXPECT_EQ(rows, 36);
+  const auto j = nlohmann::json::parse(slurp(s.root / "a" / "sweep.json"));
+  EXPECT_EQ(j["runs"], 36);
+  EXPECT_EQ(j["axes"][0]["name"], "mg");
+  EXPECT_TRUE(j.contains("rule") && j.contains("measure") && j.contains("podia_version") && j.contains("seed"));
+  EXPECT_TRUE(j.contains("limits"));
+  EXPECT_FALSE(fs::exists(s.root / "a" / ".results.csv.partial"));
+}
+
+TEST(SweepCli, ResumeAfterACutCheckpointGivesTheSameResults) {
+  Scratch s("resume");
+  const fs::path full = s.root / "full", cut = s.root / "cut";
+  ASSERT_EQ(run_podia("sweep " + small + " --out '" + full.string() + "'", s.root / "err"), 0);
+  const std::string whole = slurp(full / "results.csv");
+  // a sweep killed mid-write: 40% of the bytes, the last row cut in half
+  fs::create_directories(cut);
+  {
+    std::ofstream p(cut / ".results.csv.partial");
+    p << whole.substr(0, whole.size() * 2 / 5);
+  }
+  ASSERT_EQ(run_podia("sweep " + small + " --resume --out '" + cut.string() + "'", s.root / "err"), 0)
+      << slurp(s.root / "err");
+  EXPECT_EQ(slurp(cut / "results.csv"), whole);
+  EXPECT_EQ(slurp(cut / "cells.csv"), slurp(full / "cells.csv"));
+  const auto j = nlohmann::json::parse(slurp(cut / "sweep.json"));
+  EXPECT_GT(j["resumed_runs"].get<int>(), 5);
+  // a second sweep into a finished folder is refused without --resume
+  EXPECT_EQ(run_podia("sweep " + small + " --out '" + full.string() + "'", s.root / "err"), 2);
+}
+
+struct BadSweep {
+  const char* name;
+  std::string args;
+  const char* names;  // the field the message must name
+};
+
+class SweepCliBad : public ::testing::TestWithParam<BadSweep> {};
+
+TEST_P(SweepCliBad, ExitsTwoNamesTheFieldWritesNothing) {
+  Scratch s(GetParam().name);
+  // a states file with a row of the wrong width, for the CSV case
+  {
+    std::ofstream f(s.root / "states.csv");
+    f << "theta_0,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9\n"
+      << "0,0.1,0.2,0.3,0.4,0.5,-0.1,-0.2,-0.3,-0.4\n0.1,0.2\n";
+  }
+  {
+    std::ofstream f(s.root / "bad.toml");
+    f << "[model]\npreset = \"crawl\"\n[sweep]\nmg = {from = 1, to = 2 steps = 3}\n";  // missing comma
+  }
+  const fs::path dir = s.root / "out";
+  std::string args = GetParam().args;
+  for (std::string key : {"STATES", "BADTOML"}) {
+    const auto at = args.find(key);
+    if (at != std::string::npos)
+      args.replace(at, key.size(), (s.root / (key == "STATES" ? "states.csv" : "bad.toml")).string());
+  }
+  const int rc = run_podia("sweep " + args + " --quiet --no-images --out '" + dir.string() + "'", s.root / "err");
+  EXPECT_EQ(rc, 2);
+  const std::string err = slurp(s.root / "err");
+  EXPECT_NE(err.find(GetParam().names), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_FALSE(fs::exists(dir)) << "nothing may be written";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Inputs, SweepCliBad,
+    ::testing::Values(
+        BadSweep{"unknown_axis", "--preset phase-mg-fmax --set sweep.bogus=[1,2]", "sweep.bogus"},
+        BadSweep{"empty_axis", "--preset phase-mg-fmax --set sweep.mg=[]", "sweep.mg"},
+        BadSweep{"steps_zero", "--preset phase-mg-fmax --set 'sweep.fmax={from=1,to=2,steps=0}'", "sweep.fmax.steps"},
+        BadSweep{"window", "--preset phase-mg-fmax --set measure.metric_to=150", "measure.metric"},
+        BadSweep{"negative_dt", "--preset phase-mg-fmax --set model.dt=-0.01", "model.dt"},
+        BadSweep{"unknown_rule", "--preset robust-ic --set rule.speed=1", "rule.speed"},
+        BadSweep{"csv_columns", "--preset phase-mg-fmax --set sweep.initial_states_file='\"STATES\"'",
+                 "2 columns, the header has 10"},
+        BadSweep{"malformed_toml", "BADTOML", "bad.toml"},
+        BadSweep{"unknown_preset", "--preset nope", "--preset"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
