@@ -110,11 +110,32 @@ Limits stability_limits(std::span<const double> axis_a, std::span<const double> 
     const CellStats* row = cells.data() + ia * nb;
     // NaN fail_fraction (an empty cell) is not stable.
     auto stable = [&](std::size_t j) { return row[j].fail_fraction < fail_threshold; };
-    std::size_t j0 = 0;
-    while (j0 < nb && !stable(j0)) ++j0;
-    if (j0 == nb) continue;  // no stable cell: no limits at this a
-    std::size_t j1 = j0;
-    while (j1 + 1 < nb && stable(j1 + 1)) ++j1;
+    // On fine grids a cell's verdict is a small-sample estimate (K runs), so single cells
+    // flip: a band may hold runs of up to `gap` unstable cells, and a band shorter than
+    // `gap + 1` cells is noise, not the band. Both are 0 below 20 cells (exact bands).
+    const std::size_t gap = nb / 20;
+    std::size_t j0 = 0, j1 = 0;
+    bool found = false;
+    for (std::size_t start = 0; start < nb && !found;) {
+      while (start < nb && !stable(start)) ++start;
+      if (start == nb) break;
+      std::size_t end = start;  // last stable cell of this band
+      for (std::size_t k = start + 1; k < nb; ++k) {
+        if (stable(k)) {
+          end = k;
+        } else if (k - end > gap) {
+          break;
+        }
+      }
+      if (end - start >= gap) {
+        j0 = start;
+        j1 = end;
+        found = true;
+      } else {
+        start = end + 1;
+      }
+    }
+    if (!found) continue;  // no stable band: no limits at this a
     if (j0 > 0) L.lower.value[ia] = mid(j0);
     if (j1 + 1 < nb) L.upper.value[ia] = mid(j1 + 1);
     for (std::size_t k = j0; k <= j1; ++k) {

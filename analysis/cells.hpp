@@ -6,7 +6,11 @@
 //   (mean = sum / S, std = sqrt(sum (v - mean)^2 / (S - 1)), NaN for S < 2; means NaN for S = 0).
 // Limits along axis b for each value a of the other axis (b ascending, cells b_0 < b_1 < ...):
 //   stable(j) = fail_fraction(a, b_j) < fail_threshold
-//   band      = the contiguous stable cells j0..j1 starting at the smallest stable b (j0)
+//   band      = the stable cells j0..j1 starting at the smallest stable b (j0). On grids of
+//               nb >= 20 cells along b, a cell's verdict is a K-run estimate and single cells
+//               flip: the band then bridges runs of up to gap = nb / 20 unstable cells, and a
+//               stretch shorter than gap + 1 cells is noise, skipped (gap = 0 below 20 cells:
+//               strictly contiguous bands)
 //   lower     = (b_{j0-1} + b_{j0}) / 2, NaN if j0 = 0   (band touches the axis start)
 //   upper     = (b_{j1} + b_{j1+1}) / 2, NaN if j1 is last (band touches the axis end)
 //   boundary  = (b_{k-1} + b_k) / 2 for the first band cell k with bounce_fraction >=

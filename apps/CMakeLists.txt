@@ -13,7 +13,7 @@ add_library(podia_files files.cpp)
 target_include_directories(podia_files PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(podia_files PRIVATE podia_warnings)
 
-add_executable(podia podia.cpp sweep_cmd.cpp)
+add_executable(podia podia.cpp simulate_cmd.cpp sweep_cmd.cpp reproduce_cmd.cpp)
 target_compile_definitions(podia PRIVATE PODIA_VERSION="${PODIA_VERSION_STRING}")
 target_link_libraries(podia PRIVATE podia::ensemble podia::presets podia_files CLI11::CLI11 podia_warnings)
 if(TARGET podia::cuda)  # --backend cuda (podia_cuda defines PODIA_HAVE_CUDA=1 for its users)

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/files.hpp"
+#include "apps/reproduce_cmd.hpp"
+#include "apps/simulate_cmd.hpp"
 #include "apps/sweep_cmd.hpp"
 #if PODIA_HAVE_RENDER
 #include "render/render.hpp"
@@ -24,133 +26,34 @@
 #define PODIA_VERSION "unknown"
 #endif
 
-namespace {
-
 using podia::ConfigError;
 
-/// preset, then file, then --set: later sources override earlier ones.
-toml::table layered_config(const std::string& preset, const std::string& file, const std::vector<std::string>& sets) {
-  toml::table t;
-  if (!preset.empty()) {
-    const auto text = podia::presets::run_preset(preset);
-    if (!text) {
-      std::string names;
-      for (auto n : podia::presets::run_preset_names()) names += (names.empty() ? "" : ", ") + std::string(n);
-      throw ConfigError("--preset '" + preset + "': unknown (known: " + names + ")");
-    }
-    t = podia::parse_toml(*text, "preset " + preset);
-  }
-  if (!file.empty()) podia::merge_into(t, podia::parse_toml_file(file));
-  for (const auto& s : sets) podia::apply_set(t, s);
-  return t;
-}
-
-nlohmann::json state_json(const podia::Instance& s) {
-  return {{"t", s.t},
-          {"x", s.body.x},
-          {"y", s.body.y},
-          {"beta", s.body.beta},
-          {"vx", s.body.vx},
-          {"vy", s.body.vy},
-          {"beta_rate", s.body.w},
-          {"W", s.body.W},
-          {"foot_gx", s.gx},
-          {"foot_gy", s.gy},
-          {"foot_mode", s.mode},
-          {"foot_attached", s.att}};
-}
-
-std::string fail_name(double bits) {
-  const int b = int(bits);
-  if (b & podia::fail_nonfinite) return "nonfinite";
-  if (b & podia::fail_touch) return "touch";
-  if (b & podia::fail_tilt) return "tilt";
-  return "none";
-}
-
-int run_simulate(const std::string& preset, const std::string& file, const std::vector<std::string>& sets,
-                 const std::string& out, bool images, bool movie) {
-  const toml::table table = layered_config(preset, file, sets);
-  const podia::RunConfig cfg = podia::resolve_run(table);
-  const auto t0 = std::chrono::steady_clock::now();
-  const podia::SimulateResult r = podia::simulate(cfg);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  podia::OutputSet files{out};
-  {
-    auto& csv = files.open("trajectory.csv");
-    csv << "t,x,y,beta,W";
-    for (const char* col : {"theta", "l", "fa"})
-      for (int n = 0; n < r.feet; ++n) csv << ',' << col << '_' << n;
-    csv << '\n';
-    const std::size_t cols = r.columns();
-    for (std::size_t i = 0; i < r.rows(); ++i) {
-      for (std::size_t k = 0; k < cols; ++k) csv << (k ? "," : "") << podia::exact(r.samples[i * cols + k]);
-      csv << '\n';
-    }
-  }
-  {
-    auto& csv = files.open("events.csv");
-    csv << "t,foot,kind\n";
-    for (const auto& e : r.events) csv << podia::exact(e.t) << ',' << e.foot << ',' << podia::to_string(e.kind) << '\n';
-  }
-  {
-    nlohmann::json j;
-    j["podia_version"] = PODIA_VERSION;
-    j["command"] = "simulate";
-    j["preset"] = preset;
-    j["config_file"] = file;
-    j["set"] = sets;
-    j["parameters"] = podia::to_json(cfg);
-    j["seed"] = cfg.seed;
-    j["theta0_used"] = r.theta0;
-    j["dt_used"] = r.dt_used;
-    j["stiffness_refinement"] = r.refine;
-    j["status"] = {{"failed", r.final.fail != 0},
-                   {"failure", fail_name(r.final.fail)},
-                   {"failure_time", r.final.fail != 0 ? nlohmann::json(r.final.fail_time) : nlohmann::json()}};
-    j["final_state"] = state_json(r.final);
-    j["events"] = r.events.size();
-    j["wall_seconds"] = wall;
-    files.open("run.json") << j.dump(2) << '\n';
-  }
-  files.commit();
-#if PODIA_HAVE_RENDER
-  if (images || movie) podia::render::render_run_dir(out, movie);
-#else
-  (void)images;
-  (void)movie;
-#endif
-  std::printf("podia simulate: %s t = %g, x = %.4f, y = %.4f, %zu events, %s (%.3f s) -> %s\n",
-              preset.empty() ? "config" : preset.c_str(), r.final.t, r.final.body.x, r.final.body.y,
-              r.events.size(), r.final.fail != 0 ? ("failed: " + fail_name(r.final.fail)).c_str() : "ok", wall,
-              out.c_str());
-  return 0;
-}
-
-}  // namespace
 
 static int podia_main(int argc, char** argv) {
   CLI::App app{"podia: ensemble simulator of sea-star locomotion (Heydari et al.)"};
   app.set_version_flag("--version", PODIA_VERSION);
   app.require_subcommand(1);
 
-  std::string preset, file, out;
-  std::vector<std::string> sets;
+  podia::SimulateArgs sa;
   auto* sim = app.add_subcommand("simulate", "integrate one run; write trajectory.csv, events.csv, run.json");
-  sim->add_option("--preset", preset, "a paper case: walker2, crawl, bounce, wavy-fine, wavy-long, stairs-wide, stairs-narrow");
-  sim->add_option("--config", file, "a TOML file of parameter keys")->check(CLI::ExistingFile);
-  sim->add_option("--set", sets, "key=value (TOML value), applied last; repeatable");
-  sim->add_option("--out", out, "output folder")->required();
-  bool sim_images = true, sim_movie = false;
-  sim->add_flag("!--no-images", sim_images, "do not draw run.png");
-  sim->add_flag("--movie", sim_movie, "also write run.mp4 (H.264; run.avi if that fails)");
+  sim->add_option("--preset", sa.preset, "a paper case: walker2, crawl, bounce, wavy-fine, wavy-long, stairs-wide, stairs-narrow");
+  sim->add_option("--config", sa.config, "a TOML file of parameter keys")->check(CLI::ExistingFile);
+  sim->add_option("--set", sa.sets, "key=value (TOML value), applied last; repeatable");
+  sim->add_option("--out", sa.out, "output folder")->required();
+  sim->add_flag("!--no-images", sa.images, "do not draw run.png");
+  sim->add_flag("--movie", sa.movie, "also write run.mp4 (H.264; run.avi if that fails)");
 
   std::string render_dir;
   bool render_movie = false;
   auto* render_cmd = app.add_subcommand("render", "redraw the images of a sweep or run folder without rerunning");
   render_cmd->add_option("DIR", render_dir, "a podia sweep or podia simulate output folder")->required();
   render_cmd->add_flag("--movie", render_movie, "for a run folder, also write run.mp4");
+
+  podia::ReproduceArgs ra;
+  auto* repro = app.add_subcommand("reproduce", "run every case of the paper and write REPORT.md beside its claims");
+  repro->add_option("--out", ra.out, "output folder")->required();
+  repro->add_flag("--quick", ra.quick, "coarse grids and few runs (minutes)");
+  repro->add_option("--threads", ra.threads, "worker threads (default: every core)");
 
   podia::SweepArgs sw;
   auto* sweep = app.add_subcommand("sweep", "integrate a parameter sweep or Monte Carlo study; write results.csv, cells.csv, sweep.json");
@@ -175,7 +78,8 @@ static int podia_main(int argc, char** argv) {
   // only sweeps are spread over MPI ranks: the other ranks leave everything else to rank 0
   if (!*sweep && !podia::Distributed::world().root()) return 0;
   try {
-    if (*sim) return run_simulate(preset, file, sets, out, sim_images, sim_movie);
+    if (*sim) return podia::run_simulate(sa);
+    if (*repro) return podia::run_reproduce(ra);
     if (*render_cmd) {
 #if PODIA_HAVE_RENDER
       namespace fs = std::filesystem;

@@ -28,7 +28,7 @@ namespace podia {
 
 namespace fs = std::filesystem;
 
-int run_sweep(const SweepArgs& a) {
+int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
   const toml::table doc = sweep_table(a.preset, a.config, a.sets);
   const std::string base_dir = a.config.empty() ? "." : fs::path(a.config).parent_path().string();
   const SweepSpec spec = parse_sweep(doc, base_dir.empty() ? "." : base_dir);
@@ -179,6 +179,11 @@ int run_sweep(const SweepArgs& a) {
                     spec.axes[0].name.c_str(), up["slope"].get<double>(), up["r2"].is_null() ? 0.0 : up["r2"].get<double>(),
                     up["points"].get<int>());
     }
+  }
+  if (outcome) {
+    outcome->summary = j;
+    outcome->cells = std::move(cells);
+    outcome->runs = std::move(all);
   }
   return 0;
 }

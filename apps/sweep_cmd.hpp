@@ -2,6 +2,11 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "analysis/cells.hpp"
+#include "analysis/run_measures.hpp"
+
 namespace podia {
 
 struct SweepArgs {
@@ -13,7 +18,14 @@ struct SweepArgs {
   bool resume = false, quiet = false, images = true;
 };
 
+/// What a finished sweep found, for callers that go on from it (podia reproduce).
+struct SweepOutcome {
+  nlohmann::json summary;                    ///< sweep.json's content
+  std::vector<analysis::CellStats> cells;    ///< cell-major
+  std::vector<analysis::RunMeasures> runs;   ///< run order
+};
+
 /// `podia sweep`: integrates every run, writes results.csv, cells.csv, sweep.json (+ images).
-int run_sweep(const SweepArgs& a);
+int run_sweep(const SweepArgs& a, SweepOutcome* outcome = nullptr);
 
 }  // namespace podia

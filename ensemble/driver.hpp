@@ -114,6 +114,7 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
     if (!any_active) break;
     if (any_fresh) begin_steps();
     if (refilled) {  // the new runs' event values; the other lanes keep theirs
+      prog.rates_known = false;
       alignas(64) S r_arr[W];
       for (std::size_t k = 0; k < W; ++k) r_arr[k] = fresh[k] && sched.done[k] == 0 ? S(1) : S(0);
       event_values_where(p, b.feet, f, terrain, b.lanes.body, b.lanes.t, ev, load(r_arr) > T(0.5));

@@ -14,32 +14,56 @@
 
 namespace podia {
 
+/// What one foot adds to the body's equations: force, torque about (x, y), active power.
+template <class T>
+struct FootLoad {
+  T fx, fy, torque, power;
+};
+
+/// Foot n's load, from its geometry g and 1 / l_n.
+template <class T>
+PODIA_HD inline FootLoad<T> foot_load(const LaneParams<T>& p, int n, const Feet<T>& f, const Body<T>& s,
+                                      const FootGeometry<T>& g, const T& inv_l) {
+  const T att = f.att[n];
+  const T fa = att * active_force(g.l, f.mode[n], f.fmax[n], p);
+  const T force_over_l = (fa - att * p.kp * (g.l - p.l_o)) * inv_l;
+  const T dpx = s.vx - g.oy * s.w, dpy = s.vy + g.ox * s.w;
+  return {force_over_l * g.vx, force_over_l * g.vy, force_over_l * (g.ox * g.vy - g.oy * g.vx),
+          fa * (g.vx * dpx + g.vy * dpy) * inv_l};
+}
+
+/// The body's rates from the summed loads.
+template <class T>
+PODIA_HD inline Body<T> rates_from(const LaneParams<T>& p, const Body<T>& s, const FootLoad<T>& sum) {
+  return {s.vx,
+          s.vy,
+          s.w,
+          (sum.fx - p.cx * s.vx) * p.inv_mu,
+          (sum.fy - p.cy * s.vy - p.mg) * p.inv_mu,
+          (sum.torque - p.cb * s.w) * p.inv_I,
+          sum.power};
+}
+
+template <class T>
+PODIA_HD inline void add_load(FootLoad<T>& sum, const FootLoad<T>& l) {
+  sum.fx = sum.fx + l.fx;
+  sum.fy = sum.fy + l.fy;
+  sum.torque = sum.torque + l.torque;
+  sum.power = sum.power + l.power;
+}
+
 /// The time derivative of the body state, summed over the feet.
 template <class T>
 PODIA_HD inline Body<T> body_rates(const LaneParams<T>& p, int feet, const Feet<T>& f, const Body<T>& s) {
   T cb, sb;
   sincos(s.beta, sb, cb);
-  T fx(0), fy(0), torque(0), power(0);
+  FootLoad<T> sum{T(0), T(0), T(0), T(0)};
   for (int n = 0; n < feet; ++n) {
     const T dn = foot_offset(n, feet, p);
     const FootGeometry<T> g = foot_geometry(s.x, s.y, cb, sb, dn, f.gx[n], f.gy[n]);
-    const T inv_l = T(1) / g.l;
-    const T att = f.att[n];
-    const T fa = att * active_force(g.l, f.mode[n], f.fmax[n], p);
-    const T force_over_l = (fa - att * p.kp * (g.l - p.l_o)) * inv_l;
-    fx = fx + force_over_l * g.vx;
-    fy = fy + force_over_l * g.vy;
-    torque = torque + force_over_l * (g.ox * g.vy - g.oy * g.vx);
-    const T dpx = s.vx - g.oy * s.w, dpy = s.vy + g.ox * s.w;
-    power = power + fa * (g.vx * dpx + g.vy * dpy) * inv_l;
+    add_load(sum, foot_load(p, n, f, s, g, T(1) / g.l));
   }
-  return {s.vx,
-          s.vy,
-          s.w,
-          (fx - p.cx * s.vx) * p.inv_mu,
-          (fy - p.cy * s.vy - p.mg) * p.inv_mu,
-          (torque - p.cb * s.w) * p.inv_I,
-          power};
+  return rates_from(p, s, sum);
 }
 
 /// s + h k, component by component.
@@ -51,12 +75,13 @@ PODIA_HD inline Body<T> advance(const Body<T>& s, const T& h, const Body<T>& k) 
 
 /// One classical RK4 step of length h (per lane) with the feet held fixed; the rates at its
 /// start go to *rates_at_start when asked for (dense output, `hermite_state`).
+/// `rates_at_start`, when given, are the rates at s already known (they are not recomputed).
 template <class T>
 PODIA_HD inline Body<T> rk4(const LaneParams<T>& p, int feet, const Feet<T>& f, const Body<T>& s, const T& h,
-                            Body<T>* rates_at_start = nullptr) {
+                            Body<T>* rates_at_start = nullptr, bool known = false) {
   using S = lane::scalar_t<T>;
   const T half = h * T(S(0.5));
-  const Body<T> k1 = body_rates(p, feet, f, s);
+  const Body<T> k1 = known ? *rates_at_start : body_rates(p, feet, f, s);
   if (rates_at_start) *rates_at_start = k1;
   const Body<T> k2 = body_rates(p, feet, f, advance(s, half, k1));
   const Body<T> k3 = body_rates(p, feet, f, advance(s, half, k2));

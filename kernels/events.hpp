@@ -12,6 +12,7 @@
 /// Location: from g at the sub-step's ends (g0, g1) and, for A and B of an attached foot, their
 /// rates there, the cubic Hermite interpolant of g is solved by Newton from the secant root;
 /// the other functions use the secant root. A function already >= 0 at the start fires at 0.
+#include "kernels/body.hpp"
 #include "kernels/foot.hpp"
 #include "kernels/state.hpp"
 #include "kernels/trig.hpp"
@@ -33,14 +34,11 @@ PODIA_HD inline T swing_ray(const LaneParams<T>& p, const Ter& terrain, const T&
   return terrain.ray(px, py, p.e * p.sin_dtheta, -p.cos_dtheta, p.l_max);
 }
 
-/// The three event functions of foot n (and the rates of A and B) at body state s, time t.
+/// The three event functions of foot n (and the rates of A and B) at body state s, time t,
+/// from the foot's geometry g and 1 / l_n.
 template <class T, class Ter>
-PODIA_HD inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, int feet, const Feet<T>& f,
-                                          const Ter& terrain, const Body<T>& s, const T& cb,
-                                          const T& sb, const T& t) {
-  const T dn = foot_offset(n, feet, p);
-  const FootGeometry<T> g = foot_geometry(s.x, s.y, cb, sb, dn, f.gx[n], f.gy[n]);
-  const T inv_l = T(1) / g.l;
+PODIA_HD inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, const Feet<T>& f, const Ter& terrain,
+                                          const Body<T>& s, const FootGeometry<T>& g, const T& inv_l, const T& t) {
   const T dpx = s.vx - g.oy * s.w, dpy = s.vy + g.ox * s.w;
   const T dl = (g.vx * dpx + g.vy * dpy) * inv_l;
   const T me = f.mode[n] * p.e;
@@ -60,6 +58,15 @@ PODIA_HD inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, int fee
   }
   ev.C = terrain.height(g.px) - g.py;
   return ev;
+}
+
+/// The same, computing the geometry.
+template <class T, class Ter>
+PODIA_HD inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, int feet, const Feet<T>& f,
+                                          const Ter& terrain, const Body<T>& s, const T& cb,
+                                          const T& sb, const T& t) {
+  const FootGeometry<T> g = foot_geometry(s.x, s.y, cb, sb, foot_offset(n, feet, p), f.gx[n], f.gy[n]);
+  return foot_events(p, n, f, terrain, s, g, T(1) / g.l, t);
 }
 
 /// Writes the event functions at state s (time t) into the scratch: the values a sub-step
@@ -128,15 +135,21 @@ PODIA_HD inline T fire_fraction(const T& g0, const T& g1, const T& m0, const T& 
 /// Event stage of a trial sub-step of length h ending in state s1 at time t1: each function's
 /// firing fraction goes to the scratch, the scratch's start values are replaced by the end
 /// values, and the earliest fraction per lane is returned (no_event where none fires).
+/// The body's rates at s1 come out too (`rates1`): they share the feet's geometry, and give
+/// the dense output its end slope and the next step its first stage.
 template <class T, class Ter>
 PODIA_HD inline T locate_events(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
                                 const Body<T>& s1, const T& t1, const T& h, bool hermite,
-                                const EventScratch<T>& ev) {
+                                const EventScratch<T>& ev, Body<T>& rates1) {
   T cb, sb;
   sincos(s1.beta, sb, cb);
   T earliest = T(no_event);
+  FootLoad<T> sum{T(0), T(0), T(0), T(0)};
   for (int n = 0; n < feet; ++n) {
-    const FootEvents<T> e = foot_events(p, n, feet, f, terrain, s1, cb, sb, t1);
+    const FootGeometry<T> g = foot_geometry(s1.x, s1.y, cb, sb, foot_offset(n, feet, p), f.gx[n], f.gy[n]);
+    const T inv_l = T(1) / g.l;
+    add_load(sum, foot_load(p, n, f, s1, g, inv_l));
+    const FootEvents<T> e = foot_events(p, n, f, terrain, s1, g, inv_l, t1);
     const auto attached = f.att[n] > T(0.5);
     // Rates are meaningful for an attached foot's A and B only; elsewhere use the secant.
     const T fa = lane::select(attached,
@@ -154,6 +167,7 @@ PODIA_HD inline T locate_events(const LaneParams<T>& p, int feet, const Feet<T>&
     ev.dA[n] = e.dA;
     ev.dB[n] = e.dB;
   }
+  rates1 = rates_from(p, s1, sum);
   return earliest;
 }
 

@@ -72,6 +72,8 @@ struct StepProgress {
   T rounds;
   T t_next;
   Body<T> start;
+  Body<T> rates{};            ///< the body's rates at the current state, when `rates_known`
+  bool rates_known = false;   ///< set by a round without events; cleared by any change of state
 };
 
 /// One round for every lane still inside a step (rest > 0): trial RK4 over what is left,
@@ -88,9 +90,10 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
   if (!lane::any(moving)) return moving;
   const T located = T(S(cfg.locate ? cfg.max_events : 0));
   const auto exhausted = moving && (prog.rounds >= located);
-  // trial
-  Body<T> rates0;
-  const Body<T> trial = rk4(p, feet, f, lanes.body, prog.rest, &rates0);
+  // trial (its first stage is known when the last round ended without events)
+  Body<T> rates0 = prog.rates;
+  const Body<T> trial = rk4(p, feet, f, lanes.body, prog.rest, &rates0, prog.rates_known);
+  prog.rates_known = false;
   if (!lane::any(moving && !exhausted)) {
     // every moving lane takes the trial and handles its events at the step's end
     lanes.body = select_body(moving, trial, lanes.body);
@@ -99,16 +102,20 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
     event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
   } else {
     // events
-    const T earliest = locate_events(p, feet, f, terrain, trial, lanes.t + prog.rest, prog.rest, cfg.hermite, ev);
+    Body<T> rates1;
+    const T earliest =
+        locate_events(p, feet, f, terrain, trial, lanes.t + prog.rest, prog.rest, cfg.hermite, ev, rates1);
     const auto has = moving && !exhausted && (earliest <= T(1));
     if (!lane::any(has)) {  // fast path: nobody has an event in what is left
       lanes.body = select_body(moving, trial, lanes.body);
       lanes.t = lanes.t + lane::select(moving, prog.rest, T(0));
       prog.rest = lane::select(moving, T(0), prog.rest);
+      // every lane now sits at its trial's end (a lane that did not move: trial == state)
+      prog.rates = rates1;
+      prog.rates_known = !lane::any(exhausted);
     } else {
       // locate: the state at the event from the trial's dense output
       const T sub = lane::select(has, earliest * prog.rest, lane::select(moving, prog.rest, T(0)));
-      const Body<T> rates1 = body_rates(p, feet, f, trial);
       const Body<T> at_event = hermite_state(lanes.body, rates0, trial, rates1, prog.rest, earliest);
       lanes.body = select_body(has, at_event, select_body(moving, trial, lanes.body));
       lanes.t = lanes.t + sub;
@@ -135,6 +142,7 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
   lanes.fail_time = lane::select(first, prog.t_next, lanes.fail_time);
   lanes.alive = lane::select(bad || tilted, T(0), lanes.alive);
   lanes.body = select_body(bad, prog.start, lanes.body);
+  prog.rates_known = prog.rates_known && !lane::any(bad);
   return ended;
 }
 

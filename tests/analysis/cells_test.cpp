@@ -121,6 +121,30 @@ TEST(StabilityLimits, OnlyTheLowestBandCountsAndOpenEndsAreNaN) {
   EXPECT_EQ(L.boundary.points, 3);
 }
 
+TEST(StabilityLimits, FineGridsBridgeSingleCellFlipsAndSkipNoise) {
+  // 41 cells along b: gap = 41 / 20 = 2. Holes of 1 and 2 unstable cells inside the band are
+  // bridged; a lone stable cell below the band (noise) does not start it; a hole of 3 ends it.
+  Grid g;
+  g.at(0, 7) = cell(false, false);                                    // 1-cell hole
+  g.at(1, 9) = cell(false, false), g.at(1, 10) = cell(false, false);  // 2-cell hole
+  g.at(2, 1) = cell(true, false);                                     // lone stable cell
+  for (int ib = 12; ib <= 14; ++ib) g.at(3, ib) = cell(false, false); // 3-cell hole: the band ends
+  const Limits L = stability_limits(g.a, g.b, g.cells);
+  EXPECT_NEAR(L.upper.value[0], 1.05, 1e-12);
+  EXPECT_NEAR(L.upper.value[1], 1.55, 1e-12);
+  EXPECT_NEAR(L.lower.value[2], 0.45, 1e-12);
+  EXPECT_NEAR(L.upper.value[2], 2.05, 1e-12);
+  EXPECT_NEAR(L.upper.value[3], 1.15, 1e-12);  // (b_11 + b_12) / 2
+  // a coarse grid (< 20 cells) keeps strictly contiguous bands
+  std::vector<double> b{0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+  std::vector<CellStats> row;
+  for (int ib = 0; ib < 10; ++ib) row.push_back(cell(ib >= 2 && ib != 5 && ib <= 7, false));
+  const std::vector<double> a{1};
+  const Limits C = stability_limits(a, b, row);
+  EXPECT_NEAR(C.lower.value[0], 1.5, 1e-12);
+  EXPECT_NEAR(C.upper.value[0], 4.5, 1e-12);
+}
+
 TEST(StabilityLimits, BandThatStartsBouncingPutsBoundaryOnLowerLimit) {
   Grid g;
   for (int ib = 5; ib <= 10; ++ib) g.at(0, ib) = cell(true, true);
