@@ -5,8 +5,8 @@
 /// on the GPU for the whole integration (SoA, instance fastest) and its measures reduced in the
 /// thread; only per-run reductions (and the spectrum window's y samples, whose FFT is the
 /// host's analysis::vertical_spectrum) come back. Results equal the CPU engine's: device code
-/// is compiled without fused multiply-add, and only atan2 (of the order parameter's angles)
-/// may round differently from the host's.
+/// is compiled without fused multiply-add, and the order parameter's angles use podia::atan2
+/// (kernels/trig.hpp), so device and host agree bit for bit by construction.
 ///
 /// Plain C++: no CUDA type appears here, so any target may include it.
 #include <cstdint>

@@ -56,7 +56,7 @@ PODIA_HD inline void run_instance(const DeviceJob& job, const Ter& terrain, int 
       for (int n = 0; n < N; ++n) {
         const double dn = foot_offset(n, N, p);
         const double px = s.x + dn * cbeta, py = s.y + dn * sbeta;
-        theta[n] = f.att[n] > 0.5 ? ::atan2(f.gx[n] - px, py - f.gy[n]) : ic.swing_theta;
+        theta[n] = f.att[n] > 0.5 ? podia::atan2(f.gx[n] - px, py - f.gy[n]) : ic.swing_theta;
       }
     }
     sample(r, w, t, s.x, s.y, s.beta, s.W, theta, N, c, spectrum_y);

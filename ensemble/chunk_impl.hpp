@@ -71,7 +71,7 @@ void run_chunk(const ChunkJob& job) {
   LaneParams<T> p = load_params<T>(models);
   AccumulatorObserver<T> obs{job.acc, lane_run};
   alignas(64) S bx[W], by[W], bb[W], bw[W], clr[W];
-  alignas(64) S px[W], py[W], gx[W], gy[W], att[W];
+  alignas(64) S px[W], att[W];
   auto put = [](const T& v, S* a) {
     if constexpr (W == 1) a[0] = v;
     else v.store_aligned(a);
@@ -89,14 +89,14 @@ void run_chunk(const ChunkJob& job) {
       sincos(s.beta, sbeta, cbeta);
       for (int n = 0; n < N; ++n) {
         const T dn = foot_offset(n, N, p);
-        put(s.x + dn * cbeta, px); put(s.y + dn * sbeta, py);
-        put(b.gx[n], gx); put(b.gy[n], gy); put(b.att[n], att);
+        // theta_n = atan2(-v.x, v.y), for all lanes at once
+        put(podia::atan2(b.gx[n] - (s.x + dn * cbeta), (s.y + dn * sbeta) - b.gy[n]), px);
+        put(b.att[n], att);
         for (std::size_t k = 0; k < W; ++k) {
           const int run = lane_run[k];
           if (!which[k] || run < 0) continue;
           job.theta[k * std::size_t(N) + std::size_t(n)] =
-              att[k] > S(0.5) ? std::atan2(double(gx[k]) - double(px[k]), double(py[k]) - double(gy[k]))
-                              : job.models[run].direction * job.models[run].dtheta;
+              att[k] > S(0.5) ? double(px[k]) : job.models[run].direction * job.models[run].dtheta;
         }
       }
     }

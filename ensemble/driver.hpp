@@ -52,14 +52,23 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
     if constexpr (W == 1) a[0] = v;
     else v.store_aligned(a);
   };
-  alignas(64) S rest[W], t_next[W], alive[W], ended[W];
+  alignas(64) S rest[W] = {}, t_next[W] = {}, alive[W], ended[W];
   bool fresh[W], which[W];
   double when[W];
   StepProgress<T> prog;
-  auto dt_of = [&](std::size_t k) { return std::ldexp(clock.dt, -sched.refine[k]); };
+  double dt_lane[W];  // dt / 2^j of each lane's run (set when a run enters the lane)
+  std::int64_t to_sample[W], steps_lane[W];  // steps to the next sample; steps to t_end
+  auto enter = [&](std::size_t k) {  // a run enters lane k
+    dt_lane[k] = std::ldexp(clock.dt, -sched.refine[k]);
+    to_sample[k] = clock.sample_every << sched.refine[k];
+    steps_lane[k] = clock.steps << sched.refine[k];
+  };
+  for (std::size_t k = 0; k < W; ++k) enter(k);
+  auto dt_of = [&](std::size_t k) { return dt_lane[k]; };
   // Begins the next step of each lane in `fresh` (new runs: their first).
   auto begin_steps = [&]() {
     for (std::size_t k = 0; k < W; ++k) {
+      if (!fresh[k]) continue;  // selected out below
       rest[k] = sched.active[k] ? S(dt_of(k)) : S(0);
       t_next[k] = S(double(sched.done[k] + 1) * dt_of(k));
     }
@@ -87,8 +96,8 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
       if (!sched.active[k]) continue;
       if (ended[k] != S(0)) {
         ++sched.done[k];
-        const std::int64_t per_sample = clock.sample_every << sched.refine[k];
-        if (sched.done[k] % per_sample == 0) {
+        if (--to_sample[k] == 0) {
+          to_sample[k] = clock.sample_every << sched.refine[k];
           which[k] = any_sample = true;
           when[k] = double(sched.done[k]) * dt_of(k);
         }
@@ -98,12 +107,13 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
     for (std::size_t k = 0; k < W; ++k) {
       if (!sched.active[k]) continue;
       const bool failed = alive[k] < S(0.5);
-      const bool finished = sched.done[k] >= (clock.steps << sched.refine[k]);
+      const bool finished = sched.done[k] >= steps_lane[k];
       if (failed || finished) {
         sched.active[k] = false;
         if (on_finish(k)) {  // a new run in lane k
           sched.active[k] = true;
           sched.done[k] = 0;
+          enter(k);
           fresh[k] = any_fresh = refilled = true;
         }
       } else if (ended[k] != S(0)) {

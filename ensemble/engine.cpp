@@ -5,8 +5,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 #include <xsimd/xsimd.hpp>
 
@@ -138,24 +137,42 @@ void run_ensemble(const EngineConfig& cfg, const EngineOptions& opt, std::int64_
   const ChunkFn fn = chunk_function(opt.isa, opt.precision);
   const int chunk = std::max(1, opt.chunk);
   const int threads = std::max(1, opt.threads);
-  const std::int64_t block = std::int64_t(chunk) * threads * 4;
-  std::vector<analysis::RunMeasures> results;
+  // A pipeline, not blocks with a barrier: chunks are cut in order, integrated by any free
+  // thread, and handed to `done` in order; at most threads x 16 are in flight (memory bound;
+  // enough that one slow chunk does not stall the others behind the in-order output).
+  struct Piece {
+    std::int64_t first;
+    int n;
+    std::vector<analysis::RunMeasures> out;
+  };
+  std::int64_t next = first;
+  const std::int64_t end = first + count;
   tbb::task_arena arena(threads);
-  for (std::int64_t b0 = first; b0 < first + count; b0 += block) {
-    const std::int64_t bn = std::min(block, first + count - b0);
-    results.assign(std::size_t(bn), analysis::RunMeasures{});
-    const std::int64_t chunks = (bn + chunk - 1) / chunk;
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, chunks, 1), [&](const tbb::blocked_range<std::int64_t>& r) {
-        for (std::int64_t c = r.begin(); c != r.end(); ++c) {
-          const std::int64_t c0 = c * chunk;
-          const int n = int(std::min<std::int64_t>(chunk, bn - c0));
-          integrate_chunk(cfg, fn, b0 + c0, n, make, results.data() + c0);
-        }
-      });
-    });
-    done(b0, results);
-  }
+  arena.execute([&] {
+    tbb::parallel_pipeline(
+        std::size_t(threads) * 16,
+        tbb::make_filter<void, std::shared_ptr<Piece>>(tbb::filter_mode::serial_in_order,
+                                                       [&](tbb::flow_control& fc) -> std::shared_ptr<Piece> {
+                                                         if (next >= end) {
+                                                           fc.stop();
+                                                           return nullptr;
+                                                         }
+                                                         auto p = std::make_shared<Piece>();
+                                                         p->first = next;
+                                                         p->n = int(std::min<std::int64_t>(chunk, end - next));
+                                                         next += p->n;
+                                                         return p;
+                                                       }) &
+            tbb::make_filter<std::shared_ptr<Piece>, std::shared_ptr<Piece>>(
+                tbb::filter_mode::parallel,
+                [&](std::shared_ptr<Piece> p) {
+                  p->out.resize(std::size_t(p->n));
+                  integrate_chunk(cfg, fn, p->first, p->n, make, p->out.data());
+                  return p;
+                }) &
+            tbb::make_filter<std::shared_ptr<Piece>, void>(tbb::filter_mode::serial_in_order,
+                                                           [&](std::shared_ptr<Piece> p) { done(p->first, p->out); }));
+  });
 }
 
 }  // namespace podia

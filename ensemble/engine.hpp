@@ -83,7 +83,7 @@ struct EngineOptions {
 
 /// Integrates runs [first, first + count): `make(run)` builds each run's input, and `done`
 /// receives every block of consecutive finished runs, in run order, as they complete
-/// (blocks of about threads x 4 chunks: memory stays O(threads x chunk)).
+/// (one chunk each; at most threads x 16 chunks in flight: memory stays O(threads x chunk)).
 void run_ensemble(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t first, std::int64_t count,
                   const std::function<RunInput(std::int64_t)>& make,
                   const std::function<void(std::int64_t first, std::span<const analysis::RunMeasures>)>& done);

@@ -58,4 +58,44 @@ PODIA_HD inline T sin(const T& x) {
   return s;
 }
 
+/// atan over any lane type (Cephes' atan: reduction by tan(3 pi / 8) and tan(pi / 8), then a
+/// rational approximation, error about 1 ulp of double). Written once for the same reason
+/// as sincos: every lane type, CUDA included, gets the same bits. It serves the order
+/// parameter's foot angles, which are sampled, never part of the dynamics.
+template <class T>
+PODIA_HD inline T atan(const T& v) {
+  using S = lane::scalar_t<T>;
+  const T a = lane::abs(v);
+  const auto big = a > T(S(2.41421356237309504880));   // tan(3 pi / 8)
+  const auto mid = !big && (a > T(S(0.66)));
+  const T x = lane::select(big, T(-1) / lane::select(big, a, T(1)),
+                           lane::select(mid, (a - T(1)) / (a + T(1)), a));
+  const T y0 = lane::select(big, T(S(1.57079632679489661923)), lane::select(mid, T(S(0.78539816339744830962)), T(0)));
+  const T more = lane::select(big, T(S(6.123233995736765886130e-17)), lane::select(mid, T(S(3.061616997868382943065e-17)), T(0)));
+  const T z = x * x;
+  T p = T(S(-8.750608600031904122785e-1));
+  p = p * z + T(S(-1.615753718733365076637e1));
+  p = p * z + T(S(-7.500855792314704667340e1));
+  p = p * z + T(S(-1.228866684490136173410e2));
+  p = p * z + T(S(-6.485021904942025371773e1));
+  T q = z + T(S(2.485846490142306297962e1));
+  q = q * z + T(S(1.650270098316988542046e2));
+  q = q * z + T(S(4.328810604912902668951e2));
+  q = q * z + T(S(4.853903996359136964868e2));
+  q = q * z + T(S(1.945506571482613964425e2));
+  const T r = y0 + (x + x * (z * p / q) + more);
+  return lane::select(v < T(0), -r, r);
+}
+
+/// atan2(y, x) in (-pi, pi] from `atan`.
+template <class T>
+PODIA_HD inline T atan2(const T& y, const T& x) {
+  using S = lane::scalar_t<T>;
+  const T pi = T(S(3.14159265358979323846));
+  const T base = podia::atan(y / lane::select(x == T(0), T(1), x));
+  const T half = lane::select(y < T(0), T(S(-1.57079632679489661923)), T(S(1.57079632679489661923)));
+  const T left = lane::select(y < T(0), base - pi, base + pi);
+  return lane::select(x > T(0), base, lane::select(x < T(0), left, lane::select(y == T(0), T(0), half)));
+}
+
 }  // namespace podia
