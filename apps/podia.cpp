@@ -1,16 +1,13 @@
-/// The `podia` command line: `podia simulate` (one run, the scalar reference path) and
-/// `podia sweep` (ensembles on SIMD lanes and threads).
-#include <chrono>
-#include <filesystem>
+/// The `podia` command line: `simulate` (one run, the scalar reference path), `sweep`
+/// (ensembles on SIMD lanes, threads and MPI ranks), `render` (images from outputs) and
+/// `reproduce` (the paper's cases beside its claims).
 #include <cstdio>
-#include <iostream>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
-#include "apps/files.hpp"
 #include "apps/reproduce_cmd.hpp"
 #include "apps/simulate_cmd.hpp"
 #include "apps/sweep_cmd.hpp"
@@ -19,8 +16,6 @@
 #endif
 #include "config/run_config.hpp"
 #include "ensemble/distributed.hpp"
-#include "ensemble/simulate.hpp"
-#include "presets/presets.hpp"
 
 #ifndef PODIA_VERSION
 #define PODIA_VERSION "unknown"

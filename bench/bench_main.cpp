@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
     std::printf("AVX-512 benchmarks skipped: this CPU has no avx512bw\n");
   }
 #endif
-  benchmark::RegisterBenchmark("BM_Odeint", BM_Odeint)->Arg(2)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_Odeint", BM_Odeint)->Arg(2)->Arg(10)->Arg(100)->UseRealTime()->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_SweepEndToEnd", BM_SweepEndToEnd)
       ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
       ->ArgNames({"threads", "f32"})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -4,38 +4,58 @@
 ///
 /// BM_Kernel<lane>/N: one batch per thread of W = width(T) crawl-preset instances with N feet,
 /// each lane its own warmed start (bench_common.hpp), stepped with podia::step (located
-/// events, dt = 1e-2), kSteps steps an iteration. A batch starts over from its warm state when
-/// its clock reaches kWarmTo or any lane fails, so every timed lane-step is a live one.
+/// events, dt = 1e-2), kSteps steps an iteration: every lane waits, each step, until the
+/// batch's last event round is done (rounds = 1 + E, E the batch's event rounds per step).
+/// A batch starts over from its warm state when its clock reaches kWarmTo or any lane fails.
 ///
-/// What a step costs, counted (not estimated) in an untimed calibration pass over the same
-/// steps: FlatTerrain::height is called exactly once per foot per event-function pass
-/// (locate_events or event_values), so a terrain that counts those calls gives the passes.
-/// Per batch-step, with E = located-event rounds (iterations of step's loop beyond the first):
-///   RK4 passes    = 1 + 2E   (trial; per round: the sub-step to the event and the new trial)
-///   event passes  = 1 + 2E   (locate_events; per round: event_values after apply, locate again)
-///   foot-evaluations = N (4 (1 + 2E) + (1 + 2E)) = 5 N (1 + 2E)    (4 RK4 stages + 1 event eval)
-/// (the rare step-end tail after max_events rounds, and apply_pending's re-evaluation, are
-/// left out). Lanes in lockstep all execute every round, so E is the batch's rounds; the
-/// per-lane rounds (distinct event times of a lane in a step) are reported beside it: their
-/// ratio is the lockstep waste.
+/// BM_Lanes<lane>/N: the kernel as the engine runs it: ensemble/driver.hpp `run_lanes` on one
+/// batch, pipelined (a lane whose step ended starts its next one in the next round), refilled
+/// from a pool of kPoolPerLane x W runs, each a warm start (shifted to t = 0) integrated for
+/// kRunSteps steps (t = 5 -> 10 of the warm-up clock); the last runs drain as in a chunk.
+/// inst_steps counts the steps the runs completed (a failed run stops counting).
 ///
-/// Flops (adds + muls; div, sqrt and selects counted apart, see BENCHMARKS.md):
-///   body_rates, per foot:     43 flops, 1 div, 1 sqrt
-///   foot_events, per foot:    28 flops, 1 div, 1 sqrt
-///   locate crossings, per foot: 144 flops, 8 div   (two 2-iteration Hermite roots, three secants)
-///   step, per foot: (1 + E)(4 * 43 + 28 + 144) + E (4 * 43 + 28) = 344 + 544 E flops
+/// Work per round (stepper.hpp step_round), per lane, all counted per foot and per body:
+///   trial RK4       4 body_rates (3 when the last round had no event: k1 reused)
+///   event stage     1 fused pass: body rates + event functions at the trial's end (locate_events)
+///   event round     + Hermite dense output (per body), apply, 1 event_values pass
+///                   + a crossing for each (foot, function) that fires in any lane
+/// Counted, not estimated, in an untimed calibration run over the same work: CountingFlat
+/// counts terrain.height calls (exactly one per foot per event pass: locate_events,
+/// event_values, event_values_where), CalObserver counts event rounds (distinct values of
+/// that counter at on_event), the feet with events in each, and each lane's own event times.
+/// Then rounds R = passes - event rounds - refill passes - prime, and body_rates evaluations
+/// = 4 R - (R - event rounds - refill passes) (k1 is reused after every event-free round that
+/// no refill follows). podia::step starts each step fresh, so BM_Kernel never reuses k1.
+///
+/// Flops (adds + muls as written, per lane; div, sqrt, min/max/select apart; BENCHMARKS.md):
+///   per foot:  body_rates 43 (1 div, 1 sqrt), fused rates+events 65 (1 div, 1 sqrt),
+///              event_values 28 (1 div, 1 sqrt), crossing of a fired foot 76 (4 div)
+///   per body:  body_rates 53, RK4 combine + 3 advances 86, fused pass 53,
+///              event round: Hermite 64 + apply's sincos 43 + event_values' sincos 43
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "bench/bench_common.hpp"
+#include "ensemble/driver.hpp"
 #include "kernels/instance.hpp"
 #include "kernels/stepper.hpp"
 
 namespace podia::bench {
 
-inline constexpr int kSteps = 20;  ///< steps per benchmark iteration
+inline constexpr int kSteps = 20;        ///< BM_Kernel: steps per benchmark iteration
+inline constexpr int kRunSteps = 500;    ///< BM_Lanes: steps per run (t = 5 -> 10 of the warm-up)
+inline constexpr int kPoolPerLane = 4;   ///< BM_Lanes: runs per lane per iteration
+
+/// Flops per lane (adds + muls as written; see the header comment and BENCHMARKS.md).
+namespace flops {
+inline constexpr double rates_foot = 43, fused_foot = 65, values_foot = 28, crossing_foot = 76;
+inline constexpr double rates_body = 53, rk4_body = 86, fused_body = 53, event_round_body = 64 + 43 + 43,
+                        values_body = 43;
+}  // namespace flops
 
 /// FlatTerrain that counts event-function passes (calibration only, never timed).
 struct CountingFlat {
@@ -51,16 +71,31 @@ struct CountingFlat {
   }
 };
 
-/// Counts, per lane, the distinct times at which the lane's events fire: its own rounds.
+/// Counts event rounds (a round's events are applied between two event passes, so the pass
+/// counter identifies the round), the feet with an event in each round, and, per lane, the
+/// distinct times at which its events fire (its own event rounds).
 template <class T>
-struct RoundObserver {
+struct CalObserver {
   using S = lane::scalar_t<T>;
   static constexpr std::size_t W = lane::width<T>;
+  const long* calls;
+  long at = -1;
+  long event_rounds = 0, fired_feet = 0, lane_rounds = 0;
+  std::vector<char> seen;
   S last[W];
-  long rounds = 0;
-  RoundObserver() { std::fill(last, last + W, S(-1)); }
+  CalObserver(const long* c, int feet) : calls(c), seen(std::size_t(feet), 0) { std::fill(last, last + W, S(-1)); }
   template <class M>
-  void on_event(const M& m, int, EventKind, const T& t) {
+  void on_event(const M& m, int n, EventKind, const T& t) {
+    if (!lane::any(m)) return;
+    if (*calls != at) {
+      at = *calls;
+      ++event_rounds;
+      std::fill(seen.begin(), seen.end(), 0);
+    }
+    if (!seen[std::size_t(n)]) {
+      seen[std::size_t(n)] = 1;
+      ++fired_feet;
+    }
     for (std::size_t k = 0; k < W; ++k) {
       bool fired;
       if constexpr (W == 1) fired = m;
@@ -68,10 +103,22 @@ struct RoundObserver {
       const S tk = lane::get(t, k);
       if (fired && tk != last[k]) {
         last[k] = tk;
-        ++rounds;
+        ++lane_rounds;
       }
     }
   }
+};
+
+/// Work counted in a calibration run, per instance-step (per lane; a round runs on all W).
+struct Work {
+  double rounds = 0, event_rounds = 0, rates = 0, values = 0, fired_feet = 0, lane_rounds = 0;
+  double flops(int N) const {
+    using namespace flops;
+    return N * (rates_foot * rates + fused_foot * rounds + values_foot * values + crossing_foot * fired_feet / N) +
+           rates_body * rates + (rk4_body + fused_body) * rounds + event_round_body * event_rounds +
+           values_body * (values - event_rounds);
+  }
+  double foot_evals(int N) const { return N * (rates + rounds + values); }
 };
 
 template <class T>
@@ -106,22 +153,37 @@ struct KernelBatch {
   }
 };
 
+inline void set_counters(benchmark::State& st, double inst_steps, int N, const Work& w) {
+  st.counters["inst_steps/s"] = benchmark::Counter(inst_steps, benchmark::Counter::kIsRate);
+  st.counters["foot_evals/s"] = benchmark::Counter(inst_steps * w.foot_evals(N), benchmark::Counter::kIsRate);
+  st.counters["flop/s"] = benchmark::Counter(inst_steps * w.flops(N), benchmark::Counter::kIsRate);
+  st.counters["rounds/step"] = benchmark::Counter(w.rounds, benchmark::Counter::kAvgThreads);
+  st.counters["ev_rounds/step"] = benchmark::Counter(w.event_rounds, benchmark::Counter::kAvgThreads);
+  st.counters["lane_rounds/step"] = benchmark::Counter(w.lane_rounds, benchmark::Counter::kAvgThreads);
+  st.counters["rates/step"] = benchmark::Counter(w.rates, benchmark::Counter::kAvgThreads);
+  st.counters["flop/step"] = benchmark::Counter(w.flops(N), benchmark::Counter::kAvgThreads);
+}
+
 template <class T>
 void BM_Kernel(benchmark::State& st) {
   constexpr std::size_t W = lane::width<T>;
   const int N = int(st.range(0));
   const KernelBatch<T> kb(N);
-  // calibration: count event passes and rounds over 100 steps from the warm state
-  double rounds_per_step, lane_rounds_per_step;
+  // calibration: count passes and rounds over 100 steps from the warm state
+  Work w;
   {
     BatchStorage<T> b = kb.snap;
     long calls = 0;
-    RoundObserver<T> obs;
+    CalObserver<T> obs(&calls, N);
     const int n = 100;
     kb.steps(b, CountingFlat{&calls}, n, obs);
-    const double passes = double(calls) / double(N) / n;  // event passes per batch-step
-    rounds_per_step = (passes - 1.0) / 2.0;
-    lane_rounds_per_step = double(obs.rounds) / double(W) / n;
+    const double passes = double(calls) / double(N) / n;  // = R + E: fused passes + event_values
+    w.event_rounds = double(obs.event_rounds) / n;
+    w.rounds = passes - w.event_rounds;
+    w.rates = 4 * w.rounds;  // podia::step starts every step without known rates
+    w.values = w.event_rounds;
+    w.fired_feet = double(obs.fired_feet) / n;
+    w.lane_rounds = 1.0 + double(obs.lane_rounds) / double(W) / n;
   }
   BatchStorage<T> b = kb.snap;
   NoObserver obs;
@@ -136,15 +198,99 @@ void BM_Kernel(benchmark::State& st) {
       st.ResumeTiming();
     }
   }
-  const double inst_steps = double(st.iterations()) * kSteps * double(W);
-  st.counters["inst_steps/s"] = benchmark::Counter(inst_steps, benchmark::Counter::kIsRate);
-  st.counters["foot_evals/s"] =
-      benchmark::Counter(inst_steps * 5.0 * N * (1.0 + 2.0 * rounds_per_step), benchmark::Counter::kIsRate);
-  st.counters["flop/s"] =
-      benchmark::Counter(inst_steps * N * (344.0 + 544.0 * rounds_per_step), benchmark::Counter::kIsRate);
-  st.counters["rounds/step"] = benchmark::Counter(rounds_per_step, benchmark::Counter::kAvgThreads);
-  st.counters["lane_rounds/step"] = benchmark::Counter(lane_rounds_per_step, benchmark::Counter::kAvgThreads);
+  set_counters(st, double(st.iterations()) * kSteps * double(W), N, w);
   st.counters["restarts"] = double(restarts);
+}
+
+/// A pool of runs for BM_Lanes: the warm states moved to t = 0 (clock and recovery times
+/// shifted together, so the dynamics are the warm run's), since run_lanes counts a refilled
+/// lane's steps from 0.
+inline std::vector<Instance> lane_pool(int N) {
+  std::vector<Instance> pool = warm_states(N);
+  for (Instance& s : pool) {
+    for (double& r : s.ready) r -= s.t;
+    s.t = 0;
+  }
+  return pool;
+}
+
+template <class T>
+struct LanesBatch {
+  static constexpr std::size_t W = lane::width<T>;
+  int feet;
+  RunConfig cfg;
+  std::vector<Instance> pool;
+  LaneParams<T> p;
+  Clock clock;
+  explicit LanesBatch(int N) : feet(N), cfg(crawl_config(N)), pool(lane_pool(N)) {
+    const Model* models[W];
+    for (std::size_t k = 0; k < W; ++k) models[k] = &cfg.model;
+    p = load_params<T>(models);
+    clock.dt = kDt;
+    clock.steps = kRunSteps;
+    clock.sample_every = kRunSteps;
+  }
+  /// Runs kPoolPerLane x W runs through one batch; returns the instance-steps done.
+  /// `on_refill` is called when a lane is refilled (before run_lanes' event_values_where).
+  template <class Ter, class Obs, class Refill>
+  long run(BatchStorage<T>& b, const Ter& ter, Obs& obs, Refill&& on_refill) const {
+    LaneSchedule<W> sched;
+    std::size_t next = 0;
+    for (std::size_t k = 0; k < W; ++k, ++next) {
+      pack(b, k, pool[next % pool.size()]);
+      sched.active[k] = true;
+    }
+    const std::size_t total = kPoolPerLane * W;
+    long steps = 0;
+    LaneParams<T> lp = p;
+    run_lanes(lp, b, ter, cfg.step, clock, sched, obs, [](const double*, const bool*) {},
+              [&](std::size_t k) {
+                steps += long(sched.done[k]);
+                if (next >= total) return false;
+                pack(b, k, pool[next++ % pool.size()]);
+                on_refill();
+                return true;
+              });
+    return steps;
+  }
+};
+
+template <class T>
+void BM_Lanes(benchmark::State& st) {
+  constexpr std::size_t W = lane::width<T>;
+  const int N = int(st.range(0));
+  const LanesBatch<T> lb(N);
+  BatchStorage<T> b(N);
+  Work w;
+  {
+    long calls = 0, refill_passes = 0, last_refill = -1;
+    CalObserver<T> obs(&calls, N);
+    const double S = double(lb.run(b, CountingFlat{&calls}, obs, [&] {
+      if (calls != last_refill) {  // one event_values_where pass per round with refills
+        last_refill = calls;
+        ++refill_passes;
+      }
+    }));
+    const double passes = double(calls) / double(N);
+    const double R = passes - double(obs.event_rounds) - double(refill_passes) - 1.0;  // 1: prime_events
+    const double reused = std::max(0.0, R - double(obs.event_rounds) - double(refill_passes));
+    w.rounds = R / S;
+    w.event_rounds = double(obs.event_rounds) / S;
+    w.rates = (4 * R - reused) / S;
+    w.values = double(obs.event_rounds + refill_passes + 1) / S;
+    w.fired_feet = double(obs.fired_feet) / S;
+    w.lane_rounds = 1.0 + double(obs.lane_rounds) / S;  // rounds a lane needs alone, per step
+    w.rounds *= double(W);  // batch rounds per instance-step x W = lane-rounds per instance-step
+    w.event_rounds *= double(W);
+    w.rates *= double(W);
+    w.values *= double(W);
+    w.fired_feet *= double(W);
+  }
+  NoObserver obs;
+  const FlatTerrain ter;
+  double inst_steps = 0;
+  for (auto _ : st) inst_steps += double(lb.run(b, ter, obs, [] {}));
+  set_counters(st, inst_steps, N, w);
 }
 
 /// One stage alone, N = 10: the RK4 of the trial step (4 body_rates) or the event stage
@@ -180,17 +326,18 @@ void BM_Stage(benchmark::State& st) {
       benchmark::Counter(double(st.iterations()) * kSteps * double(W), benchmark::Counter::kIsRate);
 }
 
-/// Registers BM_Kernel and BM_Stage for lane type T under the name `lane`.
-/// Rates are per CPU second (process CPU time / threads, MeasureProcessCPUTime): on a shared,
-/// loaded machine that is the rate each thread gets while it runs; wall time is printed beside.
+/// Registers BM_Kernel, BM_Lanes and BM_Stage for lane type T under the name `lane`.
+/// Rates are wall-clock (UseRealTime; with 2 threads, the sum over both threads per second).
 template <class T>
 void register_kernel(const std::string& lane) {
   auto* k = benchmark::RegisterBenchmark(("BM_Kernel<" + lane + ">").c_str(), BM_Kernel<T>);
-  k->Arg(2)->Arg(10)->Arg(100)->Arg(1000)->Threads(1)->Threads(2)->MeasureProcessCPUTime()->Unit(benchmark::kMicrosecond);
+  k->Arg(2)->Arg(10)->Arg(100)->Arg(1000)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
+  auto* l = benchmark::RegisterBenchmark(("BM_Lanes<" + lane + ">").c_str(), BM_Lanes<T>);
+  l->Arg(2)->Arg(10)->Arg(100)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark(("BM_Stage<" + lane + ">/rk4").c_str(), BM_Stage<T, false>)
-      ->Arg(10)->Unit(benchmark::kMicrosecond);
+      ->Arg(10)->UseRealTime()->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark(("BM_Stage<" + lane + ">/locate+values").c_str(), BM_Stage<T, true>)
-      ->Arg(10)->Unit(benchmark::kMicrosecond);
+      ->Arg(10)->UseRealTime()->Unit(benchmark::kMicrosecond);
 }
 
 }  // namespace podia::bench
