@@ -10,7 +10,7 @@ target_link_libraries(podia_bench_common PUBLIC podia::ensemble podia::config PR
 add_executable(podia_bench bench_main.cpp kernel_scalar.cpp kernel_sse2.cpp)
 target_link_libraries(podia_bench PRIVATE podia_bench_common podia::ensemble benchmark::benchmark podia_warnings)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set(podia_bench_avx512 "-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-mavx512vl")
+  set(podia_bench_avx512 "-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-mavx512vl;-Wno-uninitialized")
   target_sources(podia_bench PRIVATE kernel_avx2.cpp kernel_avx512.cpp fma_avx2.cpp fma_avx512.cpp)
   set_source_files_properties(kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
   set_source_files_properties(kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS "${podia_bench_avx512}")

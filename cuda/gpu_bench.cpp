@@ -36,17 +36,12 @@ double flops_per_event(int N) { return 544.0 * N; }
 int throughput(double t_end, std::int64_t max_n) {
   const auto text = presets::run_preset("crawl");
   RunConfig c = resolve_run(parse_toml(std::string(*text) + "\nt_end = " + std::to_string(t_end) + "\n", "crawl"));
-  EngineConfig e;
-  e.feet = c.model.feet;
-  e.terrain = c.terrain;
-  e.step = c.step;
-  e.dt = c.dt;
-  e.t_end = c.t_end;
-  e.windows.sample_dt = c.sample_dt;
-  e.windows.metric_from = 0.5 * t_end;
-  e.windows.metric_to = t_end;
-  e.windows.spectrum_from = e.windows.stroke_from = 0.5 * t_end;
-  e.windows.spectrum_to = e.windows.stroke_to = t_end;
+  analysis::Windows w = default_windows(t_end);
+  w.sample_dt = c.sample_dt;
+  w.metric_from = 0.5 * t_end;  // short runs: measure over the second half
+  analysis::Rule r;
+  r.beta_max = c.step.beta_max;
+  const EngineConfig e = engine_config(c, w, r);
   const std::int64_t steps = std::llround(t_end / c.dt);
   std::printf("device: %s\n", cuda::device_description().c_str());
   std::printf("crawl preset, N = %d, t_end = %g (%lld steps of dt = %g), each instance its own random start\n",

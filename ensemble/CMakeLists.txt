@@ -11,7 +11,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_sources(podia_ensemble PRIVATE runner_avx2.cpp runner_avx512.cpp)
   set_source_files_properties(runner_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
   set_source_files_properties(runner_avx512.cpp PROPERTIES COMPILE_OPTIONS
-                              "-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-mavx512vl")
+                              "-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-mavx512vl;-Wno-uninitialized")
+  # (GCC 12 warns inside its own avx512fintrin.h, about the _mm512_undefined_* xsimd uses.)
   target_compile_definitions(podia_ensemble PUBLIC PODIA_HAVE_AVX2=1 PODIA_HAVE_AVX512=1)
 endif()
 # distributed.cpp is one process without MPI, and master/worker over MPI ranks with it.

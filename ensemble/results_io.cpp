@@ -50,7 +50,10 @@ void append_result(std::string& out, const SweepSpec& s, std::int64_t run, const
     out += ',';
     put(out, x);
   }
-  out += "," + std::to_string(run % s.states) + "," + (m.failure == analysis::Failure::none ? "ok" : "failed") + ",";
+  // piecewise appends: GCC 12 warns falsely (-Wrestrict) on `out += "," + std::to_string(..)`
+  out += ',';
+  out += std::to_string(run % s.states);
+  out += m.failure == analysis::Failure::none ? ",ok," : ",failed,";
   out += analysis::to_string(m.failure);
   out += ',';
   put(out, m.failure_time);
@@ -61,7 +64,11 @@ void append_result(std::string& out, const SweepSpec& s, std::int64_t run, const
     out += ',';
     put(out, *measure_field(copy, i));
   }
-  out += "," + std::to_string(m.steps) + "," + std::to_string(m.strokes) + "\n";
+  out += ',';
+  out += std::to_string(m.steps);
+  out += ',';
+  out += std::to_string(m.strokes);
+  out += '\n';
 }
 
 std::vector<analysis::RunMeasures> read_results(const std::string& path, const SweepSpec& s) {
@@ -113,7 +120,8 @@ void append_cell(std::string& out, const SweepSpec& s, std::int64_t cell, const 
     out += ',';
     put(out, x);
   }
-  out += "," + std::to_string(c.runs);
+  out += ',';
+  out += std::to_string(c.runs);
   for (double v : {c.fail_fraction, c.crawl_fraction, c.bounce_fraction, c.p_mean, c.p_std, c.speed_mean,
                    c.speed_std, c.cost_mean, c.cot_mean}) {
     out += ',';

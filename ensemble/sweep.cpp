@@ -319,13 +319,7 @@ SweepSpec parse_sweep(const toml::table& doc, const std::string& base_dir) {
 
   // [measure], [rule]. Default windows are the paper's for t_end = 100 ([80, 100] and [50, 100]),
   // scaled to other end times: the last fifth, and the second half.
-  {
-    const double T = s.base.t_end;
-    s.windows.metric_from = 0.8 * T;
-    s.windows.metric_to = T;
-    s.windows.spectrum_from = s.windows.stroke_from = 0.5 * T;
-    s.windows.spectrum_to = s.windows.stroke_to = T;
-  }
+  s.windows = default_windows(s.base.t_end);
   if (const toml::table* m = doc.get_as<toml::table>("measure"))
     s.windows = numbers_table(*m, analysis::to_json(s.windows), "measure").get<analysis::Windows>();
   if (const toml::table* r = doc.get_as<toml::table>("rule"))
@@ -411,18 +405,29 @@ RunInput SweepSpec::make(std::int64_t run) const {
   return in;
 }
 
-EngineConfig SweepSpec::engine() const {
+analysis::Windows default_windows(double t_end) {
+  analysis::Windows w;
+  w.metric_from = 0.8 * t_end;
+  w.metric_to = t_end;
+  w.spectrum_from = w.stroke_from = 0.5 * t_end;
+  w.spectrum_to = w.stroke_to = t_end;
+  return w;
+}
+
+EngineConfig engine_config(const RunConfig& c, const analysis::Windows& w, const analysis::Rule& r) {
   EngineConfig e;
-  e.feet = base.model.feet;
-  e.terrain = base.terrain;
-  e.step = base.step;
-  e.dt = base.dt;
-  e.t_end = base.t_end;
-  e.windows = windows;
-  e.rule = rule;
-  e.step.beta_max = rule.beta_max;
+  e.feet = c.model.feet;
+  e.terrain = c.terrain;
+  e.step = c.step;
+  e.dt = c.dt;
+  e.t_end = c.t_end;
+  e.windows = w;
+  e.rule = r;
+  e.step.beta_max = r.beta_max;
   return e;
 }
+
+EngineConfig SweepSpec::engine() const { return engine_config(base, windows, rule); }
 
 nlohmann::json SweepSpec::to_json() const {
   nlohmann::json ax = nlohmann::json::array();

@@ -56,6 +56,14 @@ struct SweepSpec {
   nlohmann::json to_json() const;
 };
 
+/// The paper's measure windows for t_end = 100 ([80, 100]; [50, 100] for the spectrum and the
+/// strokes), scaled to another end time: the last fifth and the second half.
+analysis::Windows default_windows(double t_end);
+
+/// What the runs of config `c` share in an ensemble, with windows and a failure rule (the
+/// integrator's tilt backstop is the rule's beta_max).
+EngineConfig engine_config(const RunConfig& c, const analysis::Windows& w, const analysis::Rule& r);
+
 /// Builds the layered sweep table: preset text, then a file, then `--set`s.
 toml::table sweep_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets);
 

@@ -12,6 +12,7 @@
 #include "config/run_config.hpp"
 #include "cuda/backend.hpp"
 #include "ensemble/engine.hpp"
+#include "ensemble/sweep.hpp"
 #include "ensemble/simulate.hpp"
 #include "ensemble/sweep.hpp"
 #include "presets/presets.hpp"
@@ -34,23 +35,13 @@ inline RunConfig run_preset(const std::string& name, const std::string& extra = 
   return resolve_run(t);
 }
 
-/// The EngineConfig of a single-run config (windows scaled into [0, t_end] when it is short).
+/// The EngineConfig of a single-run config (windows scaled into [0, t_end]).
 inline EngineConfig engine_of(const RunConfig& c) {
-  EngineConfig e;
-  e.feet = c.model.feet;
-  e.terrain = c.terrain;
-  e.step = c.step;
-  e.dt = c.dt;
-  e.t_end = c.t_end;
-  e.windows.sample_dt = c.sample_dt;
-  if (c.t_end < 100) {
-    e.windows.metric_from = 0.8 * c.t_end;
-    e.windows.metric_to = c.t_end;
-    e.windows.spectrum_from = e.windows.stroke_from = 0.5 * c.t_end;
-    e.windows.spectrum_to = e.windows.stroke_to = c.t_end;
-  }
-  e.rule.beta_max = c.step.beta_max;
-  return e;
+  analysis::Windows w = default_windows(c.t_end);
+  w.sample_dt = c.sample_dt;
+  analysis::Rule r;
+  r.beta_max = c.step.beta_max;
+  return engine_config(c, w, r);
 }
 
 inline RunInput input_of(const RunConfig& c, std::uint64_t run) {
