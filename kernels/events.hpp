@@ -70,20 +70,27 @@ PODIA_HD inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, int fee
 }
 
 /// Writes the event functions at state s (time t) into the scratch: the values a sub-step
-/// starting there compares against.
+/// starting there compares against. With `rates`, the body's rates at s come out too, from
+/// the same geometry pass (the next trial's first stage).
 template <class T, class Ter>
 PODIA_HD inline void event_values(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
-                                  const Body<T>& s, const T& t, const EventScratch<T>& ev) {
+                                  const Body<T>& s, const T& t, const EventScratch<T>& ev,
+                                  Body<T>* rates = nullptr) {
   T cb, sb;
   sincos(s.beta, sb, cb);
+  FootLoad<T> sum{T(0), T(0), T(0), T(0)};
   for (int n = 0; n < feet; ++n) {
-    const FootEvents<T> e = foot_events(p, n, feet, f, terrain, s, cb, sb, t);
+    const FootGeometry<T> g = foot_geometry(s.x, s.y, cb, sb, foot_offset(n, feet, p), f.gx[n], f.gy[n]);
+    const T inv_l = T(1) / g.l;
+    if (rates) add_load(sum, foot_load(p, n, f, s, g, inv_l));
+    const FootEvents<T> e = foot_events(p, n, f, terrain, s, g, inv_l, t);
     ev.gA[n] = e.A;
     ev.gB[n] = e.B;
     ev.gC[n] = e.C;
     ev.dA[n] = e.dA;
     ev.dB[n] = e.dB;
   }
+  if (rates) *rates = rates_from(p, s, sum);
 }
 
 /// The same, only for the lanes of `where` (a lane refilled with a new run); the others keep

@@ -73,7 +73,8 @@ struct StepProgress {
   T t_next;
   Body<T> start;
   Body<T> rates{};            ///< the body's rates at the current state, when `rates_known`
-  bool rates_known = false;   ///< set by a round without events; cleared by any change of state
+  bool rates_known = false;   ///< set whenever a round ends with the rates at its state in hand;
+                              ///< cleared by a change of state outside the round (refill, revert)
 };
 
 /// One round for every lane still inside a step (rest > 0): trial RK4 over what is left,
@@ -99,7 +100,8 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
     lanes.body = select_body(moving, trial, lanes.body);
     lanes.t = lanes.t + lane::select(moving, prog.rest, T(0));
     prog.rest = lane::select(moving, T(0), prog.rest);
-    event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
+    event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates);
+    prog.rates_known = true;
   } else {
     // events
     Body<T> rates1;
@@ -112,7 +114,7 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
       prog.rest = lane::select(moving, T(0), prog.rest);
       // every lane now sits at its trial's end (a lane that did not move: trial == state)
       prog.rates = rates1;
-      prog.rates_known = !lane::any(exhausted);
+      prog.rates_known = true;  // exhausted lanes' step-end events below recompute or clear it
     } else {
       // locate: the state at the event from the trial's dense output
       const T sub = lane::select(has, earliest * prog.rest, lane::select(moving, prog.rest, T(0)));
@@ -121,15 +123,18 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
       lanes.t = lanes.t + sub;
       prog.rest = prog.rest - sub;
       prog.rounds = prog.rounds + lane::select(has, T(1), T(0));
-      // apply
+      // apply; the refreshed event values bring the rates for the next trial's first stage
       apply_located(p, feet, f, terrain, lanes, ev, has, earliest, obs);
       prog.rest = lane::select(lanes.alive > T(0.5), prog.rest, T(0));
-      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
+      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates);
+      prog.rates_known = true;
     }
   }
   if (lane::any(exhausted)) {  // step-end handling for lanes out of located rounds
-    if (apply_pending(p, feet, f, terrain, lanes, ev, exhausted && (lanes.alive > T(0.5)), obs))
-      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
+    if (apply_pending(p, feet, f, terrain, lanes, ev, exhausted && (lanes.alive > T(0.5)), obs)) {
+      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates);
+      prog.rates_known = true;
+    }
   }
   // checks, for the lanes whose step ended
   const auto ended = moving && (lanes.alive > T(0.5)) && (prog.rest == T(0));
