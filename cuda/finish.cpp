@@ -24,13 +24,6 @@ ReduceConfig reduce_config(const analysis::Windows& w, const analysis::Rule& rul
   return c;
 }
 
-analysis::Failure kernel_failure(double fail_bits) {
-  const int bits = int(fail_bits);
-  return bits & fail_nonfinite ? analysis::Failure::nonfinite
-         : bits & fail_touch   ? analysis::Failure::touch
-         : bits & fail_tilt    ? analysis::Failure::tilt
-                               : analysis::Failure::none;
-}
 
 analysis::RunMeasures finish(const RunReduction& r, std::span<const double> spectrum_y, double direction,
                              const analysis::Windows& w, const analysis::Rule& rule) {

@@ -7,14 +7,15 @@
 #include "analysis/rule.hpp"
 #include "analysis/run_measures.hpp"
 #include "cuda/job.hpp"
+#include "ensemble/engine.hpp"
 
 namespace podia::cuda {
 
 /// The reducer's windows and thresholds from the analysis ones (spectrum_cap: room to allocate).
 ReduceConfig reduce_config(const analysis::Windows& w, const analysis::Rule& rule);
 
-/// The integrator's FailBits as a failure clause (as the CPU engine maps them).
-analysis::Failure kernel_failure(double fail_bits);
+/// The integrator's FailBits as a failure clause: the CPU engine's mapping.
+using podia::kernel_failure;
 
 /// RunAccumulator::finish on a device reduction. `spectrum_y`: the run's y samples in the
 /// spectrum window, r.spec_n of them (fewer only if the capacity ran out).

@@ -28,6 +28,14 @@ void chunk_scalar_f64(const ChunkJob& job) { run_chunk<double>(job); }
 void chunk_scalar_f32(const ChunkJob& job) { run_chunk<float>(job); }
 }  // namespace detail
 
+analysis::Failure kernel_failure(double fail_bits) {
+  const int bits = int(fail_bits);
+  return bits & fail_nonfinite ? analysis::Failure::nonfinite
+         : bits & fail_touch   ? analysis::Failure::touch
+         : bits & fail_tilt    ? analysis::Failure::tilt
+                               : analysis::Failure::none;
+}
+
 std::string to_string(Isa isa) {
   switch (isa) {
     case Isa::scalar: return "scalar";
@@ -118,11 +126,7 @@ void integrate_chunk(const EngineConfig& cfg, ChunkFn fn, std::int64_t first, in
                w.fail.data(), w.fail_time.data(), w.theta.data()};
   fn(job);
   for (int i = 0; i < n; ++i) {
-    const int bits = int(w.fail[std::size_t(i)]);
-    const analysis::Failure f = bits & fail_nonfinite ? analysis::Failure::nonfinite
-                                : bits & fail_touch   ? analysis::Failure::touch
-                                : bits & fail_tilt    ? analysis::Failure::tilt
-                                                      : analysis::Failure::none;
+    const analysis::Failure f = kernel_failure(w.fail[std::size_t(i)]);
     out[i] = w.acc[std::size_t(i)].finish(f, f == analysis::Failure::none ? std::nan("") : w.fail_time[std::size_t(i)],
                                           cfg.rule);
   }

@@ -58,6 +58,9 @@ struct ChunkJob {
   double* theta;                  ///< scratch (16 lanes x feet)
 };
 
+/// The failure clause an integrator's FailBits (kernels/state.hpp) stand for.
+analysis::Failure kernel_failure(double fail_bits);
+
 enum class Isa { scalar, sse2, avx2, avx512 };
 enum class Precision { f64, f32 };
 
