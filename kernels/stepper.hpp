@@ -8,6 +8,11 @@
 ///   repeat   up to max_events times, then finish what is left with step-end events
 ///   checks   non-finite state (clause a: restore and freeze), |beta| > beta_max (clause d)
 ///
+/// One pass of trial -> events -> locate -> apply is a round (`step_round`); lanes need not be
+/// in the same step, so a driver can start a lane's next step while a neighbour finishes its
+/// events (ensemble/driver.hpp). The event stage also yields the body's rates at the round's
+/// end, which the next trial takes as its first RK4 stage.
+///
 /// With locate = false every event is handled at the step's end (first order; kept only to
 /// compare against, MODEL.md §6). Lanes without an event take the whole step through the same
 /// instructions; a fast path skips a stage only when no lane needs it.
