@@ -25,15 +25,7 @@ namespace {
 /// preset, then file, then --set: later sources override earlier ones.
 toml::table layered_config(const std::string& preset, const std::string& file, const std::vector<std::string>& sets) {
   toml::table t;
-  if (!preset.empty()) {
-    const auto text = presets::run_preset(preset);
-    if (!text) {
-      std::string names;
-      for (auto n : presets::run_preset_names()) names += (names.empty() ? "" : ", ") + std::string(n);
-      throw ConfigError("--preset '" + preset + "': unknown (known: " + names + ")");
-    }
-    t = parse_toml(*text, "preset " + preset);
-  }
+  if (!preset.empty()) t = preset_table(preset, presets::run_preset(preset), presets::run_preset_names(), "run");
   if (!file.empty()) merge_into(t, parse_toml_file(file));
   for (const auto& s : sets) apply_set(t, s);
   return t;

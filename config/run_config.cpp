@@ -157,6 +157,17 @@ toml::table parse_toml_file(const std::string& path) {
   return parse_toml(ss.str(), path);
 }
 
+toml::table preset_table(std::string_view name, std::optional<std::string_view> text,
+                         const std::vector<std::string_view>& known, std::string_view kind) {
+  if (!text) {
+    std::string names;
+    for (auto n : known) names += (names.empty() ? "" : ", ") + std::string(n);
+    throw ConfigError("--preset '" + std::string(name) + "': unknown " + std::string(kind) + " preset (known: " +
+                      names + ")");
+  }
+  return parse_toml(*text, "preset " + std::string(name));
+}
+
 void merge_into(toml::table& into, const toml::table& from) {
   for (auto&& [k, v] : from) {
     if (const toml::table* sub = v.as_table()) {

@@ -48,6 +48,10 @@ const std::vector<std::pair<std::string_view, std::string_view>>& model_keys();
 toml::table parse_toml(std::string_view text, std::string_view origin);
 /// Reads and parses a TOML file.
 toml::table parse_toml_file(const std::string& path);
+/// The parsed TOML of preset `name` (its text as looked up by the caller), or a ConfigError
+/// naming --preset and the `known` names of that `kind` when there is none.
+toml::table preset_table(std::string_view name, std::optional<std::string_view> text,
+                         const std::vector<std::string_view>& known, std::string_view kind);
 /// Overrides `into` with every key of `from` (tables merge recursively).
 void merge_into(toml::table& into, const toml::table& from);
 /// Applies one `--set key=value` (dotted keys reach nested tables; the value is TOML).

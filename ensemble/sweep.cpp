@@ -170,15 +170,7 @@ std::vector<std::vector<double>> read_states(const std::string& path, int feet, 
 
 toml::table sweep_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets) {
   toml::table t;
-  if (!preset.empty()) {
-    const auto text = presets::sweep_preset(preset);
-    if (!text) {
-      std::string names;
-      for (auto n : presets::sweep_preset_names()) names += (names.empty() ? "" : ", ") + std::string(n);
-      throw ConfigError("--preset '" + preset + "': unknown sweep preset (known: " + names + ")");
-    }
-    t = parse_toml(*text, "preset " + preset);
-  }
+  if (!preset.empty()) t = preset_table(preset, presets::sweep_preset(preset), presets::sweep_preset_names(), "sweep");
   if (!file.empty()) merge_into(t, parse_toml_file(file));
   // Remember the order the axes were written in (toml++ keeps keys sorted) before --set
   // replaces nodes and their source positions.
