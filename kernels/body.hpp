@@ -22,30 +22,30 @@ struct FootLoad {
 
 /// Foot n's load, from its geometry g and 1 / l_n.
 template <class T>
-PODIA_HD inline FootLoad<T> foot_load(const LaneParams<T>& p, int n, const Feet<T>& f, const Body<T>& s,
-                                      const FootGeometry<T>& g, const T& inv_l) {
+PODIA_HDI inline FootLoad<T> foot_load(const LaneParams<T>& p, int n, const Feet<T>& f, const Body<T>& s,
+                                       const FootGeometry<T>& g, const T& inv_l) {
   const T att = f.att[n];
   const T fa = att * active_force(g.l, f.mode[n], f.fmax[n], p);
-  const T force_over_l = (fa - att * p.kp * (g.l - p.l_o)) * inv_l;
-  const T dpx = s.vx - g.oy * s.w, dpy = s.vy + g.ox * s.w;
-  return {force_over_l * g.vx, force_over_l * g.vy, force_over_l * (g.ox * g.vy - g.oy * g.vx),
-          fa * (g.vx * dpx + g.vy * dpy) * inv_l};
+  const T force_over_l = lane::fma(-(att * p.kp), g.l - p.l_o, fa) * inv_l;
+  const T dpx = lane::fma(-g.oy, s.w, s.vx), dpy = lane::fma(g.ox, s.w, s.vy);
+  return {force_over_l * g.vx, force_over_l * g.vy, force_over_l * lane::fma(g.ox, g.vy, -(g.oy * g.vx)),
+          fa * lane::fma(g.vx, dpx, g.vy * dpy) * inv_l};
 }
 
 /// The body's rates from the summed loads.
 template <class T>
-PODIA_HD inline Body<T> rates_from(const LaneParams<T>& p, const Body<T>& s, const FootLoad<T>& sum) {
+PODIA_HDI inline Body<T> rates_from(const LaneParams<T>& p, const Body<T>& s, const FootLoad<T>& sum) {
   return {s.vx,
           s.vy,
           s.w,
-          (sum.fx - p.cx * s.vx) * p.inv_mu,
-          (sum.fy - p.cy * s.vy - p.mg) * p.inv_mu,
-          (sum.torque - p.cb * s.w) * p.inv_I,
+          lane::fma(-p.cx, s.vx, sum.fx) * p.inv_mu,
+          (lane::fma(-p.cy, s.vy, sum.fy) - p.mg) * p.inv_mu,
+          lane::fma(-p.cb, s.w, sum.torque) * p.inv_I,
           sum.power};
 }
 
 template <class T>
-PODIA_HD inline void add_load(FootLoad<T>& sum, const FootLoad<T>& l) {
+PODIA_HDI inline void add_load(FootLoad<T>& sum, const FootLoad<T>& l) {
   sum.fx = sum.fx + l.fx;
   sum.fy = sum.fy + l.fy;
   sum.torque = sum.torque + l.torque;
@@ -58,19 +58,21 @@ PODIA_HD inline Body<T> body_rates(const LaneParams<T>& p, int feet, const Feet<
   T cb, sb;
   sincos(s.beta, sb, cb);
   FootLoad<T> sum{T(0), T(0), T(0), T(0)};
-  for (int n = 0; n < feet; ++n) {
-    const T dn = foot_offset(n, feet, p);
-    const FootGeometry<T> g = foot_geometry(s.x, s.y, cb, sb, dn, f.gx[n], f.gy[n]);
-    add_load(sum, foot_load(p, n, f, s, g, T(1) / g.l));
+  for (int n0 = 0; n0 < feet; n0 += foot_block) {
+    FootGeometry<T> g[foot_block];
+    T inv_l[foot_block];
+    const int m = foot_geometry_block(p, feet, f.gx, f.gy, s.x, s.y, cb, sb, n0, g, inv_l);
+    for (int j = 0; j < m; ++j) add_load(sum, foot_load(p, n0 + j, f, s, g[j], inv_l[j]));
   }
   return rates_from(p, s, sum);
 }
 
 /// s + h k, component by component.
 template <class T>
-PODIA_HD inline Body<T> advance(const Body<T>& s, const T& h, const Body<T>& k) {
-  return {s.x + h * k.x, s.y + h * k.y, s.beta + h * k.beta, s.vx + h * k.vx,
-          s.vy + h * k.vy, s.w + h * k.w, s.W + h * k.W};
+PODIA_HDI inline Body<T> advance(const Body<T>& s, const T& h, const Body<T>& k) {
+  return {lane::fma(h, k.x, s.x),   lane::fma(h, k.y, s.y),   lane::fma(h, k.beta, s.beta),
+          lane::fma(h, k.vx, s.vx), lane::fma(h, k.vy, s.vy), lane::fma(h, k.w, s.w),
+          lane::fma(h, k.W, s.W)};
 }
 
 /// One classical RK4 step of length h (per lane) with the feet held fixed; the rates at its
@@ -88,11 +90,14 @@ PODIA_HD inline Body<T> rk4(const LaneParams<T>& p, int feet, const Feet<T>& f, 
   const Body<T> k4 = body_rates(p, feet, f, advance(s, h, k3));
   const T h6 = h * T(S(1.0 / 6.0));
   auto comb = [&](const T& y, const T& a, const T& b, const T& c, const T& d) {
-    return y + h6 * (a + T(2) * (b + c) + d);
+    return lane::fma(h6, lane::fma(T(2), b + c, a) + d, y);
   };
-  return {comb(s.x, k1.x, k2.x, k3.x, k4.x),      comb(s.y, k1.y, k2.y, k3.y, k4.y),
-          comb(s.beta, k1.beta, k2.beta, k3.beta, k4.beta), comb(s.vx, k1.vx, k2.vx, k3.vx, k4.vx),
-          comb(s.vy, k1.vy, k2.vy, k3.vy, k4.vy), comb(s.w, k1.w, k2.w, k3.w, k4.w),
+  return {comb(s.x, k1.x, k2.x, k3.x, k4.x),
+          comb(s.y, k1.y, k2.y, k3.y, k4.y),
+          comb(s.beta, k1.beta, k2.beta, k3.beta, k4.beta),
+          comb(s.vx, k1.vx, k2.vx, k3.vx, k4.vx),
+          comb(s.vy, k1.vy, k2.vy, k3.vy, k4.vy),
+          comb(s.w, k1.w, k2.w, k3.w, k4.w),
           comb(s.W, k1.W, k2.W, k3.W, k4.W)};
 }
 
@@ -100,21 +105,27 @@ PODIA_HD inline Body<T> rk4(const LaneParams<T>& p, int feet, const Feet<T>& f, 
 /// Hermite interpolant, componentwise (error O(h^4)). It stands in for a second RK4 from the
 /// start to a located event, at the cost of one rate evaluation at the step's end.
 template <class T>
-PODIA_HD inline Body<T> hermite_state(const Body<T>& y0, const Body<T>& k0, const Body<T>& y1, const Body<T>& k1,
-                                      const T& h, const T& u) {
+PODIA_HD inline Body<T> hermite_state(const Body<T>& y0, const Body<T>& k0, const Body<T>& y1,
+                                      const Body<T>& k1, const T& h, const T& u) {
   const T u2 = u * u, u3 = u2 * u;
   const T h00 = T(2) * u3 - T(3) * u2 + T(1), h01 = T(3) * u2 - T(2) * u3;
   const T h10 = (u3 - T(2) * u2 + u) * h, h11 = (u3 - u2) * h;
-  auto mix = [&](const T& a, const T& da, const T& b, const T& db) { return h00 * a + h10 * da + h01 * b + h11 * db; };
-  return {mix(y0.x, k0.x, y1.x, k1.x),       mix(y0.y, k0.y, y1.y, k1.y),    mix(y0.beta, k0.beta, y1.beta, k1.beta),
-          mix(y0.vx, k0.vx, y1.vx, k1.vx),   mix(y0.vy, k0.vy, y1.vy, k1.vy), mix(y0.w, k0.w, y1.w, k1.w),
+  auto mix = [&](const T& a, const T& da, const T& b, const T& db) {
+    return lane::fma(h00, a, lane::fma(h10, da, lane::fma(h01, b, h11 * db)));
+  };
+  return {mix(y0.x, k0.x, y1.x, k1.x),
+          mix(y0.y, k0.y, y1.y, k1.y),
+          mix(y0.beta, k0.beta, y1.beta, k1.beta),
+          mix(y0.vx, k0.vx, y1.vx, k1.vx),
+          mix(y0.vy, k0.vy, y1.vy, k1.vy),
+          mix(y0.w, k0.w, y1.w, k1.w),
           mix(y0.W, k0.W, y1.W, k1.W)};
 }
 
 /// Keep `a` where m holds, `b` elsewhere.
 template <class T, class M>
 PODIA_HD inline Body<T> select_body(const M& m, const Body<T>& a, const Body<T>& b) {
-  return {lane::select(m, a.x, b.x),   lane::select(m, a.y, b.y), lane::select(m, a.beta, b.beta),
+  return {lane::select(m, a.x, b.x),   lane::select(m, a.y, b.y),   lane::select(m, a.beta, b.beta),
           lane::select(m, a.vx, b.vx), lane::select(m, a.vy, b.vy), lane::select(m, a.w, b.w),
           lane::select(m, a.W, b.W)};
 }

@@ -30,24 +30,25 @@ struct FootEvents {
 /// The reattachment ray of a foot at body point (px, py): distance to the terrain along
 /// u = (e sin Delta_theta, -cos Delta_theta).
 template <class T, class Ter>
-PODIA_HD inline T swing_ray(const LaneParams<T>& p, const Ter& terrain, const T& px, const T& py) {
+PODIA_HDI inline T swing_ray(const LaneParams<T>& p, const Ter& terrain, const T& px, const T& py) {
   return terrain.ray(px, py, p.e * p.sin_dtheta, -p.cos_dtheta, p.l_max);
 }
 
 /// The three event functions of foot n (and the rates of A and B) at body state s, time t,
 /// from the foot's geometry g and 1 / l_n.
 template <class T, class Ter>
-PODIA_HD inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, const Feet<T>& f, const Ter& terrain,
-                                          const Body<T>& s, const FootGeometry<T>& g, const T& inv_l, const T& t) {
-  const T dpx = s.vx - g.oy * s.w, dpy = s.vy + g.ox * s.w;
-  const T dl = (g.vx * dpx + g.vy * dpy) * inv_l;
+PODIA_HDI inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, const Feet<T>& f,
+                                           const Ter& terrain, const Body<T>& s, const FootGeometry<T>& g,
+                                           const T& inv_l, const T& t) {
+  const T dpx = lane::fma(-g.oy, s.w, s.vx), dpy = lane::fma(g.ox, s.w, s.vy);
+  const T dl = lane::fma(g.vx, dpx, g.vy * dpy) * inv_l;
   const T me = f.mode[n] * p.e;
   const auto attached = f.att[n] > T(0.5);
   FootEvents<T> ev;
   ev.A = g.l - p.l_max;
   ev.dA = dl;
   ev.B = -me * g.vx * inv_l;
-  ev.dB = -me * (dpx - g.vx * dl * inv_l) * inv_l;
+  ev.dB = -me * lane::fma(-(g.vx * dl), inv_l, dpx) * inv_l;
   if (!lane::all(attached)) {  // only lanes with this foot detached pay for the ray
     const T reach = swing_ray(p, terrain, g.px, g.py);
     const T attach = lane::min(t - f.ready[n], p.l_max - reach);
@@ -63,8 +64,8 @@ PODIA_HD inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, const F
 /// The same, computing the geometry.
 template <class T, class Ter>
 PODIA_HD inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, int feet, const Feet<T>& f,
-                                          const Ter& terrain, const Body<T>& s, const T& cb,
-                                          const T& sb, const T& t) {
+                                          const Ter& terrain, const Body<T>& s, const T& cb, const T& sb,
+                                          const T& t) {
   const FootGeometry<T> g = foot_geometry(s.x, s.y, cb, sb, foot_offset(n, feet, p), f.gx[n], f.gy[n]);
   return foot_events(p, n, f, terrain, s, g, T(1) / g.l, t);
 }
@@ -96,8 +97,9 @@ PODIA_HD inline void event_values(const LaneParams<T>& p, int feet, const Feet<T
 /// The same, only for the lanes of `where` (a lane refilled with a new run); the others keep
 /// their values bit for bit.
 template <class T, class Ter, class M>
-PODIA_HD inline void event_values_where(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
-                                        const Body<T>& s, const T& t, const EventScratch<T>& ev, const M& where) {
+PODIA_HD inline void event_values_where(const LaneParams<T>& p, int feet, const Feet<T>& f,
+                                        const Ter& terrain, const Body<T>& s, const T& t,
+                                        const EventScratch<T>& ev, const M& where) {
   T cb, sb;
   sincos(s.beta, sb, cb);
   for (int n = 0; n < feet; ++n) {
@@ -159,8 +161,7 @@ PODIA_HD inline T locate_events(const LaneParams<T>& p, int feet, const Feet<T>&
     const FootEvents<T> e = foot_events(p, n, f, terrain, s1, g, inv_l, t1);
     const auto attached = f.att[n] > T(0.5);
     // Rates are meaningful for an attached foot's A and B only; elsewhere use the secant.
-    const T fa = lane::select(attached,
-                              fire_fraction(ev.gA[n], e.A, h * ev.dA[n], h * e.dA, hermite),
+    const T fa = lane::select(attached, fire_fraction(ev.gA[n], e.A, h * ev.dA[n], h * e.dA, hermite),
                               fire_fraction(ev.gA[n], e.A, T(0), T(0), false));
     const T fb = fire_fraction(ev.gB[n], e.B, h * ev.dB[n], h * e.dB, hermite);
     const T fc = fire_fraction(ev.gC[n], e.C, T(0), T(0), false);

@@ -11,19 +11,20 @@
 ///   F_n = F_a - k_p (l - l_o), acting on the body along v_n / l_n (only while attached).
 #include "kernels/lane.hpp"
 #include "kernels/params.hpp"
+#include "kernels/state.hpp"
 
 namespace podia {
 
 /// Phi(s): the Hill-type force-length profile, peak 1 at s = L - Delta.
 template <class T>
-PODIA_HD inline T phi(const T& s, const LaneParams<T>& p) {
+PODIA_HDI inline T phi(const T& s, const LaneParams<T>& p) {
   return lane::max(T(0), lane::min(s * p.inv_rise, (p.L - s) * p.inv_fall));
 }
 
 /// Active force F_a of a foot of length l in mode m (+1 push, -1 pull).
 template <class T>
-PODIA_HD inline T active_force(const T& l, const T& m, const T& fmax, const LaneParams<T>& p) {
-  return m * fmax * phi(m * (l - p.l_mid) + p.half_L, p);
+PODIA_HDI inline T active_force(const T& l, const T& m, const T& fmax, const LaneParams<T>& p) {
+  return m * fmax * phi(lane::fma(m, l - p.l_mid, p.half_L), p);
 }
 
 /// Where foot n's body point is and how the foot lies.
@@ -36,24 +37,48 @@ struct FootGeometry {
 };
 
 template <class T>
-PODIA_HD inline FootGeometry<T> foot_geometry(const T& x, const T& y, const T& cb, const T& sb,
-                                              const T& dn, const T& gx, const T& gy) {
+PODIA_HDI inline FootGeometry<T> foot_geometry(const T& x, const T& y, const T& cb, const T& sb, const T& dn,
+                                               const T& gx, const T& gy) {
   FootGeometry<T> g;
   g.ox = dn * cb;
   g.oy = dn * sb;
-  g.px = x + g.ox;
-  g.py = y + g.oy;
+  g.px = lane::fma(dn, cb, x);
+  g.py = lane::fma(dn, sb, y);
   g.vx = g.px - gx;
   g.vy = g.py - gy;
-  g.l = lane::sqrt(g.vx * g.vx + g.vy * g.vy);
+  g.l = lane::sqrt(lane::fma(g.vx, g.vx, g.vy * g.vy));
   return g;
 }
 
 /// d_n = (n - (N-1)/2) d for every lane.
 template <class T>
-PODIA_HD inline T foot_offset(int n, int feet, const LaneParams<T>& p) {
+PODIA_HDI inline T foot_offset(int n, int feet, const LaneParams<T>& p) {
   using S = lane::scalar_t<T>;
   return T(S(n) - S(0.5) * S(feet - 1)) * p.spacing;
+}
+
+/// Feet per block of the foot loops. Each foot's chain is long (sqrt -> divide -> force ->
+/// sum) but the feet are independent; written as one pass per foot, the out-of-order window
+/// holds only a few feet's chains and the core waits on latency. So each loop takes a block
+/// of feet's geometry (sqrt, divide) first, then their forces and events: the same
+/// operations in the same order per foot and per sum, so the results do not change.
+#if defined(__CUDA_ARCH__)
+inline constexpr int foot_block = 1;
+#else
+inline constexpr int foot_block = 16;
+#endif
+
+/// Geometry and 1 / l_n of feet n0 .. n0 + m - 1 into g[] and inv_l[] (arrays of foot_block);
+/// returns m = min(foot_block, feet - n0).
+template <int B = foot_block, class T>
+PODIA_HD inline int foot_geometry_block(const LaneParams<T>& p, int feet, const Strided<T>& gx,
+                                        const Strided<T>& gy, const T& x, const T& y, const T& cb,
+                                        const T& sb, int n0, FootGeometry<T>* g, T* inv_l) {
+  const int m = feet - n0 < B ? feet - n0 : B;
+  for (int j = 0; j < m; ++j)
+    g[j] = foot_geometry(x, y, cb, sb, foot_offset(n0 + j, feet, p), gx[n0 + j], gy[n0 + j]);
+  for (int j = 0; j < m; ++j) inv_l[j] = T(1) / g[j].l;
+  return m;
 }
 
 }  // namespace podia

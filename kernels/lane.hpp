@@ -6,17 +6,27 @@
 /// kind of lane, so the kernels never branch on data: per-lane differences are masks and
 /// `select`, not `if` (STYLE.md §5).
 ///
-/// min/max are written as selects so NaN behaves the same on every lane type, and no
-/// libm function appears: sqrt, division and floor are correctly rounded everywhere, which
-/// keeps the SIMD lanes bit-identical to the scalar path.
+/// min/max are written as selects so NaN behaves the same on every lane type, and no libm
+/// function appears except fma: sqrt, division, floor and fma (a b + c with one rounding)
+/// are correctly rounded everywhere, which keeps the SIMD lanes bit-identical to the scalar
+/// path. `fma` is the fused instruction where the lane type's unit has one (AVX-512, AVX2
+/// with FMA3, CUDA, a scalar compiled with -mfma) and libm's correctly rounded fma
+/// elsewhere (SSE2 lanes, a baseline scalar): slower there, never different.
 #include <cmath>
 #include <cstddef>
 #include <type_traits>
 
 #if defined(__CUDACC__)
 #define PODIA_HD __host__ __device__
+#define PODIA_HDI __host__ __device__
 #else
 #define PODIA_HD
+/// For the small per-foot functions: always inlined, so a foot's arithmetic stays in
+/// registers (GCC's size heuristics otherwise outline foot_load once it holds a few fmas).
+#define PODIA_HDI [[gnu::always_inline]]
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 #include <xsimd/xsimd.hpp>
 #endif
 
@@ -42,7 +52,9 @@ using scalar_t = typename scalar_of<T>::type;
 
 // ---- scalars ---------------------------------------------------------------------------
 template <class S, std::enable_if_t<std::is_floating_point_v<S>, int> = 0>
-PODIA_HD inline S select(bool m, S a, S b) { return m ? a : b; }
+PODIA_HD inline S select(bool m, S a, S b) {
+  return m ? a : b;
+}
 PODIA_HD inline bool any(bool m) { return m; }
 PODIA_HD inline bool all(bool m) { return m; }
 PODIA_HD inline double sqrt(double x) { return ::sqrt(x); }
@@ -51,6 +63,8 @@ PODIA_HD inline double floor(double x) { return ::floor(x); }
 PODIA_HD inline float floor(float x) { return ::floorf(x); }
 PODIA_HD inline double abs(double x) { return ::fabs(x); }
 PODIA_HD inline float abs(float x) { return ::fabsf(x); }
+PODIA_HD inline double fma(double a, double b, double c) { return ::fma(a, b, c); }
+PODIA_HD inline float fma(float a, float b, float c) { return ::fmaf(a, b, c); }
 
 // ---- SIMD batches ----------------------------------------------------------------------
 #if !defined(__CUDACC__)
@@ -60,29 +74,85 @@ inline xsimd::batch<T, A> select(const xsimd::batch_bool<T, A>& m, const xsimd::
   return xsimd::select(m, a, b);
 }
 template <class T, class A>
-inline bool any(const xsimd::batch_bool<T, A>& m) { return xsimd::any(m); }
+inline bool any(const xsimd::batch_bool<T, A>& m) {
+  return xsimd::any(m);
+}
 template <class T, class A>
-inline bool all(const xsimd::batch_bool<T, A>& m) { return xsimd::all(m); }
+inline bool all(const xsimd::batch_bool<T, A>& m) {
+  return xsimd::all(m);
+}
 template <class T, class A>
-inline xsimd::batch<T, A> sqrt(const xsimd::batch<T, A>& x) { return xsimd::sqrt(x); }
+inline xsimd::batch<T, A> sqrt(const xsimd::batch<T, A>& x) {
+  return xsimd::sqrt(x);
+}
 template <class T, class A>
-inline xsimd::batch<T, A> floor(const xsimd::batch<T, A>& x) { return xsimd::floor(x); }
+inline xsimd::batch<T, A> floor(const xsimd::batch<T, A>& x) {
+  return xsimd::floor(x);
+}
 template <class T, class A>
-inline xsimd::batch<T, A> abs(const xsimd::batch<T, A>& x) { return xsimd::abs(x); }
+inline xsimd::batch<T, A> abs(const xsimd::batch<T, A>& x) {
+  return xsimd::abs(x);
+}
+/// a b + c, rounded once (xsimd 8.1's fma is a multiply and an add on AVX-512 and SSE2).
+template <class T, class A>
+[[gnu::always_inline]] inline xsimd::batch<T, A> fma(const xsimd::batch<T, A>& a, const xsimd::batch<T, A>& b,
+                                                     const xsimd::batch<T, A>& c) {
+  using Bt = xsimd::batch<T, A>;
+#if defined(__x86_64__) || defined(__i386__)
+  if constexpr (std::is_base_of_v<xsimd::avx512f, A>) {
+    if constexpr (std::is_same_v<T, double>)
+      return Bt(_mm512_fmadd_pd(a, b, c));
+    else
+      return Bt(_mm512_fmadd_ps(a, b, c));
+  }
+#if defined(__FMA__)
+  else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
+    if constexpr (std::is_same_v<T, double>)
+      return Bt(_mm256_fmadd_pd(a, b, c));
+    else
+      return Bt(_mm256_fmadd_ps(a, b, c));
+  } else if constexpr (std::is_base_of_v<xsimd::sse2, A>) {
+    if constexpr (std::is_same_v<T, double>)
+      return Bt(_mm_fmadd_pd(a, b, c));
+    else
+      return Bt(_mm_fmadd_ps(a, b, c));
+  }
+#endif
+  else
+#endif
+  {  // no fused unit: lane by lane, libm's correctly rounded fma
+    alignas(64) T x[Bt::size], y[Bt::size], z[Bt::size];
+    a.store_aligned(x);
+    b.store_aligned(y);
+    c.store_aligned(z);
+    for (std::size_t i = 0; i < Bt::size; ++i) x[i] = std::fma(x[i], y[i], z[i]);
+    return Bt::load_aligned(x);
+  }
+}
 #endif
 
 // ---- the same instructions for every lane type ----------------------------------------
 template <class T>
-PODIA_HD inline T min(const T& a, const T& b) { return lane::select(a < b, a, b); }
+PODIA_HD inline T min(const T& a, const T& b) {
+  return lane::select(a < b, a, b);
+}
 template <class T>
-PODIA_HD inline T max(const T& a, const T& b) { return lane::select(a > b, a, b); }
+PODIA_HD inline T max(const T& a, const T& b) {
+  return lane::select(a > b, a, b);
+}
 template <class T>
-PODIA_HD inline T clamp(const T& x, const T& lo, const T& hi) { return min(max(x, lo), hi); }
+PODIA_HD inline T clamp(const T& x, const T& lo, const T& hi) {
+  return min(max(x, lo), hi);
+}
 /// True where x is neither infinite nor NaN (x - x is 0 only for finite x).
 template <class T>
-PODIA_HD inline auto finite(const T& x) { return (x - x) == T(0); }
+PODIA_HD inline auto finite(const T& x) {
+  return (x - x) == T(0);
+}
 /// 1 where m holds, 0 elsewhere: flags stored as numbers in the state arrays.
 template <class T, class M>
-PODIA_HD inline T flag(const M& m) { return lane::select(m, T(1), T(0)); }
+PODIA_HD inline T flag(const M& m) {
+  return lane::select(m, T(1), T(0));
+}
 
 }  // namespace podia::lane

@@ -15,7 +15,7 @@ template <class T>
 PODIA_HD inline void sincos(const T& x, T& s, T& c) {
   using S = lane::scalar_t<T>;
   // k = nearest integer to x / (pi/2); r = x - k pi/2 in three exact-ish parts.
-  const T k = lane::floor(x * T(S(0.636619772367581343076)) + T(S(0.5)));
+  const T k = lane::floor(lane::fma(x, T(S(0.636619772367581343076)), T(S(0.5))));
   T r;
   if constexpr (std::is_same_v<S, float>) {
     r = ((x - k * T(1.5703125f)) - k * T(4.837512969970703125e-4f)) - k * T(7.54978995489188216e-8f);
@@ -26,22 +26,22 @@ PODIA_HD inline void sincos(const T& x, T& s, T& c) {
   const T r2 = r * r;
   // sin r = r (1 - r^2/3! + r^4/5! - ...), cos r = 1 - r^2/2! + ...
   T ps = T(S(-7.6471637318198164759e-13));  // -1/15!
-  ps = ps * r2 + T(S(1.6059043836821614599e-10));
-  ps = ps * r2 + T(S(-2.5052108385441718775e-8));
-  ps = ps * r2 + T(S(2.7557319223985890653e-6));
-  ps = ps * r2 + T(S(-1.9841269841269841270e-4));
-  ps = ps * r2 + T(S(8.3333333333333333333e-3));
-  ps = ps * r2 + T(S(-1.6666666666666666667e-1));
-  const T sr = r + r * r2 * ps;
+  ps = lane::fma(ps, r2, T(S(1.6059043836821614599e-10)));
+  ps = lane::fma(ps, r2, T(S(-2.5052108385441718775e-8)));
+  ps = lane::fma(ps, r2, T(S(2.7557319223985890653e-6)));
+  ps = lane::fma(ps, r2, T(S(-1.9841269841269841270e-4)));
+  ps = lane::fma(ps, r2, T(S(8.3333333333333333333e-3)));
+  ps = lane::fma(ps, r2, T(S(-1.6666666666666666667e-1)));
+  const T sr = lane::fma(r * r2, ps, r);
   T pc = T(S(4.7794773323873852974e-14));  // 1/16!
-  pc = pc * r2 + T(S(-1.1470745597729724714e-11));
-  pc = pc * r2 + T(S(2.0876756987868098979e-9));
-  pc = pc * r2 + T(S(-2.7557319223985890653e-7));
-  pc = pc * r2 + T(S(2.4801587301587301587e-5));
-  pc = pc * r2 + T(S(-1.3888888888888888889e-3));
-  pc = pc * r2 + T(S(4.1666666666666666667e-2));
-  pc = pc * r2 + T(S(-0.5));
-  const T cr = T(1) + r2 * pc;
+  pc = lane::fma(pc, r2, T(S(-1.1470745597729724714e-11)));
+  pc = lane::fma(pc, r2, T(S(2.0876756987868098979e-9)));
+  pc = lane::fma(pc, r2, T(S(-2.7557319223985890653e-7)));
+  pc = lane::fma(pc, r2, T(S(2.4801587301587301587e-5)));
+  pc = lane::fma(pc, r2, T(S(-1.3888888888888888889e-3)));
+  pc = lane::fma(pc, r2, T(S(4.1666666666666666667e-2)));
+  pc = lane::fma(pc, r2, T(S(-0.5)));
+  const T cr = lane::fma(r2, pc, T(1));
   // Quadrant q = k mod 4 picks and signs the pair.
   const T q = k - T(4) * lane::floor(k * T(S(0.25)));
   const auto odd = (q == T(1)) || (q == T(3));
@@ -66,12 +66,14 @@ template <class T>
 PODIA_HD inline T atan(const T& v) {
   using S = lane::scalar_t<T>;
   const T a = lane::abs(v);
-  const auto big = a > T(S(2.41421356237309504880));   // tan(3 pi / 8)
+  const auto big = a > T(S(2.41421356237309504880));  // tan(3 pi / 8)
   const auto mid = !big && (a > T(S(0.66)));
-  const T x = lane::select(big, T(-1) / lane::select(big, a, T(1)),
-                           lane::select(mid, (a - T(1)) / (a + T(1)), a));
-  const T y0 = lane::select(big, T(S(1.57079632679489661923)), lane::select(mid, T(S(0.78539816339744830962)), T(0)));
-  const T more = lane::select(big, T(S(6.123233995736765886130e-17)), lane::select(mid, T(S(3.061616997868382943065e-17)), T(0)));
+  const T x =
+      lane::select(big, T(-1) / lane::select(big, a, T(1)), lane::select(mid, (a - T(1)) / (a + T(1)), a));
+  const T y0 =
+      lane::select(big, T(S(1.57079632679489661923)), lane::select(mid, T(S(0.78539816339744830962)), T(0)));
+  const T more = lane::select(big, T(S(6.123233995736765886130e-17)),
+                              lane::select(mid, T(S(3.061616997868382943065e-17)), T(0)));
   const T z = x * x;
   T p = T(S(-8.750608600031904122785e-1));
   p = p * z + T(S(-1.615753718733365076637e1));
