@@ -12,12 +12,16 @@
 namespace podia {
 
 template <class T>
-PODIA_HD inline void sincos(const T& x, T& s, T& c) {
+PODIA_HDI inline void sincos(const T& x, T& s, T& c) {
   using S = lane::scalar_t<T>;
   // k = nearest integer to x / (pi/2); r = x - k pi/2 in three exact-ish parts.
   const T k = lane::floor(lane::fma(x, T(S(0.636619772367581343076)), T(S(0.5))));
-  T r;
-  if constexpr (std::is_same_v<S, float>) {
+  // The body's tilt stays within |beta| < pi/4 (beta_max is 0.5): then k = 0 in every lane,
+  // the reduction gives r = x exactly and the quadrant is 0, so both are skipped (same bits).
+  const bool first_octant = lane::all(k == T(0));
+  T r = x;
+  if (first_octant) {
+  } else if constexpr (std::is_same_v<S, float>) {
     r = ((x - k * T(1.5703125f)) - k * T(4.837512969970703125e-4f)) - k * T(7.54978995489188216e-8f);
   } else {
     r = ((x - k * T(1.57079632673412561417e+00)) - k * T(6.07710050630396597660e-11)) -
@@ -42,6 +46,11 @@ PODIA_HD inline void sincos(const T& x, T& s, T& c) {
   pc = lane::fma(pc, r2, T(S(4.1666666666666666667e-2)));
   pc = lane::fma(pc, r2, T(S(-0.5)));
   const T cr = lane::fma(r2, pc, T(1));
+  if (first_octant) {
+    s = sr;
+    c = cr;
+    return;
+  }
   // Quadrant q = k mod 4 picks and signs the pair.
   const T q = k - T(4) * lane::floor(k * T(S(0.25)));
   const auto odd = (q == T(1)) || (q == T(3));
