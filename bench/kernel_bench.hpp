@@ -222,7 +222,8 @@ struct LanesBatch {
   std::vector<Instance> pool;
   LaneParams<T> p;
   Clock clock;
-  explicit LanesBatch(int N) : feet(N), cfg(crawl_config(N)), pool(lane_pool(N)) {
+  explicit LanesBatch(int N, bool locate = true) : feet(N), cfg(crawl_config(N)), pool(lane_pool(N)) {
+    cfg.step.locate = locate;
     const Model* models[W];
     for (std::size_t k = 0; k < W; ++k) models[k] = &cfg.model;
     p = load_params<T>(models);
@@ -293,6 +294,21 @@ void BM_Lanes(benchmark::State& st) {
   set_counters(st, inst_steps, N, w);
 }
 
+/// BM_LanesStepEnd<lane>/N: BM_Lanes with `events = "step-end"`, the scheme of the Odeint peer
+/// (every event handled at the end of its step; podia and the peer agree to rounding, main()'s
+/// check): the same work per step as BM_Odeint, in lockstep lanes.
+template <class T>
+void BM_LanesStepEnd(benchmark::State& st) {
+  const int N = int(st.range(0));
+  const LanesBatch<T> lb(N, false);
+  BatchStorage<T> b(N);
+  NoObserver obs;
+  const FlatTerrain ter;
+  double inst_steps = 0;
+  for (auto _ : st) inst_steps += double(lb.run(b, ter, obs, [] {}));
+  st.counters["inst_steps/s"] = benchmark::Counter(inst_steps, benchmark::Counter::kIsRate);
+}
+
 /// One stage alone, N = 10: the RK4 of the trial step (4 body_rates) or the event stage
 /// (locate_events: event functions at the trial's end and their crossings), per instance.
 template <class T, bool Locate>
@@ -334,6 +350,8 @@ void register_kernel(const std::string& lane) {
   k->Arg(2)->Arg(10)->Arg(100)->Arg(1000)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
   auto* l = benchmark::RegisterBenchmark(("BM_Lanes<" + lane + ">").c_str(), BM_Lanes<T>);
   l->Arg(2)->Arg(10)->Arg(100)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark(("BM_LanesStepEnd<" + lane + ">").c_str(), BM_LanesStepEnd<T>)
+      ->Arg(2)->Arg(10)->UseRealTime()->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark(("BM_Stage<" + lane + ">/rk4").c_str(), BM_Stage<T, false>)
       ->Arg(10)->UseRealTime()->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark(("BM_Stage<" + lane + ">/locate+values").c_str(), BM_Stage<T, true>)
