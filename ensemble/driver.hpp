@@ -67,14 +67,13 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
   auto dt_of = [&](std::size_t k) { return dt_lane[k]; };
   // Begins the next step of each lane in `fresh` (new runs: their first).
   auto begin_steps = [&]() {
-    for (std::size_t k = 0; k < W; ++k) {
-      if (!fresh[k]) continue;  // selected out below
+    alignas(64) S f_arr[W];
+    for (std::size_t k = 0; k < W; ++k) {  // every lane, no branches; only `fresh` ones are kept
       rest[k] = sched.active[k] ? S(dt_of(k)) : S(0);
       t_next[k] = S(double(sched.done[k] + 1) * dt_of(k));
+      f_arr[k] = fresh[k] ? S(1) : S(0);
     }
     T m_rest = load(rest), m_next = load(t_next);
-    alignas(64) S f_arr[W];
-    for (std::size_t k = 0; k < W; ++k) f_arr[k] = fresh[k] ? S(1) : S(0);
     const auto mask = load(f_arr) > T(0.5);
     prog.rest = lane::select(mask, m_rest, prog.rest);
     prog.t_next = lane::select(mask, m_next, prog.t_next);
@@ -85,41 +84,48 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
   std::fill(fresh, fresh + W, true);
   begin_steps();
   prime_events(p, b.feet, f, terrain, b.lanes, ev);
+  bool any_active = false;
+  for (std::size_t k = 0; k < W; ++k) any_active = any_active || sched.active[k];
   for (;;) {
     const auto ended_mask = step_round(p, b.feet, f, terrain, cfg, b.lanes, ev, prog, obs);
     store(lane::select(ended_mask, T(1), T(0)), ended);
     store(b.lanes.alive, alive);
-    bool any_sample = false, any_fresh = false, any_active = false, refilled = false;
+    // Most rounds end some lanes' steps and nothing else: that bookkeeping is branch-free;
+    // samples, finished and failed runs take the branches.
+    bool any_sample = false, any_fresh = false, any_stop = false, refilled = false;
     for (std::size_t k = 0; k < W; ++k) {
-      fresh[k] = false;
-      which[k] = false;
-      if (!sched.active[k]) continue;
-      if (ended[k] != S(0)) {
-        ++sched.done[k];
-        if (--to_sample[k] == 0) {
-          to_sample[k] = clock.sample_every << sched.refine[k];
-          which[k] = any_sample = true;
-          when[k] = double(sched.done[k]) * dt_of(k);
-        }
-      }
+      const bool e = sched.active[k] && ended[k] != S(0);
+      sched.done[k] += std::int64_t(e);
+      to_sample[k] -= std::int64_t(e);
+      which[k] = e && to_sample[k] == 0;
+      fresh[k] = e;
+      any_sample = any_sample || which[k];
+      any_fresh = any_fresh || e;
+      any_stop = any_stop || (sched.active[k] && (alive[k] < S(0.5) || sched.done[k] >= steps_lane[k]));
     }
-    if (any_sample) on_sample(when, which);
-    for (std::size_t k = 0; k < W; ++k) {
-      if (!sched.active[k]) continue;
-      const bool failed = alive[k] < S(0.5);
-      const bool finished = sched.done[k] >= steps_lane[k];
-      if (failed || finished) {
-        sched.active[k] = false;
-        if (on_finish(k)) {  // a new run in lane k
-          sched.active[k] = true;
-          sched.done[k] = 0;
-          enter(k);
-          fresh[k] = any_fresh = refilled = true;
-        }
-      } else if (ended[k] != S(0)) {
-        fresh[k] = any_fresh = true;
+    if (any_sample) {
+      for (std::size_t k = 0; k < W; ++k) {
+        if (!which[k]) continue;
+        to_sample[k] = clock.sample_every << sched.refine[k];
+        when[k] = double(sched.done[k]) * dt_of(k);
       }
-      any_active = any_active || sched.active[k];
+      on_sample(when, which);
+    }
+    if (any_stop) {
+      any_active = false;
+      for (std::size_t k = 0; k < W; ++k) {
+        if (sched.active[k] && (alive[k] < S(0.5) || sched.done[k] >= steps_lane[k])) {
+          sched.active[k] = false;
+          fresh[k] = false;
+          if (on_finish(k)) {  // a new run in lane k
+            sched.active[k] = true;
+            sched.done[k] = 0;
+            enter(k);
+            fresh[k] = any_fresh = refilled = true;
+          }
+        }
+        any_active = any_active || sched.active[k];
+      }
     }
     if (!any_active) break;
     if (any_fresh) begin_steps();
