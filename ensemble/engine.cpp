@@ -54,7 +54,9 @@ Isa best_isa() {
 #if PODIA_HAVE_AVX2
   if (have.avx2 && have.fma3_avx2) return Isa::avx2;
 #endif
-  return have.sse2 ? Isa::sse2 : Isa::scalar;
+  // No fused multiply-add unit: SSE2 lanes would call libm's fma lane by lane (kernels/lane.hpp),
+  // slower than one scalar lane calling it. `--isa sse2` still runs them (same results).
+  return Isa::scalar;
 }
 
 Isa parse_isa(const std::string& name) {

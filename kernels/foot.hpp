@@ -42,8 +42,8 @@ PODIA_HDI inline FootGeometry<T> foot_geometry(const T& x, const T& y, const T& 
   FootGeometry<T> g;
   g.ox = dn * cb;
   g.oy = dn * sb;
-  g.px = lane::fma(dn, cb, x);
-  g.py = lane::fma(dn, sb, y);
+  g.px = x + g.ox;
+  g.py = y + g.oy;
   g.vx = g.px - gx;
   g.vy = g.py - gy;
   g.l = lane::sqrt(lane::fma(g.vx, g.vx, g.vy * g.vy));
