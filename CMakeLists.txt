@@ -35,8 +35,15 @@ endif()
 
 # No fused multiply-add unless written: the SIMD lanes stay bit-identical to the scalar path.
 add_compile_options(-ffp-contract=off)
+# The x86-64 baseline is x86-64-v3 (AVX2, FMA: every x86-64 CPU since about 2015). Then
+# kernels/lane.hpp's fma is one instruction on every lane type, the scalar reference included;
+# AVX-512 is still chosen at run time (ensemble/engine.cpp). An empty value builds for plain
+# x86-64, where scalar fma is libm's (correctly rounded: same results, slower).
+set(PODIA_X86_BASELINE "x86-64-v3" CACHE STRING "-march for the x86-64 baseline (empty: the compiler's default)")
 if(PODIA_NATIVE)
   add_compile_options(-march=native)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND PODIA_X86_BASELINE)
+  add_compile_options(-march=${PODIA_X86_BASELINE})
 endif()
 if(PODIA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)

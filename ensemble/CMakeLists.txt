@@ -1,7 +1,7 @@
 # Instances -> lanes -> batches -> chunks -> threads: drivers around the kernels.
 #
 # Each SIMD width is compiled in its own file with its own flags, and chosen at run time
-# (engine.cpp), so one binary runs on SSE2, AVX2 and AVX-512 machines alike.
+# (engine.cpp), so one binary runs on AVX2 and AVX-512 machines alike (the x86-64-v3 baseline, top level).
 add_library(podia_ensemble simulate.cpp engine.cpp runner_sse2.cpp sweep.cpp results_io.cpp distributed.cpp)
 add_library(podia::ensemble ALIAS podia_ensemble)
 target_include_directories(podia_ensemble PUBLIC ${PROJECT_SOURCE_DIR})

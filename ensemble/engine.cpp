@@ -54,8 +54,9 @@ Isa best_isa() {
 #if PODIA_HAVE_AVX2
   if (have.avx2 && have.fma3_avx2) return Isa::avx2;
 #endif
-  // No fused multiply-add unit: SSE2 lanes would call libm's fma lane by lane (kernels/lane.hpp),
-  // slower than one scalar lane calling it. `--isa sse2` still runs them (same results).
+  // Only with PODIA_X86_BASELINE empty (plain x86-64): without an FMA unit SSE2 lanes call
+  // libm's fma lane by lane (kernels/lane.hpp), slower than one scalar lane calling it.
+  // `--isa sse2` still runs them (same results).
   return Isa::scalar;
 }
 
