@@ -113,11 +113,12 @@ PODIA_HD inline void event_values_where(const LaneParams<T>& p, int feet, const 
 }
 
 /// Fraction s in [0, 1] of the sub-step at which g crosses zero, given g0 < 0 < g1;
-/// with rates (m0, m1 = h g') it solves the cubic Hermite interpolant.
-template <class T>
-PODIA_HD inline T crossing(const T& g0, const T& g1, const T& m0, const T& m1, bool hermite) {
+/// with rates (m0, m1 = h g') it solves the cubic Hermite interpolant in the lanes of
+/// `newton` (the others keep the secant root).
+template <class T, class M>
+PODIA_HD inline T crossing(const T& g0, const T& g1, const T& m0, const T& m1, bool hermite, const M& newton) {
   T s = g0 / (g0 - g1);
-  if (hermite) {
+  if (hermite && lane::any(newton)) {
     for (int it = 0; it < 2; ++it) {
       const T s2 = s * s, s3 = s2 * s;
       const T H = (T(2) * s3 - T(3) * s2 + T(1)) * g0 + (s3 - T(2) * s2 + s) * m0 +
@@ -125,20 +126,27 @@ PODIA_HD inline T crossing(const T& g0, const T& g1, const T& m0, const T& m1, b
       const T dH = (T(6) * s2 - T(6) * s) * (g0 - g1) + (T(3) * s2 - T(4) * s + T(1)) * m0 +
                    (T(3) * s2 - T(2) * s) * m1;
       const T next = s - H / dH;
-      s = lane::select(lane::finite(next) && next >= T(0) && next <= T(1), next, s);
+      s = lane::select(newton && lane::finite(next) && next >= T(0) && next <= T(1), next, s);
     }
   }
   return s;
 }
 
-/// Fraction at which a function fires in the sub-step (no_event if it does not).
+/// Fraction at which a function fires in the sub-step (no_event if it does not); the
+/// Hermite root in the lanes of `newton`, the secant root elsewhere.
 /// Most functions fire in no lane in a given step: they cost one compare.
-template <class T>
-PODIA_HD inline T fire_fraction(const T& g0, const T& g1, const T& m0, const T& m1, bool hermite) {
+template <class T, class M>
+PODIA_HD inline T fire_fraction(const T& g0, const T& g1, const T& m0, const T& m1, bool hermite, const M& newton) {
   const auto fires = g1 > T(0);
   if (!lane::any(fires)) return T(no_event);
-  const T s = lane::select(g0 >= T(0), T(0), crossing(lane::min(g0, T(0)), g1, m0, m1, hermite));
+  const T s = lane::select(g0 >= T(0), T(0), crossing(lane::min(g0, T(0)), g1, m0, m1, hermite, newton && fires));
   return lane::select(fires, s, T(no_event));
+}
+
+/// The same with the Hermite root in every lane (when `hermite`).
+template <class T>
+PODIA_HD inline T fire_fraction(const T& g0, const T& g1, const T& m0, const T& m1, bool hermite) {
+  return fire_fraction(g0, g1, m0, m1, hermite, g1 == g1 || g1 != g1);
 }
 
 /// Event stage of a trial sub-step of length h ending in state s1 at time t1: each function's
@@ -161,8 +169,7 @@ PODIA_HD inline T locate_events(const LaneParams<T>& p, int feet, const Feet<T>&
     const FootEvents<T> e = foot_events(p, n, f, terrain, s1, g, inv_l, t1);
     const auto attached = f.att[n] > T(0.5);
     // Rates are meaningful for an attached foot's A and B only; elsewhere use the secant.
-    const T fa = lane::select(attached, fire_fraction(ev.gA[n], e.A, h * ev.dA[n], h * e.dA, hermite),
-                              fire_fraction(ev.gA[n], e.A, T(0), T(0), false));
+    const T fa = fire_fraction(ev.gA[n], e.A, h * ev.dA[n], h * e.dA, hermite, attached);
     const T fb = fire_fraction(ev.gB[n], e.B, h * ev.dB[n], h * e.dB, hermite);
     const T fc = fire_fraction(ev.gC[n], e.C, T(0), T(0), false);
     ev.fracA[n] = fa;
