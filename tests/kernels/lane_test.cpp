@@ -1,0 +1,81 @@
+// kernels/lane.hpp and kernels/trig.hpp: the primitives every lane type must compute alike.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "kernels/lane.hpp"
+#include "kernels/trig.hpp"
+
+namespace podia {
+namespace {
+
+// a b + c where the product's low bits decide the answer: (1 + u)(1 - u) - 1 = -u^2 exactly,
+// while a rounded product is 1 and gives 0. Fused on every lane type, or the lanes would
+// differ from the scalar path.
+template <class T>
+void expect_fused() {
+  using S = lane::scalar_t<T>;
+  const S u = std::is_same_v<S, double> ? std::ldexp(1.0, -30) : std::ldexp(1.0f, -13);
+  const T r = lane::fma(T(S(1) + u), T(S(1) - u), T(S(-1)));
+  alignas(64) S out[lane::width<T>];
+  if constexpr (lane::width<T> == 1) {
+    out[0] = r;
+  } else {
+    r.store_aligned(out);
+  }
+  for (std::size_t k = 0; k < lane::width<T>; ++k) EXPECT_EQ(out[k], -u * u) << "lane " << k;
+}
+
+TEST(LaneFma, RoundsOnceOnEveryLaneType) {
+  expect_fused<double>();
+  expect_fused<float>();
+  expect_fused<xsimd::batch<double, xsimd::sse2>>();
+  expect_fused<xsimd::batch<float, xsimd::sse2>>();
+  expect_fused<xsimd::batch<double>>();
+  expect_fused<xsimd::batch<float>>();
+}
+
+TEST(LaneFma, MatchesStdFmaOnOrdinaryValues) {
+  using B = xsimd::batch<double>;
+  alignas(64) double a[B::size], b[B::size], c[B::size], out[B::size];
+  for (std::size_t k = 0; k < B::size; ++k) {
+    a[k] = 0.1 * double(k + 1) + 1e-3;
+    b[k] = -3.7 + double(k);
+    c[k] = 1.0 / 3.0;
+  }
+  lane::fma(B::load_aligned(a), B::load_aligned(b), B::load_aligned(c)).store_aligned(out);
+  for (std::size_t k = 0; k < B::size; ++k) EXPECT_EQ(out[k], std::fma(a[k], b[k], c[k]));
+}
+
+// sincos skips its reduction when every lane has |x| < pi/4: a lane must get the same bits
+// whether its neighbours took that path or not.
+TEST(Sincos, FirstOctantPathGivesTheFullPathsBits) {
+  using B = xsimd::batch<double>;
+  static_assert(B::size >= 2);
+  alignas(64) double inside[B::size], mixed[B::size];
+  for (std::size_t k = 0; k < B::size; ++k) inside[k] = mixed[k] = -0.7 + 0.37 * double(k) / double(B::size);
+  mixed[B::size - 1] = 2.5;  // one lane outside: the whole batch takes the reduction
+  B s1, c1, s2, c2;
+  sincos(B::load_aligned(inside), s1, c1);
+  sincos(B::load_aligned(mixed), s2, c2);
+  alignas(64) double a[B::size], b[B::size], d[B::size], e[B::size];
+  s1.store_aligned(a);
+  s2.store_aligned(b);
+  c1.store_aligned(d);
+  c2.store_aligned(e);
+  for (std::size_t k = 0; k + 1 < B::size; ++k) {
+    EXPECT_EQ(a[k], b[k]) << "sin, lane " << k;
+    EXPECT_EQ(d[k], e[k]) << "cos, lane " << k;
+    double s, c;
+    sincos(inside[k], s, c);  // the scalar path, alone in its octant
+    EXPECT_EQ(a[k], s);
+    EXPECT_EQ(d[k], c);
+    EXPECT_NEAR(s, std::sin(inside[k]), 2e-16);
+    EXPECT_NEAR(c, std::cos(inside[k]), 2e-16);
+  }
+  EXPECT_NEAR(b[B::size - 1], std::sin(2.5), 4e-16);
+  EXPECT_NEAR(e[B::size - 1], std::cos(2.5), 4e-16);
+}
+
+}  // namespace
+}  // namespace podia
