@@ -33,7 +33,7 @@ if(PODIA_WITH_MPI)
   endif()
 endif()
 
-# No fused multiply-add unless written: the SIMD lanes stay bit-identical to the scalar path.
+# No fused multiply-add unless written (lane::fma): the SIMD lanes stay bit-identical to the scalar path.
 add_compile_options(-ffp-contract=off)
 # The x86-64 baseline is x86-64-v3 (AVX2, FMA: every x86-64 CPU since about 2015). Then
 # kernels/lane.hpp's fma is one instruction on every lane type, the scalar reference included;
