@@ -113,22 +113,38 @@ void RunAccumulator::event(double t, int foot, podia::EventKind kind) {
   }
 }
 
-bool RunAccumulator::covered(int n, double t0, double t1, double from, double to) const {
-  const double slack = w_.sample_dt + tol;
-  return n >= 2 && t0 <= from + slack && t1 >= to - slack;
+RunMeasures RunAccumulator::finish(Failure kernel_failure, double failure_time, const Rule& rule) const {
+  double tilt_time = nan;
+  for (std::size_t i = 0; i < beta_record_v_.size(); ++i) {
+    if (beta_record_v_[i] > rule.beta_max) {  // first sample with |beta| > beta_max
+      tilt_time = beta_record_t_[i];
+      break;
+    }
+  }
+  const RunTotals r{last_t_,         max_abs_beta_, min_clearance_,
+                    nonfinite_time_, touch_time_,   tilt_time,
+                    steps_,          metric_.n,     metric_.t0,
+                    metric_.x0,      metric_.W0,    metric_.t1,
+                    metric_.x1,      metric_.W1,    y_sum_,
+                    p_sum_,          p_n_,          static_cast<int>(spectrum_y_.size()),
+                    spectrum_t0_,    spectrum_t1_,  spectrum_y_,
+                    strokes_,        stroke_sum_};
+  return finish_run(r, e_, w_, rule, kernel_failure, failure_time);
 }
 
-RunMeasures RunAccumulator::finish(Failure kernel_failure, double failure_time,
-                                   const Rule& rule) const {
+RunMeasures finish_run(const RunTotals& r, double direction, const Windows& w, const Rule& rule,
+                       Failure kernel_failure, double failure_time) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  constexpr double tol = 1e-9;  // time tolerance on window edges
   RunMeasures m;
-  m.max_abs_beta = max_abs_beta_;
-  m.min_clearance = min_clearance_;
-  m.steps = steps_;
+  m.max_abs_beta = r.max_abs_beta;
+  m.min_clearance = r.min_clearance;
+  m.steps = r.steps;
 
   // Earliest failure: the kernel's first, so it wins ties; then the samples' backstops.
   if (kernel_failure != Failure::none) {
     m.failure = kernel_failure;
-    m.failure_time = std::isnan(failure_time) ? last_t_ : failure_time;
+    m.failure_time = std::isnan(failure_time) ? r.last_t : failure_time;
   }
   auto consider = [&m](Failure f, double t) {
     if (std::isnan(t)) return;
@@ -137,39 +153,34 @@ RunMeasures RunAccumulator::finish(Failure kernel_failure, double failure_time,
       m.failure_time = t;
     }
   };
-  consider(Failure::nonfinite, nonfinite_time_);
-  consider(Failure::touch, touch_time_);
-  for (std::size_t i = 0; i < beta_record_v_.size(); ++i) {
-    if (beta_record_v_[i] > rule.beta_max) {  // first sample with |beta| > beta_max
-      consider(Failure::tilt, beta_record_t_[i]);
-      break;
-    }
-  }
+  consider(Failure::nonfinite, r.nonfinite_time);
+  consider(Failure::touch, r.touch_time);
+  consider(Failure::tilt, r.tilt_time);
 
-  // A window's measures stand only if the run had not failed before the window ended.
-  auto survived = [&](double to) {
-    return m.failure == Failure::none || m.failure_time >= to - tol;
+  // A window's measures stand only if the run had not failed before the window ended, and
+  // its samples cover [from, to] to within one sample interval at each end.
+  auto survived = [&](double to) { return m.failure == Failure::none || m.failure_time >= to - tol; };
+  auto covered = [&](int n, double t0, double t1, double from, double to) {
+    const double slack = w.sample_dt + tol;
+    return n >= 2 && t0 <= from + slack && t1 >= to - slack;
   };
 
-  if (survived(w_.metric_to) &&
-      covered(metric_.n, metric_.t0, metric_.t1, w_.metric_from, w_.metric_to)) {
-    const double dt = metric_.t1 - metric_.t0;
-    const double dx = metric_.x1 - metric_.x0;
-    const double dW = metric_.W1 - metric_.W0;
+  if (survived(w.metric_to) && covered(r.metric_n, r.m_t0, r.m_t1, w.metric_from, w.metric_to)) {
+    const double dt = r.m_t1 - r.m_t0;
+    const double dx = r.m_x1 - r.m_x0;
+    const double dW = r.m_W1 - r.m_W0;
     m.x_displacement = dx;
-    m.mean_speed = e_ * dx / dt;
-    m.mean_height = y_sum_ / metric_.n;
-    m.mean_p = p_n_ > 0 ? p_sum_ / p_n_ : nan;
+    m.mean_speed = direction * dx / dt;
+    m.mean_height = r.y_sum / r.metric_n;
+    m.mean_p = r.p_n > 0 ? r.p_sum / r.p_n : nan;
     // Reading of MODEL.md §4: "x-distance travelled" is |x(t1) - x(t0)|, and the mean of
     // P_a over the window is (W(t1) - W(t0)) / (t1 - t0) since W integrates P_a.
     m.cost_of_locomotion = (dW / dt) / std::fabs(dx);
     m.cost_of_transport = dW / std::fabs(dx);
   }
 
-  const int ns = static_cast<int>(spectrum_y_.size());
-  if (survived(w_.spectrum_to) &&
-      covered(ns, spectrum_t0_, spectrum_t1_, w_.spectrum_from, w_.spectrum_to)) {
-    const Spectrum s = vertical_spectrum(spectrum_y_, w_.sample_dt);
+  if (survived(w.spectrum_to) && covered(r.spec_n, r.spec_t0, r.spec_t1, w.spectrum_from, w.spectrum_to)) {
+    const Spectrum s = vertical_spectrum(r.spectrum_y, w.sample_dt);
     m.frequency = s.frequency;
     m.peak_share = s.peak_share;
     m.y_std = s.y_std;
@@ -177,17 +188,17 @@ RunMeasures RunAccumulator::finish(Failure kernel_failure, double failure_time,
   }
 
   // Strokes are complete inside their window; the samples must still reach its end.
-  m.strokes = strokes_;
-  if (survived(w_.stroke_to) && !std::isnan(last_t_) &&
-      last_t_ >= w_.stroke_to - w_.sample_dt - tol && strokes_ > 0) {
-    m.mean_stroke = stroke_sum_ / strokes_;
+  m.strokes = r.strokes;
+  if (survived(w.stroke_to) && !std::isnan(r.last_t) && r.last_t >= w.stroke_to - w.sample_dt - tol &&
+      r.strokes > 0) {
+    m.mean_stroke = r.stroke_sum / r.strokes;
   }
 
   // Clause (c), the stall, only for a run that is otherwise stable; NaN speed (a window the
   // samples never covered) cannot be judged and leaves the run unstable without a clause.
   if (m.failure == Failure::none && m.mean_speed < rule.stall_speed) {
     m.failure = Failure::stall;
-    m.failure_time = w_.metric_to;
+    m.failure_time = w.metric_to;
   }
   if (m.failure != Failure::none || std::isnan(m.mean_speed)) {
     m.gait = Gait::unstable;

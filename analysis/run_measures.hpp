@@ -53,6 +53,32 @@ struct RunMeasures {
 nlohmann::json to_json(const RunMeasures& m);
 void to_json(nlohmann::json& j, const RunMeasures& m);
 
+/// A run reduced to what its measures need, wherever it was reduced (RunAccumulator here,
+/// the CUDA reducer on a device): `finish_run` applies the rule to it. Times are NaN when
+/// the thing never happened; the metric and spectrum windows keep their first and last
+/// sample inside.
+struct RunTotals {
+  double last_t, max_abs_beta, min_clearance;
+  double nonfinite_time, touch_time, tilt_time;  ///< the samples' own clauses (a), (b), (d)
+  int steps;
+  int metric_n;
+  double m_t0, m_x0, m_W0, m_t1, m_x1, m_W1;
+  double y_sum, p_sum;
+  int p_n;
+  int spec_n;  ///< samples in the spectrum window (spectrum_y holds them, or fewer if capped)
+  double spec_t0, spec_t1;
+  std::span<const double> spectrum_y;
+  int strokes;
+  double stroke_sum;
+};
+
+/// The run's measures from its totals. `kernel_failure`/`failure_time`: what the integrator
+/// saw (none, nonfinite, touch or tilt, and when; a NaN time means "at the last sample"). The
+/// samples' clauses are a backstop and the earliest failure wins (the kernel's on a tie); then
+/// the stall clause (c) and the gait rule. `direction`: e, +1 or -1.
+RunMeasures finish_run(const RunTotals& r, double direction, const Windows& w, const Rule& rule,
+                       Failure kernel_failure, double failure_time);
+
 /// Streaming reducer for one run: fed a sample every Windows::sample_dt and every event while
 /// the run integrates; stores nothing per sample except y inside the spectrum window and the
 /// running-maximum records of |beta| (so the tilt time is known for any beta_max at finish).
@@ -99,8 +125,6 @@ class RunAccumulator {
   bool inside(double t, double from, double to) const {
     return t >= from - tol && t <= to + tol;
   }
-  /// Whether samples cover [from, to] to within one sample interval at each end.
-  bool covered(int n, double t0, double t1, double from, double to) const;
 
   int feet_;
   double e_;

@@ -17,7 +17,7 @@ ReduceConfig reduce_config(const analysis::Windows& w, const analysis::Rule& rul
 /// The integrator's FailBits as a failure clause: the CPU engine's mapping.
 using podia::kernel_failure;
 
-/// RunAccumulator::finish on a device reduction. `spectrum_y`: the run's y samples in the
+/// analysis::finish_run (the rule RunAccumulator::finish applies) on a device reduction. `spectrum_y`: the run's y samples in the
 /// spectrum window, r.spec_n of them (fewer only if the capacity ran out).
 analysis::RunMeasures finish(const RunReduction& r, std::span<const double> spectrum_y, double direction,
                              const analysis::Windows& w, const analysis::Rule& rule);
