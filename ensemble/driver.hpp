@@ -90,8 +90,8 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
     const auto ended_mask = step_round(p, b.feet, f, terrain, cfg, b.lanes, ev, prog, obs);
     store(lane::select(ended_mask, T(1), T(0)), ended);
     store(b.lanes.alive, alive);
-    // Most rounds end some lanes' steps and nothing else: that bookkeeping is branch-free;
-    // samples, finished and failed runs take the branches.
+    // Most rounds end some lanes' steps and nothing else: one pass over the lanes counts
+    // them; samples, finished and failed runs get their own passes only when a lane has one.
     bool any_sample = false, any_fresh = false, any_stop = false, refilled = false;
     for (std::size_t k = 0; k < W; ++k) {
       const bool e = sched.active[k] && ended[k] != S(0);
