@@ -68,7 +68,7 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
   // Begins the next step of each lane in `fresh` (new runs: their first).
   auto begin_steps = [&]() {
     alignas(64) S f_arr[W];
-    for (std::size_t k = 0; k < W; ++k) {  // every lane, no branches; only `fresh` ones are kept
+    for (std::size_t k = 0; k < W; ++k) {  // every lane; only the `fresh` ones are kept
       rest[k] = sched.active[k] ? S(dt_of(k)) : S(0);
       t_next[k] = S(double(sched.done[k] + 1) * dt_of(k));
       f_arr[k] = fresh[k] ? S(1) : S(0);
