@@ -143,10 +143,12 @@ PODIA_HD inline T fire_fraction(const T& g0, const T& g1, const T& m0, const T& 
   return lane::select(fires, s, T(no_event));
 }
 
-/// The same with the Hermite root in every lane (when `hermite`).
+/// The same with the Hermite root in every lane that fires (when `hermite`).
 template <class T>
 PODIA_HD inline T fire_fraction(const T& g0, const T& g1, const T& m0, const T& m1, bool hermite) {
-  return fire_fraction(g0, g1, m0, m1, hermite, g1 == g1 || g1 != g1);
+  const auto fires = g1 > T(0);
+  if (!lane::any(fires)) return T(no_event);
+  return fire_fraction(g0, g1, m0, m1, hermite, fires);
 }
 
 /// Event stage of a trial sub-step of length h ending in state s1 at time t1: each function's

@@ -57,11 +57,12 @@ PODIA_HDI inline T foot_offset(int n, int feet, const LaneParams<T>& p) {
   return T(S(n) - S(0.5) * S(feet - 1)) * p.spacing;
 }
 
-/// Feet per block of the foot loops. Each foot's chain is long (sqrt -> divide -> force ->
-/// sum) but the feet are independent; written as one pass per foot, the out-of-order window
-/// holds only a few feet's chains and the core waits on latency. So each loop takes a block
-/// of feet's geometry (sqrt, divide) first, then their forces and events: the same
-/// operations in the same order per foot and per sum, so the results do not change.
+/// Feet per block of `body_rates`' foot loop. Each foot's chain is long (sqrt -> divide ->
+/// force -> sum) but the feet are independent; written as one pass per foot, the out-of-order
+/// window holds only a few feet's chains and the core waits on latency. So the loop takes a
+/// block of feet's geometry (sqrt, divide) first, then their forces: the same operations in
+/// the same order per foot and per sum, so the results do not change. (The event passes,
+/// whose per-foot work is larger, measured slower blocked: BENCHMARKS.md.)
 #if defined(__CUDA_ARCH__)
 inline constexpr int foot_block = 1;
 #else
@@ -70,11 +71,11 @@ inline constexpr int foot_block = 16;
 
 /// Geometry and 1 / l_n of feet n0 .. n0 + m - 1 into g[] and inv_l[] (arrays of foot_block);
 /// returns m = min(foot_block, feet - n0).
-template <int B = foot_block, class T>
+template <class T>
 PODIA_HD inline int foot_geometry_block(const LaneParams<T>& p, int feet, const Strided<T>& gx,
                                         const Strided<T>& gy, const T& x, const T& y, const T& cb,
                                         const T& sb, int n0, FootGeometry<T>* g, T* inv_l) {
-  const int m = feet - n0 < B ? feet - n0 : B;
+  const int m = feet - n0 < foot_block ? feet - n0 : foot_block;
   for (int j = 0; j < m; ++j)
     g[j] = foot_geometry(x, y, cb, sb, foot_offset(n0 + j, feet, p), gx[n0 + j], gy[n0 + j]);
   for (int j = 0; j < m; ++j) inv_l[j] = T(1) / g[j].l;

@@ -20,12 +20,13 @@ PODIA_HDI inline void sincos(const T& x, T& s, T& c) {
   // the reduction gives r = x exactly and the quadrant is 0, so both are skipped (same bits).
   const bool first_octant = lane::all(k == T(0));
   T r = x;
-  if (first_octant) {
-  } else if constexpr (std::is_same_v<S, float>) {
-    r = ((x - k * T(1.5703125f)) - k * T(4.837512969970703125e-4f)) - k * T(7.54978995489188216e-8f);
-  } else {
-    r = ((x - k * T(1.57079632673412561417e+00)) - k * T(6.07710050630396597660e-11)) -
-        k * T(2.02226624879595063154e-21);
+  if (!first_octant) {
+    if constexpr (std::is_same_v<S, float>) {
+      r = ((x - k * T(1.5703125f)) - k * T(4.837512969970703125e-4f)) - k * T(7.54978995489188216e-8f);
+    } else {
+      r = ((x - k * T(1.57079632673412561417e+00)) - k * T(6.07710050630396597660e-11)) -
+          k * T(2.02226624879595063154e-21);
+    }
   }
   const T r2 = r * r;
   // sin r = r (1 - r^2/3! + r^4/5! - ...), cos r = 1 - r^2/2! + ...
