@@ -121,14 +121,29 @@ RunMeasures RunAccumulator::finish(Failure kernel_failure, double failure_time, 
       break;
     }
   }
-  const RunTotals r{last_t_,         max_abs_beta_, min_clearance_,
-                    nonfinite_time_, touch_time_,   tilt_time,
-                    steps_,          metric_.n,     metric_.t0,
-                    metric_.x0,      metric_.W0,    metric_.t1,
-                    metric_.x1,      metric_.W1,    y_sum_,
-                    p_sum_,          p_n_,          static_cast<int>(spectrum_y_.size()),
-                    spectrum_t0_,    spectrum_t1_,  spectrum_y_,
-                    strokes_,        stroke_sum_};
+  const RunTotals r{.last_t = last_t_,
+                    .max_abs_beta = max_abs_beta_,
+                    .min_clearance = min_clearance_,
+                    .nonfinite_time = nonfinite_time_,
+                    .touch_time = touch_time_,
+                    .tilt_time = tilt_time,
+                    .steps = steps_,
+                    .metric_n = metric_.n,
+                    .m_t0 = metric_.t0,
+                    .m_x0 = metric_.x0,
+                    .m_W0 = metric_.W0,
+                    .m_t1 = metric_.t1,
+                    .m_x1 = metric_.x1,
+                    .m_W1 = metric_.W1,
+                    .y_sum = y_sum_,
+                    .p_sum = p_sum_,
+                    .p_n = p_n_,
+                    .spec_n = static_cast<int>(spectrum_y_.size()),
+                    .spec_t0 = spectrum_t0_,
+                    .spec_t1 = spectrum_t1_,
+                    .spectrum_y = spectrum_y_,
+                    .strokes = strokes_,
+                    .stroke_sum = stroke_sum_};
   return finish_run(r, e_, w_, rule, kernel_failure, failure_time);
 }
 

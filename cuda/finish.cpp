@@ -28,11 +28,29 @@ analysis::RunMeasures finish(const RunReduction& r, std::span<const double> spec
   const analysis::Failure kf = kernel_failure(r.fail);
   const double failure_time =
       kf == analysis::Failure::none ? std::numeric_limits<double>::quiet_NaN() : r.fail_time;
-  const analysis::RunTotals t{r.last_t,    r.max_abs_beta, r.min_clearance, r.nonfinite_time, r.touch_time,
-                              r.tilt_time, r.steps,        r.metric_n,      r.m_t0,           r.m_x0,
-                              r.m_W0,      r.m_t1,         r.m_x1,          r.m_W1,           r.y_sum,
-                              r.p_sum,     r.p_n,          r.spec_n,        r.spec_t0,        r.spec_t1,
-                              spectrum_y,  r.strokes,      r.stroke_sum};
+  const analysis::RunTotals t{.last_t = r.last_t,
+                              .max_abs_beta = r.max_abs_beta,
+                              .min_clearance = r.min_clearance,
+                              .nonfinite_time = r.nonfinite_time,
+                              .touch_time = r.touch_time,
+                              .tilt_time = r.tilt_time,
+                              .steps = r.steps,
+                              .metric_n = r.metric_n,
+                              .m_t0 = r.m_t0,
+                              .m_x0 = r.m_x0,
+                              .m_W0 = r.m_W0,
+                              .m_t1 = r.m_t1,
+                              .m_x1 = r.m_x1,
+                              .m_W1 = r.m_W1,
+                              .y_sum = r.y_sum,
+                              .p_sum = r.p_sum,
+                              .p_n = r.p_n,
+                              .spec_n = r.spec_n,
+                              .spec_t0 = r.spec_t0,
+                              .spec_t1 = r.spec_t1,
+                              .spectrum_y = spectrum_y,
+                              .strokes = r.strokes,
+                              .stroke_sum = r.stroke_sum};
   return analysis::finish_run(t, direction, w, rule, kf, failure_time);
 }
 
