@@ -2,8 +2,11 @@
 // mean height, mean order parameter p) against a converged reference (podia, located events,
 // dt = 1e-4), for podia located, podia step-end and the Odeint peer at several dt. Every
 // statistic comes from analysis::RunAccumulator, fed the same way for podia and for the peer.
+// First, equal accuracy measured over 8 starts of each preset (`equal_accuracy`): the largest
+// dt at which every start is within 1% of its own reference, for podia and for the peer, and
+// the wall time per run of each at its dt (about 30 s). Then the single-start tables.
 //
-//   podia_accuracy [--quick]      (--quick: skip the dt = 1e-4 peer run)
+//   podia_accuracy [--quick]      (--quick: no equal-accuracy search, no dt = 1e-4 peer run)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -44,8 +47,7 @@ Stats finish(const analysis::RunMeasures& m, double seconds) {
   return {m.mean_speed, m.mean_height, m.mean_p, seconds, m.failure == analysis::Failure::none};
 }
 
-Stats run_podia(const char* preset, double dt, bool locate) {
-  const RunConfig c = config(preset, dt, locate);
+EngineConfig engine_config(const RunConfig& c) {
   EngineConfig e;
   e.feet = c.model.feet;
   e.terrain = c.terrain;
@@ -54,22 +56,43 @@ Stats run_podia(const char* preset, double dt, bool locate) {
   e.t_end = 100;
   e.windows = windows();
   e.step.beta_max = e.rule.beta_max;
-  EngineOptions opt;  // one run, scalar reference path, one thread
-  analysis::RunMeasures out;
-  const auto t0 = std::chrono::steady_clock::now();
-  run_ensemble(e, opt, 0, 1,
-               [&](std::int64_t) { return RunInput{c.model, initial_state(c, initial_angles(c, 0)), 0}; },
-               [&](std::int64_t, std::span<const analysis::RunMeasures> m) { out = m[0]; });
-  return finish(out, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return e;
 }
 
-Stats run_peer(const char* preset, double dt) {
+/// Runs [first, first + count) of a preset (run k starts from initial_angles(c, k)), one
+/// thread, on `isa`; their measures in run order and the wall seconds of the whole call.
+std::vector<analysis::RunMeasures> run_podia_runs(const char* preset, double dt, bool locate, Isa isa,
+                                                  std::int64_t first, std::int64_t count, double* seconds) {
+  const RunConfig c = config(preset, dt, locate);
+  EngineOptions opt;
+  opt.isa = isa;
+  std::vector<analysis::RunMeasures> out(static_cast<std::size_t>(count));
+  const auto t0 = std::chrono::steady_clock::now();
+  run_ensemble(engine_config(c), opt, first, count,
+               [&](std::int64_t run) {
+                 return RunInput{c.model, initial_state(c, initial_angles(c, std::uint64_t(run))), 0};
+               },
+               [&](std::int64_t r0, std::span<const analysis::RunMeasures> m) {
+                 for (std::size_t i = 0; i < m.size(); ++i) out[std::size_t(r0 - first) + i] = m[i];
+               });
+  *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+/// One run (run 0 unless told), scalar reference path, one thread.
+Stats run_podia(const char* preset, double dt, bool locate, std::int64_t run = 0) {
+  double seconds = 0;
+  const auto m = run_podia_runs(preset, dt, locate, Isa::scalar, run, 1, &seconds);
+  return finish(m[0], seconds);
+}
+
+Stats run_peer(const char* preset, double dt, std::uint64_t run = 0) {
   const RunConfig c = config(preset, dt, false);
   const analysis::Windows w = windows();
   const analysis::Rule rule;
   analysis::RunAccumulator acc(c.model.feet, c.model.direction, w);
   const auto t0 = std::chrono::steady_clock::now();
-  bench::OdeintPeer peer(c.model, initial_state(c, initial_angles(c, 0)), rule.beta_max);
+  bench::OdeintPeer peer(c.model, initial_state(c, initial_angles(c, run)), rule.beta_max);
   const long steps = std::lround(100.0 / dt), every = std::lround(w.sample_dt / dt);
   std::vector<double> theta(std::size_t(c.model.feet));
   auto sample = [&](double t) {
@@ -93,6 +116,67 @@ Stats run_peer(const char* preset, double dt) {
 
 double rel(double a, double ref) { return std::abs(a - ref) / std::abs(ref); }
 
+/// The largest relative error of the three statistics.
+double max_err(const Stats& s, const Stats& ref) {
+  return std::max(rel(s.speed, ref.speed), std::max(rel(s.height, ref.height), rel(s.p, ref.p)));
+}
+
+/// Equal accuracy over several starts, measured. Runs 0 .. kCheck-1 of the preset, each
+/// against its own reference (podia located, dt = 1e-4; a start counts only where dt = 5e-5
+/// agrees with it to 0.1%). For podia and for the peer, the largest dt of a ladder at which
+/// every counted start is within 1% (max error of the three statistics); then wall seconds
+/// per run at those dt: podia scalar and the widest ISA (double, 1 thread, kTime runs in one
+/// ensemble), the peer over the kCheck runs one at a time.
+void equal_accuracy(const char* preset) {
+  constexpr int kCheck = 8, kTime = 64;
+  const std::vector<double> podia_dts = {2e-2, 1e-2, 5e-3, 2e-3}, peer_dts = {1e-3, 5e-4, 2e-4, 1e-4};
+  std::vector<Stats> refs;
+  std::vector<int> counted;
+  for (int k = 0; k < kCheck; ++k) {
+    const Stats ref = run_podia(preset, 1e-4, true, k), ref2 = run_podia(preset, 5e-5, true, k);
+    refs.push_back(ref);
+    const bool ok = ref.stable && ref2.stable && max_err(ref2, ref) < 1e-3;
+    std::printf("  %s start %d: reference speed %.6f height %.6f p %.4f; dt 5e-5 vs 1e-4: %.4f%%%s\n", preset, k,
+                ref.speed, ref.height, ref.p, 100 * max_err(ref2, ref), ok ? "" : " (excluded)");
+    if (ok) counted.push_back(k);
+  }
+  // the largest dt of the ladder with every counted start within 1% (0 if none)
+  auto search = [&](const char* who, const std::vector<double>& dts, auto&& run) {
+    for (double dt : dts) {
+      double worst = 0, seconds = 0;
+      int worst_k = -1;
+      for (int k : counted) {
+        const Stats s = run(dt, k);
+        seconds += s.seconds;
+        const double e = s.stable ? max_err(s, refs[std::size_t(k)]) : INFINITY;
+        if (e > worst) worst = e, worst_k = k;
+      }
+      std::printf("  %s %s dt %g: max err %.3f%% (start %d)\n", preset, who, dt, 100 * worst, worst_k);
+      if (worst <= 0.01) return std::pair{dt, seconds / double(counted.size())};
+    }
+    return std::pair{0.0, 0.0};
+  };
+  [[maybe_unused]] const auto [dt_podia, podia_check_s] =
+      search("podia located", podia_dts, [&](double dt, int k) { return run_podia(preset, dt, true, k); });
+  const auto [dt_peer, peer_run_s] =
+      search("odeint peer", peer_dts, [&](double dt, int k) { return run_peer(preset, dt, std::uint64_t(k)); });
+  if (dt_podia == 0 || dt_peer == 0) {
+    std::printf("%s: no dt of a ladder reaches 1%% on the %zu counted starts\n", preset, counted.size());
+    return;
+  }
+  std::printf("| preset | starts counted | podia located dt | peer dt | peer / run | podia scalar / run | "
+              "podia SIMD double / run | peer / podia scalar | peer / podia SIMD |\n|---|---|---|---|---|---|---|---|---|\n");
+  const Isa wide = best_isa();
+  double s_scalar = 0, s_wide = 0;
+  run_podia_runs(preset, dt_podia, true, Isa::scalar, 0, kTime, &s_scalar);
+  run_podia_runs(preset, dt_podia, true, wide, 0, kTime, &s_wide);
+  const double per_scalar = s_scalar / kTime, per_wide = s_wide / kTime;
+  std::printf("| %s | %zu of %d | %g | %g | %.2f ms | %.3f ms | %s %.4f ms | **%.0fx** | **%.0fx** |\n", preset,
+              counted.size(), kCheck, dt_podia, dt_peer, 1e3 * peer_run_s, 1e3 * per_scalar, to_string(wide).c_str(),
+              1e3 * per_wide, peer_run_s / per_scalar, peer_run_s / per_wide);
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -105,6 +189,11 @@ int main(int argc, char** argv) {
                                  {"podia step-end", 1e-2}, {"podia step-end", 1e-3}, {"odeint peer", 1e-2},
                                  {"odeint peer", 1e-3},    {"odeint peer", 5e-4},
                                  {"odeint peer", 2e-4},    {"odeint peer", 1e-4}};
+  if (!quick)
+    std::printf("Equal accuracy, measured: the largest dt with every counted start within 1%% of its reference;\n"
+              "wall time per run at that dt, 1 thread\n");
+  if (!quick)
+    for (const char* preset : {"crawl", "bounce"}) equal_accuracy(preset);
   for (const char* preset : {"crawl", "bounce"}) {
     const Stats ref = run_podia(preset, 1e-4, true);
     std::printf("\n%s: reference podia located dt = 1e-4: speed %.6f  height %.6f  p %.6f  (%s, %.2f s)\n", preset,
