@@ -50,7 +50,7 @@ PODIA_HD inline void try_attach(const LaneParams<T>& p, int n, const Feet<T>& f,
 
 /// Applies foot n's fired events: masks fireA (detach / reattach), fireB (switch), fireC (touch).
 template <class T, class M, class Ter, class Obs>
-PODIA_HD inline void apply_foot_events(const LaneParams<T>& p, int n, int feet, const Feet<T>& f,
+PODIA_HDI inline void apply_foot_events(const LaneParams<T>& p, int n, int feet, const Feet<T>& f,
                                        const Ter& terrain, Lanes<T>& lanes, const T& cb, const T& sb,
                                        M fireA, M fireB, M fireC, Obs& obs) {
   using S = lane::scalar_t<T>;

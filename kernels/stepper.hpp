@@ -44,9 +44,11 @@ PODIA_HD inline void apply_located(const LaneParams<T>& p, int feet, const Feet<
                                    const T& earliest, Obs& obs) {
   T cb, sb;
   sincos(lanes.body.beta, sb, cb);
+  const auto live = has && (lanes.alive > T(0.5));
   for (int n = 0; n < feet; ++n) {
-    apply_foot_events(p, n, feet, f, terrain, lanes, cb, sb, has && (ev.fracA[n] == earliest),
-                      has && (ev.fracB[n] == earliest), has && (ev.fracC[n] == earliest), obs);
+    const auto a = live && (ev.fracA[n] == earliest), b = live && (ev.fracB[n] == earliest),
+               c = live && (ev.fracC[n] == earliest);
+    if (lane::any(a || b || c)) apply_foot_events(p, n, feet, f, terrain, lanes, cb, sb, a, b, c, obs);
   }
 }
 
