@@ -9,6 +9,7 @@
 /// Every lane follows exactly the operations it would follow alone, so results never depend
 /// on lane neighbours, their refinement, or when they were refilled.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -48,92 +49,84 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
     if constexpr (W == 1) return T(a[0]);
     else return T::load_aligned(a);
   };
-  auto store = [](const T& v, S* a) {
-    if constexpr (W == 1) a[0] = v;
-    else v.store_aligned(a);
-  };
-  alignas(64) S rest[W] = {}, t_next[W] = {}, alive[W], ended[W];
-  bool fresh[W], which[W];
+  alignas(64) S rest[W] = {}, t_next[W] = {}, flags[W] = {};
+  bool which[W];
   double when[W];
   StepProgress<T> prog;
   double dt_lane[W];  // dt / 2^j of each lane's run (set when a run enters the lane)
   std::int64_t to_sample[W], steps_lane[W];  // steps to the next sample; steps to t_end
+  // Lane sets as bits (lane k is bit k), visited in increasing k: a round's bookkeeping costs
+  // one pass over the lanes whose step ended, not over all W.
+  using Bits = unsigned;
+  auto each = [](Bits m, auto&& fn) {
+    for (; m != 0; m &= m - 1) fn(std::size_t(std::countr_zero(m)));
+  };
+  auto as_mask = [&](Bits m) {  // the lanes of m as a lane mask
+    each(m, [&](std::size_t k) { flags[k] = S(1); });
+    const auto mask = load(flags) > T(0.5);
+    each(m, [&](std::size_t k) { flags[k] = S(0); });
+    return mask;
+  };
+  Bits active = 0;
+  for (std::size_t k = 0; k < W; ++k) active |= Bits(sched.active[k]) << k;
   auto enter = [&](std::size_t k) {  // a run enters lane k
     dt_lane[k] = std::ldexp(clock.dt, -sched.refine[k]);
     to_sample[k] = clock.sample_every << sched.refine[k];
     steps_lane[k] = clock.steps << sched.refine[k];
   };
   for (std::size_t k = 0; k < W; ++k) enter(k);
-  auto dt_of = [&](std::size_t k) { return dt_lane[k]; };
   // Begins the next step of each lane in `fresh` (new runs: their first).
-  auto begin_steps = [&]() {
-    alignas(64) S f_arr[W];
-    for (std::size_t k = 0; k < W; ++k) {  // every lane; only the `fresh` ones are kept
-      rest[k] = sched.active[k] ? S(dt_of(k)) : S(0);
-      t_next[k] = S(double(sched.done[k] + 1) * dt_of(k));
-      f_arr[k] = fresh[k] ? S(1) : S(0);
-    }
-    T m_rest = load(rest), m_next = load(t_next);
-    const auto mask = load(f_arr) > T(0.5);
-    prog.rest = lane::select(mask, m_rest, prog.rest);
-    prog.t_next = lane::select(mask, m_next, prog.t_next);
+  auto begin_steps = [&](Bits fresh) {
+    each(fresh, [&](std::size_t k) {
+      rest[k] = (active >> k) & 1u ? S(dt_lane[k]) : S(0);
+      t_next[k] = S(double(sched.done[k] + 1) * dt_lane[k]);
+    });
+    const auto mask = as_mask(fresh);
+    prog.rest = lane::select(mask, load(rest), prog.rest);
+    prog.t_next = lane::select(mask, load(t_next), prog.t_next);
     prog.rounds = lane::select(mask, T(0), prog.rounds);
     prog.start = select_body(mask, b.lanes.body, prog.start);
   };
   prog = {T(0), T(0), T(0), b.lanes.body};
-  std::fill(fresh, fresh + W, true);
-  begin_steps();
+  static_assert(W < 32, "lane sets are bits of an unsigned");
+  begin_steps((Bits(1) << W) - 1);
   prime_events(p, b.feet, f, terrain, b.lanes, ev);
-  bool any_active = false;
-  for (std::size_t k = 0; k < W; ++k) any_active = any_active || sched.active[k];
-  for (;;) {
-    const auto ended_mask = step_round(p, b.feet, f, terrain, cfg, b.lanes, ev, prog, obs);
-    store(lane::select(ended_mask, T(1), T(0)), ended);
-    store(b.lanes.alive, alive);
-    // Most rounds end some lanes' steps and nothing else: one pass over the lanes counts
-    // them; samples, finished and failed runs get their own passes only when a lane has one.
-    bool any_sample = false, any_fresh = false, any_stop = false, refilled = false;
-    for (std::size_t k = 0; k < W; ++k) {
-      const bool e = sched.active[k] && ended[k] != S(0);
-      sched.done[k] += std::int64_t(e);
-      to_sample[k] -= std::int64_t(e);
-      which[k] = e && to_sample[k] == 0;
-      fresh[k] = e;
-      any_sample = any_sample || which[k];
-      any_fresh = any_fresh || e;
-      any_stop = any_stop || (sched.active[k] && (alive[k] < S(0.5) || sched.done[k] >= steps_lane[k]));
-    }
-    if (any_sample) {
-      for (std::size_t k = 0; k < W; ++k) {
-        if (!which[k]) continue;
+  while (active != 0) {
+    const Bits ended = lane::bits(step_round(p, b.feet, f, terrain, cfg, b.lanes, ev, prog, obs)) & active;
+    // Most rounds end some lanes' steps and nothing else; samples, finished and failed runs
+    // get their own passes only when a lane has one.
+    Bits sampled = 0, stop = lane::bits(b.lanes.alive < T(0.5)) & active;
+    each(ended, [&](std::size_t k) {
+      ++sched.done[k];
+      if (--to_sample[k] == 0) sampled |= Bits(1) << k;
+      if (sched.done[k] >= steps_lane[k]) stop |= Bits(1) << k;
+    });
+    if (sampled != 0) {
+      for (std::size_t k = 0; k < W; ++k) which[k] = (sampled >> k) & 1u;
+      each(sampled, [&](std::size_t k) {
         to_sample[k] = clock.sample_every << sched.refine[k];
-        when[k] = double(sched.done[k]) * dt_of(k);
-      }
+        when[k] = double(sched.done[k]) * dt_lane[k];
+      });
       on_sample(when, which);
     }
-    if (any_stop) {
-      any_active = false;
-      for (std::size_t k = 0; k < W; ++k) {
-        if (sched.active[k] && (alive[k] < S(0.5) || sched.done[k] >= steps_lane[k])) {
-          sched.active[k] = false;
-          fresh[k] = false;
-          if (on_finish(k)) {  // a new run in lane k
-            sched.active[k] = true;
-            sched.done[k] = 0;
-            enter(k);
-            fresh[k] = any_fresh = refilled = true;
-          }
-        }
-        any_active = any_active || sched.active[k];
+    Bits fresh = ended & ~stop, refilled = 0;
+    each(stop, [&](std::size_t k) {
+      active &= ~(Bits(1) << k);
+      sched.active[k] = false;
+      if (on_finish(k)) {  // a new run in lane k
+        sched.active[k] = true;
+        sched.done[k] = 0;
+        enter(k);
+        active |= Bits(1) << k;
+        refilled |= Bits(1) << k;
       }
-    }
-    if (!any_active) break;
-    if (any_fresh) begin_steps();
-    if (refilled) {  // the new runs' event values; the other lanes keep theirs
+    });
+    if (active == 0) break;
+    fresh |= refilled;
+    if (fresh != 0) begin_steps(fresh);
+    if (refilled != 0) {  // the new runs' event values; the other lanes keep theirs
       prog.rates_known = false;
-      alignas(64) S r_arr[W];
-      for (std::size_t k = 0; k < W; ++k) r_arr[k] = fresh[k] && sched.done[k] == 0 ? S(1) : S(0);
-      event_values_where(p, b.feet, f, terrain, b.lanes.body, b.lanes.t, ev, load(r_arr) > T(0.5));
+      event_values_where(p, b.feet, f, terrain, b.lanes.body, b.lanes.t, ev, as_mask(refilled));
     }
   }
 }

@@ -65,6 +65,8 @@ PODIA_HD inline double abs(double x) { return ::fabs(x); }
 PODIA_HD inline float abs(float x) { return ::fabsf(x); }
 PODIA_HD inline double fma(double a, double b, double c) { return ::fma(a, b, c); }
 PODIA_HD inline float fma(float a, float b, float c) { return ::fmaf(a, b, c); }
+/// The lanes where m holds, as bits (lane k is bit k): host-side bookkeeping over lanes.
+PODIA_HD inline unsigned bits(bool m) { return m ? 1u : 0u; }
 
 // ---- SIMD batches ----------------------------------------------------------------------
 #if !defined(__CUDACC__)
@@ -127,6 +129,35 @@ template <class T, class A>
     c.store_aligned(z);
     for (std::size_t i = 0; i < Bt::size; ++i) x[i] = std::fma(x[i], y[i], z[i]);
     return Bt::load_aligned(x);
+  }
+}
+
+/// The lanes where m holds, as bits (lane k is bit k): one movemask, or the mask register.
+template <class T, class A>
+inline unsigned bits(const xsimd::batch_bool<T, A>& m) {
+#if defined(__x86_64__) || defined(__i386__)
+  constexpr bool d = std::is_same_v<T, double>;
+  if constexpr (std::is_base_of_v<xsimd::avx512f, A>)  // the mask register itself
+    return unsigned(m.data);
+  else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
+    if constexpr (d)
+      return unsigned(_mm256_movemask_pd(m));
+    else
+      return unsigned(_mm256_movemask_ps(m));
+  } else if constexpr (std::is_base_of_v<xsimd::sse2, A>) {
+    if constexpr (d)
+      return unsigned(_mm_movemask_pd(m));
+    else
+      return unsigned(_mm_movemask_ps(m));
+  } else
+#endif
+  {
+    constexpr std::size_t W = xsimd::batch_bool<T, A>::size;
+    alignas(64) bool b[W];
+    m.store_aligned(b);
+    unsigned r = 0;
+    for (std::size_t k = 0; k < W; ++k) r |= unsigned(b[k]) << k;
+    return r;
   }
 }
 #endif

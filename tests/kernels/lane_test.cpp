@@ -47,6 +47,39 @@ TEST(LaneFma, MatchesStdFmaOnOrdinaryValues) {
   for (std::size_t k = 0; k < B::size; ++k) EXPECT_EQ(out[k], std::fma(a[k], b[k], c[k]));
 }
 
+// lane::bits: lane k of a mask is bit k, whatever the lane type (the driver's bookkeeping
+// visits lanes by these bits, so a wrong order would hand runs to the wrong lanes).
+template <class T>
+void expect_bits() {
+  using S = lane::scalar_t<T>;
+  constexpr std::size_t W = lane::width<T>;
+  for (unsigned pattern : {0u, 1u, 0x5u, 0xAu, 0x9u, 0xFFFFu}) {
+    alignas(64) S v[W];
+    unsigned want = 0;
+    for (std::size_t k = 0; k < W; ++k) {
+      const bool on = (pattern >> k) & 1u;
+      v[k] = on ? S(1) : S(-1);
+      want |= unsigned(on) << k;
+    }
+    T x;
+    if constexpr (W == 1) {
+      x = v[0];
+    } else {
+      x = T::load_aligned(v);
+    }
+    EXPECT_EQ(lane::bits(x > T(0)), want) << "pattern " << pattern << ", width " << W;
+  }
+}
+
+TEST(LaneBits, LaneKIsBitKOnEveryLaneType) {
+  expect_bits<double>();
+  expect_bits<float>();
+  expect_bits<xsimd::batch<double, xsimd::sse2>>();
+  expect_bits<xsimd::batch<float, xsimd::sse2>>();
+  expect_bits<xsimd::batch<double>>();
+  expect_bits<xsimd::batch<float>>();
+}
+
 // sincos skips its reduction when every lane has |x| < pi/4: a lane must get the same bits
 // whether its neighbours took that path or not.
 TEST(Sincos, FirstOctantPathGivesTheFullPathsBits) {
