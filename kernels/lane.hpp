@@ -174,34 +174,15 @@ PODIA_HD inline T max(const T& a, const T& b) {
 #if !defined(__CUDACC__) && (defined(__x86_64__) || defined(__i386__))
 /// x86's min/max instructions compute exactly a < b ? a : b and a > b ? a : b (NaN and
 /// signed zeros included: the second operand wherever the compare is false), in one
-/// instruction instead of a compare and a blend.
+/// instruction instead of a compare and a blend; xsimd 8.1 emits them as min(a, b), max(a, b)
+/// on SSE2, AVX and AVX-512 (elsewhere its argument order is not promised: the select stays).
 template <class T, class A>
 [[gnu::always_inline]] inline xsimd::batch<T, A> min(const xsimd::batch<T, A>& a, const xsimd::batch<T, A>& b) {
-  using Bt = xsimd::batch<T, A>;
-  constexpr bool d = std::is_same_v<T, double>;
-  if constexpr (std::is_base_of_v<xsimd::avx512f, A>) {
-    if constexpr (d) return Bt(_mm512_min_pd(a, b)); else return Bt(_mm512_min_ps(a, b));
-  } else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
-    if constexpr (d) return Bt(_mm256_min_pd(a, b)); else return Bt(_mm256_min_ps(a, b));
-  } else if constexpr (std::is_base_of_v<xsimd::sse2, A>) {
-    if constexpr (d) return Bt(_mm_min_pd(a, b)); else return Bt(_mm_min_ps(a, b));
-  } else {
-    return lane::select(a < b, a, b);
-  }
+  return xsimd::min(a, b);
 }
 template <class T, class A>
 [[gnu::always_inline]] inline xsimd::batch<T, A> max(const xsimd::batch<T, A>& a, const xsimd::batch<T, A>& b) {
-  using Bt = xsimd::batch<T, A>;
-  constexpr bool d = std::is_same_v<T, double>;
-  if constexpr (std::is_base_of_v<xsimd::avx512f, A>) {
-    if constexpr (d) return Bt(_mm512_max_pd(a, b)); else return Bt(_mm512_max_ps(a, b));
-  } else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
-    if constexpr (d) return Bt(_mm256_max_pd(a, b)); else return Bt(_mm256_max_ps(a, b));
-  } else if constexpr (std::is_base_of_v<xsimd::sse2, A>) {
-    if constexpr (d) return Bt(_mm_max_pd(a, b)); else return Bt(_mm_max_ps(a, b));
-  } else {
-    return lane::select(a > b, a, b);
-  }
+  return xsimd::max(a, b);
 }
 #endif
 template <class T>

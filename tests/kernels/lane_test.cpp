@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 
 #include "kernels/lane.hpp"
 #include "kernels/trig.hpp"
@@ -78,6 +80,41 @@ TEST(LaneBits, LaneKIsBitKOnEveryLaneType) {
   expect_bits<xsimd::batch<float, xsimd::sse2>>();
   expect_bits<xsimd::batch<double>>();
   expect_bits<xsimd::batch<float>>();
+}
+
+// lane::min / max are a < b ? a : b and a > b ? a : b on every lane type, NaN and signed
+// zeros included (x86 batches use minpd / maxpd, whose operand order gives exactly that).
+template <class T>
+void expect_min_max_as_select() {
+  using S = lane::scalar_t<T>;
+  constexpr std::size_t W = lane::width<T>;
+  const S nan = std::numeric_limits<S>::quiet_NaN();
+  const S vals[] = {S(-1.5), S(2), S(0), S(-0.0), nan, S(1e30)};
+  for (S x : vals)
+    for (S y : vals) {
+      alignas(64) S lo[W], hi[W];
+      if constexpr (W == 1) {
+        lo[0] = lane::min(x, y);
+        hi[0] = lane::max(x, y);
+      } else {
+        lane::min(T(x), T(y)).store_aligned(lo);
+        lane::max(T(x), T(y)).store_aligned(hi);
+      }
+      const S want_lo = x < y ? x : y, want_hi = x > y ? x : y;
+      for (std::size_t k = 0; k < W; ++k) {
+        EXPECT_EQ(std::memcmp(&lo[k], &want_lo, sizeof(S)), 0) << "min(" << x << ", " << y << ")";
+        EXPECT_EQ(std::memcmp(&hi[k], &want_hi, sizeof(S)), 0) << "max(" << x << ", " << y << ")";
+      }
+    }
+}
+
+TEST(LaneMinMax, SameBitsAsTheSelectOnEveryLaneType) {
+  expect_min_max_as_select<double>();
+  expect_min_max_as_select<float>();
+  expect_min_max_as_select<xsimd::batch<double, xsimd::sse2>>();
+  expect_min_max_as_select<xsimd::batch<float, xsimd::sse2>>();
+  expect_min_max_as_select<xsimd::batch<double>>();
+  expect_min_max_as_select<xsimd::batch<float>>();
 }
 
 // sincos skips its reduction when every lane has |x| < pi/4: a lane must get the same bits
