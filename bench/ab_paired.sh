@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Paired A/B of two podia_bench binaries on this 2-core machine: both run at the same time,
 # one on each core, then swapped, so that each pair shares the host's state (it drifts between
-# a fast and a slow state within minutes). Prints, per benchmark, new / old for every pair and
-# their median.
+# a fast and a slow state within minutes). Prints, per benchmark, new / old for every pair,
+# their median, and the median over swapped pairs (robust to the two cores differing).
 #   bench/ab_paired.sh OLD_BINARY NEW_BINARY 'BENCHMARK_FILTER' [ROUNDS, default 3]
 set -euo pipefail
 old=$1 new=$2 filter=$3 rounds=${4:-3}
@@ -30,6 +30,10 @@ pairs = {}
 for line in open(sys.argv[1]):
     name, a, _, b = line.split()
     pairs.setdefault(name, []).append(rate(b) / rate(a))
+# A pair and its swap (old on core 0 then on core 1) together cancel a difference between the
+# cores: their geometric mean is the figure to read when the cores are unequal.
 for name, r in pairs.items():
-    print(f"{name}: new/old median {statistics.median(r):.3f}  pairs " + " ".join(f"{x:.3f}" for x in r))
+    swapped = [(r[i] * r[i + 1]) ** 0.5 for i in range(0, len(r) - 1, 2)]
+    print(f"{name}: new/old median {statistics.median(r):.3f}, over swapped pairs "
+          f"{statistics.median(swapped):.3f}  pairs " + " ".join(f"{x:.3f}" for x in r))
 PY
