@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 #include <limits>
 
 #include "kernels/lane.hpp"
@@ -10,6 +11,19 @@
 
 namespace podia {
 namespace {
+
+// Calls check(std::type_identity<T>{}) for every lane type these tests compile: the two
+// scalars, SSE2 batches and the build's default batches.
+template <class F>
+void on_every_lane_type(F&& check) {
+  check(std::type_identity<double>{});
+  check(std::type_identity<float>{});
+  check(std::type_identity<xsimd::batch<double, xsimd::sse2>>{});
+  check(std::type_identity<xsimd::batch<float, xsimd::sse2>>{});
+  check(std::type_identity<xsimd::batch<double>>{});
+  check(std::type_identity<xsimd::batch<float>>{});
+}
+
 
 // a b + c where the product's low bits decide the answer: (1 + u)(1 - u) - 1 = -u^2 exactly,
 // while a rounded product is 1 and gives 0. Fused on every lane type, or the lanes would
@@ -29,12 +43,7 @@ void expect_fused() {
 }
 
 TEST(LaneFma, RoundsOnceOnEveryLaneType) {
-  expect_fused<double>();
-  expect_fused<float>();
-  expect_fused<xsimd::batch<double, xsimd::sse2>>();
-  expect_fused<xsimd::batch<float, xsimd::sse2>>();
-  expect_fused<xsimd::batch<double>>();
-  expect_fused<xsimd::batch<float>>();
+  on_every_lane_type([](auto t) { expect_fused<typename decltype(t)::type>(); });
 }
 
 TEST(LaneFma, MatchesStdFmaOnOrdinaryValues) {
@@ -74,12 +83,7 @@ void expect_bits() {
 }
 
 TEST(LaneBits, LaneKIsBitKOnEveryLaneType) {
-  expect_bits<double>();
-  expect_bits<float>();
-  expect_bits<xsimd::batch<double, xsimd::sse2>>();
-  expect_bits<xsimd::batch<float, xsimd::sse2>>();
-  expect_bits<xsimd::batch<double>>();
-  expect_bits<xsimd::batch<float>>();
+  on_every_lane_type([](auto t) { expect_bits<typename decltype(t)::type>(); });
 }
 
 // lane::min / max are a < b ? a : b and a > b ? a : b on every lane type, NaN and signed
@@ -109,12 +113,7 @@ void expect_min_max_as_select() {
 }
 
 TEST(LaneMinMax, SameBitsAsTheSelectOnEveryLaneType) {
-  expect_min_max_as_select<double>();
-  expect_min_max_as_select<float>();
-  expect_min_max_as_select<xsimd::batch<double, xsimd::sse2>>();
-  expect_min_max_as_select<xsimd::batch<float, xsimd::sse2>>();
-  expect_min_max_as_select<xsimd::batch<double>>();
-  expect_min_max_as_select<xsimd::batch<float>>();
+  on_every_lane_type([](auto t) { expect_min_max_as_select<typename decltype(t)::type>(); });
 }
 
 // sincos skips its reduction when every lane has |x| < pi/4: a lane must get the same bits
