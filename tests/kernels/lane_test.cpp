@@ -3,8 +3,8 @@
 
 #include <cmath>
 #include <cstring>
-#include <type_traits>
 #include <limits>
+#include <type_traits>
 
 #include "kernels/lane.hpp"
 #include "kernels/trig.hpp"
@@ -23,7 +23,6 @@ void on_every_lane_type(F&& check) {
   check(std::type_identity<xsimd::batch<double>>{});
   check(std::type_identity<xsimd::batch<float>>{});
 }
-
 
 // a b + c where the product's low bits decide the answer: (1 + u)(1 - u) - 1 = -u^2 exactly,
 // while a rounded product is 1 and gives 0. Fused on every lane type, or the lanes would
