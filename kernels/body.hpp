@@ -20,10 +20,10 @@ struct FootLoad {
   T fx, fy, torque, power;
 };
 
-/// Foot n's load, from its geometry g and 1 / l_n.
-template <class T>
+/// Foot n's load, from its geometry g (a FootGeometry or a FootPose) and 1 / l_n.
+template <class T, class G>
 PODIA_HDI inline FootLoad<T> foot_load(const LaneParams<T>& p, int n, const Feet<T>& f, const Body<T>& s,
-                                       const FootGeometry<T>& g, const T& inv_l) {
+                                       const G& g, const T& inv_l) {
   const T att = f.att[n];
   const T fa = att * active_force(g.l, f.mode[n], f.fmax[n], p);
   const T force_over_l = lane::fma(-(att * p.kp), g.l - p.l_o, fa) * inv_l;
@@ -59,7 +59,7 @@ PODIA_HD inline Body<T> body_rates(const LaneParams<T>& p, int feet, const Feet<
   sincos(s.beta, sb, cb);
   FootLoad<T> sum{T(0), T(0), T(0), T(0)};
   for (int n0 = 0; n0 < feet; n0 += foot_block) {
-    FootGeometry<T> g[foot_block];
+    FootPose<T> g[foot_block];
     T inv_l[foot_block];
     const int m = foot_geometry_block(p, feet, f.gx, f.gy, s.x, s.y, cb, sb, n0, g, inv_l);
     for (int j = 0; j < m; ++j) add_load(sum, foot_load(p, n0 + j, f, s, g[j], inv_l[j]));

@@ -80,8 +80,9 @@ PODIA_HD inline void event_values(const LaneParams<T>& p, int feet, const Feet<T
   T cb, sb;
   sincos(s.beta, sb, cb);
   FootLoad<T> sum{T(0), T(0), T(0), T(0)};
-  for (int n = 0; n < feet; ++n) {
-    const FootGeometry<T> g = foot_geometry(s.x, s.y, cb, sb, foot_offset(n, feet, p), f.gx[n], f.gy[n]);
+  T k = foot_index<T>(0, feet);
+  for (int n = 0; n < feet; ++n, k = k + T(1)) {
+    const FootGeometry<T> g = foot_geometry(s.x, s.y, cb, sb, k * p.spacing, f.gx[n], f.gy[n]);
     const T inv_l = T(1) / g.l;
     if (rates) add_load(sum, foot_load(p, n, f, s, g, inv_l));
     const FootEvents<T> e = foot_events(p, n, f, terrain, s, g, inv_l, t);
@@ -164,8 +165,9 @@ PODIA_HD inline T locate_events(const LaneParams<T>& p, int feet, const Feet<T>&
   sincos(s1.beta, sb, cb);
   T earliest = T(no_event);
   FootLoad<T> sum{T(0), T(0), T(0), T(0)};
-  for (int n = 0; n < feet; ++n) {
-    const FootGeometry<T> g = foot_geometry(s1.x, s1.y, cb, sb, foot_offset(n, feet, p), f.gx[n], f.gy[n]);
+  T k = foot_index<T>(0, feet);
+  for (int n = 0; n < feet; ++n, k = k + T(1)) {
+    const FootGeometry<T> g = foot_geometry(s1.x, s1.y, cb, sb, k * p.spacing, f.gx[n], f.gy[n]);
     const T inv_l = T(1) / g.l;
     add_load(sum, foot_load(p, n, f, s1, g, inv_l));
     const FootEvents<T> e = foot_events(p, n, f, terrain, s1, g, inv_l, t1);

@@ -50,12 +50,25 @@ PODIA_HDI inline FootGeometry<T> foot_geometry(const T& x, const T& y, const T& 
   return g;
 }
 
+/// n - (N-1)/2, the offset of foot n in units of d: exact (a half-integer), so a loop over
+/// the feet may step it by 1 instead of converting n each time.
+template <class T>
+PODIA_HDI inline T foot_index(int n, int feet) {
+  using S = lane::scalar_t<T>;
+  return T(S(n) - S(0.5) * S(feet - 1));
+}
+
 /// d_n = (n - (N-1)/2) d for every lane.
 template <class T>
 PODIA_HDI inline T foot_offset(int n, int feet, const LaneParams<T>& p) {
-  using S = lane::scalar_t<T>;
-  return T(S(n) - S(0.5) * S(feet - 1)) * p.spacing;
+  return foot_index<T>(n, feet) * p.spacing;
 }
+
+/// What `foot_load` reads of a foot's geometry (FootGeometry less the body point).
+template <class T>
+struct FootPose {
+  T ox, oy, vx, vy, l;
+};
 
 /// Feet per block of `body_rates`' foot loop. Each foot's chain is long (sqrt -> divide ->
 /// force -> sum) but the feet are independent; written as one pass per foot, the out-of-order
@@ -69,15 +82,19 @@ inline constexpr int foot_block = 1;
 inline constexpr int foot_block = 16;
 #endif
 
-/// Geometry and 1 / l_n of feet n0 .. n0 + m - 1 into g[] and inv_l[] (arrays of foot_block);
+/// Pose and 1 / l_n of feet n0 .. n0 + m - 1 into g[] and inv_l[] (arrays of foot_block);
 /// returns m = min(foot_block, feet - n0).
 template <class T>
 PODIA_HD inline int foot_geometry_block(const LaneParams<T>& p, int feet, const Strided<T>& gx,
                                         const Strided<T>& gy, const T& x, const T& y, const T& cb,
-                                        const T& sb, int n0, FootGeometry<T>* g, T* inv_l) {
+                                        const T& sb, int n0, FootPose<T>* g, T* inv_l) {
   const int m = feet - n0 < foot_block ? feet - n0 : foot_block;
-  for (int j = 0; j < m; ++j)
-    g[j] = foot_geometry(x, y, cb, sb, foot_offset(n0 + j, feet, p), gx[n0 + j], gy[n0 + j]);
+  T k = foot_index<T>(n0, feet);
+  for (int j = 0; j < m; ++j) {
+    const FootGeometry<T> a = foot_geometry(x, y, cb, sb, k * p.spacing, gx[n0 + j], gy[n0 + j]);
+    g[j] = {a.ox, a.oy, a.vx, a.vy, a.l};
+    k = k + T(1);
+  }
   for (int j = 0; j < m; ++j) inv_l[j] = T(1) / g[j].l;
   return m;
 }
