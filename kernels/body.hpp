@@ -26,9 +26,9 @@ PODIA_HDI inline FootLoad<T> foot_load(const LaneParams<T>& p, int n, const Feet
                                        const G& g, const T& inv_l) {
   const T att = f.att[n];
   const T fa = att * active_force(g.l, f.mode[n], f.fmax[n], p);
-  const T force_over_l = lane::fma(-(att * p.kp), g.l - p.l_o, fa) * inv_l;
-  const T dpx = lane::fma(-g.oy, s.w, s.vx), dpy = lane::fma(g.ox, s.w, s.vy);
-  return {force_over_l * g.vx, force_over_l * g.vy, force_over_l * lane::fma(g.ox, g.vy, -(g.oy * g.vx)),
+  const T force_over_l = lane::fnma(att * p.kp, g.l - p.l_o, fa) * inv_l;
+  const T dpx = lane::fnma(g.oy, s.w, s.vx), dpy = lane::fma(g.ox, s.w, s.vy);
+  return {force_over_l * g.vx, force_over_l * g.vy, force_over_l * lane::fms(g.ox, g.vy, g.oy * g.vx),
           fa * lane::fma(g.vx, dpx, g.vy * dpy) * inv_l};
 }
 
@@ -38,9 +38,9 @@ PODIA_HDI inline Body<T> rates_from(const LaneParams<T>& p, const Body<T>& s, co
   return {s.vx,
           s.vy,
           s.w,
-          lane::fma(-p.cx, s.vx, sum.fx) * p.inv_mu,
-          (lane::fma(-p.cy, s.vy, sum.fy) - p.mg) * p.inv_mu,
-          lane::fma(-p.cb, s.w, sum.torque) * p.inv_I,
+          lane::fnma(p.cx, s.vx, sum.fx) * p.inv_mu,
+          (lane::fnma(p.cy, s.vy, sum.fy) - p.mg) * p.inv_mu,
+          lane::fnma(p.cb, s.w, sum.torque) * p.inv_I,
           sum.power};
 }
 

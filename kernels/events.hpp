@@ -40,15 +40,15 @@ template <class T, class Ter>
 PODIA_HDI inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, const Feet<T>& f,
                                            const Ter& terrain, const Body<T>& s, const FootGeometry<T>& g,
                                            const T& inv_l, const T& t) {
-  const T dpx = lane::fma(-g.oy, s.w, s.vx), dpy = lane::fma(g.ox, s.w, s.vy);
+  const T dpx = lane::fnma(g.oy, s.w, s.vx), dpy = lane::fma(g.ox, s.w, s.vy);
   const T dl = lane::fma(g.vx, dpx, g.vy * dpy) * inv_l;
-  const T me = f.mode[n] * p.e;
+  const T minus_me = f.mode[n] * -p.e;  // -(m e), exactly: m and e are +-1
   const auto attached = f.att[n] > T(0.5);
   FootEvents<T> ev;
   ev.A = g.l - p.l_max;
   ev.dA = dl;
-  ev.B = -me * g.vx * inv_l;
-  ev.dB = -me * lane::fma(-(g.vx * dl), inv_l, dpx) * inv_l;
+  ev.B = minus_me * g.vx * inv_l;
+  ev.dB = minus_me * lane::fnma(g.vx * dl, inv_l, dpx) * inv_l;
   if (!lane::all(attached)) {  // only lanes with this foot detached pay for the ray
     const T reach = swing_ray(p, terrain, g.px, g.py);
     const T attach = lane::min(t - f.ready[n], p.l_max - reach);

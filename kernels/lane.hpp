@@ -65,6 +65,11 @@ PODIA_HD inline double abs(double x) { return ::fabs(x); }
 PODIA_HD inline float abs(float x) { return ::fabsf(x); }
 PODIA_HD inline double fma(double a, double b, double c) { return ::fma(a, b, c); }
 PODIA_HD inline float fma(float a, float b, float c) { return ::fmaf(a, b, c); }
+/// c - a b and a b - c, rounded once: fma(-a, b, c) and fma(a, b, -c) (negation is exact).
+PODIA_HD inline double fnma(double a, double b, double c) { return ::fma(-a, b, c); }
+PODIA_HD inline float fnma(float a, float b, float c) { return ::fmaf(-a, b, c); }
+PODIA_HD inline double fms(double a, double b, double c) { return ::fma(a, b, -c); }
+PODIA_HD inline float fms(float a, float b, float c) { return ::fmaf(a, b, -c); }
 /// The lanes where m holds, as bits (lane k is bit k): host-side bookkeeping over lanes.
 PODIA_HD inline unsigned bits(bool m) { return m ? 1u : 0u; }
 
@@ -130,6 +135,71 @@ template <class T, class A>
     for (std::size_t i = 0; i < Bt::size; ++i) x[i] = std::fma(x[i], y[i], z[i]);
     return Bt::load_aligned(x);
   }
+}
+
+/// c - a b and a b - c, rounded once: the fused instructions, whose negation is exact. (A
+/// written fma(-a, b, c) costs one more instruction, and xsimd 8.1 negates an AVX-512 batch as
+/// 0 - a, which turns -0 into +0: the scalar path's -a does not.)
+template <bool Sub, class T, class A>
+[[gnu::always_inline]] inline xsimd::batch<T, A> fma_signed(const xsimd::batch<T, A>& a,
+                                                            const xsimd::batch<T, A>& b,
+                                                            const xsimd::batch<T, A>& c) {
+  using Bt = xsimd::batch<T, A>;
+  constexpr bool d = std::is_same_v<T, double>;
+#if defined(__x86_64__) || defined(__i386__)
+  if constexpr (std::is_base_of_v<xsimd::avx512f, A>) {
+    if constexpr (Sub && d)
+      return Bt(_mm512_fmsub_pd(a, b, c));
+    else if constexpr (Sub)
+      return Bt(_mm512_fmsub_ps(a, b, c));
+    else if constexpr (d)
+      return Bt(_mm512_fnmadd_pd(a, b, c));
+    else
+      return Bt(_mm512_fnmadd_ps(a, b, c));
+  }
+#if defined(__FMA__)
+  else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
+    if constexpr (Sub && d)
+      return Bt(_mm256_fmsub_pd(a, b, c));
+    else if constexpr (Sub)
+      return Bt(_mm256_fmsub_ps(a, b, c));
+    else if constexpr (d)
+      return Bt(_mm256_fnmadd_pd(a, b, c));
+    else
+      return Bt(_mm256_fnmadd_ps(a, b, c));
+  } else if constexpr (std::is_base_of_v<xsimd::sse2, A>) {
+    if constexpr (Sub && d)
+      return Bt(_mm_fmsub_pd(a, b, c));
+    else if constexpr (Sub)
+      return Bt(_mm_fmsub_ps(a, b, c));
+    else if constexpr (d)
+      return Bt(_mm_fnmadd_pd(a, b, c));
+    else
+      return Bt(_mm_fnmadd_ps(a, b, c));
+  }
+#endif
+  else
+#endif
+  {  // no fused unit: lane by lane, libm's fma with exact negation
+    alignas(64) T x[Bt::size], y[Bt::size], z[Bt::size];
+    a.store_aligned(x);
+    b.store_aligned(y);
+    c.store_aligned(z);
+    for (std::size_t i = 0; i < Bt::size; ++i)
+      x[i] = Sub ? std::fma(x[i], y[i], -z[i]) : std::fma(-x[i], y[i], z[i]);
+    return Bt::load_aligned(x);
+  }
+}
+template <class T, class A>
+[[gnu::always_inline]] inline xsimd::batch<T, A> fnma(const xsimd::batch<T, A>& a,
+                                                      const xsimd::batch<T, A>& b,
+                                                      const xsimd::batch<T, A>& c) {
+  return fma_signed<false>(a, b, c);
+}
+template <class T, class A>
+[[gnu::always_inline]] inline xsimd::batch<T, A> fms(const xsimd::batch<T, A>& a, const xsimd::batch<T, A>& b,
+                                                     const xsimd::batch<T, A>& c) {
+  return fma_signed<true>(a, b, c);
 }
 
 /// The lanes where m holds, as bits (lane k is bit k): one movemask, or the mask register.

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <type_traits>
+#include <vector>
 
 #include "kernels/lane.hpp"
 #include "kernels/trig.hpp"
@@ -44,6 +45,47 @@ void expect_fused() {
 TEST(LaneFma, RoundsOnceOnEveryLaneType) {
   on_every_lane_type([](auto t) { expect_fused<typename decltype(t)::type>(); });
 }
+
+// fnma = c - a b and fms = a b - c, each rounded once, with the scalar path's exact negation:
+// (1 + u)(1 - u) = 1 - u^2 exactly, so 1 - that is u^2 and that - 1 is -u^2 only when fused;
+// and -(+0 * 1) + -0 = -0, (-0 * 1) - +0 = -0 (a negation written as 0 - x gives +0 in both).
+template <class T>
+void expect_signed_fused() {
+  using S = lane::scalar_t<T>;
+  const S u = std::is_same_v<S, double> ? std::ldexp(1.0, -30) : std::ldexp(1.0f, -13);
+  auto lanes = [](const T& v) {
+    alignas(64) S out[lane::width<T>];
+    if constexpr (lane::width<T> == 1) {
+      out[0] = v;
+    } else {
+      v.store_aligned(out);
+    }
+    return std::vector<S>(out, out + lane::width<T>);
+  };
+  for (S v : lanes(lane::fnma(T(S(1) + u), T(S(1) - u), T(S(1))))) EXPECT_EQ(v, u * u);
+  for (S v : lanes(lane::fms(T(S(1) + u), T(S(1) - u), T(S(1))))) EXPECT_EQ(v, -u * u);
+  for (S v : lanes(lane::fnma(T(S(0)), T(S(1)), T(-S(0))))) EXPECT_TRUE(std::signbit(v)) << "fnma(+0, 1, -0)";
+  for (S v : lanes(lane::fms(T(-S(0)), T(S(1)), T(S(0))))) EXPECT_TRUE(std::signbit(v)) << "fms(-0, 1, +0)";
+}
+
+TEST(LaneFma, NegatedFormsRoundOnceAndKeepTheSignOfZero) {
+  on_every_lane_type([](auto t) { expect_signed_fused<typename decltype(t)::type>(); });
+}
+
+#if defined(PODIA_TEST_AVX512)
+}  // namespace
+namespace test {
+unsigned avx512_lane_failures_double();  // lane_avx512.cpp: bit k set = check k failed
+unsigned avx512_lane_failures_float();
+}  // namespace test
+namespace {
+
+TEST(LaneFma, Avx512BatchesRoundOnceAndKeepTheSignOfZero) {
+  if (!xsimd::available_architectures().avx512bw) GTEST_SKIP() << "this CPU has no avx512bw";
+  EXPECT_EQ(test::avx512_lane_failures_double(), 0u);
+  EXPECT_EQ(test::avx512_lane_failures_float(), 0u);
+}
+#endif
 
 TEST(LaneFma, MatchesStdFmaOnOrdinaryValues) {
   using B = xsimd::batch<double>;
