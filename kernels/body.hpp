@@ -52,9 +52,11 @@ PODIA_HDI inline void add_load(FootLoad<T>& sum, const FootLoad<T>& l) {
   sum.power = sum.power + l.power;
 }
 
-/// The time derivative of the body state, summed over the feet.
+/// The time derivative of the body state, summed over the feet. Always inlined: rk4 is its
+/// one caller, and GCC 12's heuristics inline it there in some builds and not in others; the
+/// inlined stages measured 13-17% faster in double (BENCHMARKS.md).
 template <class T>
-PODIA_HD inline Body<T> body_rates(const LaneParams<T>& p, int feet, const Feet<T>& f, const Body<T>& s) {
+PODIA_HDI inline Body<T> body_rates(const LaneParams<T>& p, int feet, const Feet<T>& f, const Body<T>& s) {
   T cb, sb;
   sincos(s.beta, sb, cb);
   FootLoad<T> sum{T(0), T(0), T(0), T(0)};
