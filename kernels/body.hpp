@@ -81,8 +81,8 @@ PODIA_HDI inline Body<T> advance(const Body<T>& s, const T& h, const Body<T>& k)
 /// start go to *rates_at_start when asked for (dense output, `hermite_state`).
 /// `rates_at_start`, when given, are the rates at s already known (they are not recomputed).
 template <class T>
-PODIA_HD inline Body<T> rk4(const LaneParams<T>& p, int feet, const Feet<T>& f, const Body<T>& s, const T& h,
-                            Body<T>* rates_at_start = nullptr, bool known = false) {
+PODIA_HDI inline Body<T> rk4(const LaneParams<T>& p, int feet, const Feet<T>& f, const Body<T>& s, const T& h,
+                             Body<T>* rates_at_start = nullptr, bool known = false) {
   using S = lane::scalar_t<T>;
   const T half = h * T(S(0.5));
   const Body<T> k1 = known ? *rates_at_start : body_rates(p, feet, f, s);
@@ -107,8 +107,8 @@ PODIA_HD inline Body<T> rk4(const LaneParams<T>& p, int feet, const Feet<T>& f, 
 /// Hermite interpolant, componentwise (error O(h^4)). It stands in for a second RK4 from the
 /// start to a located event, at the cost of one rate evaluation at the step's end.
 template <class T>
-PODIA_HD inline Body<T> hermite_state(const Body<T>& y0, const Body<T>& k0, const Body<T>& y1,
-                                      const Body<T>& k1, const T& h, const T& u) {
+PODIA_HDI inline Body<T> hermite_state(const Body<T>& y0, const Body<T>& k0, const Body<T>& y1,
+                                       const Body<T>& k1, const T& h, const T& u) {
   const T u2 = u * u, u3 = u2 * u;
   const T h00 = T(2) * u3 - T(3) * u2 + T(1), h01 = T(3) * u2 - T(2) * u3;
   const T h10 = (u3 - T(2) * u2 + u) * h, h11 = (u3 - u2) * h;
@@ -126,7 +126,7 @@ PODIA_HD inline Body<T> hermite_state(const Body<T>& y0, const Body<T>& k0, cons
 
 /// Keep `a` where m holds, `b` elsewhere.
 template <class T, class M>
-PODIA_HD inline Body<T> select_body(const M& m, const Body<T>& a, const Body<T>& b) {
+PODIA_HDI inline Body<T> select_body(const M& m, const Body<T>& a, const Body<T>& b) {
   return {lane::select(m, a.x, b.x),   lane::select(m, a.y, b.y),   lane::select(m, a.beta, b.beta),
           lane::select(m, a.vx, b.vx), lane::select(m, a.vy, b.vy), lane::select(m, a.w, b.w),
           lane::select(m, a.W, b.W)};
