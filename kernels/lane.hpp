@@ -100,106 +100,92 @@ template <class T, class A>
 inline xsimd::batch<T, A> abs(const xsimd::batch<T, A>& x) {
   return xsimd::abs(x);
 }
-/// a b + c, rounded once (xsimd 8.1's fma is a multiply and an add on AVX-512 and SSE2).
-template <class T, class A>
-[[gnu::always_inline]] inline xsimd::batch<T, A> fma(const xsimd::batch<T, A>& a, const xsimd::batch<T, A>& b,
-                                                     const xsimd::batch<T, A>& c) {
-  using Bt = xsimd::batch<T, A>;
-#if defined(__x86_64__) || defined(__i386__)
-  if constexpr (std::is_base_of_v<xsimd::avx512f, A>) {
-    if constexpr (std::is_same_v<T, double>)
-      return Bt(_mm512_fmadd_pd(a, b, c));
-    else
-      return Bt(_mm512_fmadd_ps(a, b, c));
-  }
-#if defined(__FMA__)
-  else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
-    if constexpr (std::is_same_v<T, double>)
-      return Bt(_mm256_fmadd_pd(a, b, c));
-    else
-      return Bt(_mm256_fmadd_ps(a, b, c));
-  } else if constexpr (std::is_base_of_v<xsimd::sse2, A>) {
-    if constexpr (std::is_same_v<T, double>)
-      return Bt(_mm_fmadd_pd(a, b, c));
-    else
-      return Bt(_mm_fmadd_ps(a, b, c));
-  }
-#endif
-  else
-#endif
-  {  // no fused unit: lane by lane, libm's correctly rounded fma
-    alignas(64) T x[Bt::size], y[Bt::size], z[Bt::size];
-    a.store_aligned(x);
-    b.store_aligned(y);
-    c.store_aligned(z);
-    for (std::size_t i = 0; i < Bt::size; ++i) x[i] = std::fma(x[i], y[i], z[i]);
-    return Bt::load_aligned(x);
-  }
-}
+/// The three fused multiply-adds: a b + c, c - a b, a b - c.
+enum class Fused { add, neg_add, sub };
 
-/// c - a b and a b - c, rounded once: the fused instructions, whose negation is exact. (A
-/// written fma(-a, b, c) costs one more instruction, and xsimd 8.1 negates an AVX-512 batch as
-/// 0 - a, which turns -0 into +0: the scalar path's -a does not.)
-template <bool Sub, class T, class A>
-[[gnu::always_inline]] inline xsimd::batch<T, A> fma_signed(const xsimd::batch<T, A>& a,
-                                                            const xsimd::batch<T, A>& b,
-                                                            const xsimd::batch<T, A>& c) {
+/// a b + c, c - a b or a b - c, rounded once: the unit's fused instruction, or libm's fma lane
+/// by lane where it has none. (xsimd 8.1's fma, fnma and fms are a multiply and an add on
+/// AVX-512 and SSE2 batches; and a written fma(-a, b, c) costs a negation, which xsimd 8.1
+/// does on an AVX-512 batch as 0 - a, turning -0 into +0 where the scalar path's -a does not.)
+template <Fused Op, class T, class A>
+[[gnu::always_inline]] inline xsimd::batch<T, A> fused(const xsimd::batch<T, A>& a,
+                                                       const xsimd::batch<T, A>& b,
+                                                       const xsimd::batch<T, A>& c) {
   using Bt = xsimd::batch<T, A>;
   constexpr bool d = std::is_same_v<T, double>;
 #if defined(__x86_64__) || defined(__i386__)
   if constexpr (std::is_base_of_v<xsimd::avx512f, A>) {
-    if constexpr (Sub && d)
-      return Bt(_mm512_fmsub_pd(a, b, c));
-    else if constexpr (Sub)
-      return Bt(_mm512_fmsub_ps(a, b, c));
-    else if constexpr (d)
+    if constexpr (Op == Fused::add && d)
+      return Bt(_mm512_fmadd_pd(a, b, c));
+    else if constexpr (Op == Fused::add)
+      return Bt(_mm512_fmadd_ps(a, b, c));
+    else if constexpr (Op == Fused::neg_add && d)
       return Bt(_mm512_fnmadd_pd(a, b, c));
-    else
+    else if constexpr (Op == Fused::neg_add)
       return Bt(_mm512_fnmadd_ps(a, b, c));
+    else if constexpr (d)
+      return Bt(_mm512_fmsub_pd(a, b, c));
+    else
+      return Bt(_mm512_fmsub_ps(a, b, c));
   }
 #if defined(__FMA__)
   else if constexpr (std::is_base_of_v<xsimd::avx, A>) {
-    if constexpr (Sub && d)
-      return Bt(_mm256_fmsub_pd(a, b, c));
-    else if constexpr (Sub)
-      return Bt(_mm256_fmsub_ps(a, b, c));
-    else if constexpr (d)
+    if constexpr (Op == Fused::add && d)
+      return Bt(_mm256_fmadd_pd(a, b, c));
+    else if constexpr (Op == Fused::add)
+      return Bt(_mm256_fmadd_ps(a, b, c));
+    else if constexpr (Op == Fused::neg_add && d)
       return Bt(_mm256_fnmadd_pd(a, b, c));
-    else
+    else if constexpr (Op == Fused::neg_add)
       return Bt(_mm256_fnmadd_ps(a, b, c));
-  } else if constexpr (std::is_base_of_v<xsimd::sse2, A>) {
-    if constexpr (Sub && d)
-      return Bt(_mm_fmsub_pd(a, b, c));
-    else if constexpr (Sub)
-      return Bt(_mm_fmsub_ps(a, b, c));
     else if constexpr (d)
-      return Bt(_mm_fnmadd_pd(a, b, c));
+      return Bt(_mm256_fmsub_pd(a, b, c));
     else
+      return Bt(_mm256_fmsub_ps(a, b, c));
+  } else if constexpr (std::is_base_of_v<xsimd::sse2, A>) {
+    if constexpr (Op == Fused::add && d)
+      return Bt(_mm_fmadd_pd(a, b, c));
+    else if constexpr (Op == Fused::add)
+      return Bt(_mm_fmadd_ps(a, b, c));
+    else if constexpr (Op == Fused::neg_add && d)
+      return Bt(_mm_fnmadd_pd(a, b, c));
+    else if constexpr (Op == Fused::neg_add)
       return Bt(_mm_fnmadd_ps(a, b, c));
+    else if constexpr (d)
+      return Bt(_mm_fmsub_pd(a, b, c));
+    else
+      return Bt(_mm_fmsub_ps(a, b, c));
   }
 #endif
   else
 #endif
-  {  // no fused unit: lane by lane, libm's fma with exact negation
+  {  // no fused unit: lane by lane, libm's correctly rounded fma (negations are exact)
     alignas(64) T x[Bt::size], y[Bt::size], z[Bt::size];
     a.store_aligned(x);
     b.store_aligned(y);
     c.store_aligned(z);
     for (std::size_t i = 0; i < Bt::size; ++i)
-      x[i] = Sub ? std::fma(x[i], y[i], -z[i]) : std::fma(-x[i], y[i], z[i]);
+      x[i] = Op == Fused::add       ? std::fma(x[i], y[i], z[i])
+             : Op == Fused::neg_add ? std::fma(-x[i], y[i], z[i])
+                                    : std::fma(x[i], y[i], -z[i]);
     return Bt::load_aligned(x);
   }
+}
+template <class T, class A>
+[[gnu::always_inline]] inline xsimd::batch<T, A> fma(const xsimd::batch<T, A>& a, const xsimd::batch<T, A>& b,
+                                                     const xsimd::batch<T, A>& c) {
+  return fused<Fused::add>(a, b, c);
 }
 template <class T, class A>
 [[gnu::always_inline]] inline xsimd::batch<T, A> fnma(const xsimd::batch<T, A>& a,
                                                       const xsimd::batch<T, A>& b,
                                                       const xsimd::batch<T, A>& c) {
-  return fma_signed<false>(a, b, c);
+  return fused<Fused::neg_add>(a, b, c);
 }
 template <class T, class A>
 [[gnu::always_inline]] inline xsimd::batch<T, A> fms(const xsimd::batch<T, A>& a, const xsimd::batch<T, A>& b,
                                                      const xsimd::batch<T, A>& c) {
-  return fma_signed<true>(a, b, c);
+  return fused<Fused::sub>(a, b, c);
 }
 
 /// The lanes where m holds, as bits (lane k is bit k): one movemask, or the mask register.
