@@ -25,6 +25,18 @@ void on_every_lane_type(F&& check) {
   check(std::type_identity<xsimd::batch<float>>{});
 }
 
+// The lanes of v, in order (a scalar is one lane).
+template <class T>
+std::vector<lane::scalar_t<T>> lanes_of(const T& v) {
+  alignas(64) lane::scalar_t<T> out[lane::width<T>];
+  if constexpr (lane::width<T> == 1) {
+    out[0] = v;
+  } else {
+    v.store_aligned(out);
+  }
+  return {out, out + lane::width<T>};
+}
+
 // a b + c where the product's low bits decide the answer: (1 + u)(1 - u) - 1 = -u^2 exactly,
 // while a rounded product is 1 and gives 0. Fused on every lane type, or the lanes would
 // differ from the scalar path.
@@ -32,14 +44,8 @@ template <class T>
 void expect_fused() {
   using S = lane::scalar_t<T>;
   const S u = std::is_same_v<S, double> ? std::ldexp(1.0, -30) : std::ldexp(1.0f, -13);
-  const T r = lane::fma(T(S(1) + u), T(S(1) - u), T(S(-1)));
-  alignas(64) S out[lane::width<T>];
-  if constexpr (lane::width<T> == 1) {
-    out[0] = r;
-  } else {
-    r.store_aligned(out);
-  }
-  for (std::size_t k = 0; k < lane::width<T>; ++k) EXPECT_EQ(out[k], -u * u) << "lane " << k;
+  const std::vector<S> out = lanes_of(lane::fma(T(S(1) + u), T(S(1) - u), T(S(-1))));
+  for (std::size_t k = 0; k < out.size(); ++k) EXPECT_EQ(out[k], -u * u) << "lane " << k;
 }
 
 TEST(LaneFma, RoundsOnceOnEveryLaneType) {
@@ -53,19 +59,10 @@ template <class T>
 void expect_signed_fused() {
   using S = lane::scalar_t<T>;
   const S u = std::is_same_v<S, double> ? std::ldexp(1.0, -30) : std::ldexp(1.0f, -13);
-  auto lanes = [](const T& v) {
-    alignas(64) S out[lane::width<T>];
-    if constexpr (lane::width<T> == 1) {
-      out[0] = v;
-    } else {
-      v.store_aligned(out);
-    }
-    return std::vector<S>(out, out + lane::width<T>);
-  };
-  for (S v : lanes(lane::fnma(T(S(1) + u), T(S(1) - u), T(S(1))))) EXPECT_EQ(v, u * u);
-  for (S v : lanes(lane::fms(T(S(1) + u), T(S(1) - u), T(S(1))))) EXPECT_EQ(v, -u * u);
-  for (S v : lanes(lane::fnma(T(S(0)), T(S(1)), T(-S(0))))) EXPECT_TRUE(std::signbit(v)) << "fnma(+0, 1, -0)";
-  for (S v : lanes(lane::fms(T(-S(0)), T(S(1)), T(S(0))))) EXPECT_TRUE(std::signbit(v)) << "fms(-0, 1, +0)";
+  for (S v : lanes_of(lane::fnma(T(S(1) + u), T(S(1) - u), T(S(1))))) EXPECT_EQ(v, u * u);
+  for (S v : lanes_of(lane::fms(T(S(1) + u), T(S(1) - u), T(S(1))))) EXPECT_EQ(v, -u * u);
+  for (S v : lanes_of(lane::fnma(T(S(0)), T(S(1)), T(-S(0))))) EXPECT_TRUE(std::signbit(v)) << "fnma(+0, 1, -0)";
+  for (S v : lanes_of(lane::fms(T(-S(0)), T(S(1)), T(S(0))))) EXPECT_TRUE(std::signbit(v)) << "fms(-0, 1, +0)";
 }
 
 TEST(LaneFma, NegatedFormsRoundOnceAndKeepTheSignOfZero) {
