@@ -9,6 +9,10 @@
 ///             foot_fmax          F_max of the foot                        (feet) x T
 /// Each T holds W instances, instance fastest. A view reaches foot n at p[n * stride]: stride 1
 /// for a CPU batch (an array of lane vectors), the instance count for one CUDA thread's column.
+/// Lane vectors only ever live in CPU batches, so for them the stride is 1 at compile time: a
+/// foot loop then walks its fourteen arrays with one index instead of fourteen pointers, which
+/// had spilled to the stack (BENCHMARKS.md).
+#include <cassert>
 #include <cstddef>
 #include <vector>
 
@@ -28,7 +32,14 @@ template <class T>
 struct Strided {
   T* p = nullptr;
   std::ptrdiff_t stride = 1;
-  PODIA_HD T& operator[](int n) const { return p[n * stride]; }
+  PODIA_HD T& operator[](int n) const {
+    if constexpr (lane::width<T> > 1) {
+      assert(stride == 1);
+      return p[n];
+    } else {
+      return p[n * stride];
+    }
+  }
 };
 
 template <class T>
