@@ -330,7 +330,7 @@ void BM_Stage(benchmark::State& st) {
       if constexpr (Locate) {
         // the end values are written back as the next start values: re-prime to keep them fixed
         Body<T> rates1;  // the stage also gives the body's rates at the trial's end
-        T e = locate_events(kb.p, N, f, FlatTerrain{}, s1, b.lanes.t + h, h, kb.cfg.step.hermite, ev, rates1);
+        T e = locate_events(kb.p, N, f, FlatTerrain{}, s1, cos_sin(s1.beta), b.lanes.t + h, h, kb.cfg.step.hermite, ev, rates1);
         benchmark::DoNotOptimize(e);
         benchmark::DoNotOptimize(rates1);
         event_values(kb.p, N, f, FlatTerrain{}, s0, b.lanes.t, ev);

@@ -55,10 +55,11 @@ PODIA_HDI inline void add_load(FootLoad<T>& sum, const FootLoad<T>& l) {
 /// The time derivative of the body state, summed over the feet. Always inlined: rk4 is its
 /// one caller, and GCC 12's heuristics inline it there in some builds and not in others; the
 /// inlined stages measured 13-17% faster in double (BENCHMARKS.md).
+/// `tilt` is cos_sin(s.beta).
 template <class T>
-PODIA_HDI inline Body<T> body_rates(const LaneParams<T>& p, int feet, const Feet<T>& f, const Body<T>& s) {
-  T cb, sb;
-  sincos(s.beta, sb, cb);
+PODIA_HDI inline Body<T> body_rates(const LaneParams<T>& p, int feet, const Feet<T>& f, const Body<T>& s,
+                                    const CosSin<T>& tilt) {
+  const T &cb = tilt.cos, &sb = tilt.sin;
   FootLoad<T> sum{T(0), T(0), T(0), T(0)};
   for (int n0 = 0; n0 < feet; n0 += foot_block) {
     FootPose<T> g[foot_block];
@@ -67,6 +68,11 @@ PODIA_HDI inline Body<T> body_rates(const LaneParams<T>& p, int feet, const Feet
     for (int j = 0; j < m; ++j) add_load(sum, foot_load(p, n0 + j, f, s, g[j], inv_l[j]));
   }
   return rates_from(p, s, sum);
+}
+
+template <class T>
+PODIA_HDI inline Body<T> body_rates(const LaneParams<T>& p, int feet, const Feet<T>& f, const Body<T>& s) {
+  return body_rates(p, feet, f, s, cos_sin(s.beta));
 }
 
 /// s + h k, component by component.
@@ -80,20 +86,35 @@ PODIA_HDI inline Body<T> advance(const Body<T>& s, const T& h, const Body<T>& k)
 /// One classical RK4 step of length h (per lane) with the feet held fixed; the rates at its
 /// start go to *rates_at_start when asked for (dense output, `hermite_state`).
 /// `rates_at_start`, when given, are the rates at s already known (they are not recomputed).
+/// `end_tilt`, when given, receives cos_sin of the result's tilt (for the pass that follows).
+///
+/// A state's tilt rate is its own w (`rates_from`), so every stage's tilt, and the result's,
+/// is known one stage before that stage's rates are. Each sincos is therefore taken a stage
+/// early, where it overlaps the previous stage's foot loop instead of heading its own stage's
+/// chain (sincos -> feet -> rates -> next state). The operations are the same: the same bits.
 template <class T>
 PODIA_HDI inline Body<T> rk4(const LaneParams<T>& p, int feet, const Feet<T>& f, const Body<T>& s, const T& h,
-                             Body<T>* rates_at_start = nullptr, bool known = false) {
+                             Body<T>* rates_at_start = nullptr, bool known = false,
+                             CosSin<T>* end_tilt = nullptr) {
   using S = lane::scalar_t<T>;
   const T half = h * T(S(0.5));
-  const Body<T> k1 = known ? *rates_at_start : body_rates(p, feet, f, s);
-  if (rates_at_start) *rates_at_start = k1;
-  const Body<T> k2 = body_rates(p, feet, f, advance(s, half, k1));
-  const Body<T> k3 = body_rates(p, feet, f, advance(s, half, k2));
-  const Body<T> k4 = body_rates(p, feet, f, advance(s, h, k3));
   const T h6 = h * T(S(1.0 / 6.0));
   auto comb = [&](const T& y, const T& a, const T& b, const T& c, const T& d) {
     return lane::fma(h6, lane::fma(T(2), b + c, a) + d, y);
   };
+  const T w1 = known ? rates_at_start->beta : s.w;  // k1.beta
+  const CosSin<T> tilt2 = cos_sin(lane::fma(half, w1, s.beta));
+  const Body<T> k1 = known ? *rates_at_start : body_rates(p, feet, f, s);
+  if (rates_at_start) *rates_at_start = k1;
+  const Body<T> s2 = advance(s, half, k1);
+  const CosSin<T> tilt3 = cos_sin(lane::fma(half, s2.w, s.beta));
+  const Body<T> k2 = body_rates(p, feet, f, s2, tilt2);
+  const Body<T> s3 = advance(s, half, k2);
+  const CosSin<T> tilt4 = cos_sin(lane::fma(h, s3.w, s.beta));
+  const Body<T> k3 = body_rates(p, feet, f, s3, tilt3);
+  const Body<T> s4 = advance(s, h, k3);
+  if (end_tilt) *end_tilt = cos_sin(comb(s.beta, k1.beta, k2.beta, k3.beta, s4.w));
+  const Body<T> k4 = body_rates(p, feet, f, s4, tilt4);
   return {comb(s.x, k1.x, k2.x, k3.x, k4.x),
           comb(s.y, k1.y, k2.y, k3.y, k4.y),
           comb(s.beta, k1.beta, k2.beta, k3.beta, k4.beta),

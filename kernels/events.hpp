@@ -73,12 +73,13 @@ PODIA_HD inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, int fee
 /// Writes the event functions at state s (time t) into the scratch: the values a sub-step
 /// starting there compares against. With `rates`, the body's rates at s come out too, from
 /// the same geometry pass (the next trial's first stage).
+/// `tilt`, when given, is cos_sin(s.beta) already in hand.
 template <class T, class Ter>
 PODIA_HD inline void event_values(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
                                   const Body<T>& s, const T& t, const EventScratch<T>& ev,
-                                  Body<T>* rates = nullptr) {
-  T cb, sb;
-  sincos(s.beta, sb, cb);
+                                  Body<T>* rates = nullptr, const CosSin<T>* tilt = nullptr) {
+  const CosSin<T> cs = tilt ? *tilt : cos_sin(s.beta);
+  const T &cb = cs.cos, &sb = cs.sin;
   FootLoad<T> sum{T(0), T(0), T(0), T(0)};
   T k = foot_index<T>(0, feet);
   for (int n = 0; n < feet; ++n, k = k + T(1)) {
@@ -157,12 +158,12 @@ PODIA_HD inline T fire_fraction(const T& g0, const T& g1, const T& m0, const T& 
 /// values, and the earliest fraction per lane is returned (no_event where none fires).
 /// The body's rates at s1 come out too (`rates1`): they share the feet's geometry, and give
 /// the dense output its end slope and the next step its first stage.
+/// `tilt1` is cos_sin(s1.beta).
 template <class T, class Ter>
 PODIA_HD inline T locate_events(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
-                                const Body<T>& s1, const T& t1, const T& h, bool hermite,
-                                const EventScratch<T>& ev, Body<T>& rates1) {
-  T cb, sb;
-  sincos(s1.beta, sb, cb);
+                                const Body<T>& s1, const CosSin<T>& tilt1, const T& t1, const T& h,
+                                bool hermite, const EventScratch<T>& ev, Body<T>& rates1) {
+  const T &cb = tilt1.cos, &sb = tilt1.sin;
   T earliest = T(no_event);
   FootLoad<T> sum{T(0), T(0), T(0), T(0)};
   T k = foot_index<T>(0, feet);

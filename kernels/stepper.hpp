@@ -38,12 +38,12 @@ PODIA_HD inline void prime_events(const LaneParams<T>& p, int feet, const Feet<T
 }
 
 /// Applies, for every foot, the events whose fire fraction equals the lane's earliest.
+/// `tilt` is cos_sin(lanes.body.beta).
 template <class T, class M, class Ter, class Obs>
 PODIA_HD inline void apply_located(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
-                                   Lanes<T>& lanes, const EventScratch<T>& ev, const M& has,
-                                   const T& earliest, Obs& obs) {
-  T cb, sb;
-  sincos(lanes.body.beta, sb, cb);
+                                   Lanes<T>& lanes, const CosSin<T>& tilt, const EventScratch<T>& ev,
+                                   const M& has, const T& earliest, Obs& obs) {
+  const T &cb = tilt.cos, &sb = tilt.sin;
   const auto live = has && (lanes.alive > T(0.5));
   for (int n = 0; n < feet; ++n) {
     const auto a = live && (ev.fracA[n] == earliest), b = live && (ev.fracB[n] == earliest),
@@ -98,11 +98,14 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
   if (!lane::any(moving)) return moving;
   const T located = T(S(cfg.locate ? cfg.max_events : 0));
   const auto exhausted = moving && (prog.rounds >= located);
+  const bool locating = lane::any(moving && !exhausted);
   // trial (its first stage is known when the last round ended without events)
   Body<T> rates0 = prog.rates;
-  const Body<T> trial = rk4(p, feet, f, lanes.body, prog.rest, &rates0, prog.rates_known);
+  CosSin<T> trial_tilt;
+  const Body<T> trial =
+      rk4(p, feet, f, lanes.body, prog.rest, &rates0, prog.rates_known, locating ? &trial_tilt : nullptr);
   prog.rates_known = false;
-  if (!lane::any(moving && !exhausted)) {
+  if (!locating) {
     // every moving lane takes the trial and handles its events at the step's end
     lanes.body = select_body(moving, trial, lanes.body);
     lanes.t = lanes.t + lane::select(moving, prog.rest, T(0));
@@ -113,7 +116,7 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
     // events
     Body<T> rates1;
     const T earliest =
-        locate_events(p, feet, f, terrain, trial, lanes.t + prog.rest, prog.rest, cfg.hermite, ev, rates1);
+        locate_events(p, feet, f, terrain, trial, trial_tilt, lanes.t + prog.rest, prog.rest, cfg.hermite, ev, rates1);
     const auto has = moving && !exhausted && (earliest <= T(1));
     if (!lane::any(has)) {  // fast path: nobody has an event in what is left
       lanes.body = select_body(moving, trial, lanes.body);
@@ -130,10 +133,12 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
       lanes.t = lanes.t + sub;
       prog.rest = prog.rest - sub;
       prog.rounds = prog.rounds + lane::select(has, T(1), T(0));
-      // apply; the refreshed event values bring the rates for the next trial's first stage
-      apply_located(p, feet, f, terrain, lanes, ev, has, earliest, obs);
+      // apply (it moves no body); the refreshed event values bring the rates for the next
+      // trial's first stage
+      const CosSin<T> tilt = cos_sin(lanes.body.beta);
+      apply_located(p, feet, f, terrain, lanes, tilt, ev, has, earliest, obs);
       prog.rest = lane::select(lanes.alive > T(0.5), prog.rest, T(0));
-      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates);
+      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates, &tilt);
       prog.rates_known = true;
     }
   }

@@ -61,6 +61,20 @@ PODIA_HDI inline void sincos(const T& x, T& s, T& c) {
   c = lane::select((q == T(1)) || (q == T(2)), -c0, c0);
 }
 
+/// cos and sin of one angle: a body state's tilt, the one trig input of a pass over the feet,
+/// so the passes at one state can share it.
+template <class T>
+struct CosSin {
+  T cos, sin;
+};
+
+template <class T>
+PODIA_HDI inline CosSin<T> cos_sin(const T& x) {
+  CosSin<T> r;
+  sincos(x, r.sin, r.cos);
+  return r;
+}
+
 template <class T>
 PODIA_HD inline T sin(const T& x) {
   T s, c;

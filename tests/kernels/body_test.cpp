@@ -150,5 +150,38 @@ TEST(Body, Rk4MatchesTheLinearFreeFall) {
   EXPECT_EQ(s.x, 0.0);
 }
 
+TEST(Body, Rk4HandsOnTheTiltOfItsResultAndTakesKnownRatesAsTheyAre) {
+  // rk4 takes each stage's sincos a stage early, from the tilt rate w of the stage before:
+  // the tilt it hands on must be cos_sin of the tilt it returns, bit for bit, whether the
+  // first stage is computed or given; and the given rates must be what it uses.
+  TwoFeet c;
+  c.s.beta = 0.21;
+  const LaneParams<double> p = test::params_of(c.m);
+  const double h = 0.03;
+  CosSin<double> tilt{};
+  Body<double> k1{};
+  const Body<double> a = rk4(p, 2, c.b.view(), c.s, h, &k1, false, &tilt);
+  EXPECT_NE(a.beta, c.s.beta);
+  const CosSin<double> want = cos_sin(a.beta);
+  EXPECT_EQ(tilt.cos, want.cos);
+  EXPECT_EQ(tilt.sin, want.sin);
+  EXPECT_EQ(k1.beta, c.s.w);  // a state's tilt rate is its own w
+  CosSin<double> tilt_known{};
+  Body<double> given = k1;
+  const Body<double> b = rk4(p, 2, c.b.view(), c.s, h, &given, true, &tilt_known);
+  EXPECT_EQ(b.x, a.x);
+  EXPECT_EQ(b.beta, a.beta);
+  EXPECT_EQ(b.w, a.w);
+  EXPECT_EQ(tilt_known.sin, want.sin);
+  // other first-stage rates change the result (they are used, not recomputed)
+  given = k1;
+  given.w += 0.5;
+  given.beta += 0.5;
+  const Body<double> d = rk4(p, 2, c.b.view(), c.s, h, &given, true, &tilt_known);
+  EXPECT_NE(d.w, a.w);
+  EXPECT_NE(d.beta, a.beta);
+  EXPECT_EQ(tilt_known.sin, cos_sin(d.beta).sin);
+}
+
 }  // namespace
 }  // namespace podia
