@@ -49,7 +49,7 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
     if constexpr (W == 1) return T(a[0]);
     else return T::load_aligned(a);
   };
-  alignas(64) S rest[W] = {}, t_next[W] = {}, flags[W] = {};
+  alignas(64) S rest[W] = {}, t_next[W] = {};
   bool which[W];
   double when[W];
   StepProgress<T> prog;
@@ -60,12 +60,6 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
   using Bits = unsigned;
   auto each = [](Bits m, auto&& fn) {
     for (; m != 0; m &= m - 1) fn(std::size_t(std::countr_zero(m)));
-  };
-  auto as_mask = [&](Bits m) {  // the lanes of m as a lane mask
-    each(m, [&](std::size_t k) { flags[k] = S(1); });
-    const auto mask = load(flags) > T(0.5);
-    each(m, [&](std::size_t k) { flags[k] = S(0); });
-    return mask;
   };
   Bits active = 0;
   for (std::size_t k = 0; k < W; ++k) active |= Bits(sched.active[k]) << k;
@@ -81,7 +75,7 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
       rest[k] = (active >> k) & 1u ? S(dt_lane[k]) : S(0);
       t_next[k] = S(double(sched.done[k] + 1) * dt_lane[k]);
     });
-    const auto mask = as_mask(fresh);
+    const auto mask = lane::from_bits<T>(fresh);
     prog.rest = lane::select(mask, load(rest), prog.rest);
     prog.t_next = lane::select(mask, load(t_next), prog.t_next);
     prog.rounds = lane::select(mask, T(0), prog.rounds);
@@ -126,7 +120,7 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
     if (fresh != 0) begin_steps(fresh);
     if (refilled != 0) {  // the new runs' event values; the other lanes keep theirs
       prog.rates_known = false;
-      event_values_where(p, b.feet, f, terrain, b.lanes.body, b.lanes.t, ev, as_mask(refilled));
+      event_values_where(p, b.feet, f, terrain, b.lanes.body, b.lanes.t, ev, lane::from_bits<T>(refilled));
     }
   }
 }

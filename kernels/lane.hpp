@@ -216,6 +216,40 @@ inline unsigned bits(const xsimd::batch_bool<T, A>& m) {
     return r;
   }
 }
+
+/// The inverse of `bits`: the mask whose lane k holds bit k of b (bits above the width are
+/// ignored). The mask register itself, or one integer compare: a mask built from scalar
+/// stores and a vector reload stalls on the failed store-to-load forwarding.
+template <class T>
+inline auto from_bits(unsigned b) {
+  if constexpr (width<T> == 1) {
+    return (b & 1u) != 0;
+  } else {
+    using S = scalar_t<T>;
+    using M = typename T::batch_bool_type;
+    using A = typename T::arch_type;
+    constexpr std::size_t W = T::size;
+#if defined(__x86_64__) || defined(__i386__)
+    constexpr bool d = std::is_same_v<S, double>;
+    if constexpr (std::is_base_of_v<xsimd::avx512f, A>) {
+      return M(typename M::register_type(b & ((1u << W) - 1u)));
+    } else if constexpr (std::is_base_of_v<xsimd::avx2, A>) {
+      if constexpr (d) {
+        const __m256i w = _mm256_setr_epi64x(1, 2, 4, 8);
+        return M(_mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(_mm256_set1_epi64x(b), w), w)));
+      } else {
+        const __m256i w = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+        return M(_mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(int(b)), w), w)));
+      }
+    } else
+#endif
+    {
+      alignas(64) S f[W];
+      for (std::size_t k = 0; k < W; ++k) f[k] = (b >> k) & 1u ? S(1) : S(0);
+      return M(T::load_aligned(f) > T(S(0.5)));
+    }
+  }
+}
 #endif
 
 // ---- the same instructions for every lane type ----------------------------------------

@@ -12,7 +12,7 @@ namespace {
 
 // Bit k set: check k failed in some lane. The same checks as lane_test.cpp's scalar, SSE2 and
 // AVX2 ones: 0 fma rounds once, 1 fnma rounds once, 2 fms rounds once, 3 fnma(+0, 1, -0) is -0,
-// 4 fms(-0, 1, +0) is -0.
+// 4 fms(-0, 1, +0) is -0, 5 from_bits inverts bits on every lane pattern.
 template <class T>
 unsigned failures() {
   using S = lane::scalar_t<T>;
@@ -30,6 +30,8 @@ unsigned failures() {
   check(2, lane::fms(a, b, one), [&](S v) { return v == -u * u; });
   check(3, lane::fnma(T(S(0)), one, T(-S(0))), [](S v) { return v == S(0) && std::signbit(v); });
   check(4, lane::fms(T(-S(0)), one, T(S(0))), [](S v) { return v == S(0) && std::signbit(v); });
+  for (unsigned pattern = 0; pattern < (1u << T::size); ++pattern)
+    if (lane::bits(lane::from_bits<T>(pattern | (1u << T::size))) != pattern) bad |= 1u << 5;
   return bad;
 }
 

@@ -124,6 +124,26 @@ TEST(LaneBits, LaneKIsBitKOnEveryLaneType) {
   on_every_lane_type([](auto t) { expect_bits<typename decltype(t)::type>(); });
 }
 
+// lane::from_bits inverts lane::bits for every pattern of the width, and ignores the bits
+// above it (the driver passes sets of lanes as bits).
+template <class T>
+unsigned from_bits_failures() {
+  constexpr unsigned W = unsigned(lane::width<T>);
+  unsigned bad = 0;
+  for (unsigned pattern = 0; pattern < (1u << W); ++pattern) {
+    if (lane::bits(lane::from_bits<T>(pattern)) != pattern) ++bad;
+    if (lane::bits(lane::from_bits<T>(pattern | (0xA5u << W))) != pattern) ++bad;
+  }
+  return bad;
+}
+
+TEST(LaneBits, FromBitsInvertsBitsOnEveryLaneType) {
+  on_every_lane_type([](auto t) {
+    using T = typename decltype(t)::type;
+    EXPECT_EQ(from_bits_failures<T>(), 0u) << "width " << lane::width<T>;
+  });
+}
+
 // lane::min / max are a < b ? a : b and a > b ? a : b on every lane type, NaN and signed
 // zeros included (x86 batches use minpd / maxpd, whose operand order gives exactly that).
 template <class T>
