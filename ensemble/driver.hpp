@@ -49,7 +49,11 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
     if constexpr (W == 1) return T(a[0]);
     else return T::load_aligned(a);
   };
-  alignas(64) S rest[W] = {}, t_next[W] = {};
+  // dt_step: each lane's step length as a lane value, written only when a run enters the lane:
+  // a step's length then reaches the round from a vector load of settled memory. (Scalar
+  // stores just before the load would stall it on the failed store-to-load forwarding, and
+  // the whole next round waits on its step length.)
+  alignas(64) S dt_step[W] = {}, t_next[W] = {};
   bool which[W];
   double when[W];
   StepProgress<T> prog;
@@ -65,18 +69,16 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
   for (std::size_t k = 0; k < W; ++k) active |= Bits(sched.active[k]) << k;
   auto enter = [&](std::size_t k) {  // a run enters lane k
     dt_lane[k] = std::ldexp(clock.dt, -sched.refine[k]);
+    dt_step[k] = S(dt_lane[k]);
     to_sample[k] = clock.sample_every << sched.refine[k];
     steps_lane[k] = clock.steps << sched.refine[k];
   };
   for (std::size_t k = 0; k < W; ++k) enter(k);
   // Begins the next step of each lane in `fresh` (new runs: their first).
   auto begin_steps = [&](Bits fresh) {
-    each(fresh, [&](std::size_t k) {
-      rest[k] = (active >> k) & 1u ? S(dt_lane[k]) : S(0);
-      t_next[k] = S(double(sched.done[k] + 1) * dt_lane[k]);
-    });
+    each(fresh, [&](std::size_t k) { t_next[k] = S(double(sched.done[k] + 1) * dt_lane[k]); });
     const auto mask = lane::from_bits<T>(fresh);
-    prog.rest = lane::select(mask, load(rest), prog.rest);
+    prog.rest = lane::select(mask, lane::select(lane::from_bits<T>(active), load(dt_step), T(0)), prog.rest);
     prog.t_next = lane::select(mask, load(t_next), prog.t_next);
     prog.rounds = lane::select(mask, T(0), prog.rounds);
     prog.start = select_body(mask, b.lanes.body, prog.start);
