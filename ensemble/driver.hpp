@@ -74,12 +74,24 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
     steps_lane[k] = clock.steps << sched.refine[k];
   };
   for (std::size_t k = 0; k < W; ++k) enter(k);
+  // Double lanes keep their steps done as a lane value too, so a step's end (done + 1) dt_lane
+  // is one vector multiply, the same IEEE product as the scalar one, with no scalar stores
+  // for the next load to wait on. (Float lanes round the double product to float: per lane.)
+  constexpr bool done_as_lanes = std::is_same_v<S, double>;
+  alignas(64) S done0[W];
+  for (std::size_t k = 0; k < W; ++k) done0[k] = S(sched.done[k]);
+  T done_v = load(done0);
   // Begins the next step of each lane in `fresh` (new runs: their first).
   auto begin_steps = [&](Bits fresh) {
-    each(fresh, [&](std::size_t k) { t_next[k] = S(double(sched.done[k] + 1) * dt_lane[k]); });
     const auto mask = lane::from_bits<T>(fresh);
-    prog.rest = lane::select(mask, lane::select(lane::from_bits<T>(active), load(dt_step), T(0)), prog.rest);
-    prog.t_next = lane::select(mask, load(t_next), prog.t_next);
+    const T dt_v = load(dt_step);
+    prog.rest = lane::select(mask, lane::select(lane::from_bits<T>(active), dt_v, T(0)), prog.rest);
+    if constexpr (done_as_lanes) {
+      prog.t_next = lane::select(mask, (done_v + T(1)) * dt_v, prog.t_next);
+    } else {
+      each(fresh, [&](std::size_t k) { t_next[k] = S(double(sched.done[k] + 1) * dt_lane[k]); });
+      prog.t_next = lane::select(mask, load(t_next), prog.t_next);
+    }
     prog.rounds = lane::select(mask, T(0), prog.rounds);
     prog.start = select_body(mask, b.lanes.body, prog.start);
   };
@@ -89,6 +101,7 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
   prime_events(p, b.feet, f, terrain, b.lanes, ev);
   while (active != 0) {
     const Bits ended = lane::bits(step_round(p, b.feet, f, terrain, cfg, b.lanes, ev, prog, obs)) & active;
+    if constexpr (done_as_lanes) done_v = done_v + lane::select(lane::from_bits<T>(ended), T(1), T(0));
     // Most rounds end some lanes' steps and nothing else; samples, finished and failed runs
     // get their own passes only when a lane has one.
     Bits sampled = 0, stop = lane::bits(b.lanes.alive < T(0.5)) & active;
@@ -118,6 +131,8 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
       }
     });
     if (active == 0) break;
+    if constexpr (done_as_lanes)
+      if (refilled != 0) done_v = lane::select(lane::from_bits<T>(refilled), T(0), done_v);
     fresh |= refilled;
     if (fresh != 0) begin_steps(fresh);
     if (refilled != 0) {  // the new runs' event values; the other lanes keep theirs
