@@ -28,7 +28,7 @@
 /// no refill follows). podia::step starts each step fresh, so BM_Kernel never reuses k1.
 ///
 /// Flops (adds + muls as written, per lane; div, sqrt, min/max/select apart; BENCHMARKS.md):
-///   per foot:  body_rates 43 (1 div, 1 sqrt), fused rates+events 65 (1 div, 1 sqrt),
+///   per foot:  body_rates 40 (1 div, 1 sqrt), fused rates+events 62 (1 div, 1 sqrt),
 ///              event_values 28 (1 div, 1 sqrt), crossing of a fired foot 76 (4 div)
 ///   per body:  body_rates 44 (sincos 34 + rates 10), RK4 combine + 3 advances 86, fused pass 44,
 ///              event round: Hermite 64 + apply's sincos 34 + event_values' sincos 34
@@ -54,7 +54,7 @@ inline constexpr int kPoolPerLane = 4;   ///< BM_Lanes: runs per lane per iterat
 
 /// Flops per lane (adds + muls as written; see the header comment and BENCHMARKS.md).
 namespace flops {
-inline constexpr double rates_foot = 43, fused_foot = 65, values_foot = 28, crossing_foot = 76;
+inline constexpr double rates_foot = 40, fused_foot = 62, values_foot = 28, crossing_foot = 76;
 inline constexpr double rates_body = 44, rk4_body = 86, fused_body = 44, event_round_body = 64 + 34 + 34,
                         values_body = 34;
 }  // namespace flops

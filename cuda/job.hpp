@@ -11,6 +11,7 @@
 ///   lanes       (n)              Lanes<double>: initial state in, final state out
 ///   feet        (feet_arrays x feet x n)  gx gy mode att ready fmax | gA gB gC dA dB fracA fracB fracC
 ///                                | attach_t | theta (order-parameter scratch for feet > 64)
+///                                | amp akp (foot_amplitudes: derived, set by prime_events)
 ///   red         (n)              RunReduction out
 ///   spectrum_y  (spectrum_cap x n)   y samples inside the spectrum window (sample s at [s n + i])
 ///   traj        (traj_cap x 4 x n) optional: x, y, beta, W of every recorded sample
@@ -51,7 +52,7 @@ struct TerrainDesc {
 };
 
 /// Number of (feet x n) arrays in DeviceJob::feet.
-inline constexpr int feet_arrays = 16;
+inline constexpr int feet_arrays = 18;
 /// Order-parameter angles sort in a thread-local array up to this many feet.
 inline constexpr int local_feet = 64;
 

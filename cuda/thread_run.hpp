@@ -31,7 +31,8 @@ PODIA_HD inline void run_instance(const DeviceJob& job, const Ter& terrain, int 
   const InstanceConst ic = job.consts[i];
   const LaneParams<double>& p = ic.p;
   const Feet<double> f{column(job, 0, i), column(job, 1, i), column(job, 2, i),
-                       column(job, 3, i), column(job, 4, i), column(job, 5, i)};
+                       column(job, 3, i), column(job, 4, i), column(job, 5, i),
+                       column(job, 16, i), column(job, 17, i)};
   const EventScratch<double> ev{column(job, 6, i),  column(job, 7, i),  column(job, 8, i),  column(job, 9, i),
                                 column(job, 10, i), column(job, 11, i), column(job, 12, i), column(job, 13, i)};
   const Strided<double> attach_t = column(job, 14, i);

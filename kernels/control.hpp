@@ -89,6 +89,7 @@ PODIA_HDI inline void apply_foot_events(const LaneParams<T>& p, int n, int feet,
   const auto ready = t + T(S(1e-9)) >= f.ready[n];
   const auto want = !fireC && ready && ((fireA && !attached) || (detach && p.tau <= T(0)));
   if (lane::any(want)) try_attach(p, n, f, terrain, g, want, t, obs);
+  foot_amplitudes(p, n, f);
 }
 
 }  // namespace podia

@@ -105,6 +105,7 @@ PODIA_HD inline void event_values_where(const LaneParams<T>& p, int feet, const 
   T cb, sb;
   sincos(s.beta, sb, cb);
   for (int n = 0; n < feet; ++n) {
+    foot_amplitudes(p, n, f);  // the same values in the other lanes
     const FootEvents<T> e = foot_events(p, n, feet, f, terrain, s, cb, sb, t);
     ev.gA[n] = lane::select(where, e.A, ev.gA[n]);
     ev.gB[n] = lane::select(where, e.B, ev.gB[n]);

@@ -27,6 +27,17 @@ PODIA_HDI inline T active_force(const T& l, const T& m, const T& fmax, const Lan
   return m * fmax * phi(lane::fma(m, l - p.l_mid, p.half_L), p);
 }
 
+/// Foot n's amplitudes as `foot_load` reads them: amp = att (m F_max), the factor of Phi in
+/// its active force, and akp = att k_p. They derive from att, mode and fmax, and whoever
+/// changes those refreshes them (apply_foot_events, prime_events, event_values_where). The
+/// products are those `att * active_force(...)` and `att * k_p` took, so the forces keep
+/// their bits (att is 0 or 1, so att (m F_max) Phi = att ((m F_max) Phi), signed zeros too).
+template <class T>
+PODIA_HDI inline void foot_amplitudes(const LaneParams<T>& p, int n, const Feet<T>& f) {
+  f.amp[n] = f.att[n] * (f.mode[n] * f.fmax[n]);
+  f.akp[n] = f.att[n] * p.kp;
+}
+
 /// Where foot n's body point is and how the foot lies.
 template <class T>
 struct FootGeometry {

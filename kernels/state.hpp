@@ -45,6 +45,8 @@ struct Strided {
 template <class T>
 struct Feet {
   Strided<T> gx, gy, mode, att, ready, fmax;
+  /// Derived from att, mode and fmax (foot_amplitudes): amp = att (m F_max), akp = att k_p.
+  Strided<T> amp, akp;
 };
 
 /// Everything about one lane vector's run that is not a foot array.
@@ -72,16 +74,16 @@ template <class T>
 struct BatchStorage {
   int feet = 0;
   Lanes<T> lanes{};
-  std::vector<T> gx, gy, mode, att, ready, fmax;
+  std::vector<T> gx, gy, mode, att, ready, fmax, amp, akp;
   std::vector<T> gA, gB, gC, dA, dB, fracA, fracB, fracC;
 
   explicit BatchStorage(int n = 0) { resize(n); }
   void resize(int n) {
     feet = n;
-    for (auto* v : {&gx, &gy, &mode, &att, &ready, &fmax, &gA, &gB, &gC, &dA, &dB, &fracA, &fracB, &fracC})
+    for (auto* v : {&gx, &gy, &mode, &att, &ready, &fmax, &amp, &akp, &gA, &gB, &gC, &dA, &dB, &fracA, &fracB, &fracC})
       v->assign(std::size_t(n), T(0));
   }
-  Feet<T> view() { return {{gx.data()}, {gy.data()}, {mode.data()}, {att.data()}, {ready.data()}, {fmax.data()}}; }
+  Feet<T> view() { return {{gx.data()}, {gy.data()}, {mode.data()}, {att.data()}, {ready.data()}, {fmax.data()}, {amp.data()}, {akp.data()}}; }
   EventScratch<T> scratch() {
     return {{gA.data()}, {gB.data()}, {gC.data()}, {dA.data()}, {dB.data()},
             {fracA.data()}, {fracB.data()}, {fracC.data()}};

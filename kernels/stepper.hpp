@@ -34,6 +34,7 @@ struct StepConfig {
 template <class T, class Ter>
 PODIA_HD inline void prime_events(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
                                   const Lanes<T>& lanes, const EventScratch<T>& ev) {
+  for (int n = 0; n < feet; ++n) foot_amplitudes(p, n, f);
   event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
 }
 

@@ -95,7 +95,7 @@ struct TwoFeet {
 
 TEST(Body, RatesOfAHandBuiltTwoFootState) {
   TwoFeet c;
-  const Body<double> r = body_rates(test::params_of(c.m), 2, c.b.view(), c.s);
+  const Body<double> r = body_rates(test::params_of(c.m), 2, test::feet_of(test::params_of(c.m), c.b), c.s);
   EXPECT_EQ(r.x, 0.2);
   EXPECT_EQ(r.y, -0.1);
   EXPECT_EQ(r.beta, 0.3);
@@ -114,13 +114,13 @@ TEST(Body, RatesOfAHandBuiltTwoFootState) {
 TEST(Body, DetachedFootExertsNoForce) {
   TwoFeet c;
   c.b.att[1] = 0.0;  // foot 1 in recovery: only foot 0 remains
-  const Body<double> r = body_rates(test::params_of(c.m), 2, c.b.view(), c.s);
+  const Body<double> r = body_rates(test::params_of(c.m), 2, test::feet_of(test::params_of(c.m), c.b), c.s);
   EXPECT_NEAR(r.vx, (0.3 - 0.2) / 0.1, 1e-12);
   EXPECT_NEAR(r.vy, (-0.4 + 0.1 - 1.0) / 0.1, 1e-12);
   EXPECT_NEAR(r.w, (0.2 - 3.0) / 0.016, 1e-10);
   EXPECT_NEAR(r.W, 0.16, 1e-12);
   c.b.att[0] = 0.0;  // both detached: damping and weight only
-  const Body<double> q = body_rates(test::params_of(c.m), 2, c.b.view(), c.s);
+  const Body<double> q = body_rates(test::params_of(c.m), 2, test::feet_of(test::params_of(c.m), c.b), c.s);
   EXPECT_NEAR(q.vx, -0.2 / 0.1, 1e-12);
   EXPECT_NEAR(q.vy, (0.1 - 1.0) / 0.1, 1e-12);
   EXPECT_NEAR(q.w, -3.0 / 0.016, 1e-10);
@@ -130,7 +130,7 @@ TEST(Body, DetachedFootExertsNoForce) {
 TEST(Body, PointMassKeepsItsTiltFrozen) {
   TwoFeet c;
   c.m.spacing = 0.0;  // I = 0 -> inv_I = 0
-  const Body<double> r = body_rates(test::params_of(c.m), 2, c.b.view(), c.s);
+  const Body<double> r = body_rates(test::params_of(c.m), 2, test::feet_of(test::params_of(c.m), c.b), c.s);
   EXPECT_EQ(r.w, 0.0);
 }
 
@@ -143,7 +143,7 @@ TEST(Body, Rk4MatchesTheLinearFreeFall) {
   const LaneParams<double> p = test::params_of(c.m);
   Body<double> s{0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   const double h = 0.01;
-  for (int i = 0; i < 50; ++i) s = rk4(p, 2, c.b.view(), s, h);
+  for (int i = 0; i < 50; ++i) s = rk4(p, 2, test::feet_of(p, c.b), s, h);
   const double t = 0.5, tau = 0.1;
   EXPECT_NEAR(s.vy, -(1 - std::exp(-t / tau)), 1e-6);
   EXPECT_NEAR(s.y, 1.0 - t + tau * (1 - std::exp(-t / tau)), 1e-7);
@@ -160,7 +160,7 @@ TEST(Body, Rk4HandsOnTheTiltOfItsResultAndTakesKnownRatesAsTheyAre) {
   const double h = 0.03;
   CosSin<double> tilt{};
   Body<double> k1{};
-  const Body<double> a = rk4(p, 2, c.b.view(), c.s, h, &k1, false, &tilt);
+  const Body<double> a = rk4(p, 2, test::feet_of(p, c.b), c.s, h, &k1, false, &tilt);
   EXPECT_NE(a.beta, c.s.beta);
   const CosSin<double> want = cos_sin(a.beta);
   EXPECT_EQ(tilt.cos, want.cos);
@@ -168,7 +168,7 @@ TEST(Body, Rk4HandsOnTheTiltOfItsResultAndTakesKnownRatesAsTheyAre) {
   EXPECT_EQ(k1.beta, c.s.w);  // a state's tilt rate is its own w
   CosSin<double> tilt_known{};
   Body<double> given = k1;
-  const Body<double> b = rk4(p, 2, c.b.view(), c.s, h, &given, true, &tilt_known);
+  const Body<double> b = rk4(p, 2, test::feet_of(p, c.b), c.s, h, &given, true, &tilt_known);
   EXPECT_EQ(b.x, a.x);
   EXPECT_EQ(b.beta, a.beta);
   EXPECT_EQ(b.w, a.w);
@@ -177,7 +177,7 @@ TEST(Body, Rk4HandsOnTheTiltOfItsResultAndTakesKnownRatesAsTheyAre) {
   given = k1;
   given.w += 0.5;
   given.beta += 0.5;
-  const Body<double> d = rk4(p, 2, c.b.view(), c.s, h, &given, true, &tilt_known);
+  const Body<double> d = rk4(p, 2, test::feet_of(p, c.b), c.s, h, &given, true, &tilt_known);
   EXPECT_NE(d.w, a.w);
   EXPECT_NE(d.beta, a.beta);
   EXPECT_EQ(tilt_known.sin, cos_sin(d.beta).sin);

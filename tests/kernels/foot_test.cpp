@@ -91,6 +91,7 @@ double total_force(const Model& m, double l, double mode, double fmax) {
   b.att[0] = 1;
   b.fmax[0] = fmax;
   const Body<double> s{0.0, l, 0.0, 0.0, 0.0, 0.0, 0.0};
+  foot_amplitudes(p, 0, b.view());  // what prime_events does before a run
   const Body<double> r = body_rates(p, 1, b.view(), s);
   EXPECT_EQ(r.vx, 0.0);  // a vertical foot has no x force
   return r.vy * m.mu() + m.mg;

@@ -169,5 +169,33 @@ TEST(Stepper, ZeroLengthStepLeavesTheLaneAloneAndTheClockIsExact) {
   EXPECT_EQ(b.lanes.t, 10.0);
 }
 
+TEST(Stepper, FootAmplitudesFollowEveryEventBitForBit) {
+  // foot_load reads amp = att (m F_max) and akp = att k_p, kept by whoever changes att, mode
+  // or fmax. After every step, located or step-end, they must be those products exactly.
+  for (const bool locate : {true, false}) {
+    test::ScalarRun r = walker(1.0, 2.0, 0.5);  // strokes until t ~ 22.7 (test above)
+    BatchStorage<double> b(2);
+    pack(b, 0, r.state);
+    const LaneParams<double> p = test::params_of(r.model);
+    const EventScratch<double> ev = b.scratch();
+    StepConfig cfg;
+    cfg.locate = locate;
+    prime_events(p, 2, b.view(), FlatTerrain{}, b.lanes, ev);
+    int changes = 0;
+    std::vector<double> att = b.att, mode = b.mode;
+    for (int i = 0; i < 2000 && b.lanes.alive > 0.5; ++i) {
+      step(p, 2, b.view(), FlatTerrain{}, cfg, b.lanes, ev, 0.01, (i + 1) * 0.01, r.rec);
+      for (int n = 0; n < 2; ++n) {
+        ASSERT_EQ(b.amp[n], b.att[n] * (b.mode[n] * b.fmax[n])) << "step " << i << " foot " << n;
+        ASSERT_EQ(b.akp[n], b.att[n] * p.kp) << "step " << i << " foot " << n;
+        changes += (b.att[n] != att[n]) + (b.mode[n] != mode[n]);
+      }
+      att = b.att;
+      mode = b.mode;
+    }
+    EXPECT_GT(changes, 10) << "locate " << locate;  // the walker detaches, reattaches and switches
+  }
+}
+
 }  // namespace
 }  // namespace podia

@@ -30,6 +30,14 @@ inline LaneParams<double> params_of(const Model& m) {
   return load_params<double>(&mp);
 }
 
+/// The feet of a hand-built batch, with their amplitudes (foot_amplitudes) brought in line with
+/// the att, mode and fmax just written: what prime_events does before a run.
+inline Feet<double> feet_of(const LaneParams<double>& p, BatchStorage<double>& b) {
+  const Feet<double> f = b.view();
+  for (int n = 0; n < b.feet; ++n) foot_amplitudes(p, n, f);
+  return f;
+}
+
 /// A scalar run of `steps` steps of dt from `state` (at its time t); `each` sees the state after every step.
 struct ScalarRun {
   Model model;
