@@ -1,20 +1,21 @@
+# PODIA_VERSION (what every output records) comes from a header written at build time, not at
+# configure time: a rebuild after a commit records that commit (cmake/podia_version.cmake).
 find_package(Git QUIET)
-set(PODIA_GIT_REV "")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                  OUTPUT_VARIABLE PODIA_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-endif()
-set(PODIA_VERSION_STRING "${PROJECT_VERSION}")
-if(PODIA_GIT_REV)
-  set(PODIA_VERSION_STRING "${PROJECT_VERSION}+g${PODIA_GIT_REV}")
-endif()
+set(PODIA_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/podia_version.hpp)
+add_custom_target(podia_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PODIA_VERSION_HEADER} -DBASE=${PROJECT_VERSION}
+          -DGIT=${GIT_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/cmake/podia_version.cmake
+  BYPRODUCTS ${PODIA_VERSION_HEADER}
+  COMMENT "podia version stamp"
+  VERBATIM)
 
 add_library(podia_files files.cpp)
 target_include_directories(podia_files PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(podia_files PRIVATE podia_warnings)
 
 add_executable(podia podia.cpp simulate_cmd.cpp sweep_cmd.cpp reproduce_cmd.cpp)
-target_compile_definitions(podia PRIVATE PODIA_VERSION="${PODIA_VERSION_STRING}")
+add_dependencies(podia podia_version)
+target_include_directories(podia PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(podia PRIVATE podia::ensemble podia::presets podia_files CLI11::CLI11 podia_warnings)
 if(TARGET podia::cuda)  # --backend cuda (podia_cuda defines PODIA_HAVE_CUDA=1 for its users)
   target_link_libraries(podia PRIVATE podia::cuda)

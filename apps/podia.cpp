@@ -17,9 +17,7 @@
 #include "config/run_config.hpp"
 #include "ensemble/distributed.hpp"
 
-#ifndef PODIA_VERSION
-#define PODIA_VERSION "unknown"
-#endif
+#include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 
 using podia::ConfigError;
 

@@ -19,9 +19,7 @@
 #include "ensemble/engine.hpp"
 #include "ensemble/sweep.hpp"
 
-#ifndef PODIA_VERSION
-#define PODIA_VERSION "unknown"
-#endif
+#include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 
 namespace podia {
 namespace {

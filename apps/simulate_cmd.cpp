@@ -15,9 +15,7 @@
 #include "render/render.hpp"
 #endif
 
-#ifndef PODIA_VERSION
-#define PODIA_VERSION "unknown"
-#endif
+#include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 
 namespace podia {
 namespace {

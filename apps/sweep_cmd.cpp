@@ -14,9 +14,7 @@
 #include "ensemble/results_io.hpp"
 #include "ensemble/sweep.hpp"
 
-#ifndef PODIA_VERSION
-#define PODIA_VERSION "unknown"
-#endif
+#include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 #if PODIA_HAVE_RENDER
 #include "render/render.hpp"
 #endif

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -51,6 +52,31 @@ std::vector<std::string> split(const std::string& s, char c) {
   std::stringstream ss(s);
   for (std::string f; std::getline(ss, f, c);) out.push_back(f);
   return out;
+}
+
+/// stdout of a shell command (empty when it fails).
+std::string shell_out(const std::string& cmd) {
+  std::string text;
+  if (FILE* pipe = ::popen((cmd + " 2>/dev/null").c_str(), "r")) {
+    char buf[256];
+    while (std::fgets(buf, sizeof buf, pipe)) text += buf;
+    if (::pclose(pipe) != 0) text.clear();
+  }
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  return text;
+}
+
+TEST(Cli, VersionNamesTheCommitTheBinaryWasBuiltFrom) {
+  // Stamped at build time (cmake/podia_version.cmake), so a rebuild after a commit names it.
+  const std::string rev = shell_out("git -C '" + std::string(PODIA_SOURCE_DIR) + "' rev-parse --short HEAD");
+  if (rev.empty()) GTEST_SKIP() << "not a git checkout";
+  Scratch s("version");
+  ASSERT_EQ(run_podia("--version", s.root / "out.txt", s.root / "err.txt"), 0);
+  std::ifstream in(s.root / "out.txt");
+  std::string version;
+  std::getline(in, version);
+  // (".dirty" follows it when tracked files differ from that commit)
+  EXPECT_NE(version.find("+g" + rev), std::string::npos) << version << " (HEAD " << rev << "; rebuild?)";
 }
 
 TEST(Cli, BinaryExists) { ASSERT_TRUE(fs::exists(podia_bin)) << podia_bin << " (build the podia target)"; }
