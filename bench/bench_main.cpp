@@ -53,16 +53,19 @@ void BM_Odeint(benchmark::State& st) {
   st.counters["restarts"] = double(restarts);
 }
 
-/// BM_SweepEndToEnd/threads/precision: run_ensemble over the phase-mg-fmax preset (176 cells,
-/// one initial state each instead of 8, N = 10, t = 100), best instruction set, chunks of 16.
+/// BM_SweepEndToEnd/threads/precision: run_ensemble over the phase-mg-fmax preset as
+/// `podia sweep --preset phase-mg-fmax` runs it (176 cells x 8 initial states = 1408 runs, N = 10,
+/// t = 100), best instruction set, the command's chunk of 64 runs (22 chunks). Until Dec 16 it ran
+/// 176 runs in chunks of 16: 11 chunks, which two threads split 6 / 5, so 2 threads could not
+/// read more than 11/6 = 1.83x of one.
 void BM_SweepEndToEnd(benchmark::State& st) {
-  const SweepSpec spec = parse_sweep(sweep_table("phase-mg-fmax", "", {"sweep.initial_states=1"}));
+  const SweepSpec spec = parse_sweep(sweep_table("phase-mg-fmax", "", {}));
   const EngineConfig cfg = spec.engine();
   EngineOptions opt;
   opt.isa = best_isa();
   opt.precision = st.range(1) ? Precision::f32 : Precision::f64;
   opt.threads = int(st.range(0));
-  opt.chunk = 16;
+  opt.chunk = EngineOptions{}.chunk;  // podia sweep's default
   long stable = 0;
   timespec c0, c1;
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
