@@ -1,6 +1,7 @@
 #pragma once
 /// BM_FmaPeak<double|float, isa>: the machine's fused multiply-add peak on one core, the
-/// ceiling the kernel's flop rate is compared against. kChains independent accumulators
+/// ceiling the kernel's flop rate is compared against (and, double, on both cores at once:
+/// BM_FmaPeak<double, isa>/real_time/threads:2, the ceiling of 2-thread scaling). kChains independent accumulators
 /// (more than FMA latency x FMA ports per cycle: 4 cycles x 2 ports = 8 on current x86
 /// cores) each run acc = fma(acc, a, b); every FMA lane is 2 flops.
 ///
@@ -44,5 +45,8 @@ void BM_FmaPeak(benchmark::State& st) {
   void register_fma_##NAME() {                                                                             \
     benchmark::RegisterBenchmark("BM_FmaPeak<double," #NAME ">", BM_FmaPeak<xsimd::batch<double, ARCH>>);  \
     benchmark::RegisterBenchmark("BM_FmaPeak<float," #NAME ">", BM_FmaPeak<xsimd::batch<float, ARCH>>);    \
+    /* both cores at once (sum): the machine's own 2-thread scaling, beside the kernel's */                \
+    benchmark::RegisterBenchmark("BM_FmaPeak<double," #NAME ">", BM_FmaPeak<xsimd::batch<double, ARCH>>)   \
+        ->UseRealTime()->Threads(2);                                                                       \
   }                                                                                                        \
   }
