@@ -24,7 +24,7 @@ struct FootLoad {
 template <class T, class G>
 PODIA_HDI inline FootLoad<T> foot_load(const LaneParams<T>& p, int n, const Feet<T>& f, const Body<T>& s,
                                        const G& g, const T& inv_l) {
-  const T fa = f.amp[n] * phi(lane::fma(f.mode[n], g.l - p.l_mid, p.half_L), p);
+  const T fa = f.amp[n] * active_profile(g.l, f.mode[n], p);
   const T force_over_l = lane::fnma(f.akp[n], g.l - p.l_o, fa) * inv_l;
   const T dpx = lane::fnma(g.oy, s.w, s.vx), dpy = lane::fma(g.ox, s.w, s.vy);
   return {force_over_l * g.vx, force_over_l * g.vy, force_over_l * lane::fms(g.ox, g.vy, g.oy * g.vx),

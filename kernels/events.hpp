@@ -97,7 +97,8 @@ PODIA_HD inline void event_values(const LaneParams<T>& p, int feet, const Feet<T
 }
 
 /// The same, only for the lanes of `where` (a lane refilled with a new run); the others keep
-/// their values bit for bit.
+/// their values bit for bit. Like prime_events, it also brings every foot's amplitudes in line
+/// with the new runs' att, mode and fmax (`foot_amplitudes`; unchanged in the other lanes).
 template <class T, class Ter, class M>
 PODIA_HD inline void event_values_where(const LaneParams<T>& p, int feet, const Feet<T>& f,
                                         const Ter& terrain, const Body<T>& s, const T& t,

@@ -21,10 +21,17 @@ PODIA_HDI inline T phi(const T& s, const LaneParams<T>& p) {
   return lane::max(T(0), lane::min(s * p.inv_rise, (p.L - s) * p.inv_fall));
 }
 
-/// Active force F_a of a foot of length l in mode m (+1 push, -1 pull).
+/// Phi(m (l - l_mid) + L/2): the profile factor of the active force of a foot of length l in
+/// mode m (+1 push, -1 pull).
+template <class T>
+PODIA_HDI inline T active_profile(const T& l, const T& m, const LaneParams<T>& p) {
+  return phi(lane::fma(m, l - p.l_mid, p.half_L), p);
+}
+
+/// Active force F_a of a foot of length l in mode m.
 template <class T>
 PODIA_HDI inline T active_force(const T& l, const T& m, const T& fmax, const LaneParams<T>& p) {
-  return m * fmax * phi(lane::fma(m, l - p.l_mid, p.half_L), p);
+  return m * fmax * active_profile(l, m, p);
 }
 
 /// Foot n's amplitudes as `foot_load` reads them: amp = att (m F_max), the factor of Phi in
