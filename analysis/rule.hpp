@@ -13,20 +13,41 @@
 
 namespace podia::analysis {
 
-/// Time windows (inclusive, in model time units) over which the measures are taken.
+/// The measure windows and the order parameter's gap, each key declared once (the columns of
+/// kernels/model_keys.hpp: key, type, default, check, sweep, unit, shown, meaning). Windows are
+/// inclusive, in model time; `podia sweep` scales the defaults to t_end (the last fifth and the
+/// second half: ensemble/sweep.hpp default_windows).
+#define PODIA_WINDOW_KEYS(X)                                                                           \
+  X(metric_from, double, 80.0, ge(0), group, "T", "0.8 t_end", "start of the metric window (speed, height, p, cost)") \
+  X(metric_to, double, 100.0, ge(0), group, "T", "t_end", "end of the metric window")                   \
+  X(spectrum_from, double, 50.0, ge(0), group, "T", "0.5 t_end", "start of the vertical-spectrum window") \
+  X(spectrum_to, double, 100.0, ge(0), group, "T", "t_end", "end of the vertical-spectrum window")      \
+  X(stroke_from, double, 50.0, ge(0), group, "T", "0.5 t_end", "start of the power-stroke window")      \
+  X(stroke_to, double, 100.0, ge(0), group, "T", "t_end", "end of the power-stroke window")             \
+  X(order_eps, double, std::numbers::pi / 50, open(0, std::numbers::pi), group, "rad", "pi/50",          \
+    "order parameter: a gap wider than this starts a new cluster")
+
+/// The thresholds of the failure and gait rules, each declared once (as above).
+#define PODIA_RULE_KEYS(X)                                                                              \
+  X(stall_speed, double, 0.05, ge(0), group, "L/T", "", "clause (c): a mean speed along e below this is a stall") \
+  X(beta_max, double, 0.5, open(0, std::numbers::pi), group, "rad", "",                                 \
+    "clause (d): |beta| above this is a tilt failure (the integrator stops there too)")                  \
+  X(bounce_p, double, 0.8, closed(0, 1), group, "-", "", "gait: a mean p at or above this is a bounce")
+
+/// Where each measure is taken. `sample_dt` is not a key of its own here: it is the run's
+/// `sample_dt` (config/run_config.hpp), copied in by the ensemble's engine_config.
 struct Windows {
-  double metric_from = 80, metric_to = 100;     ///< speed, height, p, cost
-  double spectrum_from = 50, spectrum_to = 100; ///< vertical spectrum of y
-  double stroke_from = 50, stroke_to = 100;     ///< power-stroke durations
-  double sample_dt = 0.05;                      ///< measure sampling interval
-  double order_eps = std::numbers::pi / 50;     ///< order-parameter cluster gap eps
+#define PODIA_WINDOW_MEMBER(key, type, def, ...) type key = def;
+  PODIA_WINDOW_KEYS(PODIA_WINDOW_MEMBER)
+#undef PODIA_WINDOW_MEMBER
+  double sample_dt = 0.05;  ///< measure sampling interval: the run's sample_dt
 };
 
 /// Thresholds of the failure and gait rules.
 struct Rule {
-  double stall_speed = 0.05;  ///< clause (c): mean speed along e below this is a stall
-  double beta_max = 0.5;      ///< clause (d): |beta| above this (rad) is a tilt failure
-  double bounce_p = 0.8;      ///< gait: mean p at or above this is a bounce
+#define PODIA_RULE_MEMBER(key, type, def, ...) type key = def;
+  PODIA_RULE_KEYS(PODIA_RULE_MEMBER)
+#undef PODIA_RULE_MEMBER
 };
 
 /// Which clause failed a run (none when it is stable).

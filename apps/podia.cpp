@@ -14,6 +14,7 @@
 #if PODIA_HAVE_RENDER
 #include "render/render.hpp"
 #endif
+#include "config/keys.hpp"
 #include "config/run_config.hpp"
 #include "ensemble/distributed.hpp"
 
@@ -48,6 +49,10 @@ static int podia_main(int argc, char** argv) {
   repro->add_flag("--quick", ra.quick, "coarse grids and few runs (minutes)");
   repro->add_option("--threads", ra.threads, "worker threads (default: every core)");
 
+  bool keys_markdown = false;
+  auto* keys_cmd = app.add_subcommand("keys", "list every parameter key: table, type, default, range, unit, whether a sweep may vary it");
+  keys_cmd->add_flag("--markdown", keys_markdown, "as a Markdown table (the README's)");
+
   podia::SweepArgs sw;
   auto* sweep = app.add_subcommand("sweep", "integrate a parameter sweep or Monte Carlo study; write results.csv, cells.csv, sweep.json");
   sweep->add_option("config", sw.config, "sweep TOML file")->check(CLI::ExistingFile);
@@ -71,6 +76,10 @@ static int podia_main(int argc, char** argv) {
   // only sweeps are spread over MPI ranks: the other ranks leave everything else to rank 0
   if (!*sweep && !podia::Distributed::world().root()) return 0;
   try {
+    if (*keys_cmd) {
+      std::fputs((keys_markdown ? podia::keys::format_markdown() : podia::keys::format_text()).c_str(), stdout);
+      return 0;
+    }
     if (*sim) return podia::run_simulate(sa);
     if (*repro) return podia::run_reproduce(ra);
     if (*render_cmd) {

@@ -9,6 +9,7 @@
 
 #include "apps/files.hpp"
 #include "config/run_config.hpp"
+#include "config/sweep_config.hpp"
 #include "ensemble/simulate.hpp"
 #include "presets/presets.hpp"
 #if PODIA_HAVE_RENDER
@@ -19,15 +20,6 @@
 
 namespace podia {
 namespace {
-
-/// preset, then file, then --set: later sources override earlier ones.
-toml::table layered_config(const std::string& preset, const std::string& file, const std::vector<std::string>& sets) {
-  toml::table t;
-  if (!preset.empty()) t = preset_table(preset, presets::run_preset(preset), presets::run_preset_names(), "run");
-  if (!file.empty()) merge_into(t, parse_toml_file(file));
-  for (const auto& s : sets) apply_set(t, s);
-  return t;
-}
 
 nlohmann::json state_json(const Instance& s) {
   return {{"t", s.t},
@@ -58,10 +50,10 @@ int run_simulate(const SimulateArgs& a) {
   const std::string &preset = a.preset, &file = a.config, &out = a.out;
   const std::vector<std::string>& sets = a.sets;
   const bool images = a.images, movie = a.movie;
-  const toml::table table = layered_config(preset, file, sets);
-  const RunConfig cfg = resolve_run(table);
+  const SimulateConfig sc = resolve_simulate(run_table(preset, file, sets));  // preset < file < --set
+  const RunConfig& cfg = sc.run;
   const auto t0 = std::chrono::steady_clock::now();
-  const SimulateResult r = simulate(cfg);
+  const SimulateResult r = simulate(cfg, 0, sc.rule);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   OutputSet files{out};

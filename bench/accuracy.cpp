@@ -38,7 +38,7 @@ analysis::Windows windows() {
 RunConfig config(const char* preset, double dt, bool locate) {
   RunConfig c = bench::crawl_config(10, preset);
   c.dt = dt;
-  c.step.locate = locate;
+  c.events = locate ? EventsMode::located : EventsMode::step_end;
   c.stiffness = StiffnessPolicy::off;  // run at the dt asked for (crawl: I / c_b = 0.012 < 2e-2)
   return c;
 }
@@ -50,12 +50,11 @@ Stats finish(const analysis::RunMeasures& m, double seconds) {
 EngineConfig engine_config(const RunConfig& c) {
   EngineConfig e;
   e.feet = c.model.feet;
-  e.terrain = c.terrain;
-  e.step = c.step;
+  e.terrain = make_terrain(c);
+  e.step = step_config(c, e.rule);
   e.dt = c.dt;
   e.t_end = 100;
   e.windows = windows();
-  e.step.beta_max = e.rule.beta_max;
   return e;
 }
 

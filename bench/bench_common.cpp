@@ -36,7 +36,7 @@ bool advance_scalar(const RunConfig& c, Instance& s, double t_end) {
   const double t0 = s.t;
   const long steps = std::lround((t_end - t0) / kDt);
   for (long i = 0; i < steps && b.lanes.alive > 0.5; ++i)
-    step(p, b.feet, f, ter, c.step, b.lanes, ev, kDt, t0 + double(i + 1) * kDt, obs);
+    step(p, b.feet, f, ter, step_config(c, analysis::Rule{}), b.lanes, ev, kDt, t0 + double(i + 1) * kDt, obs);
   unpack(b, 0, s);
   return b.lanes.alive > 0.5;
 }

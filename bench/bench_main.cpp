@@ -101,7 +101,7 @@ void validate_peer() {
   std::printf("  odeint peer (step-end)   x = %.6f  y = %.6f%s\n", peer.state()[0], peer.state()[1],
               peer.alive() ? "" : "  FAILED");
   for (bool locate : {false, true}) {
-    c.step.locate = locate;
+    c.events = locate ? EventsMode::located : EventsMode::step_end;
     const SimulateResult r = simulate(c, 0);
     std::printf("  podia %-18s x = %.6f  y = %.6f%s   |dx| vs peer = %.2e\n", locate ? "located" : "step-end",
                 r.final.body.x, r.final.body.y, r.final.alive > 0.5 ? "" : "  FAILED",

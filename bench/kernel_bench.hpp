@@ -151,7 +151,8 @@ struct KernelBatch {
     const Feet<T> f = b.view();
     const EventScratch<T> ev = b.scratch();
     const T h = T(S(kDt));
-    for (int i = 0; i < n; ++i) step(p, feet, f, ter, cfg.step, b.lanes, ev, h, b.lanes.t + h, obs);
+    const StepConfig sc = step_config(cfg, analysis::Rule{});
+    for (int i = 0; i < n; ++i) step(p, feet, f, ter, sc, b.lanes, ev, h, b.lanes.t + h, obs);
   }
 };
 
@@ -225,7 +226,7 @@ struct LanesBatch {
   LaneParams<T> p;
   Clock clock;
   explicit LanesBatch(int N, bool locate = true) : feet(N), cfg(crawl_config(N)), pool(lane_pool(N)) {
-    cfg.step.locate = locate;
+    cfg.events = locate ? EventsMode::located : EventsMode::step_end;
     const Model* models[W];
     for (std::size_t k = 0; k < W; ++k) models[k] = &cfg.model;
     p = load_params<T>(models);
@@ -246,7 +247,7 @@ struct LanesBatch {
     const std::size_t total = kPoolPerLane * W;
     long steps = 0;
     LaneParams<T> lp = p;
-    run_lanes(lp, b, ter, cfg.step, clock, sched, obs, [](const double*, const bool*) {},
+    run_lanes(lp, b, ter, step_config(cfg, analysis::Rule{}), clock, sched, obs, [](const double*, const bool*) {},
               [&](std::size_t k) {
                 steps += long(sched.done[k]);
                 if (next >= total) return false;
@@ -330,7 +331,7 @@ void BM_Stage(benchmark::State& st) {
       if constexpr (Locate) {
         // the end values are written back as the next start values: re-prime to keep them fixed
         Body<T> rates1;  // the stage also gives the body's rates at the trial's end
-        T e = locate_events(kb.p, N, f, FlatTerrain{}, s1, cos_sin(s1.beta), b.lanes.t + h, h, kb.cfg.step.hermite, ev, rates1);
+        T e = locate_events(kb.p, N, f, FlatTerrain{}, s1, cos_sin(s1.beta), b.lanes.t + h, h, step_config(kb.cfg, analysis::Rule{}).hermite, ev, rates1);
         benchmark::DoNotOptimize(e);
         benchmark::DoNotOptimize(rates1);
         event_values(kb.p, N, f, FlatTerrain{}, s0, b.lanes.t, ev);

@@ -5,90 +5,128 @@
 #include <limits>
 #include <numbers>
 #include <sstream>
+#include <type_traits>
+#include <utility>
 
 namespace podia {
 namespace {
 
-std::string fmt_num(double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << v;
-  return os.str();
-}
+// The helpers the lists' `check` column is written with.
+using keys::between;
+using keys::choice;
+using keys::closed;
+using keys::ge;
+using keys::gt;
+using keys::open;
+using keys::sign;
+
+std::string fmt_num(double v) { return keys::number_text(v); }
 
 [[noreturn]] void fail(std::string_view where, std::string_view key, std::string_view what) {
   throw ConfigError("key '" + std::string(where) + std::string(key) + "': " + std::string(what));
 }
 
-/// Reads the keys of one table, remembering which were used, so leftovers are unknown keys.
+/// A TOML node as a number, or a ConfigError naming the key.
+double number_of(const toml::node& n, std::string_view where, std::string_view key) {
+  if (!(n.is_integer() || n.is_floating_point())) fail(where, key, "must be a number");
+  return *n.value<double>();
+}
+
+/// Reads the keys of one table into typed members, checking each against its row's check;
+/// whatever is left over is an unknown key.
 class Reader {
  public:
   Reader(const toml::table& t, std::string_view where) : t_(t), where_(where) {}
 
   bool has(std::string_view key) const { return t_.contains(key); }
+  std::string_view where() const { return where_; }
+  std::string dotted(std::string_view key) const { return std::string(where_) + std::string(key); }
 
-  double number(std::string_view key, double fallback) {
-    const toml::node* n = t_.get(key);
-    if (!n) return fallback;
-    used(key);
-    if (!(n->is_integer() || n->is_floating_point())) fail(where_, key, "must be a number");
-    return n->value<double>().value();
-  }
-  std::int64_t integer(std::string_view key, std::int64_t fallback) {
-    const toml::node* n = t_.get(key);
-    if (!n) return fallback;
-    used(key);
-    if (n->is_floating_point()) {
-      const double v = *n->value<double>();
-      if (v != std::floor(v)) fail(where_, key, "must be a whole number (got " + fmt_num(v) + ")");
-      return std::int64_t(v);
+  void read(std::string_view key, const keys::Check& check, double& v) {
+    if (const toml::node* n = t_.get(key)) {
+      v = number_of(*n, where_, key);
+      keys::require_value(dotted(key), check, v);
     }
-    if (!n->is_integer()) fail(where_, key, "must be a whole number");
-    return *n->value<std::int64_t>();
   }
-  std::string text(std::string_view key, std::string fallback) {
-    const toml::node* n = t_.get(key);
-    if (!n) return fallback;
-    used(key);
-    if (!n->is_string()) fail(where_, key, "must be a string");
-    return *n->value<std::string>();
+  void read(std::string_view key, const keys::Check& check, int& v) {
+    std::int64_t w = v;
+    read_whole(key, check, w);
+    v = int(w);
   }
-  bool boolean(std::string_view key, bool fallback) {
-    const toml::node* n = t_.get(key);
-    if (!n) return fallback;
-    used(key);
-    if (!n->is_boolean()) fail(where_, key, "must be true or false");
-    return *n->value<bool>();
+  void read(std::string_view key, const keys::Check& check, std::uint64_t& v) {
+    std::int64_t w = std::int64_t(v);
+    read_whole(key, check, w);
+    v = std::uint64_t(w);
   }
-  /// A number or a list of numbers.
-  std::optional<std::vector<double>> numbers(std::string_view key) {
+  /// A number (every foot's) or a list of numbers; the length is checked by the caller.
+  void read(std::string_view key, const keys::Check& check, std::vector<double>& v) {
     const toml::node* n = t_.get(key);
-    if (!n) return std::nullopt;
-    used(key);
-    std::vector<double> out;
+    if (!n) return;
+    v.clear();
     if (n->is_integer() || n->is_floating_point()) {
-      out.push_back(*n->value<double>());
+      v.push_back(*n->value<double>());
     } else if (const toml::array* a = n->as_array()) {
       for (const toml::node& e : *a) {
         if (!(e.is_integer() || e.is_floating_point())) fail(where_, key, "must be a list of numbers");
-        out.push_back(*e.value<double>());
+        v.push_back(*e.value<double>());
       }
     } else {
       fail(where_, key, "must be a number or a list of numbers");
     }
-    return out;
+    for (double x : v) keys::require_value(dotted(key), check, x);
   }
-  void reject_unknown(const std::vector<std::pair<std::string_view, std::string_view>>& known) const {
+  void read(std::string_view key, const keys::Check& check, std::optional<std::vector<double>>& v) {
+    if (!has(key)) return;
+    v.emplace();
+    read(key, check, *v);
+  }
+  template <class E>
+    requires std::is_enum_v<E>
+  void read(std::string_view key, const keys::Check& check, E& v) {
+    const toml::node* n = t_.get(key);
+    if (!n) return;
+    if (!n->is_string()) fail(where_, key, "must be " + check.describe());
+    const std::string word = *n->value<std::string>();
+    const int i = check.choice_index(word);
+    if (i < 0) fail(where_, key, "must be " + check.describe() + " (got '" + word + "')");
+    v = E(i);
+  }
+
+  /// Every key of the table must be one of `known`.
+  void reject_unknown(const std::vector<const keys::Key*>& known, std::string_view hint = {}) const {
     for (auto&& [k, v] : t_) {
       bool ok = false;
-      for (auto&& kv : known) ok = ok || kv.first == k.str();
-      if (!ok) fail(where_, k.str(), "unknown key");
+      for (const keys::Key* key : known) ok = ok || key->name == k.str();
+      if (!ok) {
+        // a key that lives in another table is named there
+        for (const keys::Key& other : keys::table())
+          if (other.name == k.str() && other.table != "sweep" && other.table != "perturb")
+            fail(where_, k.str(), "unknown key here (it is " + other.dotted() + ")");
+        fail(where_, k.str(), std::string("unknown key") + std::string(hint));
+      }
     }
   }
-  std::string_view where() const { return where_; }
 
  private:
-  void used(std::string_view) {}
+  void read_whole(std::string_view key, const keys::Check& check, std::int64_t& v) {
+    const toml::node* n = t_.get(key);
+    if (!n) return;
+    double d;
+    if (n->is_integer()) {
+      const std::int64_t i = *n->value<std::int64_t>();
+      // compared in long double, exact for every int64 on x86-64 (a double would round 2^53 + 1)
+      const long double li = i;
+      const bool ok = (check.lo_open ? li > check.lo : li >= check.lo) && (check.hi_open ? li < check.hi : li <= check.hi);
+      if (!ok) fail(where_, key, "must be " + check.describe() + " (got " + std::to_string(i) + ")");
+      v = i;
+      return;
+    }
+    d = number_of(*n, where_, key);
+    keys::require_value(dotted(key), check, d);
+    if (d != std::floor(d)) fail(where_, key, "must be a whole number (got " + fmt_num(d) + ")");
+    v = std::int64_t(d);
+  }
+
   const toml::table& t_;
   std::string_view where_;
 };
@@ -97,47 +135,26 @@ void require(bool ok, std::string_view where, std::string_view key, const std::s
   if (!ok) fail(where, key, what);
 }
 
-}  // namespace
-
-const std::vector<std::pair<std::string_view, std::string_view>>& model_keys() {
-  static const std::vector<std::pair<std::string_view, std::string_view>> keys = {
-      {"feet", "number of tube feet N (>= 1)"},
-      {"spacing", "foot spacing d (0: point mass, tilt frozen)"},
-      {"fmax", "F_max: one number, or a list of N (per foot)"},
-      {"mg", "weight"},
-      {"gamma", "damping ratio; mass mu = mg / gamma"},
-      {"cx", "damping of x"},
-      {"cy", "damping of y"},
-      {"cb", "damping of the tilt beta"},
-      {"l_min", "minimum foot length"},
-      {"l_max", "maximum foot length (detach beyond)"},
-      {"l_o", "rest length of the passive spring"},
-      {"l_c", "length of peak push force"},
-      {"kp", "passive stiffness"},
-      {"dtheta", "step angle Delta_theta (rad)"},
-      {"direction", "global direction e: 1 or -1"},
-      {"tau", "recovery-stroke duration (>= 0)"},
-      {"body_length", "body length D (default N d); I = 0.04 mu D^2"},
-      {"y0", "initial height above the terrain at x = 0"},
-      {"beta0", "initial tilt (default 0; atan(h/w) on stairs)"},
-      {"theta0", "list of N initial foot angles (rad); default: drawn from seed"},
-      {"seed", "seed of the initial-angle draw"},
-      {"t_end", "end time"},
-      {"dt", "base time step"},
-      {"sample_dt", "output sampling interval (a multiple of dt)"},
-      {"terrain", "flat | wavy | stairs"},
-      {"wave_amplitude", "wavy: a in y = a sin(2 pi x / lambda)"},
-      {"wave_length", "wavy: lambda"},
-      {"stair_width", "stairs: tread width w"},
-      {"stair_height", "stairs: riser height h"},
-      {"events", "located (default) | step-end (first order, for comparison)"},
-      {"max_events", "located events per lane per step"},
-      {"stiffness", "refine (default) | refuse | off: what to do when dt breaks the bound"},
-      {"stiffness_factor", "accuracy bound: dt <= factor * min(mu/c_x, mu/c_y, I/c_b)"},
-      {"beta_max", "tilt backstop |beta| (failure clause d)"},
-  };
-  return keys;
+/// A key's member as JSON.
+nlohmann::json json_of(double v, const keys::Check&) { return v; }
+nlohmann::json json_of(int v, const keys::Check&) { return v; }
+nlohmann::json json_of(std::uint64_t v, const keys::Check&) { return v; }
+nlohmann::json json_of(const std::vector<double>& v, const keys::Check&) { return v; }
+template <class E>
+  requires std::is_enum_v<E>
+nlohmann::json json_of(E v, const keys::Check& check) {
+  return std::string(check.choice_name(int(v)));
 }
+/// Sets j[key] (an unset optional, such as drawn initial angles, is left out).
+template <class V>
+void json_into(nlohmann::json& j, const char* key, const V& v, const keys::Check& check) {
+  j[key] = json_of(v, check);
+}
+void json_into(nlohmann::json& j, const char* key, const std::optional<std::vector<double>>& v, const keys::Check&) {
+  if (v) j[key] = *v;
+}
+
+}  // namespace
 
 toml::table parse_toml(std::string_view text, std::string_view origin) {
   try {
@@ -201,18 +218,25 @@ void apply_set(toml::table& into, std::string_view assignment) {
     if (!word) throw ConfigError("key '" + key + "': value '" + value + "' is not valid TOML");
     parsed.insert_or_assign("v", value);
   }
-  toml::table* t = &into;
-  std::string_view rest = key;
-  for (;;) {
-    const auto dot = rest.find('.');
-    if (dot == std::string_view::npos) break;
-    const std::string part(rest.substr(0, dot));
-    if (!t->contains(part)) t->insert_or_assign(part, toml::table{});
-    t = t->get_as<toml::table>(part);
-    if (!t) throw ConfigError("key '" + key + "': '" + part + "' is not a table");
-    rest.remove_prefix(dot + 1);
+  // the dotted path; a "quoted" part may hold dots (sweep."rule.beta_max")
+  std::vector<std::string> parts;
+  std::string part;
+  bool quoted = false;
+  for (char ch : key) {
+    if (ch == '"') quoted = !quoted;
+    else if (ch == '.' && !quoted) parts.push_back(std::exchange(part, {}));
+    else part += ch;
   }
-  t->insert_or_assign(std::string(rest), *parsed.get("v"));
+  if (quoted) throw ConfigError("--set '" + std::string(assignment) + "': unbalanced quote in the key");
+  parts.push_back(part);
+  toml::table* t = &into;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    if (!t->contains(parts[i])) t->insert_or_assign(parts[i], toml::table{});
+    t = t->get_as<toml::table>(parts[i]);
+    if (!t) throw ConfigError("key '" + key + "': '" + parts[i] + "' is not a table");
+  }
+  if (parts.back().empty()) throw ConfigError("--set '" + std::string(assignment) + "': empty key");
+  t->insert_or_assign(parts.back(), *parsed.get("v"));
 }
 
 double stiff_time(const Model& m) {
@@ -234,12 +258,19 @@ int stiffness_refinement(const Model& m, double dt, StiffnessPolicy policy, doub
                       fmt_num(m.mu()) + "); use dt <= " + fmt_num(bound) + " or stiffness = \"refine\"");
   }
   int j = 0;
-  while (std::ldexp(dt, -j) > bound && j < 20) ++j;
+  while (std::ldexp(dt, -j) > bound && j < max_refinement) ++j;
+  if (std::ldexp(dt, -j) > bound)
+    throw ConfigError("key 'dt': " + fmt_num(dt) + " would need more than 2^" + std::to_string(max_refinement) +
+                      " sub-steps to meet the stiffness bound " + fmt_num(bound) + " (mu = mg/gamma = " +
+                      fmt_num(m.mu()) + "); use stiffness = \"off\" to run anyway");
   return j;
 }
 
 std::int64_t whole_steps(double a, double dt, std::string_view key) {
   const double r = a / dt;
+  if (!(r <= max_run_steps))
+    throw ConfigError("key '" + std::string(key) + "': " + fmt_num(a) + " is " + fmt_num(r) + " steps of dt = " +
+                      fmt_num(dt) + ", more than a run may take (" + fmt_num(max_run_steps) + ")");
   const double n = std::round(r);
   if (n < 1 || std::abs(r - n) > 1e-9 * std::max(1.0, n))
     throw ConfigError("key '" + std::string(key) + "': " + fmt_num(a) + " must be a whole multiple of dt = " +
@@ -247,134 +278,124 @@ std::int64_t whole_steps(double a, double dt, std::string_view key) {
   return std::int64_t(n);
 }
 
+Terrain make_terrain(const RunConfig& c) {
+  switch (c.terrain) {
+    case TerrainKind::flat: return FlatTerrain{};
+    case TerrainKind::wavy: return WavyTerrain{c.wave_amplitude, c.wave_length};
+    case TerrainKind::stairs: return StairsTerrain{c.stair_width, c.stair_height, 2 * c.model.l_max};
+  }
+  return FlatTerrain{};
+}
+
+StepConfig step_config(const RunConfig& c, const analysis::Rule& rule) {
+  StepConfig s;
+  s.locate = c.events == EventsMode::located;
+  s.max_events = c.max_events;
+  s.beta_max = rule.beta_max;
+  return s;
+}
+
 RunConfig resolve_run(const toml::table& table, std::string_view where) {
   Reader r(table, where);
-  r.reject_unknown(model_keys());
+  r.reject_unknown(keys::of("model"));
   RunConfig c;
   Model& m = c.model;
-  const std::int64_t feet = r.integer("feet", m.feet);
-  require(feet >= 1 && feet <= 100000, where, "feet", "must be between 1 and 100000 (got " + std::to_string(feet) + ")");
-  m.feet = int(feet);
-  m.spacing = r.number("spacing", m.spacing);
-  require(m.spacing >= 0, where, "spacing", "must be >= 0");
-  m.mg = r.number("mg", m.mg);
-  require(m.mg > 0, where, "mg", "must be > 0 (got " + fmt_num(m.mg) + ")");
-  m.gamma = r.number("gamma", m.gamma);
-  require(m.gamma > 0, where, "gamma", "must be > 0 (got " + fmt_num(m.gamma) + ")");
-  m.cx = r.number("cx", m.cx);
-  require(m.cx >= 0, where, "cx", "must be >= 0");
-  m.cy = r.number("cy", m.cy);
-  require(m.cy >= 0, where, "cy", "must be >= 0");
-  m.cb = r.number("cb", m.cb);
-  require(m.cb >= 0, where, "cb", "must be >= 0");
-  m.l_min = r.number("l_min", m.l_min);
-  m.l_max = r.number("l_max", m.l_max);
-  m.l_o = r.number("l_o", m.l_o);
-  m.l_c = r.number("l_c", m.l_c);
-  require(m.l_min > 0, where, "l_min", "must be > 0");
+  // every key of the lists, each checked against its own range
+#define PODIA_READ_MODEL(key, type, def, check, ...) r.read(#key, check, m.key);
+  PODIA_MODEL_KEYS(PODIA_READ_MODEL)
+#undef PODIA_READ_MODEL
+#define PODIA_READ_RUN(key, type, def, check, ...) r.read(#key, check, c.key);
+  PODIA_RUN_KEYS(PODIA_READ_RUN)
+#undef PODIA_READ_RUN
+
+  // defaults that follow from other keys
+  if (!r.has("body_length")) m.body_length = m.feet * m.spacing;
+  if (!r.has("beta0") && c.terrain == TerrainKind::stairs) c.beta0 = std::atan(c.stair_height / c.stair_width);
+  if (!r.has("sample_dt")) c.sample_dt = std::max(c.sample_dt, c.dt);
+  if (c.fmax.size() == 1) c.fmax.assign(std::size_t(m.feet), c.fmax.front());
+
+  // what one key's range cannot say
   require(m.l_min < m.l_max, where, "l_min", "must be < l_max (got " + fmt_num(m.l_min) + " >= " + fmt_num(m.l_max) + ")");
   require(m.l_c > m.l_min && m.l_c < m.l_max, where, "l_c", "must lie strictly between l_min and l_max");
-  m.kp = r.number("kp", m.kp);
-  require(m.kp >= 0, where, "kp", "must be >= 0");
-  m.dtheta = r.number("dtheta", m.dtheta);
-  require(m.dtheta > 0 && m.dtheta < std::numbers::pi / 2, where, "dtheta", "must lie in (0, pi/2)");
-  m.direction = r.number("direction", m.direction);
-  require(m.direction == 1 || m.direction == -1, where, "direction", "must be 1 or -1");
-  m.tau = r.number("tau", m.tau);
-  require(m.tau >= 0, where, "tau", "must be >= 0 (got " + fmt_num(m.tau) + ")");
-  m.body_length = r.number("body_length", m.feet * m.spacing);
-  require(m.body_length >= 0, where, "body_length", "must be >= 0");
-
-  const std::string terrain = r.text("terrain", "flat");
-  const double a = r.number("wave_amplitude", 0.2), lambda = r.number("wave_length", 1.0);
-  const double w = r.number("stair_width", 5.0), h = r.number("stair_height", 0.5);
-  require(a >= 0, where, "wave_amplitude", "must be >= 0");
-  require(lambda > 0, where, "wave_length", "must be > 0");
-  require(w > 0, where, "stair_width", "must be > 0");
-  require(h >= 0, where, "stair_height", "must be >= 0");
-  if (terrain == "flat") {
-    c.terrain = FlatTerrain{};
-  } else if (terrain == "wavy") {
-    c.terrain = WavyTerrain{a, lambda};
-  } else if (terrain == "stairs") {
-    c.terrain = StairsTerrain{w, h, 2 * m.l_max};
-  } else {
-    fail(where, "terrain", "must be flat, wavy or stairs (got '" + terrain + "')");
-  }
-  c.beta0 = r.number("beta0", terrain == "stairs" ? std::atan(h / w) : 0.0);
-  require(std::abs(c.beta0) < std::numbers::pi / 2, where, "beta0", "must lie in (-pi/2, pi/2)");
-  c.y0 = r.number("y0", c.y0);
-  require(c.y0 > 0, where, "y0", "must be > 0 (got " + fmt_num(c.y0) + ")");
-
-  auto fm = r.numbers("fmax");
-  if (!fm) fm = std::vector<double>{1.0};
-  if (fm->size() == 1) fm->assign(std::size_t(m.feet), fm->front());
-  require(int(fm->size()) == m.feet, where, "fmax",
-          "needs 1 or " + std::to_string(m.feet) + " values (got " + std::to_string(fm->size()) + ")");
-  for (double v : *fm) require(v >= 0 && std::isfinite(v), where, "fmax", "values must be finite and >= 0");
-  c.fmax = *fm;
-  if (auto th = r.numbers("theta0")) {
-    require(int(th->size()) == m.feet, where, "theta0",
-            "needs " + std::to_string(m.feet) + " values (got " + std::to_string(th->size()) + ")");
-    for (double v : *th) require(std::abs(v) < std::numbers::pi / 2, where, "theta0", "angles must lie in (-pi/2, pi/2)");
-    c.theta0 = *th;
-  }
-  const std::int64_t seed = r.integer("seed", 0);
-  require(seed >= 0, where, "seed", "must be >= 0");
-  c.seed = std::uint64_t(seed);
-
-  c.t_end = r.number("t_end", c.t_end);
-  require(c.t_end > 0 && std::isfinite(c.t_end), where, "t_end", "must be > 0 (got " + fmt_num(c.t_end) + ")");
-  c.dt = r.number("dt", c.dt);
-  require(c.dt > 0 && std::isfinite(c.dt), where, "dt", "must be > 0 (got " + fmt_num(c.dt) + ")");
+  require(int(c.fmax.size()) == m.feet, where, "fmax",
+          "needs 1 or " + std::to_string(m.feet) + " values (got " + std::to_string(c.fmax.size()) + ")");
+  if (c.theta0)
+    require(int(c.theta0->size()) == m.feet, where, "theta0",
+            "needs " + std::to_string(m.feet) + " values (got " + std::to_string(c.theta0->size()) + ")");
+  const double mu = m.mu(), I = m.inertia();
+  require(std::isfinite(mu) && std::isfinite(1 / mu), where, "gamma",
+          "makes the mass mu = mg / gamma = " + fmt_num(mu) + ", which is not a usable number");
+  require(std::isfinite(I) && (I == 0 || std::isfinite(1 / I)), where, "body_length",
+          "makes the inertia I = 0.04 mu D^2 = " + fmt_num(I) + ", which is not a usable number");
   require(c.dt <= c.t_end, where, "dt", "must be <= t_end");
-  c.sample_dt = r.number("sample_dt", std::max(c.sample_dt, c.dt));
-  require(c.sample_dt > 0, where, "sample_dt", "must be > 0 (got " + fmt_num(c.sample_dt) + ")");
   whole_steps(c.t_end, c.dt, std::string(where) + "t_end");
   whole_steps(c.sample_dt, c.dt, std::string(where) + "sample_dt");
-
-  const std::string events = r.text("events", "located");
-  require(events == "located" || events == "step-end", where, "events", "must be located or step-end");
-  c.step.locate = events == "located";
-  const std::int64_t me = r.integer("max_events", c.step.max_events);
-  require(me >= 1 && me <= 1000, where, "max_events", "must be between 1 and 1000");
-  c.step.max_events = int(me);
-  c.step.beta_max = r.number("beta_max", c.step.beta_max);
-  require(c.step.beta_max > 0, where, "beta_max", "must be > 0");
-  const std::string stiff = r.text("stiffness", "refine");
-  if (stiff == "refine") c.stiffness = StiffnessPolicy::refine;
-  else if (stiff == "refuse") c.stiffness = StiffnessPolicy::refuse;
-  else if (stiff == "off") c.stiffness = StiffnessPolicy::off;
-  else fail(where, "stiffness", "must be refine, refuse or off (got '" + stiff + "')");
-  c.stiffness_factor = r.number("stiffness_factor", c.stiffness_factor);
-  require(c.stiffness_factor > 0, where, "stiffness_factor", "must be > 0");
   // A refused run is refused here, before anything is written.
   stiffness_refinement(m, c.dt, c.stiffness, c.stiffness_factor);
   return c;
 }
 
+analysis::Windows resolve_windows(const toml::table* table, double t_end, double sample_dt) {
+  analysis::Windows w;
+  w.metric_from = 0.8 * t_end;
+  w.metric_to = t_end;
+  w.spectrum_from = w.stroke_from = 0.5 * t_end;
+  w.spectrum_to = w.stroke_to = t_end;
+  w.sample_dt = sample_dt;
+  if (table) {
+    Reader r(*table, "measure.");
+    r.reject_unknown(keys::of("measure"));
+#define PODIA_READ_WINDOW(key, type, def, check, ...) r.read(#key, check, w.key);
+    PODIA_WINDOW_KEYS(PODIA_READ_WINDOW)
+#undef PODIA_READ_WINDOW
+  }
+  auto window = [&](const char* name, double from, double to) {
+    if (!(from >= 0 && from < to && to <= t_end + 1e-9))
+      fail("measure.", name,
+           "window [" + fmt_num(from) + ", " + fmt_num(to) + "] must lie inside [0, t_end = " + fmt_num(t_end) + "]");
+  };
+  window("metric_from", w.metric_from, w.metric_to);
+  window("spectrum_from", w.spectrum_from, w.spectrum_to);
+  window("stroke_from", w.stroke_from, w.stroke_to);
+  return w;
+}
+
+analysis::Rule resolve_rule(const toml::table* table) {
+  analysis::Rule rule;
+  if (table) {
+    Reader r(*table, "rule.");
+    r.reject_unknown(keys::of("rule"));
+#define PODIA_READ_RULE(key, type, def, check, ...) r.read(#key, check, rule.key);
+    PODIA_RULE_KEYS(PODIA_READ_RULE)
+#undef PODIA_READ_RULE
+  }
+  return rule;
+}
+
+SimulateConfig resolve_simulate(const toml::table& doc) {
+  toml::table model = doc;
+  const toml::node* measure = doc.get("measure");
+  const toml::node* rule = doc.get("rule");
+  if (measure && !measure->is_table()) fail("", "measure", "must be a table");
+  if (rule && !rule->is_table()) fail("", "rule", "must be a table");
+  model.erase("measure");
+  model.erase("rule");
+  SimulateConfig s;
+  s.run = resolve_run(model);
+  s.windows = resolve_windows(measure ? measure->as_table() : nullptr, s.run.t_end, s.run.sample_dt);
+  s.rule = resolve_rule(rule ? rule->as_table() : nullptr);
+  return s;
+}
+
 nlohmann::json to_json(const RunConfig& c) {
   const Model& m = c.model;
-  nlohmann::json j = {
-      {"feet", m.feet}, {"spacing", m.spacing}, {"fmax", c.fmax}, {"mg", m.mg}, {"gamma", m.gamma},
-      {"cx", m.cx}, {"cy", m.cy}, {"cb", m.cb}, {"l_min", m.l_min}, {"l_max", m.l_max}, {"l_o", m.l_o},
-      {"l_c", m.l_c}, {"kp", m.kp}, {"dtheta", m.dtheta}, {"direction", m.direction}, {"tau", m.tau},
-      {"body_length", m.body_length}, {"y0", c.y0}, {"beta0", c.beta0}, {"seed", c.seed},
-      {"t_end", c.t_end}, {"dt", c.dt}, {"sample_dt", c.sample_dt}, {"terrain", terrain_name(c.terrain)},
-      {"events", c.step.locate ? "located" : "step-end"}, {"max_events", c.step.max_events},
-      {"beta_max", c.step.beta_max},
-      {"stiffness", c.stiffness == StiffnessPolicy::refine ? "refine"
-                    : c.stiffness == StiffnessPolicy::refuse ? "refuse" : "off"},
-      {"stiffness_factor", c.stiffness_factor}};
-  if (c.theta0) j["theta0"] = *c.theta0;
-  if (const auto* wv = std::get_if<WavyTerrain>(&c.terrain)) {
-    j["wave_amplitude"] = wv->amplitude;
-    j["wave_length"] = wv->wavelength;
-  }
-  if (const auto* st = std::get_if<StairsTerrain>(&c.terrain)) {
-    j["stair_width"] = st->width;
-    j["stair_height"] = st->height_;
-  }
+  nlohmann::json j;
+#define PODIA_JSON_MODEL(key, type, def, check, ...) j[#key] = json_of(m.key, check);
+  PODIA_MODEL_KEYS(PODIA_JSON_MODEL)
+#undef PODIA_JSON_MODEL
+#define PODIA_JSON_RUN(key, type, def, check, ...) json_into(j, #key, c.key, check);
+  PODIA_RUN_KEYS(PODIA_JSON_RUN)
+#undef PODIA_JSON_RUN
   return j;
 }
 

@@ -1,8 +1,10 @@
 #pragma once
 /// What one run needs, resolved and checked from TOML tables (a preset, a file, `--set`s).
 ///
-/// Keys (the same in TOML and `--set key=value`, values in TOML syntax): see `model_keys()`.
-/// Every bad value raises ConfigError with a one-line message that names the key.
+/// Keys (the same in TOML and `--set key=value`, values in TOML syntax): the model's
+/// (kernels/model_keys.hpp) and the run's (PODIA_RUN_KEYS below), one declaration each;
+/// `podia keys` prints them all. Every bad value raises ConfigError with a one-line message
+/// that names the key and the range it broke.
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -13,36 +15,62 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
+#include "analysis/rule.hpp"
+#include "config/keys.hpp"
 #include "kernels/params.hpp"
 #include "kernels/stepper.hpp"
 #include "kernels/terrain.hpp"
 
 namespace podia {
 
-/// A bad input: one line that names the field.
-struct ConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
+/// The ground's shape (its parameters are keys of their own).
+enum class TerrainKind { flat, wavy, stairs };
+/// How events are handled inside a step (MODEL.md §6).
+enum class EventsMode { located, step_end };
 /// What to do with a run whose dt breaks the stiffness bound (MODEL.md §6).
 enum class StiffnessPolicy { refine, refuse, off };
 
-/// Everything that fixes one run (its initial angles may still be drawn from the seed).
+using PerFoot = std::vector<double>;                 ///< (feet); one value is every foot's
+using FootAngles = std::optional<std::vector<double>>;  ///< (feet); unset: drawn from the seed
+
+/// The keys of one run beyond the model's constants, declared once (columns as in
+/// kernels/model_keys.hpp: key, type, default, check, sweep, unit, shown, meaning).
+#define PODIA_RUN_KEYS(X)                                                                                        \
+  X(fmax, PerFoot, {1.0}, ge(0), lane, "F", "1", "peak active force F_max: one number, or one per foot")         \
+  X(theta0, FootAngles, std::nullopt, open(-std::numbers::pi / 2, std::numbers::pi / 2), fixed, "rad",           \
+    "drawn from seed", "initial foot angles, a list of N (default: uniform in [-pi/3, pi/3] from seed)")         \
+  X(y0, double, 1.0, gt(0), lane, "L", "", "initial height above the terrain at x = 0")                          \
+  X(beta0, double, 0.0, open(-std::numbers::pi / 2, std::numbers::pi / 2), lane, "rad", "0 (atan(h/w) on stairs)", \
+    "initial tilt")                                                                                               \
+  X(seed, std::uint64_t, 0, between(0, 9007199254740992.0), lane, "-", "", "seed of the initial-angle draw")     \
+  X(t_end, double, 100.0, gt(0), group, "T", "", "end time")                                                     \
+  X(dt, double, 0.01, gt(0), group, "T", "", "base time step")                                                   \
+  X(sample_dt, double, 0.05, gt(0), group, "T", "", "sampling interval of the outputs and the measures (a multiple of dt)") \
+  X(terrain, TerrainKind, TerrainKind::flat, choice("flat|wavy|stairs"), fixed, "-", "", "the ground's shape")  \
+  X(wave_amplitude, double, 0.2, ge(0), group, "L", "", "wavy: a in y = a sin(2 pi x / lambda)")                 \
+  X(wave_length, double, 1.0, gt(0), group, "L", "", "wavy: lambda")                                             \
+  X(stair_width, double, 5.0, gt(0), group, "L", "", "stairs: tread width w")                                    \
+  X(stair_height, double, 0.5, ge(0), group, "L", "", "stairs: riser height h")                                  \
+  X(events, EventsMode, EventsMode::located, choice("located|step-end"), fixed, "-", "",                         \
+    "located: events found inside each step (second order); step-end: at step ends (first order, for comparison)") \
+  X(max_events, int, 16, between(1, 1000), group, "-", "", "located events per lane per step before step-end handling") \
+  X(stiffness, StiffnessPolicy, StiffnessPolicy::refine, choice("refine|refuse|off"), fixed, "-", "",             \
+    "when dt breaks the stiffness bound: refine (dt / 2^j), refuse, or off")                                     \
+  X(stiffness_factor, double, 1.0, gt(0), lane, "-", "", "the stiffness bound: dt <= factor * min(mu/c_x, mu/c_y, I/c_b)")
+
+/// Everything that fixes one run (its initial angles may still be drawn from the seed): the
+/// model, then one member per run key.
 struct RunConfig {
   Model model;
-  Terrain terrain = FlatTerrain{};
-  std::vector<double> fmax;                 ///< (feet)
-  std::optional<std::vector<double>> theta0;  ///< (feet); unset: drawn from the seed
-  double y0 = 1.0, beta0 = 0.0;
-  std::uint64_t seed = 0;
-  double t_end = 100.0, dt = 0.01, sample_dt = 0.05;
-  StepConfig step;
-  StiffnessPolicy stiffness = StiffnessPolicy::refine;
-  double stiffness_factor = 1.0;  ///< dt <= factor * min(mu/c_x, mu/c_y, I/c_b)
+#define PODIA_RUN_MEMBER(key, type, def, ...) type key = def;
+  PODIA_RUN_KEYS(PODIA_RUN_MEMBER)
+#undef PODIA_RUN_MEMBER
 };
 
-/// The names of every key a `[model]` table (or a simulate config) accepts, with a one-line help.
-const std::vector<std::pair<std::string_view, std::string_view>>& model_keys();
+/// The terrain the run's terrain keys describe.
+Terrain make_terrain(const RunConfig& c);
+/// The integrator's settings: the events keys, and the rule's beta_max as the tilt backstop.
+StepConfig step_config(const RunConfig& c, const analysis::Rule& rule);
 
 /// Parses TOML text; a syntax error becomes a ConfigError naming `origin` and the line.
 toml::table parse_toml(std::string_view text, std::string_view origin);
@@ -57,10 +85,26 @@ void merge_into(toml::table& into, const toml::table& from);
 /// Applies one `--set key=value` (dotted keys reach nested tables; the value is TOML).
 void apply_set(toml::table& into, std::string_view assignment);
 
-/// Resolves and checks a model table into a RunConfig (unknown key, wrong list length,
-/// dt <= 0, N < 1, l_min >= l_max, ... are ConfigErrors). `where` prefixes key names
-/// in messages (e.g. "model.").
+/// Resolves and checks a model table into a RunConfig (an unknown key, a value outside its
+/// range, a wrong list length, l_min >= l_max, ... are ConfigErrors). `where` prefixes key
+/// names in messages (e.g. "model.").
 RunConfig resolve_run(const toml::table& model, std::string_view where = "");
+
+/// The measure windows of a run ending at t_end: the paper's for t_end = 100 ([80, 100];
+/// [50, 100] for the spectrum and the strokes), scaled to another end time (the last fifth,
+/// the second half), then the keys of `table` (a [measure] table; may be null), checked to
+/// lie inside [0, t_end]. `sample_dt` is the run's.
+analysis::Windows resolve_windows(const toml::table* table, double t_end, double sample_dt);
+/// The failure and gait rule: the defaults, then the keys of `table` (a [rule] table; may be null).
+analysis::Rule resolve_rule(const toml::table* table);
+
+/// A simulate config: the model table, with optional [measure] and [rule] tables in it.
+struct SimulateConfig {
+  RunConfig run;
+  analysis::Windows windows;
+  analysis::Rule rule;
+};
+SimulateConfig resolve_simulate(const toml::table& doc);
 
 /// The refinement exponent j (dt_run = dt / 2^j) that the stiffness policy gives this model,
 /// or a ConfigError for StiffnessPolicy::refuse when the bound is broken.
@@ -68,10 +112,16 @@ int stiffness_refinement(const Model& m, double dt, StiffnessPolicy policy, doub
 /// The stiffness time scale min(mu/c_x, mu/c_y, I/c_b) of MODEL.md §6.
 double stiff_time(const Model& m);
 
-/// The resolved configuration as JSON (for run.json / sweep.json).
+/// The resolved configuration as JSON (for run.json / sweep.json): one member per key.
 nlohmann::json to_json(const RunConfig& c);
 
-/// Checks that `a / dt` is a whole number of steps; returns it.
+/// Checks that `a / dt` is a whole number of steps (and not absurdly many); returns it.
 std::int64_t whole_steps(double a, double dt, std::string_view key);
+
+/// The most halvings the stiffness policy `refine` makes (dt / 2^j, j <= this).
+inline constexpr int max_refinement = 20;
+
+/// The largest number of steps a run may take (t_end / dt): beyond it a run is refused.
+inline constexpr double max_run_steps = 1e12;
 
 }  // namespace podia

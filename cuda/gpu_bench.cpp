@@ -40,7 +40,6 @@ int throughput(double t_end, std::int64_t max_n) {
   w.sample_dt = c.sample_dt;
   w.metric_from = 0.5 * t_end;  // short runs: measure over the second half
   analysis::Rule r;
-  r.beta_max = c.step.beta_max;
   const EngineConfig e = engine_config(c, w, r);
   const std::int64_t steps = std::llround(t_end / c.dt);
   std::printf("device: %s\n", cuda::device_description().c_str());

@@ -105,14 +105,16 @@ struct ChunkWork {
   std::vector<double> fail, fail_time, theta;
 };
 
-void integrate_chunk(const EngineConfig& cfg, ChunkFn fn, std::int64_t first, int n,
-                     const std::function<RunInput(std::int64_t)>& make, analysis::RunMeasures* out) {
+/// Integrates runs with one shared configuration (`ins`: their inputs, `out`: their measures).
+void integrate_group(const EngineConfig& cfg, ChunkFn fn, std::vector<RunInput>& ins,
+                     const std::vector<analysis::RunMeasures*>& out) {
+  const int n = int(ins.size());
   ChunkWork w;
   w.models.resize(std::size_t(n));
   w.initial.resize(std::size_t(n));
   w.refine.resize(std::size_t(n));
   for (int i = 0; i < n; ++i) {
-    RunInput in = make(first + i);
+    RunInput& in = ins[std::size_t(i)];
     w.models[std::size_t(i)] = in.model;
     w.initial[std::size_t(i)] = std::move(in.initial);
     w.refine[std::size_t(i)] = in.refine;
@@ -130,8 +132,35 @@ void integrate_chunk(const EngineConfig& cfg, ChunkFn fn, std::int64_t first, in
   fn(job);
   for (int i = 0; i < n; ++i) {
     const analysis::Failure f = kernel_failure(w.fail[std::size_t(i)]);
-    out[i] = w.acc[std::size_t(i)].finish(f, f == analysis::Failure::none ? std::nan("") : w.fail_time[std::size_t(i)],
-                                          cfg.rule);
+    *out[std::size_t(i)] = w.acc[std::size_t(i)].finish(
+        f, f == analysis::Failure::none ? std::nan("") : w.fail_time[std::size_t(i)], cfg.rule);
+  }
+}
+
+/// Integrates a chunk of runs: those sharing a configuration together (usually all of them).
+/// A run's result depends on its own configuration only, so the split changes no number.
+void integrate_chunk(const EngineConfig& cfg, ChunkFn fn, std::int64_t first, int n,
+                     const std::function<RunInput(std::int64_t)>& make, analysis::RunMeasures* out) {
+  std::vector<RunInput> ins(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) ins[std::size_t(i)] = make(first + i);
+  std::vector<const EngineConfig*> groups;  // in order of first appearance
+  for (const RunInput& in : ins)
+    if (std::find(groups.begin(), groups.end(), in.engine) == groups.end()) groups.push_back(in.engine);
+  if (groups.size() == 1) {
+    std::vector<analysis::RunMeasures*> where(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) where[std::size_t(i)] = out + i;
+    integrate_group(groups[0] ? *groups[0] : cfg, fn, ins, where);
+    return;
+  }
+  for (const EngineConfig* g : groups) {
+    std::vector<RunInput> mine;
+    std::vector<analysis::RunMeasures*> where;
+    for (int i = 0; i < n; ++i)
+      if (ins[std::size_t(i)].engine == g) {
+        mine.push_back(std::move(ins[std::size_t(i)]));
+        where.push_back(out + i);
+      }
+    integrate_group(g ? *g : cfg, fn, mine, where);
   }
 }
 

@@ -42,6 +42,9 @@ struct RunInput {
   Model model;
   Instance initial;
   int refine = 0;
+  /// The settings this run shares with its group, when a sweep varies them (dt, t_end,
+  /// terrain, windows, rule); null: the ensemble's. Runs of one group integrate together.
+  const EngineConfig* engine = nullptr;
 };
 
 /// The work of one chunk handed to a lane-vector implementation. Plain arrays only (see above).

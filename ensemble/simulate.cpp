@@ -19,7 +19,7 @@ std::vector<double> initial_angles(const RunConfig& c, std::uint64_t run) {
 }
 
 Instance initial_state(const RunConfig& c, const std::vector<double>& theta0) {
-  return initial_instance(c.model, c.terrain, c.y0, c.beta0, theta0, c.fmax);
+  return initial_instance(c.model, make_terrain(c), c.y0, c.beta0, theta0, c.fmax);
 }
 
 void sample_row(const Model& m, const Instance& s, double t, std::vector<double>& out) {
@@ -51,7 +51,7 @@ struct Recorder {
 };
 }  // namespace
 
-SimulateResult simulate(const RunConfig& c, std::uint64_t run) {
+SimulateResult simulate(const RunConfig& c, std::uint64_t run, const analysis::Rule& rule) {
   SimulateResult r;
   r.feet = c.model.feet;
   r.theta0 = initial_angles(c, run);
@@ -74,13 +74,13 @@ SimulateResult simulate(const RunConfig& c, std::uint64_t run) {
   Instance now;
   std::visit(
       [&](const auto& terrain) {
-        run_batch(p, b, terrain, c.step, clock, &r.refine, rec, [&](double t) {
+        run_batch(p, b, terrain, step_config(c, rule), clock, &r.refine, rec, [&](double t) {
           if (b.lanes.alive < 0.5 && b.lanes.fail_time < t) return;  // frozen: the record ends
           unpack(b, 0, now);
           sample_row(c.model, now, t, r.samples);
         });
       },
-      c.terrain);
+      make_terrain(c));
   unpack(b, 0, r.final);
   return r;
 }

@@ -35,8 +35,9 @@ std::vector<double> initial_angles(const RunConfig& c, std::uint64_t run);
 /// The initial state of run `run`.
 Instance initial_state(const RunConfig& c, const std::vector<double>& theta0);
 
-/// Integrates one run to t_end (or to its failure) and records samples and events.
-SimulateResult simulate(const RunConfig& c, std::uint64_t run = 0);
+/// Integrates one run to t_end (or to its failure) and records samples and events; the
+/// integrator stops at the rule's tilt backstop (rule.beta_max).
+SimulateResult simulate(const RunConfig& c, std::uint64_t run = 0, const analysis::Rule& rule = {});
 
 /// Appends one sample row (t, x, y, beta, W, theta_n, l_n, fa_n) of state s to `out`.
 void sample_row(const Model& m, const Instance& s, double t, std::vector<double>& out);

@@ -12,21 +12,16 @@
 #include <numbers>
 
 #include "kernels/lane.hpp"
+#include "kernels/model_keys.hpp"
 
 namespace podia {
 
-/// One instance's physical constants. Per-foot F_max lives with the feet (it may differ per foot).
+/// One instance's physical constants, one member a key of kernels/model_keys.hpp (defaults
+/// there). Per-foot F_max lives with the feet (it may differ per foot).
 struct Model {
-  int feet = 10;                         ///< N >= 1
-  double spacing = 1.0;                  ///< d; 0 makes a point mass (tilt frozen)
-  double mg = 1.5, gamma = 50.0;         ///< weight and the damping ratio gamma
-  double cx = 1.0, cy = 1.0, cb = 10.0;  ///< damping of x, y, beta
-  double l_min = 1.0, l_max = 2.0, l_o = 1.5, l_c = 1.9;
-  double kp = 1.0;                       ///< passive stiffness
-  double dtheta = std::numbers::pi / 6;  ///< step angle Delta_theta
-  double direction = 1.0;                ///< e = +1 (towards +x) or -1
-  double tau = 0.0;                      ///< recovery-stroke duration
-  double body_length = 10.0;             ///< D (resolved: N d unless given)
+#define PODIA_MODEL_MEMBER(key, type, def, ...) type key = def;
+  PODIA_MODEL_KEYS(PODIA_MODEL_MEMBER)
+#undef PODIA_MODEL_MEMBER
 
   double mu() const { return mg / gamma; }
   /// Moment of inertia; 0 for the point mass, whose tilt is frozen.

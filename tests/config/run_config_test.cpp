@@ -39,7 +39,7 @@ TEST(RunConfig, DefaultsAreTheCrawlModel) {
   EXPECT_EQ(c.fmax, std::vector<double>(10, 1.0));
   EXPECT_FALSE(c.theta0.has_value());
   EXPECT_EQ(c.dt, 0.01);
-  EXPECT_TRUE(c.step.locate);
+  EXPECT_EQ(c.events, EventsMode::located);
   EXPECT_EQ(c.stiffness, StiffnessPolicy::refine);
 }
 
@@ -108,11 +108,11 @@ TEST(RunConfig, StiffnessRefuseNamesDtAndTheBound) {
 
 TEST(RunConfig, TerrainsAndTheStairsTilt) {
   const RunConfig w = resolve_run(parse_toml("terrain = \"wavy\"\nwave_amplitude = 0.3\nwave_length = 5", "t"));
-  ASSERT_TRUE(std::holds_alternative<WavyTerrain>(w.terrain));
-  EXPECT_EQ(std::get<WavyTerrain>(w.terrain).amplitude, 0.3);
-  EXPECT_EQ(std::get<WavyTerrain>(w.terrain).wavelength, 5.0);
+  ASSERT_TRUE(std::holds_alternative<WavyTerrain>(make_terrain(w)));
+  EXPECT_EQ(std::get<WavyTerrain>(make_terrain(w)).amplitude, 0.3);
+  EXPECT_EQ(std::get<WavyTerrain>(make_terrain(w)).wavelength, 5.0);
   const RunConfig s = resolve_run(parse_toml("terrain = \"stairs\"\nstair_width = 1\nstair_height = 0.25", "t"));
-  ASSERT_TRUE(std::holds_alternative<StairsTerrain>(s.terrain));
+  ASSERT_TRUE(std::holds_alternative<StairsTerrain>(make_terrain(s)));
   EXPECT_NEAR(s.beta0, std::atan(0.25), 1e-15);  // starts tilted to the slope (MODEL.md §2)
 }
 
@@ -216,12 +216,11 @@ TEST(Json, RecordsTheResolvedParameters) {
   EXPECT_EQ(j["theta0"].size(), 2u);
   EXPECT_EQ(j["stiffness"], "refine");
   EXPECT_EQ(j["events"], "located");
-  // every key the resolver accepts appears (except theta0 when drawn and the terrain-specific ones)
+  // every key of the [model] table appears (theta0 only when given)
   const nlohmann::json d = to_json(resolve_run(toml::table{}));
-  for (auto&& [k, help] : model_keys()) {
-    const std::string key(k);
-    if (key == "theta0" || key.rfind("wave_", 0) == 0 || key.rfind("stair_", 0) == 0) continue;
-    EXPECT_TRUE(d.contains(key)) << key;
+  for (const keys::Key* k : keys::of("model")) {
+    if (k->name == "theta0") continue;
+    EXPECT_TRUE(d.contains(std::string(k->name))) << k->name;
   }
 }
 

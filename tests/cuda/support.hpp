@@ -40,7 +40,6 @@ inline EngineConfig engine_of(const RunConfig& c) {
   analysis::Windows w = default_windows(c.t_end);
   w.sample_dt = c.sample_dt;
   analysis::Rule r;
-  r.beta_max = c.step.beta_max;
   return engine_config(c, w, r);
 }
 

@@ -122,8 +122,8 @@ Case make_case(const std::string& preset, int count, double t_end, bool light_fi
     c.models.push_back(rc.model);
     c.inits.push_back(initial_state(rc, initial_angles(rc, 0)));
     c.refine.push_back(stiffness_refinement(rc.model, rc.dt, rc.stiffness, rc.stiffness_factor));
-    c.terrain = rc.terrain;
-    c.step = rc.step;
+    c.terrain = make_terrain(rc);
+    c.step = step_config(rc, analysis::Rule{});
     c.clock = Clock{rc.dt, whole_steps(rc.t_end, rc.dt, "t_end"), whole_steps(rc.sample_dt, rc.dt, "sample_dt")};
   }
   return c;

@@ -210,3 +210,149 @@ TEST(Sweep, InitialStatesFileGivesOneStateARow) {
 
 }  // namespace
 }  // namespace podia
+
+namespace podia {
+namespace {
+
+/// The runs of `s` integrated with the default options of the tests above (scalar, 1 thread).
+std::vector<RunMeasures> run_scalar(const SweepSpec& s) { return run_all(s, EngineOptions{}); }
+
+TEST(SweepAxes, AGroupedAxisGivesTheRunsOfSeparateSweeps) {
+  // dt, a wave's amplitude and a rule threshold are shared by a batch: runs with equal values
+  // are integrated together, and each run equals the run of a sweep with that value fixed.
+  const std::vector<std::string> base = {"model.t_end=10", "model.terrain=\"wavy\"", "sweep.mg=[1.5]",
+                                         "sweep.fmax=[0.8,1.2]", "sweep.initial_states=2"};
+  struct Case {
+    std::string axis;
+    std::vector<std::string> values;
+  };
+  for (const Case& c : {Case{"model.dt", {"0.005", "0.01"}}, Case{"model.wave_amplitude", {"0.1", "0.3"}},
+                        Case{"\"rule.stall_speed\"", {"0.05", "0.3"}}}) {
+    std::vector<std::string> sets = base;
+    const std::string name = c.axis.rfind("model.", 0) == 0 ? c.axis.substr(6) : c.axis;
+    sets.push_back("sweep." + name + "=[" + c.values[0] + "," + c.values[1] + "]");
+    const SweepSpec s = parse_sweep(sweep_table("phase-mg-fmax", "", sets));
+    ASSERT_EQ(s.groups(), 2) << c.axis;
+    ASSERT_EQ(s.runs(), 8);
+    const std::vector<RunMeasures> all = run_scalar(s);
+    // the grouped axis is the last one: cells alternate between its two values
+    for (int v = 0; v < 2; ++v) {
+      std::vector<std::string> fixed = base;
+      const std::string key = c.axis.rfind("model.", 0) == 0 ? c.axis : std::string(c.axis.substr(1, c.axis.size() - 2));
+      fixed.push_back(key + "=" + c.values[std::size_t(v)]);
+      const SweepSpec one = parse_sweep(sweep_table("phase-mg-fmax", "", fixed));
+      const std::vector<RunMeasures> alone = run_scalar(one);
+      ASSERT_EQ(alone.size(), 4u);
+      for (int cell = 0; cell < 2; ++cell)
+        for (int k = 0; k < 2; ++k)
+          EXPECT_TRUE(same(all[std::size_t((2 * cell + v) * 2 + k)], alone[std::size_t(cell * 2 + k)]))
+              << c.axis << " = " << c.values[std::size_t(v)] << ", cell " << cell << ", state " << k;
+    }
+  }
+}
+
+TEST(SweepAxes, GroupedRunsAreTheSameForAnyChunkAndThreads) {
+  const SweepSpec s = parse_sweep(sweep_table(
+      "phase-mg-fmax", "", {"model.t_end=8", "sweep.mg=[1.0,1.5]", "sweep.fmax=[1.0]", "sweep.dt=[0.005,0.01]",
+                            "sweep.initial_states=5"}));
+  const std::vector<RunMeasures> ref = run_scalar(s);
+  for (int chunk : {1, 3, 7, 64}) {
+    EngineOptions opt;
+    opt.chunk = chunk;
+    opt.threads = 2;
+    opt.isa = best_isa();
+    const std::vector<RunMeasures> got = run_all(s, opt);
+    ASSERT_EQ(got.size(), ref.size());
+    for (std::size_t i = 0; i < got.size(); ++i) EXPECT_TRUE(same(got[i], ref[i])) << "chunk " << chunk << ", run " << i;
+  }
+}
+
+TEST(SweepAxes, SweptSpacingCarriesTheBodyLengthWithIt) {
+  // D = N d unless given: a swept d changes the inertia as a fixed d would
+  const SweepSpec s = parse_sweep(sweep_table("phase-mg-fmax", "", {"sweep.spacing=[0.5,1.0]", "sweep.mg=[1.5]",
+                                                                   "sweep.fmax=[1.0]"}));
+  EXPECT_DOUBLE_EQ(s.make(0).model.body_length, 5.0);
+  EXPECT_DOUBLE_EQ(s.make(8).model.body_length, 10.0);
+}
+
+TEST(SweepAxes, EachValueHasOneHome) {
+  auto message = [](std::vector<std::string> sets) {
+    try {
+      parse_sweep(sweep_table("phase-mg-fmax", "", sets));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // beta_max is the rule's: a model.beta_max is refused, naming its home
+  EXPECT_NE(message({"model.beta_max=0.001"}).find("rule.beta_max"), std::string::npos);
+  // and the rule's value reaches the integrator's tilt backstop
+  const SweepSpec s = parse_sweep(sweep_table("phase-mg-fmax", "", {"rule.beta_max=0.001", "sweep.mg=[1.5]",
+                                                                   "sweep.fmax=[1.0]", "sweep.initial_states=1"}));
+  EXPECT_EQ(s.engine().step.beta_max, 0.001);
+  const std::vector<RunMeasures> r = run_scalar(s);
+  EXPECT_EQ(r[0].failure, analysis::Failure::tilt);
+  // sample_dt is the model's: dt = 0.02 needs nothing else; measure.sample_dt is refused by name
+  EXPECT_EQ(message({"model.dt=0.02", "model.sample_dt=0.1"}), "no error");
+  EXPECT_NE(message({"model.dt=0.02"}).find("model.sample_dt"), std::string::npos);  // 0.05 is 2.5 steps
+  EXPECT_NE(message({"measure.sample_dt=0.1"}).find("model.sample_dt"), std::string::npos);
+  EXPECT_EQ(s.engine().windows.sample_dt, 0.05);
+}
+
+TEST(SweepAxes, NonsenseIsRefusedBeforeAnyWork) {
+  auto message = [](std::vector<std::string> sets) {
+    try {
+      parse_sweep(sweep_table("phase-mg-fmax", "", sets));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message({"model.dt=1e-300"}).find("model.t_end"), std::string::npos);   // too many steps
+  EXPECT_NE(message({"sweep.initial_states=4294967297"}).find("sweep.initial_states"), std::string::npos);
+  EXPECT_NE(message({"sweep.mg={from=0.5,to=3,steps=65536}", "sweep.fmax={from=0.2,to=3,steps=65536}",
+                     "sweep.gamma={from=10,to=100,steps=65536}", "sweep.kp={from=0.5,to=2,steps=65536}"})
+                .find("more than"),
+            std::string::npos);
+  EXPECT_NE(message({"model.mg=inf"}).find("model.mg"), std::string::npos);
+  EXPECT_NE(message({"model.gamma=1e-320"}).find("model.gamma"), std::string::npos);  // mu = mg / gamma overflows
+  EXPECT_NE(message({"model.l_o=nan"}).find("model.l_o"), std::string::npos);
+  EXPECT_NE(message({"model.sample_dt=inf"}).find("model.sample_dt"), std::string::npos);
+  EXPECT_NE(message({"rule.beta_max=-1"}).find("rule.beta_max"), std::string::npos);
+  EXPECT_NE(message({"measure.order_eps=nan"}).find("measure.order_eps"), std::string::npos);
+  EXPECT_NE(message({"sweep.mg=[2.0,1.0]"}).find("strictly increasing"), std::string::npos);
+  EXPECT_NE(message({"sweep.mg=[1.0,1.0]"}).find("strictly increasing"), std::string::npos);
+  EXPECT_NE(message({"sweep.mg={from=3,to=1,steps=3}"}).find("sweep.mg"), std::string::npos);
+  // a pair of axes that is fine value by value but not together names the cell
+  const std::string pair = message({"sweep.dt=[0.01,0.025]", "sweep.t_end=[100,100.01]"});
+  EXPECT_NE(pair.find("[cell"), std::string::npos) << pair;
+}
+
+TEST(SweepAxes, InitialStatesFilesAreReadStrictly) {
+  const auto path = std::filesystem::temp_directory_path() / "podia_sweep_states_strict.csv";
+  auto message = [&](const std::string& text) {
+    {
+      std::ofstream f(path, std::ios::binary);
+      f << text;
+    }
+    std::vector<double> y0;
+    try {
+      const auto rows = read_initial_states(path.string(), 2, y0);
+      return "ok " + std::to_string(rows.size());
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+  };
+  EXPECT_EQ(message("theta_0,theta_1\n0.1,0.2\n"), "ok 1");
+  EXPECT_EQ(message("\xEF\xBB\xBFtheta_0,theta_1\r\n0.1,0.2\r\n-0.3, 0.4\r\n"), "ok 2");  // BOM, CRLF, spaces
+  EXPECT_NE(message("theta_0,theta_1\n0.2xyz,0.1\n").find(":2:"), std::string::npos);
+  EXPECT_NE(message("theta_0,theta_1\n0.2,nan\n").find("not a finite number"), std::string::npos);
+  EXPECT_NE(message("theta_0,theta_1\n0.2,\n").find("not a finite number"), std::string::npos);
+  EXPECT_NE(message("theta_0,theta_1,theta_1\n0.2,0.1,0.1\n").find("appears twice"), std::string::npos);
+  EXPECT_NE(message("theta_0,theta_1\n0.2,0.1,0.3\n").find("3 columns"), std::string::npos);
+  EXPECT_NE(message("theta_0,theta_1,y0\n0.2,0.1,-1\n").find("y0"), std::string::npos);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace podia
