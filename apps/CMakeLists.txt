@@ -11,15 +11,14 @@ add_custom_target(podia_version
 
 add_library(podia_files files.cpp)
 target_include_directories(podia_files PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(podia_files PRIVATE podia_warnings)
+target_link_libraries(podia_files PUBLIC podia::io PRIVATE podia_warnings)
 
-add_executable(podia podia.cpp simulate_cmd.cpp sweep_cmd.cpp reproduce_cmd.cpp)
+add_executable(podia podia.cpp simulate_cmd.cpp sweep_cmd.cpp reproduce_cmd.cpp out_folder.cpp)
 add_dependencies(podia podia_version)
 target_include_directories(podia PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(podia PRIVATE podia::ensemble podia::presets podia_files CLI11::CLI11 podia_warnings)
-if(TARGET podia::cuda)  # --backend cuda (podia_cuda defines PODIA_HAVE_CUDA=1 for its users)
-  target_link_libraries(podia PRIVATE podia::cuda)
-endif()
+# --backend: podia::backend decides cpu / mpi / cuda (and links podia::cuda where it was built)
+target_link_libraries(podia PRIVATE podia::ensemble podia::presets podia::backend podia::io podia_files CLI11::CLI11
+                                    podia_warnings)
 if(TARGET podia::render)
   target_link_libraries(podia PRIVATE podia::render)
   target_compile_definitions(podia PRIVATE PODIA_HAVE_RENDER=1)

@@ -16,6 +16,7 @@
 #endif
 #include "config/run_config.hpp"
 #include "ensemble/distributed.hpp"
+#include "io/io.hpp"
 
 #include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 
@@ -35,6 +36,7 @@ static int podia_main(int argc, char** argv) {
   sim->add_option("--out", sa.out, "output folder")->required();
   sim->add_flag("!--no-images", sa.images, "do not draw run.png");
   sim->add_flag("--movie", sa.movie, "also write run.mp4 (H.264; run.avi if that fails)");
+  sim->add_flag("--allow-large", sa.allow_large, "run even when the estimated steps or memory are over the caps");
 
   std::string render_dir;
   bool render_movie = false;
@@ -46,7 +48,7 @@ static int podia_main(int argc, char** argv) {
   auto* repro = app.add_subcommand("reproduce", "run every case of the paper and write REPORT.md beside its claims");
   repro->add_option("--out", ra.out, "output folder")->required();
   repro->add_flag("--quick", ra.quick, "coarse grids and few runs (minutes)");
-  repro->add_option("--threads", ra.threads, "worker threads (default: every core)");
+  repro->add_option("--threads", ra.threads, "worker threads (default: every core)")->check(CLI::PositiveNumber);
 
   podia::SweepArgs sw;
   auto* sweep = app.add_subcommand("sweep", "integrate a parameter sweep or Monte Carlo study; write results.csv, cells.csv, sweep.json");
@@ -54,14 +56,16 @@ static int podia_main(int argc, char** argv) {
   sweep->add_option("--preset", sw.preset, "robust-ic, robust-fmax, phase-mg-fmax, phase-gamma-fmax, phase-gamma-mg");
   sweep->add_option("--set", sw.sets, "table.key=value (TOML value; a bare key means model.key), applied last; repeatable");
   sweep->add_option("--out", sw.out, "output folder")->required();
-  sweep->add_option("--threads", sw.threads, "worker threads (default: every core)");
-  sweep->add_option("--chunk", sw.chunk, "runs per chunk handed to a thread");
+  sweep->add_option("--threads", sw.threads, "worker threads (default: every core)")->check(CLI::PositiveNumber);
+  sweep->add_option("--chunk", sw.chunk, "runs per chunk handed to a thread")->check(CLI::PositiveNumber);
   sweep->add_option("--isa", sw.isa, "auto, scalar, sse2, avx2, avx512");
   sweep->add_option("--precision", sw.precision, "double or float");
   sweep->add_option("--backend", sw.backend, "cpu, cuda, or auto (cuda when a usable GPU is present)");
   sweep->add_flag("--resume", sw.resume, "skip the runs already written in DIR");
   sweep->add_flag("--quiet", sw.quiet, "print nothing");
   sweep->add_flag("!--no-images", sw.images, "do not draw the images");
+  sweep->add_flag("--allow-large", sw.allow_large, "run even when the estimated steps or memory are over the caps");
+  sweep->add_flag("--dry-run", sw.dry_run, "resolve and check the sweep, print its size; write nothing");
 
   try {
     app.parse(argc, argv);
@@ -77,6 +81,9 @@ static int podia_main(int argc, char** argv) {
 #if PODIA_HAVE_RENDER
       namespace fs = std::filesystem;
       if (!fs::is_directory(render_dir)) throw ConfigError("render: '" + render_dir + "' is not a folder");
+      const podia::io::FolderLock lock(render_dir);  // not while a sweep or run is writing there
+      if (!lock.locked()) throw ConfigError("render: another podia is writing into '" + render_dir + "'; wait for it");
+      podia::io::remove_stale_temporaries(render_dir);
       std::vector<std::string> made;
       if (fs::exists(fs::path(render_dir) / "results.csv")) made = podia::render::render_sweep_dir(render_dir);
       else if (fs::exists(fs::path(render_dir) / "trajectory.csv")) made = podia::render::render_run_dir(render_dir, render_movie);
@@ -103,6 +110,7 @@ static int podia_main(int argc, char** argv) {
 
 /// Under mpirun/srun every rank runs this; `podia sweep` spreads its runs across them.
 int main(int argc, char** argv) {
+  podia::io::install_signal_cleanup();  // SIGINT/SIGTERM: remove temporaries and locks, then die of the signal
   try {
     podia::mpi_init(&argc, &argv);
   } catch (const std::exception& e) {

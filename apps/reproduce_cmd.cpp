@@ -14,10 +14,12 @@
 
 #include "analysis/rule.hpp"
 #include "apps/files.hpp"
+#include "apps/out_folder.hpp"
 #include "apps/simulate_cmd.hpp"
 #include "apps/sweep_cmd.hpp"
 #include "ensemble/engine.hpp"
 #include "ensemble/sweep.hpp"
+#include "io/io.hpp"
 
 #include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 
@@ -83,10 +85,39 @@ std::string join(const std::vector<double>& v, int digits = 2) {
 
 }  // namespace
 
+/// The hidden file that marks a folder as podia reproduce's own.
+constexpr const char* kReportMarker = ".podia-reproduce";
+
+/// Makes `dir` ready for this report without deleting anything that is not podia's: a new or
+/// empty folder is taken (and marked); a folder marked by an earlier report has its outputs
+/// replaced file by file, each by the command that makes it; any other non-empty folder is
+/// refused (ConfigError), since it holds someone's own files.
+void claim_report_folder(const fs::path& dir) {
+  std::error_code ec;
+  const bool ours = fs::exists(dir / kReportMarker, ec);
+  bool empty = true;  // but for our own lock
+  for (const auto& e : fs::directory_iterator(dir, ec)) empty = empty && e.path().filename() == ".podia.lock";
+  if (!ours && !empty)
+    throw ConfigError("--out '" + dir.string() + "': is not empty and was not made by podia reproduce; "
+                      "give a new or empty folder (podia never deletes a folder's contents)");
+  if (!ours) io::write_atomic(dir / kReportMarker, "podia reproduce writes here; its outputs are replaced by the next run\n");
+}
+
+/// What `podia sweep` wrote into `dir` before (a report run again into its own folder):
+/// those files only, so the sweep can run afresh; a user's own files stay.
+void clear_sweep_outputs(const fs::path& dir) {
+  for (const char* f : {"results.csv", "cells.csv", "sweep.json", ".results.csv.partial", kSweepIdentityFile})
+    io::remove_file(dir / f);
+  for (const char* f : kSweepImages) io::remove_file(dir / f);
+}
+
 int run_reproduce(const ReproduceArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path dir(a.out);
-  fs::create_directories(dir);
+  check_out(a.out);
+  if (a.threads < 0) throw ConfigError("--threads: must be >= 1");
+  const auto lock = claim_out(dir);  // one podia per folder; the runs and sweeps lock their own
+  claim_report_folder(dir);
   std::vector<Claim> claims;
   std::ostringstream md;
   auto say = [&](const std::string& what) {
@@ -103,8 +134,7 @@ int run_reproduce(const ReproduceArgs& a) {
     s.out = (dir / "runs" / r).string();
     s.movie = !a.quick && (r == "walker2" || r == "crawl" || r == "bounce" || r == "wavy-fine" || r == "stairs-wide");
     s.quiet = true;
-    fs::remove_all(s.out);
-    run_simulate(s);
+    run_simulate(s);  // replaces an earlier run's files in that folder, nothing else
   }
   // walker: speed and stride period from its outputs
   {
@@ -170,7 +200,7 @@ int run_reproduce(const ReproduceArgs& a) {
     s.out = (dir / preset).string();
     s.quiet = true;
     s.threads = a.threads;
-    fs::remove_all(s.out);
+    clear_sweep_outputs(s.out);
     SweepOutcome o;
     run_sweep(s, &o);
     return o;

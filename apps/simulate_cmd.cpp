@@ -1,15 +1,21 @@
 #include "apps/simulate_cmd.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/rule.hpp"
 #include "apps/files.hpp"
+#include "apps/out_folder.hpp"
 #include "config/run_config.hpp"
+#include "ensemble/engine.hpp"
 #include "ensemble/simulate.hpp"
+#include "ensemble/sweep.hpp"
 #include "presets/presets.hpp"
 #if PODIA_HAVE_RENDER
 #include "render/render.hpp"
@@ -52,18 +58,63 @@ std::string fail_name(double bits) {
   return "none";
 }
 
+/// Where `podia simulate` takes its verdict's windows and rule from.
+/// HOOK: the rule and measure keys are moving into one parameter table in config/; when a
+/// RunConfig carries them, return those here. Until then: the sweep's defaults for this t_end
+/// (ensemble/sweep.hpp default_windows) and analysis::Rule's defaults, with clause (d) at the
+/// run's own beta_max (the integrator's tilt backstop, as in a sweep).
+std::pair<analysis::Windows, analysis::Rule> verdict_windows_and_rule(const RunConfig& cfg) {
+  analysis::Rule rule;
+  rule.beta_max = cfg.step.beta_max;
+  return {default_windows(cfg.t_end), rule};
+}
+
+/// The run's verdict as a sweep gives it: the same run through the ensemble engine (scalar
+/// lanes, one run), so failure clause, failure time and gait are the sweep's, bit for bit.
+analysis::RunMeasures verdict(const RunConfig& cfg, const SimulateResult& r) {
+  const auto [windows, rule] = verdict_windows_and_rule(cfg);
+  RunInput in;
+  in.model = cfg.model;
+  in.initial = initial_state(cfg, r.theta0);
+  in.refine = r.refine;
+  analysis::RunMeasures m;
+  run_ensemble(engine_config(cfg, windows, rule), {Isa::scalar, Precision::f64, 1, 1}, 0, 1,
+               [&](std::int64_t) { return in; },
+               [&](std::int64_t, std::span<const analysis::RunMeasures> b) { m = b[0]; });
+  return m;
+}
+
 }  // namespace
 
 int run_simulate(const SimulateArgs& a) {
   const std::string &preset = a.preset, &file = a.config, &out = a.out;
   const std::vector<std::string>& sets = a.sets;
   const bool images = a.images, movie = a.movie;
+  check_out(out);  // before any work: a file in the way is named now, not after the run
   const toml::table table = layered_config(preset, file, sets);
   const RunConfig cfg = resolve_run(table);
+  {
+    // samples kept in memory until written: (t_end / sample_dt + 1) rows of 5 + 3N doubles
+    const double rows = std::floor(cfg.t_end / cfg.sample_dt) + 1;
+    const double steps = std::ldexp(cfg.t_end / cfg.dt, stiffness_refinement(cfg.model, cfg.dt, cfg.stiffness, cfg.stiffness_factor));
+    const double bytes = rows * double(5 + 3 * cfg.model.feet) * 8.0;
+    // caps: 1e9 steps is minutes on one core; 4 GB of samples (and more as CSV text)
+    check_estimate("simulate of t_end = " + exact(cfg.t_end), {2 * steps, bytes}, 2e9, 4e9, a.allow_large);
+  }
+  const auto lock = claim_out(out);  // one podia per folder
+  if (holds_sweep(out)) throw ConfigError("--out '" + out + "': holds a podia sweep; a run needs its own folder");
   const auto t0 = std::chrono::steady_clock::now();
   const SimulateResult r = simulate(cfg);
+  const analysis::RunMeasures v = verdict(cfg, r);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto [windows, rule] = verdict_windows_and_rule(cfg);
+  const bool failed = v.failure != analysis::Failure::none;
 
+  // an earlier run's figure and movie would not match the new tables: a run replaces them all
+  for (const char* f : kRunFiles) {
+    const std::string name = f;
+    if (name != "trajectory.csv" && name != "events.csv" && name != "run.json") io::remove_file(std::filesystem::path(out) / f);
+  }
   OutputSet files{out};
   {
     auto& csv = files.open("trajectory.csv");
@@ -94,9 +145,17 @@ int run_simulate(const SimulateArgs& a) {
     j["theta0_used"] = r.theta0;
     j["dt_used"] = r.dt_used;
     j["stiffness_refinement"] = r.refine;
-    j["status"] = {{"failed", r.final.fail != 0},
-                   {"failure", fail_name(r.final.fail)},
-                   {"failure_time", r.final.fail != 0 ? nlohmann::json(r.final.fail_time) : nlohmann::json()}};
+    // the sweep's verdict (same engine, windows and rule as a one-run sweep), and what the
+    // integrator itself stopped on (clauses a, b, d; the stall clause c needs the windows)
+    j["status"] = {{"status", failed ? "failed" : "ok"},
+                   {"failed", failed},
+                   {"failure", std::string(analysis::to_string(v.failure))},
+                   {"failure_time", failed ? nlohmann::json(v.failure_time) : nlohmann::json()},
+                   {"gait", std::string(analysis::to_string(v.gait))},
+                   {"integrator_stop", fail_name(r.final.fail)}};
+    j["measures"] = analysis::to_json(v);
+    j["measure"] = analysis::to_json(windows);
+    j["rule"] = analysis::to_json(rule);
     j["final_state"] = state_json(r.final);
     j["events"] = r.events.size();
     j["wall_seconds"] = wall;
@@ -109,10 +168,11 @@ int run_simulate(const SimulateArgs& a) {
   (void)images;
   (void)movie;
 #endif
+  const std::string status = failed ? "failed: " + std::string(analysis::to_string(v.failure)) + " at t = " + exact(v.failure_time)
+                                    : "ok: " + std::string(analysis::to_string(v.gait));
   if (!a.quiet) std::printf("podia simulate: %s t = %g, x = %.4f, y = %.4f, %zu events, %s (%.3f s) -> %s\n",
               preset.empty() ? "config" : preset.c_str(), r.final.t, r.final.body.x, r.final.body.y,
-              r.events.size(), r.final.fail != 0 ? ("failed: " + fail_name(r.final.fail)).c_str() : "ok", wall,
-              out.c_str());
+              r.events.size(), status.c_str(), wall, out.c_str());
   return 0;
 }
 

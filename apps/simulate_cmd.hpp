@@ -9,10 +9,13 @@ struct SimulateArgs {
   std::vector<std::string> sets;
   bool images = true, movie = false;
   bool quiet = false;
+  bool allow_large = false;  ///< lift the caps on estimated steps and memory
 };
 
 /// `podia simulate`: one run on the scalar reference path; writes trajectory.csv, events.csv,
-/// run.json (+ run.png, run.mp4).
+/// run.json (+ run.png, run.mp4), and reports the sweep's verdict on the run (failure clause
+/// and time, gait) under the sweep's default windows and rule. A folder holding an earlier
+/// run has all of that run's files replaced; a folder holding a sweep is refused.
 int run_simulate(const SimulateArgs& a);
 
 }  // namespace podia

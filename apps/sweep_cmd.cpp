@@ -1,32 +1,127 @@
 #include "apps/sweep_cmd.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "analysis/cells.hpp"
 #include "apps/files.hpp"
+#include "apps/out_folder.hpp"
 #include "apps/progress.hpp"
+#include "backend/backend.hpp"
 #include "ensemble/distributed.hpp"
 #include "ensemble/results_io.hpp"
 #include "ensemble/sweep.hpp"
+#include "io/io.hpp"
 
 #include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 #if PODIA_HAVE_RENDER
 #include "render/render.hpp"
-#endif
-#if PODIA_HAVE_CUDA
-#include "cuda/backend.hpp"
 #endif
 
 namespace podia {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+/// Everything that can change a result: the resolved sweep (model, axes, states, windows,
+/// rule), the initial states themselves when they came from a file, the precision and the
+/// podia version. Threads, chunk, ISA, ranks, backend, quiet and images are left out: results
+/// are bit-identical across them (the tests check it).
+nlohmann::json sweep_identity(const SweepSpec& spec, const std::string& precision) {
+  nlohmann::json s = spec.to_json();
+  s.erase("initial_states_file");  // where the states were read from does not matter, what they are does
+  nlohmann::json j = {{"podia_version", PODIA_VERSION}, {"precision", precision}, {"sweep", s}};
+  if (!spec.state_theta.empty()) j["initial_states"] = {{"theta", spec.state_theta}, {"y0", spec.state_y0}};
+  return j;
+}
+
+std::string shorten(const nlohmann::json& v) {
+  std::string s = v.is_null() ? "(absent)" : v.dump();
+  if (s.size() > 120) s = s.substr(0, 117) + "...";
+  return s;
+}
+
+/// How a key of the identity reads to a user: the TOML key or flag that sets it.
+std::string display_key(const std::string& path) {
+  std::string p = path.rfind("sweep.", 0) == 0 ? path.substr(6) : path;
+  if (p.rfind("axes[", 0) == 0) {  // axes[mg].values -> sweep.mg
+    const auto close = p.find(']');
+    return "sweep." + p.substr(5, close - 5);
+  }
+  if (p == "states_per_cell") return "sweep.initial_states";
+  if (p.rfind("initial_states", 0) == 0) return "sweep.initial_states_file (the states in it)";
+  if (p == "precision") return "--precision";
+  return p;
+}
+
+/// Keys compared first, so the message names what the user changed, not what follows from it
+/// (more initial states also change `runs` and `cells`).
+const std::vector<std::string>& key_order() {
+  static const std::vector<std::string> order = {"sweep", "initial_states", "precision", "podia_version", "model", "axes",
+                                                 "states_per_cell", "perturb", "kind", "measure", "rule"};
+  return order;
+}
+
+/// The first key where `now` differs from `was`, as "key: was X, now Y"; empty when they are
+/// the same. Arrays of objects (the axes) are compared element by element, named by their
+/// "name"; other arrays as a whole.
+std::string first_difference(const nlohmann::json& was, const nlohmann::json& now, const std::string& at) {
+  if (was.is_object() && now.is_object()) {
+    std::vector<std::string> keys;
+    for (const auto& k : key_order())
+      if (was.contains(k) || now.contains(k)) keys.push_back(k);
+    for (const auto* j : {&was, &now})
+      for (auto it = j->begin(); it != j->end(); ++it)
+        if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) keys.push_back(it.key());
+    for (const auto& k : keys) {
+      const nlohmann::json a = was.contains(k) ? was[k] : nlohmann::json(), b = now.contains(k) ? now[k] : nlohmann::json();
+      const std::string d = first_difference(a, b, at.empty() ? k : at + "." + k);
+      if (!d.empty()) return d;
+    }
+    return "";
+  }
+  if (was.is_array() && now.is_array() && was.size() == now.size() && !was.empty() && was[0].is_object()) {
+    for (std::size_t i = 0; i < was.size(); ++i) {
+      const auto& n = now[i];
+      const std::string name = n.contains("name") && n["name"].is_string() ? n["name"].get<std::string>() : std::to_string(i);
+      const std::string d = first_difference(was[i], now[i], at + "[" + name + "]");
+      if (!d.empty()) return d;
+    }
+    return "";
+  }
+  if (was == now) return "";
+  return display_key(at) + ": was " + shorten(was) + ", now " + shorten(now);
+}
+
+nlohmann::json read_identity(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw io::IoError(p, "cannot read", errno);
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    throw ConfigError("--resume: " + p.string() + " is not a podia sweep identity (damaged?); cannot check the sweep");
+  }
+}
+
+/// The work of a sweep before it starts: every run's steps, and rank 0's results in memory.
+Estimate sweep_estimate(const SweepSpec& spec) {
+  const double runs = double(spec.runs());
+  const double steps = std::ldexp(spec.base.t_end / spec.base.dt, spec.runs() > 0 ? spec.make(0).refine : 0);
+  return {runs * steps, runs * double(sizeof(analysis::RunMeasures))};
+}
+
+}  // namespace
+
 int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
+  check_out(a.out);  // before any work: a file in the way is named now, not after the run
   const toml::table doc = sweep_table(a.preset, a.config, a.sets);
   const std::string base_dir = a.config.empty() ? "." : fs::path(a.config).parent_path().string();
   const SweepSpec spec = parse_sweep(doc, base_dir.empty() ? "." : base_dir);
@@ -39,79 +134,82 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
   if (a.precision == "double") opt.precision = Precision::f64;
   else if (a.precision == "float") opt.precision = Precision::f32;
   else throw ConfigError("--precision '" + a.precision + "': must be double or float");
+  if (a.threads < 0) throw ConfigError("--threads: must be >= 1");
   opt.threads = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   if (a.chunk < 1) throw ConfigError("--chunk: must be >= 1");
   opt.chunk = a.chunk;
   const EngineConfig ecfg = spec.engine();
   const std::int64_t total = spec.runs();
-  // --backend: the CUDA backend integrates in double precision, one GPU thread a run.
-  bool use_cuda = false;
-  if (a.backend == "cuda" || a.backend == "auto") {
-#if PODIA_HAVE_CUDA
-    std::string why;
-    const bool gpu = cuda::cuda_available(&why);
-    if (a.backend == "cuda" && !gpu) throw ConfigError("--backend cuda: " + why);
-    if (a.backend == "cuda" && opt.precision != Precision::f64)
-      throw ConfigError("--backend cuda: runs in double precision only (drop --precision float)");
-    use_cuda = gpu && opt.precision == Precision::f64;
-#else
-    if (a.backend == "cuda")
-      throw ConfigError("--backend cuda: this podia was built without CUDA (configure with -DPODIA_WITH_CUDA=ON where nvcc is installed)");
-#endif
-  } else if (a.backend != "cpu") {
-    throw ConfigError("--backend '" + a.backend + "': must be cpu, cuda or auto");
-  }
+  // caps: 1e11 steps is hours on a workstation; 8 GB of results is rank 0's whole memory
+  check_estimate("sweep of " + std::to_string(total) + " runs", sweep_estimate(spec), 1e11, 8e9, a.allow_large);
   const Distributed world = Distributed::world();
-  if (world.size > 1 && use_cuda) {  // MPI ranks integrate on their CPUs (for now)
-    if (a.backend == "cuda") throw ConfigError("--backend cuda: not with several MPI ranks (use --backend cpu)");
-    use_cuda = false;
-  }
+  const std::unique_ptr<Backend> backend = make_backend(a.backend, ecfg, opt, world);
   check_same_everywhere(sweep_key(spec, opt.precision));  // before anything is written
+  const auto make = [&](std::int64_t r) { return spec.make(r); };
   if (!world.root()) {
     // another rank of an MPI job: integrate the blocks rank 0 hands out; write nothing
-    run_distributed(ecfg, opt, 0, 0, [&](std::int64_t r) { return spec.make(r); }, {});
+    backend->run(0, 0, make, {});
+    return 0;
+  }
+  if (a.dry_run) {
+    const Estimate e = sweep_estimate(spec);
+    std::printf("podia sweep: %lld runs, %.3g integrator steps (about %.3g core-seconds), checked; nothing written\n",
+                (long long)total, e.run_steps, e.run_steps / kRunStepsPerCoreSecond);
     return 0;
   }
 
   const fs::path dir(a.out);
   const fs::path partial = dir / ".results.csv.partial";
   const fs::path final_results = dir / "results.csv";
+  const fs::path identity_file = dir / kSweepIdentityFile;
+  const auto lock = claim_out(dir);  // one podia per folder, from here to the end
+  if (holds_run(dir)) throw ConfigError("--out '" + a.out + "': holds a podia simulate run; a sweep needs its own folder");
+  const nlohmann::json identity = sweep_identity(spec, a.precision);
   std::vector<analysis::RunMeasures> all;
   if (a.resume) {
-    if (fs::exists(partial)) all = read_results(partial.string(), spec);
-    else if (fs::exists(final_results)) all = read_results(final_results.string(), spec);
+    if (fs::exists(identity_file)) {
+      const std::string d = first_difference(read_identity(identity_file), identity, "");
+      if (!d.empty())
+        throw ConfigError("--resume: " + a.out + " holds a different sweep (" + d +
+                          "); rerun with the same configuration, or use another folder");
+    } else if (fs::exists(partial) || fs::exists(final_results)) {
+      throw ConfigError("--resume: " + a.out + " has no " + kSweepIdentityFile +
+                        " (made by an older podia?), so it cannot be checked to be this sweep");
+    }
+    const fs::path kept = fs::exists(partial) ? partial : final_results;
+    if (fs::exists(kept)) {
+      try {
+        all = read_results(kept.string(), spec);
+      } catch (const std::logic_error& e) {  // std::stod/stoll on a damaged row
+        throw ConfigError("--resume: " + kept.string() + " is damaged (a cell that is not a number); it cannot be resumed");
+      }
+    }
     if (std::int64_t(all.size()) > total) throw ConfigError("--resume: " + dir.string() + " holds more runs than this sweep has");
-  } else if (fs::exists(final_results) || fs::exists(partial)) {
+  } else if (holds_sweep(dir)) {
     throw ConfigError("--out '" + a.out + "': already holds a sweep (use --resume, or another folder)");
   }
+  if (!fs::exists(identity_file)) io::write_atomic(identity_file, identity.dump(2) + "\n");
   const std::int64_t skip = std::int64_t(all.size());
-  fs::create_directories(dir);
   {
-    // the partial results: rewritten from what was kept, then appended block by block
-    std::ofstream p(partial, std::ios::trunc);
+    // the checkpoint: a new file holding what was kept, renamed over the old one (never
+    // rewritten in place, so a crash here leaves the old checkpoint whole), then appended to
     std::string text = results_header(spec);
     for (std::int64_t r = 0; r < skip; ++r) append_result(text, spec, r, all[std::size_t(r)]);
-    p << text;
-    if (!p) throw std::runtime_error("cannot write " + partial.string());
+    io::write_atomic(partial, text);
   }
   all.reserve(std::size_t(total));
   Progress progress(total, a.quiet, skip);
-  std::ofstream p(partial, std::ios::app);
-  const auto make = [&](std::int64_t r) { return spec.make(r); };
+  io::AppendFile checkpoint(partial, false);
   const auto on_block = [&](std::int64_t first, std::span<const analysis::RunMeasures> block) {
     std::string text;
     for (std::size_t i = 0; i < block.size(); ++i) append_result(text, spec, first + std::int64_t(i), block[i]);
-    p << text;
-    p.flush();  // a checkpoint: every row here is whole
+    checkpoint.append(text);  // one checked write of whole rows: a kill keeps every row before it
+    checkpoint.sync(1.0);     // on the disk too, at most once a second
     all.insert(all.end(), block.begin(), block.end());
     progress.advance(std::int64_t(block.size()));
   };
-#if PODIA_HAVE_CUDA
-  if (use_cuda) cuda::run_ensemble_cuda(ecfg, skip, total - skip, make, on_block);
-  else
-#endif
-    run_distributed(ecfg, opt, skip, total - skip, make, on_block);  // run_ensemble with one rank
-  p.close();
+  backend->run(skip, total - skip, make, on_block);
+  checkpoint.close();
   const double wall = progress.elapsed();
 
   // cells and limits
@@ -128,16 +226,8 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
   j["config_file"] = a.config;
   j["preset"] = a.preset;
   j["set"] = a.sets;
-  j["backend"] = use_cuda ? "cuda" : "cpu";
-#if PODIA_HAVE_CUDA
-  if (use_cuda) j["device"] = cuda::device_description();
-#endif
-  j["isa"] = to_string(opt.isa);
+  j.update(backend->describe());  // backend, isa, lanes, threads, chunk (ranks, device)
   j["precision"] = a.precision;
-  j["lanes"] = lane_width(opt.isa, opt.precision);
-  j["threads"] = opt.threads;
-  if (world.size > 1) j["ranks"] = world.size;  // MPI ranks, each with `threads` threads
-  j["chunk"] = opt.chunk;
   j["resumed_runs"] = skip;
   j["wall_seconds"] = wall;
   j["runs_per_second"] = wall > 0 ? double(total - skip) / wall : 0.0;
@@ -154,22 +244,21 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
                    {"lower", analysis::to_json(L.lower)}, {"upper", analysis::to_json(L.upper)},
                    {"boundary", analysis::to_json(L.boundary)}};
   }
+  // images of an earlier state of this folder would not match the new tables
+  for (const char* img : kSweepImages) io::remove_file(dir / img);
   OutputSet files{dir};
   files.open("cells.csv") << cells_text;
   files.open("sweep.json") << j.dump(2) << '\n';
   files.commit();
-  fs::rename(partial, final_results);
+  io::rename_into_place(partial, final_results);
 #if PODIA_HAVE_RENDER
   if (a.images) render::render_sweep_dir(dir.string());
 #endif
   if (!a.quiet) {
-    const std::string ranks = world.size > 1 ? " x " + std::to_string(world.size) + " ranks" : "";
-    std::printf("podia sweep: %lld runs (%lld cells x %d) in %.2f s, %.0f runs/s, %s x%d lanes, %d threads%s: "
+    std::printf("podia sweep: %lld runs (%lld cells x %d) in %.2f s, %.0f runs/s, %s: "
                 "%lld failed, %lld bounce -> %s\n",
                 (long long)total, (long long)spec.cells(), spec.states, wall, j["runs_per_second"].get<double>(),
-                use_cuda ? "cuda" : to_string(opt.isa).c_str(), use_cuda ? 1 : lane_width(opt.isa, opt.precision),
-                opt.threads, ranks.c_str(), (long long)failed,
-                (long long)bounced, a.out.c_str());
+                backend->summary().c_str(), (long long)failed, (long long)bounced, a.out.c_str());
     if (grid2) {
       const auto& up = j["limits"]["upper"];
       if (!up["slope"].is_null())

@@ -1,5 +1,5 @@
 # podia::render — figures and movies made from podia's output files alone (CSV + JSON).
-# It depends on nothing else in podia, so it can draw results written by any build.
+# It depends on nothing else in podia but podia::io (checked, atomic files), so it can draw results written by any build.
 add_library(podia_render
   table.cpp
   plot.cpp
@@ -20,4 +20,4 @@ target_link_libraries(podia_render PUBLIC ${OpenCV_LIBS} nlohmann_json::nlohmann
 if(OpenCV_INCLUDE_DIRS)  # older OpenCV configs put the include path only in this variable
   target_include_directories(podia_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 endif()
-target_link_libraries(podia_render PRIVATE podia_warnings)
+target_link_libraries(podia_render PRIVATE podia::io podia_warnings)

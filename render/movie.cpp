@@ -1,5 +1,7 @@
 #include "render/movie.hpp"
 
+#include "io/io.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -214,16 +216,18 @@ std::string write_movie(const RunData& r, const MovieOptions& o) {
     const char* tmp;
     int fourcc;
   };
-  const Try tries[] = {{"run.mp4", ".run.tmp.mp4", cv::VideoWriter::fourcc('a', 'v', 'c', '1')},
-                       {"run.avi", ".run.tmp.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G')}};
+  const Try tries[] = {{"run.mp4", ".run.podia.tmp.mp4", cv::VideoWriter::fourcc('a', 'v', 'c', '1')},
+                       {"run.avi", ".run.podia.tmp.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G')}};
   for (const auto& t : tries) {
     const std::string tmp = (dir / t.tmp).string();
-    std::error_code ec;
+    io::TempGuard guard(tmp);  // removed on any way out, SIGINT/SIGTERM included, unless renamed
     if (try_write(r, o, idx, tmp, t.fourcc, cv::CAP_FFMPEG)) {
-      fs::rename(tmp, dir / t.name, ec);
-      if (!ec) return (dir / t.name).string();
+      io::rename_into_place(tmp, dir / t.name);  // checked: a failure here is an error, not a retry
+      guard.release();
+      // the other container is a stale movie of an earlier run of this folder
+      io::remove_file(dir / (std::string(t.name) == "run.mp4" ? "run.avi" : "run.mp4"));
+      return (dir / t.name).string();
     }
-    fs::remove(tmp, ec);
   }
   throw std::runtime_error((dir / "run.mp4").string() + ": no video writer could be opened (avc1 .mp4 nor MJPG .avi)");
 }

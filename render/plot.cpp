@@ -1,5 +1,7 @@
 #include "render/plot.hpp"
 
+#include "io/io.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -320,21 +322,11 @@ void draw_title(cv::Mat& img, const std::vector<std::string>& lines) {
 }
 
 void save_png(const cv::Mat& img, const std::string& path) {
+  // encoded in memory, then written through podia::io: every write checked, the PNG appears
+  // whole or not at all, and no temporary survives a failure
   std::vector<uchar> buf;
   if (!cv::imencode(".png", img, buf)) throw std::runtime_error(path + ": PNG encoding failed");
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(tmp + ": cannot write");
-    out.write(reinterpret_cast<const char*>(buf.data()), std::streamsize(buf.size()));
-    if (!out) throw std::runtime_error(tmp + ": write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(path + ": cannot rename temporary into place");
-  }
+  io::write_atomic(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
 }
 
 }  // namespace podia::render

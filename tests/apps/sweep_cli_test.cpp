@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -70,6 +71,10 @@ TEST(SweepCli, WritesTablesAndIsIdenticalForAnyThreadsAndChunk) {
   EXPECT_TRUE(j.contains("rule") && j.contains("measure") && j.contains("podia_version") && j.contains("seed"));
   EXPECT_TRUE(j.contains("limits"));
   EXPECT_FALSE(fs::exists(s.root / "a" / ".results.csv.partial"));
+  // the folder holds the tables and the sweep's identity, and no lock or temporary
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(s.root / "a")) names.insert(e.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{".podia-sweep.json", "cells.csv", "results.csv", "sweep.json"}));
 }
 
 TEST(SweepCli, ResumeAfterACutCheckpointGivesTheSameResults) {
@@ -83,6 +88,8 @@ TEST(SweepCli, ResumeAfterACutCheckpointGivesTheSameResults) {
     std::ofstream p(cut / ".results.csv.partial");
     p << whole.substr(0, whole.size() * 2 / 5);
   }
+  // what the sweep is, recorded when it started (--resume checks it)
+  fs::copy_file(full / ".podia-sweep.json", cut / ".podia-sweep.json");
   ASSERT_EQ(run_podia("sweep " + small + " --resume --out '" + cut.string() + "'", s.root / "err"), 0)
       << slurp(s.root / "err");
   EXPECT_EQ(slurp(cut / "results.csv"), whole);

@@ -17,11 +17,11 @@ small=("${sweep[@]}" --set sweep.initial_states=4)    # 80 runs, about 1 s
 large=("${sweep[@]}" --set sweep.initial_states=32)   # 640 runs, long enough to kill a rank in
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
-same() {  # same REF DIR: the tables equal, and nothing else left in DIR (no checkpoint, no temporaries)
+same() {  # same REF DIR: the tables equal, and nothing else left in DIR (no checkpoint, lock or temporaries)
   cmp "$1/results.csv" "$2/results.csv" || fail "$2/results.csv differs from $1"
   cmp "$1/cells.csv" "$2/cells.csv" || fail "$2/cells.csv differs from $1"
-  local files; files=$(cd "$2" && ls -A | sort | tr '\n' ' ')
-  [[ $files == "cells.csv results.csv sweep.json " ]] || fail "$2 holds: $files"
+  local files; files=$(cd "$2" && ls -A | LC_ALL=C sort | tr '\n' ' ')
+  [[ $files == ".podia-sweep.json cells.csv results.csv sweep.json " ]] || fail "$2 holds: $files"
 }
 mpi() { local n=$1; shift; "$mpiexec" --oversubscribe -np "$n" "$podia" "$@"; }
 
@@ -40,6 +40,7 @@ case $mode in
     # the header, 37 whole rows and half of the 38th: what a kill mid-write leaves
     head -n 38 "$work/one/results.csv" > "$work/mpi/.results.csv.partial"
     sed -n 39p "$work/one/results.csv" | head -c 40 >> "$work/mpi/.results.csv.partial"
+    cp "$work/one/.podia-sweep.json" "$work/mpi/"   # what the sweep is: --resume checks it
     mpi 2 "${small[@]}" --chunk 2 --resume --out "$work/mpi"
     same "$work/one" "$work/mpi"
     grep -q '"resumed_runs": 37' "$work/mpi/sweep.json" || fail "sweep.json: resumed_runs is not 37"

@@ -1,0 +1,8 @@
+# podia::io — output files over POSIX with every call checked: files that appear whole or not
+# at all, the append-only checkpoint, the one-writer folder lock, and temporaries that are
+# removed on failure, on SIGINT/SIGTERM, and (after kill -9) by the next run.
+add_library(podia_io io.cpp)
+add_library(podia::io ALIAS podia_io)
+target_include_directories(podia_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(podia_io PUBLIC cxx_std_20)
+target_link_libraries(podia_io PRIVATE podia_warnings)
