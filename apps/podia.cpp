@@ -22,6 +22,21 @@
 
 using podia::ConfigError;
 
+/// --threads and --chunk: a whole number >= 1 (0 and negatives are refused, not read as "all cores").
+static CLI::Validator at_least_one(const std::string& hint) {
+  return CLI::Validator(
+    [hint](std::string& v) {
+      try {
+        std::size_t used = 0;
+        const long n = std::stol(v, &used);
+        if (used == v.size() && n >= 1) return std::string();
+      } catch (const std::exception&) {
+      }
+      return "'" + v + "' must be a whole number >= 1" + hint;
+    },
+    "INT>=1");
+}
+
 
 static int podia_main(int argc, char** argv) {
   CLI::App app{"podia: ensemble simulator of sea-star locomotion (Heydari et al.)"};
@@ -48,7 +63,7 @@ static int podia_main(int argc, char** argv) {
   auto* repro = app.add_subcommand("reproduce", "run every case of the paper and write REPORT.md beside its claims");
   repro->add_option("--out", ra.out, "output folder")->required();
   repro->add_flag("--quick", ra.quick, "coarse grids and few runs (minutes)");
-  repro->add_option("--threads", ra.threads, "worker threads (default: every core)")->check(CLI::PositiveNumber);
+  repro->add_option("--threads", ra.threads, "worker threads (default: every core)")->check(at_least_one(" (leave --threads out for every core)"));
 
   podia::SweepArgs sw;
   auto* sweep = app.add_subcommand("sweep", "integrate a parameter sweep or Monte Carlo study; write results.csv, cells.csv, sweep.json");
@@ -56,8 +71,8 @@ static int podia_main(int argc, char** argv) {
   sweep->add_option("--preset", sw.preset, "robust-ic, robust-fmax, phase-mg-fmax, phase-gamma-fmax, phase-gamma-mg");
   sweep->add_option("--set", sw.sets, "table.key=value (TOML value; a bare key means model.key), applied last; repeatable");
   sweep->add_option("--out", sw.out, "output folder")->required();
-  sweep->add_option("--threads", sw.threads, "worker threads (default: every core)")->check(CLI::PositiveNumber);
-  sweep->add_option("--chunk", sw.chunk, "runs per chunk handed to a thread")->check(CLI::PositiveNumber);
+  sweep->add_option("--threads", sw.threads, "worker threads (default: every core)")->check(at_least_one(" (leave --threads out for every core)"));
+  sweep->add_option("--chunk", sw.chunk, "runs per chunk handed to a thread")->check(at_least_one(""));
   sweep->add_option("--isa", sw.isa, "auto, scalar, sse2, avx2, avx512");
   sweep->add_option("--precision", sw.precision, "double or float");
   sweep->add_option("--backend", sw.backend, "cpu, cuda, or auto (cuda when a usable GPU is present)");
