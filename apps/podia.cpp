@@ -1,7 +1,9 @@
 /// The `podia` command line: `simulate` (one run, the scalar reference path), `sweep`
 /// (ensembles on SIMD lanes, threads and MPI ranks), `render` (images from outputs) and
 /// `reproduce` (the paper's cases beside its claims).
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -132,5 +134,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "podia: error: %s\n", e.what());
     return 2;
   }
-  return podia::mpi_finalize(podia_main(argc, argv));  // a failed rank aborts the whole job
+  int rc = podia_main(argc, argv);
+  // what was printed must have been written, too (a full disk under a redirected stdout)
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "podia: error: standard output: write failed: %s\n", std::strerror(errno));
+    if (rc == 0) rc = 1;
+  }
+  return podia::mpi_finalize(rc);  // a failed rank aborts the whole job
 }

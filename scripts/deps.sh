@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs podia's build dependencies from Debian's packages (needs root; skips what is there).
 set -euo pipefail
-pkgs=(build-essential cmake pkg-config git libeigen3-dev libtbb-dev libxsimd-dev libopencv-dev
+pkgs=(build-essential cmake pkg-config git strace libeigen3-dev libtbb-dev libxsimd-dev libopencv-dev
       libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libgtest-dev libgmock-dev
       libbenchmark-dev libboost-dev ffmpeg libopenmpi-dev openmpi-bin)
 missing=()

@@ -1,0 +1,601 @@
+// Faults injected into `podia` as a child process, and what must hold after each:
+//  - a write error (strace: ENOSPC at every write in turn; EIO on write, fsync, fdatasync,
+//    rename): exit 1, one line naming the file and the OS error, nothing incomplete in place,
+//    no temporary left, and `--resume` then finishes the sweep byte-identical;
+//  - a kill (SIGKILL, SIGTERM, SIGINT, injected at a chosen write) during a sweep and during a
+//    resume: the checkpoint stays a prefix of the uninterrupted results, and `--resume` (any
+//    threads, chunk, ISA) gives byte-identical tables;
+//  - two writers into one folder; `--resume` with each class of config change; `reproduce`
+//    into a folder it did not make; `simulate` over an earlier run; bad flags checked first;
+//  - a seeded, bounded fuzz of the sweep TOML, initial_states_file and checkpoint readers.
+// Every podia case is small (t_end 4, 12 runs) so the suite stays fast.
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string podia_bin = std::string(PODIA_BINARY_DIR) + "/apps/podia";
+
+// A 2 x 2 (mg, F_max) plane, 3 starts a cell: 12 runs, t = 4, in blocks of 2 runs, so the
+// checkpoint takes 6 appends. Writes of a fresh sweep, in order: .podia-sweep.json (1), the
+// checkpoint's header (2), the six blocks (3-8), cells.csv (9), sweep.json (10).
+const std::string sweep_keys =
+    "--preset phase-mg-fmax --set 'sweep.mg=[1.0,2.0]' --set 'sweep.fmax=[0.8,1.35]' --set sweep.initial_states=3 "
+    "--set model.t_end=4 --set measure.metric_from=3 --set measure.metric_to=4 --set measure.spectrum_from=2 "
+    "--set measure.spectrum_to=4 --set measure.stroke_from=2 --set measure.stroke_to=4 --no-images --quiet";
+const std::string tiny = sweep_keys + " --threads 1 --chunk 2";
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+std::set<std::string> names(const fs::path& dir) {
+  std::set<std::string> s;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) s.insert(e.path().filename().string());
+  return s;
+}
+
+/// podia's temporaries and lock: none may survive a command that ended by itself (or by
+/// SIGINT/SIGTERM).
+std::vector<std::string> leftovers(const fs::path& dir) {
+  std::vector<std::string> v;
+  for (const auto& n : names(dir))
+    if (n.find(".podia.tmp") != std::string::npos || n == ".podia.lock") v.push_back(n);
+  return v;
+}
+
+struct Result {
+  int rc;
+  std::string out, err;
+};
+
+/// Runs `prefix podia args` under a timeout; rc is the exit code, or 128 + the signal.
+Result run(const std::string& args, const fs::path& scratch, const std::string& prefix = "") {
+  const fs::path out = scratch / "stdout", err = scratch / "stderr";
+  const std::string cmd = "timeout -k 5 120 " + prefix + " " + q(podia_bin) + " " + args + " >" + q(out) + " 2>" + q(err);
+  const int status = std::system(cmd.c_str());
+  int rc = -1;
+  if (WIFEXITED(status)) rc = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status)) rc = 128 + WTERMSIG(status);
+  return {rc, slurp(out), slurp(err)};
+}
+
+/// strace that fails or signals one system call: `inject` is strace's `-e inject=` value.
+std::string strace(const std::string& inject) {
+  return "strace -f -qq -o /dev/null -e trace=" + inject.substr(0, inject.find(':')) + " -e inject=" + inject;
+}
+
+int lines_of(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+struct Scratch {
+  fs::path root;
+  explicit Scratch(const std::string& name) {
+    root = fs::temp_directory_path() / ("podia_faults_" + std::to_string(::getpid()) + "_" + name);
+    fs::remove_all(root);
+    fs::create_directories(root);
+  }
+  ~Scratch() { fs::remove_all(root); }
+};
+
+class Faults : public ::testing::Test {
+ protected:
+  /// The uninterrupted sweep every interrupted one must equal.
+  static void SetUpTestSuite() {
+    ref_ = new Scratch("ref");
+    const Result r = run("sweep " + tiny + " --out " + q(ref_->root / "sweep"), ref_->root);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    ASSERT_EQ(std::system(("strace -o /dev/null true 2>/dev/null")), 0)
+        << "strace is needed for the fault injection (scripts/deps.sh installs it)";
+  }
+  static void TearDownTestSuite() { delete ref_; }
+  static fs::path ref(const char* file) { return ref_->root / "sweep" / file; }
+
+  /// The folder holds exactly the finished sweep, equal to the reference.
+  static void expect_whole_sweep(const fs::path& dir) {
+    EXPECT_EQ(slurp(dir / "results.csv"), slurp(ref("results.csv"))) << dir;
+    EXPECT_EQ(slurp(dir / "cells.csv"), slurp(ref("cells.csv"))) << dir;
+    EXPECT_EQ(names(dir), (std::set<std::string>{".podia-sweep.json", "cells.csv", "results.csv", "sweep.json"})) << dir;
+  }
+  /// `partial` is a prefix of the reference results (whole rows, perhaps one cut).
+  static void expect_prefix(const fs::path& partial) {
+    const std::string p = slurp(partial), whole = slurp(ref("results.csv"));
+    EXPECT_GT(p.size(), 0u);
+    EXPECT_LT(p.size(), whole.size());
+    EXPECT_EQ(whole.compare(0, p.size(), p), 0) << "the checkpoint is not a prefix of the results";
+  }
+  static Scratch* ref_;
+};
+Scratch* Faults::ref_ = nullptr;
+
+// ---- write errors ---------------------------------------------------------------------------
+
+TEST_F(Faults, SweepEnospcAtEveryWriteExitsOneNamesTheFileAndResumesWhole) {
+  Scratch s("enospc");
+  int failed = 0;
+  bool finished = false;
+  for (int n = 1; n <= 30 && !finished; ++n) {
+    const fs::path dir = s.root / std::to_string(n);
+    const Result r = run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:error=ENOSPC:when=" + std::to_string(n)));
+    if (r.rc == 0) {  // n is past the last write
+      finished = true;
+      expect_whole_sweep(dir);
+      continue;
+    }
+    ++failed;
+    EXPECT_EQ(r.rc, 1) << "write " << n << ": " << r.err;
+    EXPECT_EQ(lines_of(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(dir.string() + "/"), std::string::npos) << "names the file: " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "results.csv")) << "write " << n << ": incomplete results in place";
+    EXPECT_TRUE(leftovers(dir).empty()) << "write " << n << ": " << leftovers(dir)[0];
+    // the disk has room again: the same sweep, resumed, is the uninterrupted one
+    const Result again = run("sweep " + tiny + " --resume --out " + q(dir), s.root);
+    EXPECT_EQ(again.rc, 0) << "write " << n << ": " << again.err;
+    expect_whole_sweep(dir);
+  }
+  EXPECT_TRUE(finished);
+  EXPECT_EQ(failed, 10) << "a fresh sweep of 6 blocks makes 10 writes";
+}
+
+TEST_F(Faults, SweepEioOnWriteFsyncFdatasyncAndRenameIsExitOne) {
+  Scratch s("eio");
+  // write 4: a checkpoint block; fsync 1: the identity file; fsync 3: the new checkpoint;
+  // fdatasync 1: the checkpoint's close; rename 1, 2: identity and checkpoint into place;
+  // rename 5: the checkpoint becoming results.csv, the very last step
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"write:error=EIO:when=4", "Input/output error"},   {"fsync:error=EIO:when=1", "Input/output error"},
+      {"fsync:error=EIO:when=3", "Input/output error"},   {"fdatasync:error=EIO:when=1", "Input/output error"},
+      {"rename:error=EIO:when=1", "Input/output error"},  {"rename:error=EACCES:when=2", "Permission denied"},
+      {"rename:error=EXDEV:when=5", "Invalid cross-device link"}};
+  int k = 0;
+  for (const auto& [inject, message] : cases) {
+    const fs::path dir = s.root / std::to_string(k++);
+    const Result r = run("sweep " + tiny + " --out " + q(dir), s.root, strace(inject));
+    EXPECT_EQ(r.rc, 1) << inject << ": " << r.err;
+    EXPECT_EQ(lines_of(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << inject << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "results.csv")) << inject;
+    EXPECT_TRUE(leftovers(dir).empty()) << inject << ": " << leftovers(dir)[0];
+  }
+}
+
+TEST_F(Faults, SimulateEnospcAtEveryWriteLeavesNoTemporaryAndNoHalfRun) {
+  Scratch s("sim_enospc");
+  const std::set<std::string> all = {"trajectory.csv", "events.csv", "run.json"
+#if PODIA_HAVE_RENDER
+                                     , "run.png"
+#endif
+  };
+  bool finished = false;
+  int failed = 0;
+  for (int n = 1; n <= 12 && !finished; ++n) {
+    const fs::path dir = s.root / std::to_string(n);
+    const Result r = run("simulate --preset walker2 --set t_end=2 --out " + q(dir), s.root,
+                         strace("write:error=ENOSPC:when=" + std::to_string(n)));
+    if (r.rc == 0) {
+      finished = true;
+      EXPECT_EQ(names(dir), all);
+      continue;
+    }
+    ++failed;
+    EXPECT_EQ(r.rc, 1) << "write " << n << ": " << r.err;
+    EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+    EXPECT_TRUE(leftovers(dir).empty()) << "write " << n << ": " << leftovers(dir)[0];
+    if (r.err.find("standard output") == std::string::npos) {  // else the files were all written, the summary line not
+      EXPECT_NE(names(dir), all) << "write " << n << " failed, yet every file is there";
+    }
+  }
+  EXPECT_TRUE(finished);
+  EXPECT_GE(failed, 4) << "trajectory, events, run.json (and run.png) are each a write, then stdout";
+}
+
+#if PODIA_HAVE_RENDER
+TEST_F(Faults, RenderEnospcAtEveryWriteLeavesNoTemporaryImage) {
+  Scratch s("render_enospc");
+  const fs::path dir = s.root / "sweep";
+  ASSERT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root).rc, 0);
+  bool finished = false;
+  for (int n = 1; n <= 10 && !finished; ++n) {
+    for (const char* img : {"phase_p.png", "phase_bounce.png", "cost_locomotion.png", "cost_transport.png"})
+      fs::remove(dir / img);
+    const Result r = run("render " + q(dir), s.root, strace("write:error=ENOSPC:when=" + std::to_string(n)));
+    if (r.rc == 0) {
+      finished = true;
+      EXPECT_TRUE(fs::exists(dir / "cost_transport.png"));
+      continue;
+    }
+    EXPECT_EQ(r.rc, 1) << r.err;
+    EXPECT_TRUE(r.err.find(".png") != std::string::npos || r.err.find("standard output") != std::string::npos)
+        << "names the image (or the list of them printed): " << r.err;
+    EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+    EXPECT_TRUE(leftovers(dir).empty()) << "write " << n << ": " << leftovers(dir)[0];
+  }
+  EXPECT_TRUE(finished);
+}
+#endif
+
+// ---- kills ------------------------------------------------------------------------------------
+
+TEST_F(Faults, KilledSweepResumesByteIdenticalWithOtherThreadsChunkAndIsa) {
+  Scratch s("kill");
+  for (const auto& [sig, num] : std::vector<std::pair<std::string, int>>{{"KILL", 9}, {"TERM", 15}, {"INT", 2}}) {
+    const fs::path dir = s.root / sig;
+    // the signal arrives as the 5th write starts: the header and two blocks are out
+    const Result r = run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:signal=" + sig + ":when=5"));
+    EXPECT_EQ(r.rc, 128 + num) << sig << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "results.csv"));
+    expect_prefix(dir / ".results.csv.partial");
+    if (sig != "KILL") {
+      EXPECT_TRUE(leftovers(dir).empty()) << sig << " left " << leftovers(dir)[0];
+    }
+    const Result again = run("sweep " + sweep_keys + " --threads 2 --chunk 5 --isa scalar --resume --out " + q(dir), s.root);
+    ASSERT_EQ(again.rc, 0) << again.err;
+    expect_whole_sweep(dir);
+    // KILL stops the 5th write; TERM and INT let it finish, then the handler runs
+    EXPECT_EQ(nlohmann::json::parse(slurp(dir / "sweep.json"))["resumed_runs"], sig == "KILL" ? 4 : 6) << sig;
+  }
+}
+
+TEST_F(Faults, KillsDuringAResumeNeverDamageTheCheckpoint) {
+  Scratch s("kill_resume");
+  const fs::path dir = s.root / "out", partial = dir / ".results.csv.partial";
+  ASSERT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:signal=KILL:when=5")).rc, 137);
+  const std::string kept = slurp(partial);
+  // killed while writing the resumed checkpoint (its first write): the old one is untouched
+  EXPECT_EQ(run("sweep " + tiny + " --resume --out " + q(dir), s.root, strace("write:signal=KILL:when=1")).rc, 137);
+  EXPECT_EQ(slurp(partial), kept);
+  // terminated after two more blocks: a longer prefix, and no temporary
+  EXPECT_EQ(run("sweep " + tiny + " --resume --out " + q(dir), s.root, strace("write:signal=TERM:when=3")).rc, 143);
+  expect_prefix(partial);
+  EXPECT_GT(slurp(partial).size(), kept.size());
+  EXPECT_TRUE(leftovers(dir).empty()) << leftovers(dir)[0];
+  ASSERT_EQ(run("sweep " + tiny + " --resume --out " + q(dir), s.root).rc, 0);
+  expect_whole_sweep(dir);
+}
+
+TEST_F(Faults, WhatAKillMinusNineLeftIsCleanedByTheNextRun) {
+  Scratch s("stale");
+  const fs::path dir = s.root / "out";
+  // killed while writing the identity file: its temporary and the lock file stay behind
+  EXPECT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:signal=KILL:when=1")).rc, 137);
+  EXPECT_EQ(names(dir), (std::set<std::string>{".podia-sweep.json.podia.tmp", ".podia.lock"}));
+  const Result r = run("sweep " + tiny + " --out " + q(dir), s.root);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  expect_whole_sweep(dir);
+}
+
+// ---- one writer per folder ---------------------------------------------------------------------
+
+TEST_F(Faults, AFolderAnotherPodiaHoldsIsRefusedAtOnce) {
+  Scratch s("locked");
+  const fs::path dir = s.root / "out";
+  fs::create_directories(dir);
+  const int fd = ::open((dir / ".podia.lock").c_str(), O_RDWR | O_CREAT, 0644);  // as a running podia holds it
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  for (const std::string& cmd : {"sweep " + tiny, "sweep " + tiny + " --resume",
+                                 std::string("simulate --preset walker2 --set t_end=2 --no-images"), std::string("reproduce --quick")}) {
+    const Result r = run(cmd + " --out " + q(dir), s.root);
+    EXPECT_EQ(r.rc, 2) << cmd << ": " << r.err;
+    EXPECT_NE(r.err.find("another podia"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(dir.string()), std::string::npos) << "names the folder: " << r.err;
+    EXPECT_EQ(names(dir), (std::set<std::string>{".podia.lock"})) << cmd << " wrote into a held folder";
+  }
+  const Result r = run("render " + q(dir), s.root);
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("another podia"), std::string::npos) << r.err;
+  ::close(fd);
+}
+
+TEST_F(Faults, TwoSweepsIntoOneFolderOneRunsTheOtherIsRefused) {
+  Scratch s("two");
+  const fs::path dir = s.root / "out";
+  // the first is slowed (every write waits 0.3 s) so the second starts while it runs
+  const std::string first = "timeout 120 strace -f -qq -o /dev/null -e trace=write -e inject=write:delay_enter=300000 " +
+                            q(podia_bin) + " sweep " + tiny + " --out " + q(dir) + " 2>" + q(s.root / "err1");
+  const std::string script = "(" + first + "; echo $? >" + q(s.root / "rc1") + ") & " +
+                             "for i in $(seq 400); do [ -f " + q(dir / ".results.csv.partial") + " ] && break; sleep 0.02; done; " +
+                             "timeout 60 " + q(podia_bin) + " sweep " + tiny + " --resume --out " + q(dir) + " 2>" +
+                             q(s.root / "err2") + "; echo $? >" + q(s.root / "rc2") + "; wait";
+  ASSERT_EQ(std::system(("bash -c " + q(script)).c_str()), 0);
+  EXPECT_EQ(slurp(s.root / "rc2"), "2\n") << slurp(s.root / "err2");
+  EXPECT_NE(slurp(s.root / "err2").find("another podia"), std::string::npos) << slurp(s.root / "err2");
+  EXPECT_EQ(slurp(s.root / "rc1"), "0\n") << slurp(s.root / "err1");
+  expect_whole_sweep(dir);
+}
+
+// ---- --resume checks what the sweep is ------------------------------------------------------------
+
+struct Change {
+  const char* name;
+  std::string args;  // replacing or added to the sweep's own
+  const char* key;   // what the refusal must name
+};
+
+class ResumeChange : public Faults, public ::testing::WithParamInterface<Change> {};
+
+TEST_P(ResumeChange, IsRefusedNamingTheKeyAndKeepsTheCheckpoint) {
+  Scratch s(std::string("change_") + GetParam().name);
+  const fs::path dir = s.root / "out", partial = dir / ".results.csv.partial";
+  ASSERT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:signal=KILL:when=5")).rc, 137);
+  const std::string kept = slurp(partial);
+  const Result r = run("sweep " + tiny + " " + GetParam().args + " --resume --out " + q(dir), s.root);
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_EQ(lines_of(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(GetParam().key), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("was "), std::string::npos) << "gives the old value: " << r.err;
+  EXPECT_EQ(slurp(partial), kept);
+  EXPECT_FALSE(fs::exists(dir / "results.csv"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryClass, ResumeChange,
+    ::testing::Values(Change{"t_end", "--set model.t_end=5", "model.t_end"},
+                      Change{"axis_range", "--set 'sweep.mg=[1.0,2.5]'", "sweep.mg"},
+                      Change{"axis_values", "--set 'sweep.fmax=[0.8,1.35,2.0]'", "sweep.fmax"},
+                      Change{"initial_states", "--set sweep.initial_states=4", "sweep.initial_states"},
+                      Change{"gamma", "--set model.gamma=40", "model.gamma"},
+                      Change{"seed", "--set model.seed=3", "model.seed"},
+                      Change{"precision", "--precision float", "--precision"},
+                      Change{"rule", "--set rule.stall_speed=0.1", "rule.stall_speed"},
+                      Change{"window", "--set measure.metric_from=2", "measure.metric_from"},
+                      Change{"events", "--set 'model.events=\"step-end\"'", "model.events"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST_F(Faults, ResumeWithEditedInitialStatesFileIsRefused) {
+  Scratch s("states_file");
+  const fs::path dir = s.root / "out", csv = s.root / "states.csv";
+  const std::string rows = "theta_0,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9\n"
+                           "0,0.1,0.2,0.3,0.4,0.5,-0.1,-0.2,-0.3,-0.4\n0.3,0.2,0.1,0,-0.1,-0.2,-0.3,0.4,0.5,0.1\n";
+  spit(csv, rows);
+  const std::string args = "sweep " + tiny + " --set 'sweep.initial_states_file=\"" + csv.string() + "\"' --out " + q(dir);
+  ASSERT_EQ(run(args, s.root, strace("write:signal=KILL:when=4")).rc, 137);
+  std::string edited = rows;
+  edited[edited.find("0.5,-0.1") + 2] = '0';  // 0.5 -> 0.0 in one state
+  spit(csv, edited);
+  const Result r = run(args + " --resume", s.root);
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("initial_states_file"), std::string::npos) << r.err;
+  spit(csv, rows);
+  const Result ok = run(args + " --resume", s.root);
+  EXPECT_EQ(ok.rc, 0) << ok.err;
+}
+
+TEST_F(Faults, ACheckpointWithoutIdentityIsNotResumed) {
+  Scratch s("no_identity");
+  const fs::path dir = s.root / "out";
+  fs::create_directories(dir);
+  const std::string whole = slurp(ref("results.csv"));
+  spit(dir / ".results.csv.partial", whole.substr(0, whole.size() / 2));
+  const Result r = run("sweep " + tiny + " --resume --out " + q(dir), s.root);
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find(".podia-sweep.json"), std::string::npos) << r.err;
+}
+
+// ---- folders are never deleted -------------------------------------------------------------------
+
+TEST_F(Faults, ReproduceRefusesAFolderItDidNotMake) {
+  Scratch s("reproduce_foreign");
+  const fs::path dir = s.root / "mine";
+  fs::create_directories(dir / "phase-mg-fmax");
+  spit(dir / "phase-mg-fmax" / "notes.txt", "my own notes\n");
+  const Result r = run("reproduce --quick --out " + q(dir), s.root);
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not empty"), std::string::npos) << r.err;
+  EXPECT_EQ(names(dir), (std::set<std::string>{"phase-mg-fmax"}));
+  EXPECT_EQ(slurp(dir / "phase-mg-fmax" / "notes.txt"), "my own notes\n");
+}
+
+TEST_F(Faults, SimulateReplacesEveryFileOfAnEarlierRun) {
+  Scratch s("sim_stale");
+  const fs::path dir = s.root / "run";
+  ASSERT_EQ(run("simulate --preset walker2 --set t_end=3 --out " + q(dir), s.root).rc, 0);
+  const std::string before = slurp(dir / "trajectory.csv");
+#if PODIA_HAVE_RENDER
+  ASSERT_TRUE(fs::exists(dir / "run.png"));
+#endif
+  spit(dir / "run.mp4", "a movie of the earlier run");
+  ASSERT_EQ(run("simulate --preset walker2 --set t_end=2 --no-images --out " + q(dir), s.root).rc, 0);
+  EXPECT_EQ(names(dir), (std::set<std::string>{"trajectory.csv", "events.csv", "run.json"})) << "stale run.png/run.mp4";
+  EXPECT_NE(slurp(dir / "trajectory.csv"), before);
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "run.json"))["parameters"]["t_end"], 2.0);
+}
+
+TEST_F(Faults, ARunFolderAndASweepFolderAreNeverMixed) {
+  Scratch s("kinds");
+  const fs::path run_dir = s.root / "run";
+  ASSERT_EQ(run("simulate --preset walker2 --set t_end=2 --no-images --out " + q(run_dir), s.root).rc, 0);
+  Result r = run("sweep " + tiny + " --out " + q(run_dir), s.root);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("simulate run"), std::string::npos) << r.err;
+  r = run("simulate --preset walker2 --set t_end=2 --out " + q(ref_->root / "sweep"), s.root);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("holds a podia sweep"), std::string::npos) << r.err;
+  expect_whole_sweep(ref_->root / "sweep");
+}
+
+// ---- the run's verdict --------------------------------------------------------------------------
+
+TEST_F(Faults, SimulateGivesTheVerdictAOneRunSweepGives) {
+  Scratch s("verdict");
+  for (const std::string fmax : {"0.2", "1.0"}) {  // a stall (it goes nowhere), and a crawl
+    const fs::path run_dir = s.root / ("run" + fmax), sweep_dir = s.root / ("sweep" + fmax);
+    const Result r = run("simulate --preset crawl --set t_end=5 --set fmax=" + fmax + " --no-images --out " + q(run_dir), s.root);
+    ASSERT_EQ(r.rc, 0) << r.err;
+    spit(s.root / "one.toml", "[model]\npreset = \"crawl\"\nt_end = 5\nfmax = " + fmax + "\n");  // a one-run sweep
+    const Result sw = run("sweep " + q(s.root / "one.toml") + " --no-images --quiet --out " + q(sweep_dir), s.root);
+    ASSERT_EQ(sw.rc, 0) << sw.err;
+    std::istringstream rows(slurp(sweep_dir / "results.csv"));
+    std::string header, row;
+    std::getline(rows, header);
+    std::getline(rows, row);
+    std::vector<std::string> h, c;
+    for (std::stringstream a(header); std::getline(a, row, ',');) h.push_back(row);
+    std::getline(std::istringstream(slurp(sweep_dir / "results.csv")).ignore(1 << 20, '\n'), row);
+    for (std::stringstream a(row); std::getline(a, header, ',');) c.push_back(header);
+    auto col = [&](const char* name) { return c[std::size_t(std::find(h.begin(), h.end(), name) - h.begin())]; };
+    const auto st = nlohmann::json::parse(slurp(run_dir / "run.json"))["status"];
+    EXPECT_EQ(st["status"], col("status"));
+    EXPECT_EQ(st["failure"], col("failure"));
+    EXPECT_EQ(st["gait"], col("gait"));
+    if (col("status") == "failed") {
+      EXPECT_EQ(st["failure_time"].get<double>(), std::stod(col("failure_time")));
+      EXPECT_NE(r.out.find("failed: " + col("failure")), std::string::npos) << r.out;
+    } else {
+      EXPECT_NE(r.out.find("ok: " + col("gait")), std::string::npos) << r.out;
+    }
+    if (fmax == "0.2") {
+      EXPECT_EQ(col("failure"), "stall") << "F_max = 0.2 must go nowhere";
+    }
+  }
+}
+
+// ---- checked before any work ----------------------------------------------------------------------
+
+TEST_F(Faults, BadOutThreadsAndHugeRunsAreRefusedFirstNamingTheFlag) {
+  Scratch s("first");
+  spit(s.root / "afile", "x");
+  struct Bad {
+    std::string args, names;
+  };
+  const std::vector<Bad> bad = {
+      {"sweep " + sweep_keys + " --out " + q(s.root / "afile"), "--out"},
+      {"sweep " + sweep_keys + " --out " + q(s.root / "afile" / "sub"), "--out"},
+      {"simulate --preset walker2 --out " + q(s.root / "afile"), "--out"},
+      {"reproduce --quick --out " + q(s.root / "afile"), "--out"},
+      {"sweep " + sweep_keys + " --threads 0 --out " + q(s.root / "o"), "--threads"},
+      {"sweep " + sweep_keys + " --threads -1 --out " + q(s.root / "o"), "--threads"},
+      {"reproduce --quick --threads 0 --out " + q(s.root / "o"), "--threads"},
+      {"simulate --preset walker2 --set t_end=1e9 --out " + q(s.root / "o"), "--allow-large"},
+      {"sweep --preset phase-mg-fmax --set model.t_end=1e7 --out " + q(s.root / "o"), "--allow-large"}};
+  for (const auto& b : bad) {
+    const Result r = run(b.args, s.root);
+    EXPECT_EQ(r.rc, 2) << b.args << ": " << r.err;
+    EXPECT_NE(r.err.find(b.names), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(s.root / "o")) << b.args << " wrote something";
+  }
+  // the cap is lifted by the flag it names (a dry run checks without running)
+  const Result r = run("sweep --preset phase-mg-fmax --set model.t_end=1e7 --allow-large --dry-run --out " + q(s.root / "o"), s.root);
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_FALSE(fs::exists(s.root / "o"));
+}
+
+// ---- fuzz ---------------------------------------------------------------------------------------
+
+/// One random edit of `text`: a character deleted, replaced or inserted, a line deleted or
+/// repeated, or a token swapped for an extreme value.
+std::string mutate(std::string text, std::mt19937& rng) {
+  static const std::string chars = "0123456789.,-+eE=[]{}\"'#\n abcxyz_\t";
+  static const std::vector<std::string> tokens = {"1e308", "-1e308", "nan", "inf", "-0", "0", "1e-300", "99999999999",
+                                                  "\"\"", "[]", "{}", "true", "\"crawl\"", "-1", "2147483648"};
+  auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
+  if (text.empty()) return "x";
+  switch (pick(6)) {
+    case 0: text.erase(pick(text.size()), 1); break;
+    case 1: text[pick(text.size())] = chars[pick(chars.size())]; break;
+    case 2: text.insert(pick(text.size()), 1, chars[pick(chars.size())]); break;
+    case 3: {  // a line deleted or repeated
+      const std::size_t at = text.rfind('\n', pick(text.size()));
+      const std::size_t from = at == std::string::npos ? 0 : at + 1, to = text.find('\n', from);
+      const std::string line = text.substr(from, to == std::string::npos ? std::string::npos : to - from + 1);
+      if (pick(2)) text.erase(from, line.size());
+      else text.insert(from, line);
+      break;
+    }
+    default: {  // a number replaced by an extreme token
+      std::size_t at = pick(text.size());
+      while (at < text.size() && !std::isdigit(static_cast<unsigned char>(text[at]))) ++at;
+      std::size_t end = at;
+      while (end < text.size() && (std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '.')) ++end;
+      text.replace(at, end - at, tokens[pick(tokens.size())]);
+    }
+  }
+  return text;
+}
+
+TEST_F(Faults, FuzzedSweepFilesStatesFilesAndCheckpointsExitZeroOrTwo) {
+  Scratch s("fuzz");
+  const std::string states =
+      "theta_0,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9,y0\n"
+      "0,0.1,0.2,0.3,0.4,0.5,-0.1,-0.2,-0.3,-0.4,1\n0.3,0.2,0.1,0,-0.1,-0.2,-0.3,0.4,0.5,0.1,1.1\n";
+  const std::string toml =
+      "[model]\npreset = \"crawl\"\ngamma = 50.0\nt_end = 4\ndt = 0.01\n"
+      "[sweep]\nmg = {from = 0.5, to = 3.0, steps = 3}\nfmax = [0.5, 1.0, 1.5]\ninitial_states = 2\n"
+      "order = [\"mg\", \"fmax\"]\n[measure]\nmetric_from = 3\nmetric_to = 4\nspectrum_from = 2\n"
+      "spectrum_to = 4\nstroke_from = 2\nstroke_to = 4\n[rule]\nstall_speed = 0.05\nbounce_p = 0.8\n";
+  const std::string toml_states =
+      "[model]\npreset = \"crawl\"\nt_end = 4\n[sweep]\nfmax = [0.8, 1.2]\ninitial_states_file = \"states.csv\"\n";
+  std::mt19937 rng(20261218);
+  int cases = 0, accepted = 0;
+  auto check = [&](const std::string& what, const std::string& args) {
+    const Result r = run(args, s.root);
+    ++cases;
+    accepted += r.rc == 0;
+    EXPECT_TRUE(r.rc == 0 || r.rc == 2) << what << ": exit " << r.rc << "\n" << r.err;
+    if (r.rc == 2) {
+      EXPECT_NE(r.err.find("podia: error:"), std::string::npos) << what << ": " << r.err;
+    }
+    return r.rc;
+  };
+  const fs::path out = s.root / "never";
+  for (int i = 0; i < 150; ++i) {  // sweep files: resolved and checked, not run (--dry-run)
+    std::string t = toml;
+    for (int k = 0, edits = 1 + int(rng() % 3); k < edits; ++k) t = mutate(t, rng);
+    spit(s.root / "sweep.toml", t);
+    if (check("sweep file\n" + t, "sweep " + q(s.root / "sweep.toml") + " --dry-run --out " + q(out)) != 0 &&
+        HasFailure())
+      break;
+  }
+  for (int i = 0; i < 60; ++i) {  // initial_states_file CSVs
+    std::string c = states;
+    for (int k = 0, edits = 1 + int(rng() % 3); k < edits; ++k) c = mutate(c, rng);
+    spit(s.root / "states.csv", c);
+    spit(s.root / "states.toml", toml_states);
+    if (check("states file\n" + c, "sweep " + q(s.root / "states.toml") + " --dry-run --out " + q(out)) != 0 && HasFailure())
+      break;
+  }
+  EXPECT_FALSE(fs::exists(out)) << "a dry run wrote something";
+  // checkpoints: a cut, damaged .results.csv.partial beside its identity, resumed for real
+  const std::string whole = slurp(ref("results.csv"));
+  for (int i = 0; i < 20; ++i) {
+    const fs::path dir = s.root / ("ck" + std::to_string(i));
+    fs::create_directories(dir);
+    fs::copy_file(ref(".podia-sweep.json"), dir / ".podia-sweep.json");
+    std::string p = whole.substr(0, whole.size() * (1 + rng() % 9) / 10);
+    for (int k = 0, edits = 1 + int(rng() % 3); k < edits; ++k) p = mutate(p, rng);
+    spit(dir / ".results.csv.partial", p);
+    if (check("checkpoint\n" + p, "sweep " + tiny + " --resume --out " + q(dir)) != 0 && HasFailure()) break;
+    EXPECT_TRUE(leftovers(dir).empty());
+    fs::remove_all(dir);
+  }
+  EXPECT_EQ(cases, 230);
+  EXPECT_GT(accepted, 10) << "the mutations should leave some inputs valid";
+}
+
+}  // namespace
