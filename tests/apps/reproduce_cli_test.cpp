@@ -1,5 +1,6 @@
 // apps/reproduce_cmd.cpp: `podia reproduce --quick` runs every case of MODEL.md §3 and writes
-// REPORT.md with one verdict per claim, beside the figures it names.
+// REPORT.md with one verdict per claim, beside the figures it names; run again into its own
+// folder, it replaces its outputs and keeps a user's files.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -50,6 +51,14 @@ TEST(ReproduceCli, QuickWritesAReportWhoseFiguresExist) {
   }
   EXPECT_GE(images, 7 + 2 + 12);
 #endif
+  // run again into its own folder: its outputs are replaced, a user's files inside are kept
+  // (podia never deletes a folder)
+  for (const char* sub : {"phase-mg-fmax", "runs/crawl"}) std::ofstream(dir / sub / "mine.txt") << "my notes\n";
+  const int again = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(again) && WEXITSTATUS(again) == 0);
+  for (const char* sub : {"phase-mg-fmax", "runs/crawl"}) EXPECT_TRUE(fs::exists(dir / sub / "mine.txt")) << sub;
+  EXPECT_TRUE(fs::exists(dir / "phase-mg-fmax" / "results.csv"));
+  EXPECT_TRUE(fs::exists(dir / "REPORT.md"));
   fs::remove_all(dir);
 }
 
