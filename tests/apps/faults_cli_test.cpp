@@ -42,7 +42,12 @@ const std::string sweep_keys =
     "--set measure.spectrum_to=4 --set measure.stroke_from=2 --set measure.stroke_to=4 --no-images --quiet";
 const std::string tiny = sweep_keys + " --threads 1 --chunk 2";
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string q(const fs::path& p) {
+  std::string s = "'";  // piecewise: GCC 12 warns falsely (-Wrestrict) on "'" + std::string
+  s += p.string();
+  s += '\'';
+  return s;
+}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
