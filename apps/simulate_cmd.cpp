@@ -110,10 +110,13 @@ int run_simulate(const SimulateArgs& a) {
   const auto [windows, rule] = verdict_windows_and_rule(cfg);
   const bool failed = v.failure != analysis::Failure::none;
 
-  // an earlier run's figure and movie would not match the new tables: a run replaces them all
+  // A run replaces every file of an earlier run in this folder. run.json goes first and comes
+  // back last, so a folder with run.json always holds one whole run: a failure in between
+  // leaves no run.json, never an old run.json beside new tables. The earlier figure and movie
+  // go too (drawn again below if asked for).
   for (const char* f : kRunFiles) {
     const std::string name = f;
-    if (name != "trajectory.csv" && name != "events.csv" && name != "run.json") io::remove_file(std::filesystem::path(out) / f);
+    if (name != "trajectory.csv" && name != "events.csv") io::remove_file(std::filesystem::path(out) / f);
   }
   OutputSet files{out};
   {

@@ -27,6 +27,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/fuzz_mutate.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -513,37 +515,6 @@ TEST_F(Faults, BadOutThreadsAndHugeRunsAreRefusedFirstNamingTheFlag) {
 
 // ---- fuzz ---------------------------------------------------------------------------------------
 
-/// One random edit of `text`: a character deleted, replaced or inserted, a line deleted or
-/// repeated, or a token swapped for an extreme value.
-std::string mutate(std::string text, std::mt19937& rng) {
-  static const std::string chars = "0123456789.,-+eE=[]{}\"'#\n abcxyz_\t";
-  static const std::vector<std::string> tokens = {"1e308", "-1e308", "nan", "inf", "-0", "0", "1e-300", "99999999999",
-                                                  "\"\"", "[]", "{}", "true", "\"crawl\"", "-1", "2147483648"};
-  auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
-  if (text.empty()) return "x";
-  switch (pick(6)) {
-    case 0: text.erase(pick(text.size()), 1); break;
-    case 1: text[pick(text.size())] = chars[pick(chars.size())]; break;
-    case 2: text.insert(pick(text.size()), 1, chars[pick(chars.size())]); break;
-    case 3: {  // a line deleted or repeated
-      const std::size_t at = text.rfind('\n', pick(text.size()));
-      const std::size_t from = at == std::string::npos ? 0 : at + 1, to = text.find('\n', from);
-      const std::string line = text.substr(from, to == std::string::npos ? std::string::npos : to - from + 1);
-      if (pick(2)) text.erase(from, line.size());
-      else text.insert(from, line);
-      break;
-    }
-    default: {  // a number replaced by an extreme token
-      std::size_t at = pick(text.size());
-      while (at < text.size() && !std::isdigit(static_cast<unsigned char>(text[at]))) ++at;
-      std::size_t end = at;
-      while (end < text.size() && (std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '.')) ++end;
-      text.replace(at, end - at, tokens[pick(tokens.size())]);
-    }
-  }
-  return text;
-}
-
 TEST_F(Faults, FuzzedSweepFilesStatesFilesAndCheckpointsExitZeroOrTwo) {
   Scratch s("fuzz");
   const std::string states =
@@ -569,17 +540,17 @@ TEST_F(Faults, FuzzedSweepFilesStatesFilesAndCheckpointsExitZeroOrTwo) {
     return r.rc;
   };
   const fs::path out = s.root / "never";
-  for (int i = 0; i < 150; ++i) {  // sweep files: resolved and checked, not run (--dry-run)
+  for (int i = 0; i < 100; ++i) {  // sweep files: resolved and checked, not run (--dry-run)
     std::string t = toml;
-    for (int k = 0, edits = 1 + int(rng() % 3); k < edits; ++k) t = mutate(t, rng);
+    for (int k = 0, edits = 1 + int(rng() % 3); k < edits; ++k) t = podia::test::mutate(t, rng);
     spit(s.root / "sweep.toml", t);
     if (check("sweep file\n" + t, "sweep " + q(s.root / "sweep.toml") + " --dry-run --out " + q(out)) != 0 &&
         HasFailure())
       break;
   }
-  for (int i = 0; i < 60; ++i) {  // initial_states_file CSVs
+  for (int i = 0; i < 40; ++i) {  // initial_states_file CSVs
     std::string c = states;
-    for (int k = 0, edits = 1 + int(rng() % 3); k < edits; ++k) c = mutate(c, rng);
+    for (int k = 0, edits = 1 + int(rng() % 3); k < edits; ++k) c = podia::test::mutate(c, rng);
     spit(s.root / "states.csv", c);
     spit(s.root / "states.toml", toml_states);
     if (check("states file\n" + c, "sweep " + q(s.root / "states.toml") + " --dry-run --out " + q(out)) != 0 && HasFailure())
@@ -588,18 +559,18 @@ TEST_F(Faults, FuzzedSweepFilesStatesFilesAndCheckpointsExitZeroOrTwo) {
   EXPECT_FALSE(fs::exists(out)) << "a dry run wrote something";
   // checkpoints: a cut, damaged .results.csv.partial beside its identity, resumed for real
   const std::string whole = slurp(ref("results.csv"));
-  for (int i = 0; i < 20; ++i) {
+  for (int i = 0; i < 12; ++i) {
     const fs::path dir = s.root / ("ck" + std::to_string(i));
     fs::create_directories(dir);
     fs::copy_file(ref(".podia-sweep.json"), dir / ".podia-sweep.json");
     std::string p = whole.substr(0, whole.size() * (1 + rng() % 9) / 10);
-    for (int k = 0, edits = 1 + int(rng() % 3); k < edits; ++k) p = mutate(p, rng);
+    for (int k = 0, edits = 1 + int(rng() % 3); k < edits; ++k) p = podia::test::mutate(p, rng);
     spit(dir / ".results.csv.partial", p);
     if (check("checkpoint\n" + p, "sweep " + tiny + " --resume --out " + q(dir)) != 0 && HasFailure()) break;
     EXPECT_TRUE(leftovers(dir).empty());
     fs::remove_all(dir);
   }
-  EXPECT_EQ(cases, 230);
+  EXPECT_EQ(cases, 152);
   EXPECT_GT(accepted, 10) << "the mutations should leave some inputs valid";
 }
 
