@@ -56,22 +56,27 @@ std::string sci(double v) {
 }
 std::string human_time(double seconds) {
   char s[48];
-  if (seconds < 120) std::snprintf(s, sizeof s, "%.3g s", seconds);
-  else if (seconds < 7200) std::snprintf(s, sizeof s, "%.3g min", seconds / 60);
-  else if (seconds < 2 * 86400) std::snprintf(s, sizeof s, "%.3g h", seconds / 3600);
-  else std::snprintf(s, sizeof s, "%.3g days", seconds / 86400);
+  if (seconds < 120)
+    std::snprintf(s, sizeof s, "%.3g s", seconds);
+  else if (seconds < 7200)
+    std::snprintf(s, sizeof s, "%.3g min", seconds / 60);
+  else if (seconds < 2 * 86400)
+    std::snprintf(s, sizeof s, "%.3g h", seconds / 3600);
+  else
+    std::snprintf(s, sizeof s, "%.3g days", seconds / 86400);
   return s;
 }
 }  // namespace
 
-void check_estimate(const std::string& what, const Estimate& e, double max_steps, double max_bytes, bool allow_large) {
+void check_estimate(const std::string& what, const Estimate& e, double max_steps, double max_bytes,
+                    bool allow_large) {
   if (allow_large) return;
   const bool steps_over = !(e.run_steps <= max_steps), bytes_over = !(e.bytes <= max_bytes);  // NaN is over
   if (!steps_over && !bytes_over) return;
   throw ConfigError(what + ": estimated " + sci(e.run_steps) + " integrator steps (about " +
-                    human_time(e.run_steps / kRunStepsPerCoreSecond) + " on one core) and " + human_bytes(e.bytes) +
-                    " of memory, over the cap of " + sci(max_steps) + " steps and " + human_bytes(max_bytes) +
-                    "; pass --allow-large to run it anyway");
+                    human_time(e.run_steps / kRunStepsPerCoreSecond) + " on one core) and " +
+                    human_bytes(e.bytes) + " of memory, over the cap of " + sci(max_steps) + " steps and " +
+                    human_bytes(max_bytes) + "; pass --allow-large to run it anyway");
 }
 
 }  // namespace podia

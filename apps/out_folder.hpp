@@ -25,10 +25,12 @@ bool holds_run(const std::filesystem::path& dir);    ///< trajectory.csv or run.
 bool holds_sweep(const std::filesystem::path& dir);  ///< results.csv, its checkpoint or identity
 
 /// The files a run folder holds (tables, figure, movie): what a new run replaces.
-inline constexpr const char* kRunFiles[] = {"trajectory.csv", "events.csv", "run.json", "run.png", "run.mp4", "run.avi"};
+inline constexpr const char* kRunFiles[] = {"trajectory.csv", "events.csv", "run.json",
+                                            "run.png",        "run.mp4",    "run.avi"};
 /// The images a sweep folder may hold.
-inline constexpr const char* kSweepImages[] = {"phase_p.png", "phase_bounce.png", "cost_locomotion.png",
-                                               "cost_transport.png", "sweep_1d.png", "robustness.png"};
+inline constexpr const char* kSweepImages[] = {"phase_p.png",         "phase_bounce.png",
+                                               "cost_locomotion.png", "cost_transport.png",
+                                               "sweep_1d.png",        "robustness.png"};
 
 /// The work a command is about to do, estimated before it starts; refused over a cap.
 struct Estimate {
@@ -37,7 +39,8 @@ struct Estimate {
 };
 /// Throws ConfigError naming the estimate and `--allow-large` when it is over the caps:
 /// `max_steps` steps or `max_bytes` bytes. `what` says what is estimated ("sweep of 36 runs").
-void check_estimate(const std::string& what, const Estimate& e, double max_steps, double max_bytes, bool allow_large);
+void check_estimate(const std::string& what, const Estimate& e, double max_steps, double max_bytes,
+                    bool allow_large);
 
 /// Integrator steps a core does in a second, for the time estimate (AVX-512 double on this
 /// project's 2-core machine, BENCHMARKS.md: about 1e7; a slower machine takes longer).

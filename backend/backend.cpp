@@ -17,14 +17,18 @@ class CpuBackend final : public Backend {
     run_distributed(cfg_, opt_, first, count, make, done);  // run_ensemble with one rank
   }
   nlohmann::json describe() const override {
-    nlohmann::json j = {{"backend", "cpu"}, {"isa", to_string(opt_.isa)}, {"lanes", lane_width(opt_.isa, opt_.precision)},
-                        {"threads", opt_.threads}, {"chunk", opt_.chunk}};
+    nlohmann::json j = {{"backend", "cpu"},
+                        {"isa", to_string(opt_.isa)},
+                        {"lanes", lane_width(opt_.isa, opt_.precision)},
+                        {"threads", opt_.threads},
+                        {"chunk", opt_.chunk}};
     if (world_.size > 1) j["ranks"] = world_.size;  // MPI ranks, each with `threads` threads
     return j;
   }
   std::string summary() const override {
     return to_string(opt_.isa) + " x" + std::to_string(lane_width(opt_.isa, opt_.precision)) + " lanes, " +
-           std::to_string(opt_.threads) + " threads" + (world_.size > 1 ? " x " + std::to_string(world_.size) + " ranks" : "");
+           std::to_string(opt_.threads) + " threads" +
+           (world_.size > 1 ? " x " + std::to_string(world_.size) + " ranks" : "");
   }
 
  private:
@@ -41,10 +45,13 @@ class CudaBackend final : public Backend {
     cuda::run_ensemble_cuda(cfg_, first, count, make, done);
   }
   nlohmann::json describe() const override {
-    return {{"backend", "cuda"}, {"device", cuda::device_description()}, {"isa", to_string(opt_.isa)},
-            {"lanes", lane_width(opt_.isa, opt_.precision)}, {"threads", opt_.threads}, {"chunk", opt_.chunk}};
+    return {{"backend", "cuda"},          {"device", cuda::device_description()},
+            {"isa", to_string(opt_.isa)}, {"lanes", lane_width(opt_.isa, opt_.precision)},
+            {"threads", opt_.threads},    {"chunk", opt_.chunk}};
   }
-  std::string summary() const override { return "cuda x1 lanes, " + std::to_string(opt_.threads) + " threads"; }
+  std::string summary() const override {
+    return "cuda x1 lanes, " + std::to_string(opt_.threads) + " threads";
+  }
 
  private:
   EngineConfig cfg_;
@@ -54,8 +61,8 @@ class CudaBackend final : public Backend {
 
 }  // namespace
 
-std::unique_ptr<Backend> make_backend(const std::string& which, const EngineConfig& cfg, const EngineOptions& opt,
-                                      const Distributed& world) {
+std::unique_ptr<Backend> make_backend(const std::string& which, const EngineConfig& cfg,
+                                      const EngineOptions& opt, const Distributed& world) {
   if (which != "cpu" && which != "cuda" && which != "auto")
     throw ConfigError("--backend '" + which + "': must be cpu, cuda or auto");
   bool use_cuda = false;
@@ -69,7 +76,9 @@ std::unique_ptr<Backend> make_backend(const std::string& which, const EngineConf
     use_cuda = gpu && opt.precision == Precision::f64;
 #else
     if (which == "cuda")
-      throw ConfigError("--backend cuda: this podia was built without CUDA (configure with -DPODIA_WITH_CUDA=ON where nvcc is installed)");
+      throw ConfigError(
+          "--backend cuda: this podia was built without CUDA (configure with -DPODIA_WITH_CUDA=ON where nvcc "
+          "is installed)");
 #endif
   }
   if (world.size > 1 && use_cuda) {  // MPI ranks integrate on their CPUs (for now)

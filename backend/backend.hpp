@@ -6,10 +6,9 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <span>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "analysis/run_measures.hpp"
 #include "ensemble/distributed.hpp"
@@ -35,7 +34,7 @@ class Backend {
 /// The backend for `--backend which` (cpu, cuda or auto) in this job: several MPI ranks make
 /// `mpi`; `auto` takes cuda where a usable GPU is present and the precision is double.
 /// Throws ConfigError (exit 2) for a backend this build or machine cannot give.
-std::unique_ptr<Backend> make_backend(const std::string& which, const EngineConfig& cfg, const EngineOptions& opt,
-                                      const Distributed& world);
+std::unique_ptr<Backend> make_backend(const std::string& which, const EngineConfig& cfg,
+                                      const EngineOptions& opt, const Distributed& world);
 
 }  // namespace podia

@@ -187,7 +187,8 @@ void AppendFile::close() {
 // ---- folders ------------------------------------------------------------------------------
 
 void rename_into_place(const fs::path& from, const fs::path& to) {
-  if (::rename(from.c_str(), to.c_str()) != 0) throw IoError(to, "cannot rename " + from.filename().string() + " into place", errno);
+  if (::rename(from.c_str(), to.c_str()) != 0)
+    throw IoError(to, "cannot rename " + from.filename().string() + " into place", errno);
   sync_folder(to.parent_path());
 }
 
@@ -224,7 +225,8 @@ std::string out_problem(const fs::path& dir) {
   }
   // the nearest existing parent must be a folder we can create in
   fs::path parent = fs::absolute(p, ec).parent_path();
-  while (!parent.empty() && !fs::exists(parent, ec) && parent != parent.root_path()) parent = parent.parent_path();
+  while (!parent.empty() && !fs::exists(parent, ec) && parent != parent.root_path())
+    parent = parent.parent_path();
   if (parent.empty()) parent = "/";
   if (!fs::is_directory(parent, ec)) return "cannot be created: " + parent.string() + " is not a folder";
   if (::access(parent.c_str(), W_OK | X_OK) != 0)
@@ -246,8 +248,10 @@ FolderLock::FolderLock(const fs::path& dir) : path_(dir / ".podia.lock") {
       if (err == EWOULDBLOCK) return;  // another podia holds it
       throw IoError(path_, "cannot lock", err);
     }
-    struct stat a {}, b {};
-    if (::fstat(fd, &a) == 0 && ::stat(path_.c_str(), &b) == 0 && a.st_ino == b.st_ino && a.st_dev == b.st_dev) {
+    struct stat a {
+    }, b{};
+    if (::fstat(fd, &a) == 0 && ::stat(path_.c_str(), &b) == 0 && a.st_ino == b.st_ino &&
+        a.st_dev == b.st_dev) {
       fd_ = fd;
       slot_ = register_path(path_);
       return;

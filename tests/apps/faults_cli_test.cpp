@@ -9,23 +9,22 @@
 //    into a folder it did not make; `simulate` over an earlier run; bad flags checked first;
 //  - a seeded, bounded fuzz of the sweep TOML, initial_states_file and checkpoint readers.
 // Every podia case is small (t_end 4, 12 runs) so the suite stays fast.
+#include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/file.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "tests/fuzz_mutate.hpp"
 
@@ -39,7 +38,8 @@ const std::string podia_bin = std::string(PODIA_BINARY_DIR) + "/apps/podia";
 // checkpoint takes 6 appends. Writes of a fresh sweep, in order: .podia-sweep.json (1), the
 // checkpoint's header (2), the six blocks (3-8), cells.csv (9), sweep.json (10).
 const std::string sweep_keys =
-    "--preset phase-mg-fmax --set 'sweep.mg=[1.0,2.0]' --set 'sweep.fmax=[0.8,1.35]' --set sweep.initial_states=3 "
+    "--preset phase-mg-fmax --set 'sweep.mg=[1.0,2.0]' --set 'sweep.fmax=[0.8,1.35]' --set "
+    "sweep.initial_states=3 "
     "--set model.t_end=4 --set measure.metric_from=3 --set measure.metric_to=4 --set measure.spectrum_from=2 "
     "--set measure.spectrum_to=4 --set measure.stroke_from=2 --set measure.stroke_to=4 --no-images --quiet";
 const std::string tiny = sweep_keys + " --threads 1 --chunk 2";
@@ -84,11 +84,14 @@ struct Result {
 /// Runs `prefix podia args` under a timeout; rc is the exit code, or 128 + the signal.
 Result run(const std::string& args, const fs::path& scratch, const std::string& prefix = "") {
   const fs::path out = scratch / "stdout", err = scratch / "stderr";
-  const std::string cmd = "timeout -k 5 120 " + prefix + " " + q(podia_bin) + " " + args + " >" + q(out) + " 2>" + q(err);
+  const std::string cmd =
+      "timeout -k 5 120 " + prefix + " " + q(podia_bin) + " " + args + " >" + q(out) + " 2>" + q(err);
   const int status = std::system(cmd.c_str());
   int rc = -1;
-  if (WIFEXITED(status)) rc = WEXITSTATUS(status);
-  else if (WIFSIGNALED(status)) rc = 128 + WTERMSIG(status);
+  if (WIFEXITED(status))
+    rc = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status))
+    rc = 128 + WTERMSIG(status);
   return {rc, slurp(out), slurp(err)};
 }
 
@@ -126,7 +129,9 @@ class Faults : public ::testing::Test {
   static void expect_whole_sweep(const fs::path& dir) {
     EXPECT_EQ(slurp(dir / "results.csv"), slurp(ref("results.csv"))) << dir;
     EXPECT_EQ(slurp(dir / "cells.csv"), slurp(ref("cells.csv"))) << dir;
-    EXPECT_EQ(names(dir), (std::set<std::string>{".podia-sweep.json", "cells.csv", "results.csv", "sweep.json"})) << dir;
+    EXPECT_EQ(names(dir),
+              (std::set<std::string>{".podia-sweep.json", "cells.csv", "results.csv", "sweep.json"}))
+        << dir;
   }
   /// `partial` is a prefix of the reference results (whole rows, perhaps one cut).
   static void expect_prefix(const fs::path& partial) {
@@ -147,7 +152,8 @@ TEST_F(Faults, SweepEnospcAtEveryWriteExitsOneNamesTheFileAndResumesWhole) {
   bool finished = false;
   for (int n = 1; n <= 30 && !finished; ++n) {
     const fs::path dir = s.root / std::to_string(n);
-    const Result r = run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:error=ENOSPC:when=" + std::to_string(n)));
+    const Result r = run("sweep " + tiny + " --out " + q(dir), s.root,
+                         strace("write:error=ENOSPC:when=" + std::to_string(n)));
     if (r.rc == 0) {  // n is past the last write
       finished = true;
       expect_whole_sweep(dir);
@@ -175,9 +181,12 @@ TEST_F(Faults, SweepEioOnWriteFsyncFdatasyncAndRenameIsExitOne) {
   // fdatasync 1: the checkpoint's close; rename 1, 2: identity and checkpoint into place;
   // rename 5: the checkpoint becoming results.csv, the very last step
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"write:error=EIO:when=4", "Input/output error"},   {"fsync:error=EIO:when=1", "Input/output error"},
-      {"fsync:error=EIO:when=3", "Input/output error"},   {"fdatasync:error=EIO:when=1", "Input/output error"},
-      {"rename:error=EIO:when=1", "Input/output error"},  {"rename:error=EACCES:when=2", "Permission denied"},
+      {"write:error=EIO:when=4", "Input/output error"},
+      {"fsync:error=EIO:when=1", "Input/output error"},
+      {"fsync:error=EIO:when=3", "Input/output error"},
+      {"fdatasync:error=EIO:when=1", "Input/output error"},
+      {"rename:error=EIO:when=1", "Input/output error"},
+      {"rename:error=EACCES:when=2", "Permission denied"},
       {"rename:error=EXDEV:when=5", "Invalid cross-device link"}};
   int k = 0;
   for (const auto& [inject, message] : cases) {
@@ -193,9 +202,13 @@ TEST_F(Faults, SweepEioOnWriteFsyncFdatasyncAndRenameIsExitOne) {
 
 TEST_F(Faults, SimulateEnospcAtEveryWriteLeavesNoTemporaryAndNoHalfRun) {
   Scratch s("sim_enospc");
-  const std::set<std::string> all = {"trajectory.csv", "events.csv", "run.json"
+  const std::set<std::string> all = {
+    "trajectory.csv",
+    "events.csv",
+    "run.json"
 #if PODIA_HAVE_RENDER
-                                     , "run.png"
+    ,
+    "run.png"
 #endif
   };
   bool finished = false;
@@ -213,7 +226,8 @@ TEST_F(Faults, SimulateEnospcAtEveryWriteLeavesNoTemporaryAndNoHalfRun) {
     EXPECT_EQ(r.rc, 1) << "write " << n << ": " << r.err;
     EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
     EXPECT_TRUE(leftovers(dir).empty()) << "write " << n << ": " << leftovers(dir)[0];
-    if (r.err.find("standard output") == std::string::npos) {  // else the files were all written, the summary line not
+    if (r.err.find("standard output") ==
+        std::string::npos) {  // else the files were all written, the summary line not
       EXPECT_NE(names(dir), all) << "write " << n << " failed, yet every file is there";
     }
   }
@@ -250,17 +264,20 @@ TEST_F(Faults, RenderEnospcAtEveryWriteLeavesNoTemporaryImage) {
 
 TEST_F(Faults, KilledSweepResumesByteIdenticalWithOtherThreadsChunkAndIsa) {
   Scratch s("kill");
-  for (const auto& [sig, num] : std::vector<std::pair<std::string, int>>{{"KILL", 9}, {"TERM", 15}, {"INT", 2}}) {
+  for (const auto& [sig, num] :
+       std::vector<std::pair<std::string, int>>{{"KILL", 9}, {"TERM", 15}, {"INT", 2}}) {
     const fs::path dir = s.root / sig;
     // the signal arrives as the 5th write starts: the header and two blocks are out
-    const Result r = run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:signal=" + sig + ":when=5"));
+    const Result r =
+        run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:signal=" + sig + ":when=5"));
     EXPECT_EQ(r.rc, 128 + num) << sig << ": " << r.err;
     EXPECT_FALSE(fs::exists(dir / "results.csv"));
     expect_prefix(dir / ".results.csv.partial");
     if (sig != "KILL") {
       EXPECT_TRUE(leftovers(dir).empty()) << sig << " left " << leftovers(dir)[0];
     }
-    const Result again = run("sweep " + sweep_keys + " --threads 2 --chunk 5 --isa scalar --resume --out " + q(dir), s.root);
+    const Result again =
+        run("sweep " + sweep_keys + " --threads 2 --chunk 5 --isa scalar --resume --out " + q(dir), s.root);
     ASSERT_EQ(again.rc, 0) << again.err;
     expect_whole_sweep(dir);
     // KILL stops the 5th write; TERM and INT let it finish, then the handler runs
@@ -274,10 +291,12 @@ TEST_F(Faults, KillsDuringAResumeNeverDamageTheCheckpoint) {
   ASSERT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:signal=KILL:when=5")).rc, 137);
   const std::string kept = slurp(partial);
   // killed while writing the resumed checkpoint (its first write): the old one is untouched
-  EXPECT_EQ(run("sweep " + tiny + " --resume --out " + q(dir), s.root, strace("write:signal=KILL:when=1")).rc, 137);
+  EXPECT_EQ(run("sweep " + tiny + " --resume --out " + q(dir), s.root, strace("write:signal=KILL:when=1")).rc,
+            137);
   EXPECT_EQ(slurp(partial), kept);
   // terminated after two more blocks: a longer prefix, and no temporary
-  EXPECT_EQ(run("sweep " + tiny + " --resume --out " + q(dir), s.root, strace("write:signal=TERM:when=3")).rc, 143);
+  EXPECT_EQ(run("sweep " + tiny + " --resume --out " + q(dir), s.root, strace("write:signal=TERM:when=3")).rc,
+            143);
   expect_prefix(partial);
   EXPECT_GT(slurp(partial).size(), kept.size());
   EXPECT_TRUE(leftovers(dir).empty()) << leftovers(dir)[0];
@@ -302,11 +321,13 @@ TEST_F(Faults, AFolderAnotherPodiaHoldsIsRefusedAtOnce) {
   Scratch s("locked");
   const fs::path dir = s.root / "out";
   fs::create_directories(dir);
-  const int fd = ::open((dir / ".podia.lock").c_str(), O_RDWR | O_CREAT, 0644);  // as a running podia holds it
+  const int fd =
+      ::open((dir / ".podia.lock").c_str(), O_RDWR | O_CREAT, 0644);  // as a running podia holds it
   ASSERT_GE(fd, 0);
   ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
   for (const std::string& cmd : {"sweep " + tiny, "sweep " + tiny + " --resume",
-                                 std::string("simulate --preset walker2 --set t_end=2 --no-images"), std::string("reproduce --quick")}) {
+                                 std::string("simulate --preset walker2 --set t_end=2 --no-images"),
+                                 std::string("reproduce --quick")}) {
     const Result r = run(cmd + " --out " + q(dir), s.root);
     EXPECT_EQ(r.rc, 2) << cmd << ": " << r.err;
     EXPECT_NE(r.err.find("another podia"), std::string::npos) << r.err;
@@ -323,12 +344,14 @@ TEST_F(Faults, TwoSweepsIntoOneFolderOneRunsTheOtherIsRefused) {
   Scratch s("two");
   const fs::path dir = s.root / "out";
   // the first is slowed (every write waits 0.3 s) so the second starts while it runs
-  const std::string first = "timeout 120 strace -f -qq -o /dev/null -e trace=write -e inject=write:delay_enter=300000 " +
-                            q(podia_bin) + " sweep " + tiny + " --out " + q(dir) + " 2>" + q(s.root / "err1");
+  const std::string first =
+      "timeout 120 strace -f -qq -o /dev/null -e trace=write -e inject=write:delay_enter=300000 " +
+      q(podia_bin) + " sweep " + tiny + " --out " + q(dir) + " 2>" + q(s.root / "err1");
   const std::string script = "(" + first + "; echo $? >" + q(s.root / "rc1") + ") & " +
-                             "for i in $(seq 400); do [ -f " + q(dir / ".results.csv.partial") + " ] && break; sleep 0.02; done; " +
-                             "timeout 60 " + q(podia_bin) + " sweep " + tiny + " --resume --out " + q(dir) + " 2>" +
-                             q(s.root / "err2") + "; echo $? >" + q(s.root / "rc2") + "; wait";
+                             "for i in $(seq 400); do [ -f " + q(dir / ".results.csv.partial") +
+                             " ] && break; sleep 0.02; done; " + "timeout 60 " + q(podia_bin) + " sweep " +
+                             tiny + " --resume --out " + q(dir) + " 2>" + q(s.root / "err2") + "; echo $? >" +
+                             q(s.root / "rc2") + "; wait";
   ASSERT_EQ(std::system(("bash -c " + q(script)).c_str()), 0);
   EXPECT_EQ(slurp(s.root / "rc2"), "2\n") << slurp(s.root / "err2");
   EXPECT_NE(slurp(s.root / "err2").find("another podia"), std::string::npos) << slurp(s.root / "err2");
@@ -377,10 +400,12 @@ INSTANTIATE_TEST_SUITE_P(
 TEST_F(Faults, ResumeWithEditedInitialStatesFileIsRefused) {
   Scratch s("states_file");
   const fs::path dir = s.root / "out", csv = s.root / "states.csv";
-  const std::string rows = "theta_0,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9\n"
-                           "0,0.1,0.2,0.3,0.4,0.5,-0.1,-0.2,-0.3,-0.4\n0.3,0.2,0.1,0,-0.1,-0.2,-0.3,0.4,0.5,0.1\n";
+  const std::string rows =
+      "theta_0,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9\n"
+      "0,0.1,0.2,0.3,0.4,0.5,-0.1,-0.2,-0.3,-0.4\n0.3,0.2,0.1,0,-0.1,-0.2,-0.3,0.4,0.5,0.1\n";
   spit(csv, rows);
-  const std::string args = "sweep " + tiny + " --set 'sweep.initial_states_file=\"" + csv.string() + "\"' --out " + q(dir);
+  const std::string args =
+      "sweep " + tiny + " --set 'sweep.initial_states_file=\"" + csv.string() + "\"' --out " + q(dir);
   ASSERT_EQ(run(args, s.root, strace("write:signal=KILL:when=4")).rc, 137);
   std::string edited = rows;
   edited[edited.find("0.5,-0.1") + 2] = '0';  // 0.5 -> 0.0 in one state
@@ -429,7 +454,8 @@ TEST_F(Faults, SimulateReplacesEveryFileOfAnEarlierRun) {
 #endif
   spit(dir / "run.mp4", "a movie of the earlier run");
   ASSERT_EQ(run("simulate --preset walker2 --set t_end=2 --no-images --out " + q(dir), s.root).rc, 0);
-  EXPECT_EQ(names(dir), (std::set<std::string>{"trajectory.csv", "events.csv", "run.json"})) << "stale run.png/run.mp4";
+  EXPECT_EQ(names(dir), (std::set<std::string>{"trajectory.csv", "events.csv", "run.json"}))
+      << "stale run.png/run.mp4";
   EXPECT_NE(slurp(dir / "trajectory.csv"), before);
   EXPECT_EQ(nlohmann::json::parse(slurp(dir / "run.json"))["parameters"]["t_end"], 2.0);
 }
@@ -453,10 +479,14 @@ TEST_F(Faults, SimulateGivesTheVerdictAOneRunSweepGives) {
   Scratch s("verdict");
   for (const std::string fmax : {"0.2", "1.0"}) {  // a stall (it goes nowhere), and a crawl
     const fs::path run_dir = s.root / ("run" + fmax), sweep_dir = s.root / ("sweep" + fmax);
-    const Result r = run("simulate --preset crawl --set t_end=5 --set fmax=" + fmax + " --no-images --out " + q(run_dir), s.root);
+    const Result r =
+        run("simulate --preset crawl --set t_end=5 --set fmax=" + fmax + " --no-images --out " + q(run_dir),
+            s.root);
     ASSERT_EQ(r.rc, 0) << r.err;
-    spit(s.root / "one.toml", "[model]\npreset = \"crawl\"\nt_end = 5\nfmax = " + fmax + "\n");  // a one-run sweep
-    const Result sw = run("sweep " + q(s.root / "one.toml") + " --no-images --quiet --out " + q(sweep_dir), s.root);
+    spit(s.root / "one.toml",
+         "[model]\npreset = \"crawl\"\nt_end = 5\nfmax = " + fmax + "\n");  // a one-run sweep
+    const Result sw =
+        run("sweep " + q(s.root / "one.toml") + " --no-images --quiet --out " + q(sweep_dir), s.root);
     ASSERT_EQ(sw.rc, 0) << sw.err;
     std::istringstream rows(slurp(sweep_dir / "results.csv"));
     std::string header, row;
@@ -466,7 +496,9 @@ TEST_F(Faults, SimulateGivesTheVerdictAOneRunSweepGives) {
     for (std::stringstream a(header); std::getline(a, row, ',');) h.push_back(row);
     std::getline(std::istringstream(slurp(sweep_dir / "results.csv")).ignore(1 << 20, '\n'), row);
     for (std::stringstream a(row); std::getline(a, header, ',');) c.push_back(header);
-    auto col = [&](const char* name) { return c[std::size_t(std::find(h.begin(), h.end(), name) - h.begin())]; };
+    auto col = [&](const char* name) {
+      return c[std::size_t(std::find(h.begin(), h.end(), name) - h.begin())];
+    };
     const auto st = nlohmann::json::parse(slurp(run_dir / "run.json"))["status"];
     EXPECT_EQ(st["status"], col("status"));
     EXPECT_EQ(st["failure"], col("failure"));
@@ -508,7 +540,9 @@ TEST_F(Faults, BadOutThreadsAndHugeRunsAreRefusedFirstNamingTheFlag) {
     EXPECT_FALSE(fs::exists(s.root / "o")) << b.args << " wrote something";
   }
   // the cap is lifted by the flag it names (a dry run checks without running)
-  const Result r = run("sweep --preset phase-mg-fmax --set model.t_end=1e7 --allow-large --dry-run --out " + q(s.root / "o"), s.root);
+  const Result r = run(
+      "sweep --preset phase-mg-fmax --set model.t_end=1e7 --allow-large --dry-run --out " + q(s.root / "o"),
+      s.root);
   EXPECT_EQ(r.rc, 0) << r.err;
   EXPECT_FALSE(fs::exists(s.root / "o"));
 }
@@ -526,7 +560,8 @@ TEST_F(Faults, FuzzedSweepFilesStatesFilesAndCheckpointsExitZeroOrTwo) {
       "order = [\"mg\", \"fmax\"]\n[measure]\nmetric_from = 3\nmetric_to = 4\nspectrum_from = 2\n"
       "spectrum_to = 4\nstroke_from = 2\nstroke_to = 4\n[rule]\nstall_speed = 0.05\nbounce_p = 0.8\n";
   const std::string toml_states =
-      "[model]\npreset = \"crawl\"\nt_end = 4\n[sweep]\nfmax = [0.8, 1.2]\ninitial_states_file = \"states.csv\"\n";
+      "[model]\npreset = \"crawl\"\nt_end = 4\n[sweep]\nfmax = [0.8, 1.2]\ninitial_states_file = "
+      "\"states.csv\"\n";
   std::mt19937 rng(20261218);
   int cases = 0, accepted = 0;
   auto check = [&](const std::string& what, const std::string& args) {
@@ -553,7 +588,9 @@ TEST_F(Faults, FuzzedSweepFilesStatesFilesAndCheckpointsExitZeroOrTwo) {
     for (int k = 0, edits = 1 + int(rng() % 3); k < edits; ++k) c = podia::test::mutate(c, rng);
     spit(s.root / "states.csv", c);
     spit(s.root / "states.toml", toml_states);
-    if (check("states file\n" + c, "sweep " + q(s.root / "states.toml") + " --dry-run --out " + q(out)) != 0 && HasFailure())
+    if (check("states file\n" + c, "sweep " + q(s.root / "states.toml") + " --dry-run --out " + q(out)) !=
+            0 &&
+        HasFailure())
       break;
   }
   EXPECT_FALSE(fs::exists(out)) << "a dry run wrote something";

@@ -2,11 +2,11 @@
 // run_ensemble's contract and describes itself for sweep.json.
 #include "backend/backend.hpp"
 
+#include <gtest/gtest.h>
+
 #include <bit>
 #include <cstdint>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "config/run_config.hpp"
 #include "ensemble/sweep.hpp"
@@ -16,8 +16,9 @@ namespace {
 using namespace podia;
 
 SweepSpec small_sweep() {
-  return parse_sweep(sweep_table("", "", {"model.preset=\"crawl\"", "model.t_end=2", "sweep.fmax=[0.8,1.2,1.6]",
-                                          "sweep.initial_states=3"}));
+  return parse_sweep(sweep_table(
+      "", "",
+      {"model.preset=\"crawl\"", "model.t_end=2", "sweep.fmax=[0.8,1.2,1.6]", "sweep.initial_states=3"}));
 }
 
 TEST(Backend, CpuGivesWhatRunEnsembleGivesInRunOrder) {
@@ -26,7 +27,9 @@ TEST(Backend, CpuGivesWhatRunEnsembleGivesInRunOrder) {
   const auto make = [&](std::int64_t r) { return s.make(r); };
   std::vector<analysis::RunMeasures> direct, via;
   run_ensemble(s.engine(), opt, 0, s.runs(), make,
-               [&](std::int64_t, std::span<const analysis::RunMeasures> b) { direct.insert(direct.end(), b.begin(), b.end()); });
+               [&](std::int64_t, std::span<const analysis::RunMeasures> b) {
+                 direct.insert(direct.end(), b.begin(), b.end());
+               });
   const auto b = make_backend("cpu", s.engine(), opt, Distributed{});
   std::int64_t next = 0;
   b->run(0, s.runs(), make, [&](std::int64_t first, std::span<const analysis::RunMeasures> block) {
@@ -38,8 +41,11 @@ TEST(Backend, CpuGivesWhatRunEnsembleGivesInRunOrder) {
   ASSERT_EQ(via.size(), 9u);
   for (std::size_t i = 0; i < via.size(); ++i) {
     EXPECT_EQ(via[i].failure, direct[i].failure) << i;
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(via[i].x_displacement), std::bit_cast<std::uint64_t>(direct[i].x_displacement)) << i;
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(via[i].mean_p), std::bit_cast<std::uint64_t>(direct[i].mean_p)) << i;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(via[i].x_displacement),
+              std::bit_cast<std::uint64_t>(direct[i].x_displacement))
+        << i;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(via[i].mean_p), std::bit_cast<std::uint64_t>(direct[i].mean_p))
+        << i;
     EXPECT_EQ(via[i].steps, direct[i].steps) << i;
   }
 }
@@ -65,7 +71,8 @@ TEST(Backend, ABackendThisBuildOrMachineCannotGiveIsBadInput) {
   const auto a = make_backend("auto", s.engine(), opt, Distributed{});
   EXPECT_TRUE(a->describe()["backend"] == "cpu" || a->describe()["backend"] == "cuda");
   // cuda with float, or with several ranks, is refused whatever the machine
-  EXPECT_THROW(make_backend("cuda", s.engine(), {Isa::scalar, Precision::f32, 1, 8}, Distributed{}), ConfigError);
+  EXPECT_THROW(make_backend("cuda", s.engine(), {Isa::scalar, Precision::f32, 1, 8}, Distributed{}),
+               ConfigError);
   // auto with several ranks integrates on the CPUs
   EXPECT_EQ(make_backend("auto", s.engine(), opt, Distributed{0, 2})->describe()["backend"], "cpu");
 }

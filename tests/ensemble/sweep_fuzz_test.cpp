@@ -3,14 +3,13 @@
 // ConfigError (what podia reports as exit 2); any other exception would be exit 1 for bad
 // input. (tests/apps/faults_cli_test.cpp runs fewer cases through podia itself, where a crash,
 // a signal or a hang is caught by a timeout.)
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "config/run_config.hpp"
 #include "ensemble/sweep.hpp"
@@ -45,7 +44,8 @@ TEST(SweepFuzz, MutatedSweepFilesAndStatesFilesAreResolvedOrRefusedAsBadInput) {
       "theta_0,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9,y0\n"
       "0,0.1,0.2,0.3,0.4,0.5,-0.1,-0.2,-0.3,-0.4,1\n0.3,0.2,0.1,0,-0.1,-0.2,-0.3,0.4,0.5,0.1,1.1\n";
   const std::string toml_states =
-      "[model]\npreset = \"crawl\"\nt_end = 4\n[sweep]\nfmax = [0.8, 1.2]\ninitial_states_file = \"states.csv\"\n";
+      "[model]\npreset = \"crawl\"\nt_end = 4\n[sweep]\nfmax = [0.8, 1.2]\ninitial_states_file = "
+      "\"states.csv\"\n";
   ASSERT_EQ(outcome(toml, dir), "ok");
   auto bad_input = [](const std::string& o) { return o.rfind("config: ", 0) == 0; };
   std::mt19937 rng(1812);

@@ -3,6 +3,7 @@
 #include "io/io.hpp"
 
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,8 +13,6 @@
 #include <set>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace {
 
@@ -77,7 +76,8 @@ TEST(AtomicFile, AMissingFolderIsAnIoErrorNamingTheFileAndTheOsError) {
     AtomicFile a(s.root / "no" / "such" / "a.csv");
     FAIL() << "no error";
   } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find((s.root / "no" / "such" / "a.csv").string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find((s.root / "no" / "such" / "a.csv").string()), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
     EXPECT_EQ(e.error(), ENOENT);
   }
