@@ -121,7 +121,9 @@ Estimate sweep_estimate(const SweepSpec& spec) {
 }  // namespace
 
 int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
-  check_out(a.out);  // before any work: a file in the way is named now, not after the run
+  // before any work: a file in the way is named now, not after the run (rank 0 writes, and
+  // --out only has to be reachable from rank 0)
+  if (Distributed::world().root()) check_out(a.out);
   const toml::table doc = sweep_table(a.preset, a.config, a.sets);
   const std::string base_dir = a.config.empty() ? "." : fs::path(a.config).parent_path().string();
   const SweepSpec spec = parse_sweep(doc, base_dir.empty() ? "." : base_dir);
