@@ -68,14 +68,17 @@ std::string human_time(double seconds) {
 }
 }  // namespace
 
+std::string describe(const Estimate& e) {
+  return sci(e.run_steps) + " integrator steps (about " + human_time(e.run_steps / kRunStepsPerCoreSecond) +
+         " on one core) and " + human_bytes(e.bytes) + " of memory";
+}
+
 void check_estimate(const std::string& what, const Estimate& e, double max_steps, double max_bytes,
                     bool allow_large) {
   if (allow_large) return;
   const bool steps_over = !(e.run_steps <= max_steps), bytes_over = !(e.bytes <= max_bytes);  // NaN is over
   if (!steps_over && !bytes_over) return;
-  throw ConfigError(what + ": estimated " + sci(e.run_steps) + " integrator steps (about " +
-                    human_time(e.run_steps / kRunStepsPerCoreSecond) + " on one core) and " +
-                    human_bytes(e.bytes) + " of memory, over the cap of " + sci(max_steps) + " steps and " +
+  throw ConfigError(what + ": estimated " + describe(e) + ", over the cap of " + sci(max_steps) + " steps and " +
                     human_bytes(max_bytes) + "; pass --allow-large to run it anyway");
 }
 

@@ -37,6 +37,8 @@ struct Estimate {
   double run_steps = 0;  ///< integrator steps over every run
   double bytes = 0;      ///< memory the command keeps (samples, results)
 };
+/// "5.6e+07 integrator steps (about 5.6 s on one core) and 191 KB of memory".
+std::string describe(const Estimate& e);
 /// Throws ConfigError naming the estimate and `--allow-large` when it is over the caps:
 /// `max_steps` steps or `max_bytes` bytes. `what` says what is estimated ("sweep of 36 runs").
 void check_estimate(const std::string& what, const Estimate& e, double max_steps, double max_bytes,

@@ -154,11 +154,12 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
     return 0;
   }
   if (a.dry_run) {
-    const Estimate e = sweep_estimate(spec);
-    std::printf("podia sweep: %lld runs, %.3g integrator steps (about %.3g core-seconds), checked; nothing written\n",
-                (long long)total, e.run_steps, e.run_steps / kRunStepsPerCoreSecond);
+    std::printf("podia sweep: %lld runs, %s: checked; nothing written\n", (long long)total,
+                describe(sweep_estimate(spec)).c_str());
     return 0;
   }
+  if (!a.quiet)  // before the work: what it will take
+    std::fprintf(stderr, "podia sweep: %lld runs, estimated %s\n", (long long)total, describe(sweep_estimate(spec)).c_str());
 
   const fs::path dir(a.out);
   const fs::path partial = dir / ".results.csv.partial";
