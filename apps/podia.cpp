@@ -1,7 +1,9 @@
 /// The `podia` command line: `simulate` (one run, the scalar reference path), `sweep`
 /// (ensembles on SIMD lanes, threads and MPI ranks), `render` (images from outputs) and
 /// `reproduce` (the paper's cases beside its claims).
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -17,10 +19,26 @@
 #include "config/keys.hpp"
 #include "config/run_config.hpp"
 #include "ensemble/distributed.hpp"
+#include "io/io.hpp"
 
 #include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 
 using podia::ConfigError;
+
+/// --threads and --chunk: a whole number >= 1 (0 and negatives are refused, not read as "all cores").
+static CLI::Validator at_least_one(const std::string& hint) {
+  return CLI::Validator(
+    [hint](std::string& v) {
+      try {
+        std::size_t used = 0;
+        const long n = std::stol(v, &used);
+        if (used == v.size() && n >= 1) return std::string();
+      } catch (const std::exception&) {
+      }
+      return "'" + v + "' must be a whole number >= 1" + hint;
+    },
+    "INT>=1");
+}
 
 
 static int podia_main(int argc, char** argv) {
@@ -36,6 +54,7 @@ static int podia_main(int argc, char** argv) {
   sim->add_option("--out", sa.out, "output folder")->required();
   sim->add_flag("!--no-images", sa.images, "do not draw run.png");
   sim->add_flag("--movie", sa.movie, "also write run.mp4 (H.264; run.avi if that fails)");
+  sim->add_flag("--allow-large", sa.allow_large, "run even when the estimated steps or memory are over the caps");
 
   std::string render_dir;
   bool render_movie = false;
@@ -47,7 +66,7 @@ static int podia_main(int argc, char** argv) {
   auto* repro = app.add_subcommand("reproduce", "run every case of the paper and write REPORT.md beside its claims");
   repro->add_option("--out", ra.out, "output folder")->required();
   repro->add_flag("--quick", ra.quick, "coarse grids and few runs (minutes)");
-  repro->add_option("--threads", ra.threads, "worker threads (default: every core)");
+  repro->add_option("--threads", ra.threads, "worker threads (default: every core)")->check(at_least_one(" (leave --threads out for every core)"));
 
   bool keys_markdown = false;
   auto* keys_cmd = app.add_subcommand("keys", "list every parameter key: table, type, default, range, unit, whether a sweep may vary it");
@@ -59,14 +78,16 @@ static int podia_main(int argc, char** argv) {
   sweep->add_option("--preset", sw.preset, "robust-ic, robust-fmax, phase-mg-fmax, phase-gamma-fmax, phase-gamma-mg");
   sweep->add_option("--set", sw.sets, "table.key=value (TOML value; a bare key means model.key), applied last; repeatable");
   sweep->add_option("--out", sw.out, "output folder")->required();
-  sweep->add_option("--threads", sw.threads, "worker threads (default: every core)");
-  sweep->add_option("--chunk", sw.chunk, "runs per chunk handed to a thread");
+  sweep->add_option("--threads", sw.threads, "worker threads (default: every core)")->check(at_least_one(" (leave --threads out for every core)"));
+  sweep->add_option("--chunk", sw.chunk, "runs per chunk handed to a thread")->check(at_least_one(""));
   sweep->add_option("--isa", sw.isa, "auto, scalar, sse2, avx2, avx512");
   sweep->add_option("--precision", sw.precision, "double or float");
   sweep->add_option("--backend", sw.backend, "cpu, cuda, or auto (cuda when a usable GPU is present)");
   sweep->add_flag("--resume", sw.resume, "skip the runs already written in DIR");
   sweep->add_flag("--quiet", sw.quiet, "print nothing");
   sweep->add_flag("!--no-images", sw.images, "do not draw the images");
+  sweep->add_flag("--allow-large", sw.allow_large, "run even when the estimated steps or memory are over the caps");
+  sweep->add_flag("--dry-run", sw.dry_run, "resolve and check the sweep, print its size; write nothing");
 
   try {
     app.parse(argc, argv);
@@ -86,6 +107,9 @@ static int podia_main(int argc, char** argv) {
 #if PODIA_HAVE_RENDER
       namespace fs = std::filesystem;
       if (!fs::is_directory(render_dir)) throw ConfigError("render: '" + render_dir + "' is not a folder");
+      const podia::io::FolderLock lock(render_dir);  // not while a sweep or run is writing there
+      if (!lock.locked()) throw ConfigError("render: another podia is writing into '" + render_dir + "'; wait for it");
+      podia::io::remove_stale_temporaries(render_dir);
       std::vector<std::string> made;
       if (fs::exists(fs::path(render_dir) / "results.csv")) made = podia::render::render_sweep_dir(render_dir);
       else if (fs::exists(fs::path(render_dir) / "trajectory.csv")) made = podia::render::render_run_dir(render_dir, render_movie);
@@ -112,11 +136,18 @@ static int podia_main(int argc, char** argv) {
 
 /// Under mpirun/srun every rank runs this; `podia sweep` spreads its runs across them.
 int main(int argc, char** argv) {
+  podia::io::install_signal_cleanup();  // SIGINT/SIGTERM: remove temporaries and locks, then die of the signal
   try {
     podia::mpi_init(&argc, &argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "podia: error: %s\n", e.what());
     return 2;
   }
-  return podia::mpi_finalize(podia_main(argc, argv));  // a failed rank aborts the whole job
+  int rc = podia_main(argc, argv);
+  // what was printed must have been written, too (a full disk under a redirected stdout)
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "podia: error: standard output: write failed: %s\n", std::strerror(errno));
+    if (rc == 0) rc = 1;
+  }
+  return podia::mpi_finalize(rc);  // a failed rank aborts the whole job
 }
