@@ -24,13 +24,14 @@ add_library(podia_analysis
   cells.cpp)
 add_library(podia::analysis ALIAS podia_analysis)
 
-# Users write #include "analysis/order.hpp" and "kernels/event_kind.hpp" (header-only here).
+# Users write #include "analysis/order.hpp" and "kernels/event_kind.hpp".
 cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH podia_analysis_root)
 target_include_directories(podia_analysis PUBLIC ${podia_analysis_root})
 target_compile_features(podia_analysis PUBLIC cxx_std_20)
 # nlohmann appears in the public headers; OpenCV (spectrum) and Eigen (fits) do not.
+# The per-run reducer (run_totals.hpp, order.hpp) is PODIA_HD code over kernels/ views.
 target_link_libraries(podia_analysis
-  PUBLIC nlohmann_json::nlohmann_json
+  PUBLIC nlohmann_json::nlohmann_json podia::kernels
   PRIVATE opencv_core Eigen3::Eigen)
 if(OpenCV_INCLUDE_DIRS)  # older OpenCV configs put the include path only in this variable
   target_include_directories(podia_analysis SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

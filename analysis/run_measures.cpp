@@ -1,6 +1,7 @@
 // Streaming per-run measures and the failure / gait verdict (MODEL.md §4; see run_measures.hpp).
 #include "analysis/run_measures.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -9,146 +10,65 @@
 
 namespace podia::analysis {
 
-RunAccumulator::RunAccumulator(int feet, double direction, const Windows& windows)
+ReduceConfig reduce_config(const Windows& w, const Rule& rule) {
+  ReduceConfig c;
+  c.metric_from = w.metric_from;
+  c.metric_to = w.metric_to;
+  c.spectrum_from = w.spectrum_from;
+  c.spectrum_to = w.spectrum_to;
+  c.stroke_from = w.stroke_from;
+  c.stroke_to = w.stroke_to;
+  c.order_eps = w.order_eps;
+  c.beta_max = rule.beta_max;
+  // At most floor((to - from + 2 tol) / sample_dt) + 1 samples fall inside the window.
+  c.spectrum_cap = int((w.spectrum_to - w.spectrum_from) / w.sample_dt + 3);
+  return c;
+}
+
+RunAccumulator::RunAccumulator(int feet, double direction, const Windows& windows, double beta_max)
     : feet_(feet), e_(direction), w_(windows) {
   assert(feet >= 1);
   assert(direction == 1.0 || direction == -1.0);
-  const auto spectrum_samples =
-      static_cast<std::size_t>((w_.spectrum_to - w_.spectrum_from) / w_.sample_dt + 2);
-  spectrum_y_.reserve(spectrum_samples);
-  attach_t_.reserve(static_cast<std::size_t>(feet));
-  scratch_.reserve(static_cast<std::size_t>(feet));
-  beta_record_t_.reserve(64);
-  beta_record_v_.reserve(64);
+  Rule rule;
+  rule.beta_max = beta_max;
+  rc_ = reduce_config(w_, rule);
+  spectrum_y_.assign(std::size_t(rc_.spectrum_cap), 0.0);
+  attach_t_.resize(std::size_t(feet));
+  scratch_.resize(std::size_t(feet));
   reset();
 }
 
 void RunAccumulator::reset() {
-  last_t_ = nan;
-  max_abs_beta_ = nan;
-  min_clearance_ = nan;
-  nonfinite_time_ = nan;
-  touch_time_ = nan;
-  beta_record_t_.clear();
-  beta_record_v_.clear();
-  steps_ = 0;
-  metric_ = Span{};
-  y_sum_ = 0;
-  p_sum_ = 0;
-  p_n_ = 0;
-  spectrum_y_.clear();
-  spectrum_t0_ = spectrum_t1_ = nan;
-  attach_t_.assign(static_cast<std::size_t>(feet_), nan);
-  stroke_sum_ = 0;
-  strokes_ = 0;
+  analysis::reset(r_);
+  std::fill(attach_t_.begin(), attach_t_.end(), nan_value());
 }
 
-void RunAccumulator::sample(double t, double x, double y, double beta, double W,
-                            std::span<const double> theta, double clearance) {
+void RunAccumulator::sample(double t, double x, double y, double beta, double W, std::span<const double> theta,
+                            double clearance) {
   assert(static_cast<int>(theta.size()) == feet_);
-  last_t_ = t;
-  if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(beta) && std::isfinite(W) &&
-        std::isfinite(clearance))) {
-    if (std::isnan(nonfinite_time_)) nonfinite_time_ = t;
-    return;
+  // Samples closer than sample_dt (a caller's own clock) may outgrow the room: make more.
+  if (r_.spec_n >= rc_.spectrum_cap && inside(t, rc_.spectrum_from, rc_.spectrum_to)) {
+    rc_.spectrum_cap *= 2;
+    spectrum_y_.resize(std::size_t(rc_.spectrum_cap));
   }
-
-  // Whole run. A new running maximum of |beta| is recorded with its time, so finish() can
-  // find the first sample above any beta_max.
-  const double ab = std::fabs(beta);
-  if (std::isnan(max_abs_beta_) || ab > max_abs_beta_) {
-    max_abs_beta_ = ab;
-    beta_record_t_.push_back(t);
-    beta_record_v_.push_back(ab);
-  }
-  if (std::isnan(min_clearance_) || clearance < min_clearance_) min_clearance_ = clearance;
-  if (clearance <= 0 && std::isnan(touch_time_)) touch_time_ = t;
-
-  if (inside(t, w_.metric_from, w_.metric_to)) {
-    if (metric_.n == 0) {
-      metric_.t0 = t;
-      metric_.x0 = x;
-      metric_.W0 = W;
-    }
-    metric_.t1 = t;
-    metric_.x1 = x;
-    metric_.W1 = W;
-    ++metric_.n;
-    y_sum_ += y;
-    const double p = order_parameter(theta, scratch_, w_.order_eps);
-    if (!std::isnan(p)) {
-      p_sum_ += p;
-      ++p_n_;
-    }
-  }
-  if (inside(t, w_.spectrum_from, w_.spectrum_to)) {
-    if (spectrum_y_.empty()) spectrum_t0_ = t;
-    spectrum_t1_ = t;
-    spectrum_y_.push_back(y);
-  }
+  reduce_sample(r_, rc_, t, x, y, beta, W, {theta.data(), 1}, {scratch_.data(), 1}, feet_, clearance,
+                {spectrum_y_.data(), 1});
 }
 
 void RunAccumulator::event(double t, int foot, podia::EventKind kind) {
   assert(foot >= 0 && foot < feet_);
-  auto& attach = attach_t_[static_cast<std::size_t>(foot)];
-  switch (kind) {
-    case podia::EventKind::attach:
-      attach = t;
-      break;
-    case podia::EventKind::detach:
-      ++steps_;
-      // attach is NaN for the first, partial stroke of a foot attached at t = 0.
-      if (!std::isnan(attach) && attach >= w_.stroke_from - tol && t <= w_.stroke_to + tol) {
-        stroke_sum_ += t - attach;
-        ++strokes_;
-      }
-      attach = nan;
-      break;
-    case podia::EventKind::touch:
-      if (std::isnan(touch_time_)) touch_time_ = t;
-      break;
-    case podia::EventKind::push:
-    case podia::EventKind::pull:
-      break;
-  }
+  reduce_event(r_, rc_, {attach_t_.data(), 1}, t, foot, kind);
 }
 
 RunMeasures RunAccumulator::finish(Failure kernel_failure, double failure_time, const Rule& rule) const {
-  double tilt_time = nan;
-  for (std::size_t i = 0; i < beta_record_v_.size(); ++i) {
-    if (beta_record_v_[i] > rule.beta_max) {  // first sample with |beta| > beta_max
-      tilt_time = beta_record_t_[i];
-      break;
-    }
-  }
-  const RunTotals r{.last_t = last_t_,
-                    .max_abs_beta = max_abs_beta_,
-                    .min_clearance = min_clearance_,
-                    .nonfinite_time = nonfinite_time_,
-                    .touch_time = touch_time_,
-                    .tilt_time = tilt_time,
-                    .steps = steps_,
-                    .metric_n = metric_.n,
-                    .m_t0 = metric_.t0,
-                    .m_x0 = metric_.x0,
-                    .m_W0 = metric_.W0,
-                    .m_t1 = metric_.t1,
-                    .m_x1 = metric_.x1,
-                    .m_W1 = metric_.W1,
-                    .y_sum = y_sum_,
-                    .p_sum = p_sum_,
-                    .p_n = p_n_,
-                    .spec_n = static_cast<int>(spectrum_y_.size()),
-                    .spec_t0 = spectrum_t0_,
-                    .spec_t1 = spectrum_t1_,
-                    .spectrum_y = spectrum_y_,
-                    .strokes = strokes_,
-                    .stroke_sum = stroke_sum_};
-  return finish_run(r, e_, w_, rule, kernel_failure, failure_time);
+  assert(rule.beta_max == rc_.beta_max && "the tilt backstop was reduced for the constructor's beta_max");
+  const std::size_t stored = std::size_t(std::min(r_.spec_n, rc_.spectrum_cap));
+  return finish_run(r_, std::span<const double>(spectrum_y_.data(), stored), e_, w_, rule, kernel_failure,
+                    failure_time);
 }
 
-RunMeasures finish_run(const RunTotals& r, double direction, const Windows& w, const Rule& rule,
-                       Failure kernel_failure, double failure_time) {
+RunMeasures finish_run(const RunTotals& r, std::span<const double> spectrum_y, double direction, const Windows& w,
+                       const Rule& rule, Failure kernel_failure, double failure_time) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   constexpr double tol = 1e-9;  // time tolerance on window edges
   RunMeasures m;
@@ -195,7 +115,7 @@ RunMeasures finish_run(const RunTotals& r, double direction, const Windows& w, c
   }
 
   if (survived(w.spectrum_to) && covered(r.spec_n, r.spec_t0, r.spec_t1, w.spectrum_from, w.spectrum_to)) {
-    const Spectrum s = vertical_spectrum(r.spectrum_y, w.sample_dt);
+    const Spectrum s = vertical_spectrum(spectrum_y, w.sample_dt);
     m.frequency = s.frequency;
     m.peak_share = s.peak_share;
     m.y_std = s.y_std;
@@ -223,26 +143,19 @@ RunMeasures finish_run(const RunTotals& r, double direction, const Windows& w, c
   return m;
 }
 
+namespace {
+nlohmann::json json_value(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json json_value(int v) { return v; }
+nlohmann::json json_value(Failure f) { return to_string(f); }
+nlohmann::json json_value(Gait g) { return to_string(g); }
+}  // namespace
+
 nlohmann::json to_json(const RunMeasures& m) {
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-  return {{"failure", to_string(m.failure)},
-          {"failure_time", num(m.failure_time)},
-          {"gait", to_string(m.gait)},
-          {"x_displacement", num(m.x_displacement)},
-          {"mean_speed", num(m.mean_speed)},
-          {"mean_height", num(m.mean_height)},
-          {"max_abs_beta", num(m.max_abs_beta)},
-          {"min_clearance", num(m.min_clearance)},
-          {"mean_p", num(m.mean_p)},
-          {"frequency", num(m.frequency)},
-          {"peak_share", num(m.peak_share)},
-          {"y_std", num(m.y_std)},
-          {"band_amplitude", num(m.band_amplitude)},
-          {"cost_of_locomotion", num(m.cost_of_locomotion)},
-          {"cost_of_transport", num(m.cost_of_transport)},
-          {"mean_stroke", num(m.mean_stroke)},
-          {"steps", m.steps},
-          {"strokes", m.strokes}};
+  nlohmann::json j = nlohmann::json::object();
+#define PODIA_X(type, name, init, meaning) j[#name] = json_value(m.name);
+  PODIA_RUN_MEASURES(PODIA_X)
+#undef PODIA_X
+  return j;
 }
 
 void to_json(nlohmann::json& j, const RunMeasures& m) { j = to_json(m); }

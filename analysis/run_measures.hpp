@@ -21,71 +21,79 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/rule.hpp"
+#include "analysis/run_totals.hpp"
 #include "kernels/event_kind.hpp"
 
 namespace podia::analysis {
 
-/// Everything one run reports. A measure that needs a window is NaN when the run failed
-/// before that window ended (or never covered it).
+/// The fields of RunMeasures, each once: X(type, name, initial value, meaning). This list
+/// drives the struct, its JSON, the results.csv columns and their parsing
+/// (ensemble/results_io.cpp) and the MPI wire format (ensemble/distributed.cpp): adding a
+/// measure is one line here (and computing it in finish_run). Types are double, int, Failure
+/// or Gait (spelled in full, so the list expands in any namespace); a window's measure starts
+/// NaN (see RunMeasures).
+#define PODIA_RUN_MEASURES(X)                                                                        \
+  X(::podia::analysis::Failure, failure, Failure::none, "which clause failed the run, none if stable") \
+  X(double, failure_time, nan, "when it failed (metric_to for a stall), NaN if stable")             \
+  X(::podia::analysis::Gait, gait, Gait::unstable, "crawl, bounce or unstable (rule.hpp)")              \
+  X(double, x_displacement, nan, "x(last) - x(first) over the metric window")                      \
+  X(double, mean_speed, nan, "along e over the metric window")                                      \
+  X(double, mean_height, nan, "mean y over the metric window")                                      \
+  X(double, max_abs_beta, nan, "max |beta| over the whole run")                                     \
+  X(double, min_clearance, nan, "min body-point height above terrain, whole run")                   \
+  X(double, mean_p, nan, "time-mean order parameter over the metric window")                        \
+  X(double, frequency, nan, "dominant frequency of y over the spectrum window")                     \
+  X(double, peak_share, nan, "spectral power share of the peak (+-1 bin)")                          \
+  X(double, y_std, nan, "standard deviation of y over the spectrum window")                         \
+  X(double, band_amplitude, nan, "amplitude of the peak band (a sine's A)")                         \
+  X(double, cost_of_locomotion, nan, "(mean P_a over metric window) / x-distance in it")            \
+  X(double, cost_of_transport, nan, "(W(t1) - W(t0)) / x-distance over the metric window")          \
+  X(double, mean_stroke, nan, "mean power-stroke duration in the stroke window")                    \
+  X(int, steps, 0, "detach events over the whole run")                                              \
+  X(int, strokes, 0, "strokes counted in mean_stroke")
+
+/// Everything one run reports (fields: PODIA_RUN_MEASURES). A measure that needs a window is
+/// NaN when the run failed before that window ended (or never covered it).
 struct RunMeasures {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  Failure failure = Failure::none;  ///< which clause failed the run, none if stable
-  double failure_time = nan;        ///< when it failed (metric_to for a stall), NaN if stable
-  Gait gait = Gait::unstable;
-  double x_displacement = nan;      ///< x(last) - x(first) over the metric window
-  double mean_speed = nan;          ///< along e over the metric window
-  double mean_height = nan;         ///< mean y over the metric window
-  double max_abs_beta = nan;        ///< max |beta| over the whole run
-  double min_clearance = nan;       ///< min body-point height above terrain, whole run
-  double mean_p = nan;              ///< time-mean order parameter over the metric window
-  double frequency = nan;           ///< dominant frequency of y over the spectrum window
-  double peak_share = nan;          ///< spectral power share of the peak (+-1 bin)
-  double y_std = nan;               ///< standard deviation of y over the spectrum window
-  double band_amplitude = nan;      ///< amplitude of the peak band (a sine's A)
-  double cost_of_locomotion = nan;  ///< (mean P_a over metric window) / x-distance in it
-  double cost_of_transport = nan;   ///< (W(t1) - W(t0)) / x-distance over the metric window
-  double mean_stroke = nan;         ///< mean power-stroke duration in the stroke window
-  int steps = 0;                    ///< detach events over the whole run
-  int strokes = 0;                  ///< strokes counted in mean_stroke
+#define PODIA_X(type, name, init, meaning) type name = init;
+  PODIA_RUN_MEASURES(PODIA_X)
+#undef PODIA_X
 };
+
+/// Number of fields in PODIA_RUN_MEASURES.
+inline constexpr int run_measure_fields = 0
+#define PODIA_X(type, name, init, meaning) +1
+    PODIA_RUN_MEASURES(PODIA_X)
+#undef PODIA_X
+    ;
 
 /// All fields by name; failure and gait as their names; NaN becomes null.
 nlohmann::json to_json(const RunMeasures& m);
 void to_json(nlohmann::json& j, const RunMeasures& m);
 
-/// A run reduced to what its measures need, wherever it was reduced (RunAccumulator here,
-/// the CUDA reducer on a device): `finish_run` applies the rule to it. Times are NaN when
-/// the thing never happened; the metric and spectrum windows keep their first and last
-/// sample inside.
-struct RunTotals {
-  double last_t, max_abs_beta, min_clearance;
-  double nonfinite_time, touch_time, tilt_time;  ///< the samples' own clauses (a), (b), (d)
-  int steps;
-  int metric_n;
-  double m_t0, m_x0, m_W0, m_t1, m_x1, m_W1;
-  double y_sum, p_sum;
-  int p_n;
-  int spec_n;  ///< samples in the spectrum window (spectrum_y holds them, or fewer if capped)
-  double spec_t0, spec_t1;
-  std::span<const double> spectrum_y;
-  int strokes;
-  double stroke_sum;
-};
+/// The run's measures from its totals (run_totals.hpp, reduced on any backend) and its
+/// spectrum-window y samples (`spectrum_y`: min(r.spec_n, room) of them).
+/// `kernel_failure`/`failure_time`: what the integrator saw (none, nonfinite, touch or tilt,
+/// and when; a NaN time means "at the last sample"). The samples' clauses are a backstop and
+/// the earliest failure wins (the kernel's on a tie); then the stall clause (c) and the gait
+/// rule. `direction`: e, +1 or -1.
+RunMeasures finish_run(const RunTotals& r, std::span<const double> spectrum_y, double direction, const Windows& w,
+                       const Rule& rule, Failure kernel_failure, double failure_time);
 
-/// The run's measures from its totals. `kernel_failure`/`failure_time`: what the integrator
-/// saw (none, nonfinite, touch or tilt, and when; a NaN time means "at the last sample"). The
-/// samples' clauses are a backstop and the earliest failure wins (the kernel's on a tie); then
-/// the stall clause (c) and the gait rule. `direction`: e, +1 or -1.
-RunMeasures finish_run(const RunTotals& r, double direction, const Windows& w, const Rule& rule,
-                       Failure kernel_failure, double failure_time);
+/// The reducer's windows and thresholds from the analysis ones, with room for the spectrum
+/// window's y samples at one sample every sample_dt.
+ReduceConfig reduce_config(const Windows& w, const Rule& rule);
 
-/// Streaming reducer for one run: fed a sample every Windows::sample_dt and every event while
-/// the run integrates; stores nothing per sample except y inside the spectrum window and the
-/// running-maximum records of |beta| (so the tilt time is known for any beta_max at finish).
+/// Streaming reducer for one run on the host: owns the storage of the shared reducer
+/// (run_totals.hpp, the code the CUDA thread runs too) and feeds it a sample every
+/// Windows::sample_dt and every event while the run integrates. Stores nothing per sample
+/// except y inside the spectrum window.
 class RunAccumulator {
  public:
-  /// `feet`: N; `direction`: e, +1 or -1; `windows`: where each measure is taken.
-  RunAccumulator(int feet, double direction, const Windows& windows);
+  /// `feet`: N; `direction`: e, +1 or -1; `windows`: where each measure is taken; `beta_max`:
+  /// the samples' own tilt backstop (clause d), the rule's beta_max.
+  RunAccumulator(int feet, double direction, const Windows& windows, double beta_max = Rule{}.beta_max);
 
   /// One sample at time t (times increasing). `theta`: the N foot angles (rad; NaN for a
   /// detached foot); `W`: active work so far; `clearance`: min over body points of the height
@@ -98,10 +106,8 @@ class RunAccumulator {
   /// step); touch marks clause (b); push and pull are ignored.
   void event(double t, int foot, podia::EventKind kind);
 
-  /// The run's measures. `kernel_failure`/`failure_time`: what the integrator saw (none,
-  /// nonfinite, touch or tilt, and when; a NaN time means "at the last sample"). The samples'
-  /// own clauses (a), (b), (d with rule.beta_max) are checked as a backstop and the earliest
-  /// failure wins (the kernel's on a tie). Then the stall clause (c) and the gait rule.
+  /// The run's measures (finish_run). The samples' tilt backstop used the beta_max given to
+  /// the constructor; `rule` gives the stall and gait thresholds.
   RunMeasures finish(Failure kernel_failure, double failure_time, const Rule& rule) const;
 
   /// Forget the run, keeping all allocations, to accumulate the next one.
@@ -110,51 +116,18 @@ class RunAccumulator {
   int feet() const { return feet_; }
   double direction() const { return e_; }
   const Windows& windows() const { return w_; }
+  /// What has been reduced so far.
+  const RunTotals& totals() const { return r_; }
 
  private:
-  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  static constexpr double tol = 1e-9;  // time tolerance on window edges
-
-  /// Running statistics of one window: first and last sample inside it.
-  struct Span {
-    int n = 0;
-    double t0 = nan, x0 = nan, W0 = nan;
-    double t1 = nan, x1 = nan, W1 = nan;
-  };
-
-  bool inside(double t, double from, double to) const {
-    return t >= from - tol && t <= to + tol;
-  }
-
   int feet_;
   double e_;
   Windows w_;
-
-  // whole run
-  double last_t_ = nan;
-  double max_abs_beta_ = nan;
-  double min_clearance_ = nan;
-  double nonfinite_time_ = nan;  // clause (a) from samples
-  double touch_time_ = nan;      // clause (b) from samples or touch events
-  std::vector<double> beta_record_t_, beta_record_v_;  // |beta| each time its running max rises
-  int steps_ = 0;
-
-  // metric window
-  Span metric_;
-  double y_sum_ = 0;
-  double p_sum_ = 0;
-  int p_n_ = 0;
-
-  // spectrum window
-  std::vector<double> spectrum_y_;
-  double spectrum_t0_ = nan, spectrum_t1_ = nan;
-
-  // power strokes: attach time per foot, NaN until the foot's first attach event
-  std::vector<double> attach_t_;
-  double stroke_sum_ = 0;
-  int strokes_ = 0;
-
-  std::vector<double> scratch_;  // order-parameter sort buffer
+  ReduceConfig rc_;
+  RunTotals r_;
+  std::vector<double> spectrum_y_;  // room for rc_.spectrum_cap samples
+  std::vector<double> attach_t_;    // per foot, NaN until its first attach
+  std::vector<double> scratch_;     // order-parameter sort buffer
 };
 
 }  // namespace podia::analysis

@@ -140,11 +140,15 @@ TEST(RunMeasures, TiltFromSamplesAtFirstSampleAboveBetaMax) {
   EXPECT_NEAR(m.max_abs_beta, 1.01, 1e-9);
   EXPECT_TRUE(std::isnan(m.mean_speed));  // failed before every window ended
   EXPECT_TRUE(std::isnan(m.frequency));
-  // The same samples judged with beta_max = 0.75 tilt later; with beta_max = 2, never.
-  const RunMeasures later = acc.finish(Failure::none, nan, Rule{.beta_max = 0.75});
+  // The same samples reduced for beta_max = 0.75 tilt later; for beta_max = 2, never. (The
+  // reducer takes beta_max up front: a GPU thread keeps no record to judge it later.)
+  RunAccumulator acc75(feet, +1, Windows{}, 0.75), acc2(feet, +1, Windows{}, 2.0);
+  for (RunAccumulator* a : {&acc75, &acc2})
+    run(*a, [](double t) { return State{0.5 * t, 1.0, -0.0101 * t, 2 * t, 0.5}; }, crawl_feet());
+  const RunMeasures later = acc75.finish(Failure::none, nan, Rule{.beta_max = 0.75});
   EXPECT_EQ(later.failure, Failure::tilt);
   EXPECT_NEAR(later.failure_time, 74.3, 1e-9);  // 0.75 / 0.0101 = 74.257
-  const RunMeasures none = acc.finish(Failure::none, nan, Rule{.beta_max = 2});
+  const RunMeasures none = acc2.finish(Failure::none, nan, Rule{.beta_max = 2});
   EXPECT_EQ(none.failure, Failure::none);
   EXPECT_EQ(none.gait, Gait::crawl);
 }
@@ -290,6 +294,23 @@ TEST(Rule, NamesAndJson) {
   const nlohmann::json m = to_json(RunMeasures{});
   EXPECT_EQ(m.at("gait"), "unstable");
   EXPECT_TRUE(m.at("mean_p").is_null());
+}
+
+TEST(RunMeasures, JsonHasEveryFieldOfTheList) {
+  RunMeasures m;
+  m.failure = Failure::stall;
+  m.mean_speed = 0.01;
+  m.steps = 3;
+  const nlohmann::json j = to_json(m);
+  EXPECT_EQ(int(j.size()), run_measure_fields);
+#define PODIA_X(type, name, init, meaning) EXPECT_TRUE(j.contains(#name)) << #name;
+  PODIA_RUN_MEASURES(PODIA_X)
+#undef PODIA_X
+  EXPECT_EQ(j["failure"], "stall");
+  EXPECT_EQ(j["gait"], "unstable");
+  EXPECT_EQ(j["mean_speed"], 0.01);
+  EXPECT_TRUE(j["mean_p"].is_null());  // NaN
+  EXPECT_EQ(j["steps"], 3);
 }
 
 }  // namespace
