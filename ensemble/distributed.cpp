@@ -105,63 +105,75 @@ bool launched_by_mpi() {
 }
 
 
-constexpr int kTagResult = 1;  // worker -> 0: WireHeader + WireRun x count (count 0: "give me work")
+constexpr int kTagResult = 1;  // worker -> 0: WireHeader + count runs of kWireRun bytes (count 0: "give me work")
 constexpr int kTagWork = 2;    // 0 -> worker: WireHeader (count 0: "stop")
 
 struct WireHeader {
   std::int64_t begin, count;
 };
 
-/// One run's measures as raw doubles and ints: the bits rank 0 writes are the bits the worker
-/// computed. The layout is ours, not the compiler's, so padding never travels.
-struct WireRun {
-  double d[14];        // failure_time, then the 13 measures in declaration order
-  std::int32_t i[4];   // failure, gait, steps, strokes
-};
-static_assert(sizeof(WireRun) == 128);
-// A field added to RunMeasures changes its size: add it to WireRun, pack and unpack too.
-static_assert(sizeof(analysis::RunMeasures) == 136, "RunMeasures changed: update WireRun, pack, unpack");
-static_assert(std::is_trivially_copyable_v<WireHeader> && std::is_trivially_copyable_v<WireRun>);
+/// One run's measures on the wire: the fields of PODIA_RUN_MEASURES in order, each as its
+/// raw bits (double: 8 bytes; int, Failure, Gait: an int32), so rank 0 writes the bits the
+/// worker computed. The layout is ours, not the compiler's, so padding never travels.
+std::size_t wire_size(double) { return sizeof(double); }
+std::size_t wire_size(int) { return sizeof(std::int32_t); }
+std::size_t wire_size(analysis::Failure) { return sizeof(std::int32_t); }
+std::size_t wire_size(analysis::Gait) { return sizeof(std::int32_t); }
 
-WireRun pack(const analysis::RunMeasures& m) {
-  return {{m.failure_time, m.x_displacement, m.mean_speed, m.mean_height, m.max_abs_beta, m.min_clearance, m.mean_p,
-           m.frequency, m.peak_share, m.y_std, m.band_amplitude, m.cost_of_locomotion, m.cost_of_transport,
-           m.mean_stroke},
-          {std::int32_t(m.failure), std::int32_t(m.gait), m.steps, m.strokes}};
+std::byte* put_wire(std::byte* at, double v) {
+  std::memcpy(at, &v, sizeof v);
+  return at + sizeof v;
+}
+template <class I>
+std::byte* put_wire(std::byte* at, I v) {
+  const std::int32_t w = std::int32_t(v);
+  std::memcpy(at, &w, sizeof w);
+  return at + sizeof w;
+}
+const std::byte* get_wire(const std::byte* at, double& v) {
+  std::memcpy(&v, at, sizeof v);
+  return at + sizeof v;
+}
+template <class I>
+const std::byte* get_wire(const std::byte* at, I& v) {
+  std::int32_t w;
+  std::memcpy(&w, at, sizeof w);
+  v = I(w);
+  return at + sizeof w;
 }
 
-analysis::RunMeasures unpack(const WireRun& w) {
-  analysis::RunMeasures m;
-  m.failure_time = w.d[0];
-  m.x_displacement = w.d[1];
-  m.mean_speed = w.d[2];
-  m.mean_height = w.d[3];
-  m.max_abs_beta = w.d[4];
-  m.min_clearance = w.d[5];
-  m.mean_p = w.d[6];
-  m.frequency = w.d[7];
-  m.peak_share = w.d[8];
-  m.y_std = w.d[9];
-  m.band_amplitude = w.d[10];
-  m.cost_of_locomotion = w.d[11];
-  m.cost_of_transport = w.d[12];
-  m.mean_stroke = w.d[13];
-  m.failure = analysis::Failure(w.i[0]);
-  m.gait = analysis::Gait(w.i[1]);
-  m.steps = w.i[2];
-  m.strokes = w.i[3];
-  return m;
+/// Bytes of one run on the wire.
+const std::size_t kWireRun = [] {
+  const analysis::RunMeasures m;
+  std::size_t n = 0;
+#define PODIA_X(type, name, init, meaning) n += wire_size(m.name);
+  PODIA_RUN_MEASURES(PODIA_X)
+#undef PODIA_X
+  return n;
+}();
+static_assert(std::is_trivially_copyable_v<WireHeader>);
+
+std::byte* pack(std::byte* at, const analysis::RunMeasures& m) {
+#define PODIA_X(type, name, init, meaning) at = put_wire(at, m.name);
+  PODIA_RUN_MEASURES(PODIA_X)
+#undef PODIA_X
+  return at;
+}
+
+const std::byte* unpack(const std::byte* at, analysis::RunMeasures& m) {
+#define PODIA_X(type, name, init, meaning) at = get_wire(at, m.name);
+  PODIA_RUN_MEASURES(PODIA_X)
+#undef PODIA_X
+  return at;
 }
 
 /// A result message: header then runs, in one buffer.
 std::vector<std::byte> result_message(std::int64_t begin, std::span<const analysis::RunMeasures> runs) {
-  std::vector<std::byte> buf(sizeof(WireHeader) + runs.size() * sizeof(WireRun));
+  std::vector<std::byte> buf(sizeof(WireHeader) + runs.size() * kWireRun);
   const WireHeader h{begin, std::int64_t(runs.size())};
   std::memcpy(buf.data(), &h, sizeof h);
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const WireRun w = pack(runs[i]);
-    std::memcpy(buf.data() + sizeof h + i * sizeof w, &w, sizeof w);
-  }
+  std::byte* at = buf.data() + sizeof h;
+  for (const analysis::RunMeasures& m : runs) at = pack(at, m);
   return buf;
 }
 
@@ -281,12 +293,12 @@ void run_master(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t 
       WireHeader h;
       std::memcpy(&h, buf.data(), sizeof h);
       if (h.count > 0) {
+        if (std::size_t(bytes) != sizeof h + std::size_t(h.count) * kWireRun)
+          throw std::runtime_error("MPI: a result message of " + std::to_string(bytes) + " bytes does not hold " +
+                                   std::to_string(h.count) + " runs");
         std::vector<analysis::RunMeasures> runs(std::size_t(h.count));
-        for (std::int64_t i = 0; i < h.count; ++i) {
-          WireRun w;
-          std::memcpy(&w, buf.data() + sizeof h + std::size_t(i) * sizeof w, sizeof w);
-          runs[std::size_t(i)] = unpack(w);
-        }
+        const std::byte* at = buf.data() + sizeof h;
+        for (analysis::RunMeasures& m : runs) at = unpack(at, m);
         arrive(h.begin, std::move(runs));
       }
       const std::int64_t b = stop.load() ? blocks : next.fetch_add(1);

@@ -8,6 +8,11 @@
 /// sample_dt of its own time. A lane that finishes or fails may be refilled with a new run.
 /// Every lane follows exactly the operations it would follow alone, so results never depend
 /// on lane neighbours, their refinement, or when they were refilled.
+///
+/// The one driver of every backend: CPU batches run it with lane vectors (W = 1 on the scalar
+/// path), and a CUDA thread runs it with W = 1 over its columns of the block's state
+/// (cuda/thread_run.hpp). So it is PODIA_HD plain C++: no allocation, no std:: call the device
+/// lacks on the W = 1 path.
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -34,17 +39,17 @@ struct LaneSchedule {
   std::int64_t done[W] = {};       ///< steps completed
 };
 
-/// Integrates the runs in the lanes of `b` (those marked active in `sched`) to t_end.
+/// Integrates the runs in the lanes of `L` (those marked active in `sched`) to t_end: `feet`
+/// feet, foot arrays `f`, event scratch `ev`.
 ///   on_sample(const double* t, const bool* which): lanes `which` reached a sample time t[k]
 ///   on_finish(k) -> bool: lane k finished (t_end reached or failed); return true after packing
 ///     a new run into lane k (and setting sched.refine[k] and `p` for it) to keep it busy.
 template <class T, class Ter, class Obs, class Sample, class Finish>
-void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const StepConfig& cfg, const Clock& clock,
-               LaneSchedule<lane::width<T>>& sched, Obs& obs, Sample&& on_sample, Finish&& on_finish) {
+PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& f, const EventScratch<T>& ev,
+                        const Ter& terrain, const StepConfig& cfg, const Clock& clock,
+                        LaneSchedule<lane::width<T>>& sched, Obs& obs, Sample&& on_sample, Finish&& on_finish) {
   using S = lane::scalar_t<T>;
   constexpr std::size_t W = lane::width<T>;
-  const Feet<T> f = b.view();
-  const EventScratch<T> ev = b.scratch();
   auto load = [](const S* a) {
     if constexpr (W == 1) return T(a[0]);
     else return T::load_aligned(a);
@@ -63,12 +68,16 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
   // one pass over the lanes whose step ended, not over all W.
   using Bits = unsigned;
   auto each = [](Bits m, auto&& fn) {
-    for (; m != 0; m &= m - 1) fn(std::size_t(std::countr_zero(m)));
+    if constexpr (W == 1) {
+      if (m & 1u) fn(std::size_t(0));
+    } else {
+      for (; m != 0; m &= m - 1) fn(std::size_t(std::countr_zero(m)));
+    }
   };
   Bits active = 0;
   for (std::size_t k = 0; k < W; ++k) active |= Bits(sched.active[k]) << k;
   auto enter = [&](std::size_t k) {  // a run enters lane k
-    dt_lane[k] = std::ldexp(clock.dt, -sched.refine[k]);
+    dt_lane[k] = ::ldexp(clock.dt, -sched.refine[k]);  // exact: the same as std::ldexp
     dt_step[k] = S(dt_lane[k]);
     to_sample[k] = clock.sample_every << sched.refine[k];
     steps_lane[k] = clock.steps << sched.refine[k];
@@ -93,18 +102,18 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
       prog.t_next = lane::select(mask, load(t_next), prog.t_next);
     }
     prog.rounds = lane::select(mask, T(0), prog.rounds);
-    prog.start = select_body(mask, b.lanes.body, prog.start);
+    prog.start = select_body(mask, L.body, prog.start);
   };
-  prog = {T(0), T(0), T(0), b.lanes.body};
+  prog = {T(0), T(0), T(0), L.body};
   static_assert(W < 32, "lane sets are bits of an unsigned");
   begin_steps((Bits(1) << W) - 1);
-  prime_events(p, b.feet, f, terrain, b.lanes, ev);
+  prime_events(p, feet, f, terrain, L, ev);
   while (active != 0) {
-    const Bits ended = lane::bits(step_round(p, b.feet, f, terrain, cfg, b.lanes, ev, prog, obs)) & active;
+    const Bits ended = lane::bits(step_round(p, feet, f, terrain, cfg, L, ev, prog, obs)) & active;
     if constexpr (done_as_lanes) done_v = done_v + lane::select(lane::from_bits<T>(ended), T(1), T(0));
     // Most rounds end some lanes' steps and nothing else; samples, finished and failed runs
     // get their own passes only when a lane has one.
-    Bits sampled = 0, stop = lane::bits(b.lanes.alive < T(0.5)) & active;
+    Bits sampled = 0, stop = lane::bits(L.alive < T(0.5)) & active;
     each(ended, [&](std::size_t k) {
       ++sched.done[k];
       if (--to_sample[k] == 0) sampled |= Bits(1) << k;
@@ -137,7 +146,7 @@ void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const S
     if (fresh != 0) begin_steps(fresh);
     if (refilled != 0) {  // the new runs' event values; the other lanes keep theirs
       prog.rates_known = false;
-      event_values_where(p, b.feet, f, terrain, b.lanes.body, b.lanes.t, ev, lane::from_bits<T>(refilled));
+      event_values_where(p, feet, f, terrain, L.body, L.t, ev, lane::from_bits<T>(refilled));
     }
   }
 }
@@ -162,7 +171,8 @@ void run_batch(const LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, c
       if (which[0]) on_sample(t[0]);
     }
   };
-  run_lanes(lp, b, terrain, cfg, clock, sched, obs, sample, [](std::size_t) { return false; });
+  run_lanes(lp, b.lanes, b.feet, b.view(), b.scratch(), terrain, cfg, clock, sched, obs, sample,
+            [](std::size_t) { return false; });
 }
 
 }  // namespace podia

@@ -116,7 +116,7 @@ void integrate_chunk(const EngineConfig& cfg, ChunkFn fn, std::int64_t first, in
     w.models[std::size_t(i)] = in.model;
     w.initial[std::size_t(i)] = std::move(in.initial);
     w.refine[std::size_t(i)] = in.refine;
-    w.acc.emplace_back(cfg.feet, in.model.direction, cfg.windows);
+    w.acc.emplace_back(cfg.feet, in.model.direction, cfg.windows, cfg.rule.beta_max);
   }
   // Lanes of a batch should share a step length: order by refinement, stably.
   w.order.resize(std::size_t(n));

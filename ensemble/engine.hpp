@@ -11,6 +11,8 @@
 /// The instruction set is chosen once (`best_isa`), at the top (STYLE.md §6): each SIMD width
 /// is compiled in its own translation unit with its own flags, and only lane-vector code lives
 /// there; everything in plain doubles is built here, for the baseline target.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -19,6 +21,7 @@
 
 #include "analysis/rule.hpp"
 #include "analysis/run_measures.hpp"
+#include "ensemble/driver.hpp"
 #include "kernels/instance.hpp"
 #include "kernels/params.hpp"
 #include "kernels/stepper.hpp"
@@ -37,6 +40,13 @@ struct EngineConfig {
   analysis::Rule rule;
 };
 
+/// The step counts of every run of an ensemble: t_end and sample_dt as whole numbers of base
+/// steps (at least one step between samples). The one derivation, for every backend.
+inline Clock engine_clock(const EngineConfig& cfg) {
+  return {cfg.dt, std::llround(cfg.t_end / cfg.dt),
+          std::max<std::int64_t>(1, std::llround(cfg.windows.sample_dt / cfg.dt))};
+}
+
 /// One run, resolved: constants, initial state and its step refinement j (dt / 2^j).
 struct RunInput {
   Model model;
@@ -52,7 +62,7 @@ struct ChunkJob {
   const Instance* initial;        ///< (runs)
   const int* refine;              ///< (runs)
   const int* order;               ///< (runs) the order to pack them in
-  analysis::RunAccumulator* acc;  ///< (runs) fed with samples and events
+  analysis::RunAccumulator* acc;  ///< (runs) fed with samples and events (sampler.hpp)
   double* fail;                   ///< (runs) FailBits on return
   double* fail_time;              ///< (runs)
   double* theta;                  ///< scratch (16 lanes x feet)

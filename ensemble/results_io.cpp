@@ -1,6 +1,10 @@
 #include "ensemble/results_io.hpp"
 
+#include <cctype>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -12,24 +16,57 @@ void put(std::string& out, double v) {
   std::snprintf(buf, sizeof buf, "%.17g", v);
   out += buf;
 }
+void put(std::string& out, int v) { out += std::to_string(v); }
+void put(std::string& out, analysis::Failure f) { out += analysis::to_string(f); }
+void put(std::string& out, analysis::Gait g) { out += analysis::to_string(g); }
 
-constexpr const char* kMeasures[] = {"x_displacement", "mean_speed", "mean_height", "max_abs_beta",
-                                     "min_clearance",  "mean_p",     "frequency",   "peak_share",
-                                     "y_std",          "band_amplitude", "cost_of_locomotion",
-                                     "cost_of_transport", "mean_stroke"};
+/// Where a row came from, for the message of a bad cell.
+struct Where {
+  const std::string& path;
+  std::size_t line;
+  [[noreturn]] void fail(const std::string& what) const {
+    throw ConfigError("--resume: " + path + ":" + std::to_string(line) + ": " + what);
+  }
+};
 
-double* measure_field(analysis::RunMeasures& m, int i) {
-  double* f[] = {&m.x_displacement, &m.mean_speed, &m.mean_height, &m.max_abs_beta, &m.min_clearance,
-                 &m.mean_p, &m.frequency, &m.peak_share, &m.y_std, &m.band_amplitude,
-                 &m.cost_of_locomotion, &m.cost_of_transport, &m.mean_stroke};
-  return f[i];
+// Each parse takes the whole cell or fails: "1.5x", "" and " 2" are not numbers.
+void parse(const std::string& c, double& v, const Where& at, const char* name) {
+  char* end = nullptr;
+  errno = 0;
+  v = c.empty() ? 0.0 : std::strtod(c.c_str(), &end);
+  if (c.empty() || end != c.c_str() + c.size() || std::isspace(static_cast<unsigned char>(c[0])))
+    at.fail(std::string(name) + " '" + c + "' is not a number");
 }
-
+void parse(const std::string& c, std::int64_t& v, const Where& at, const char* name) {
+  char* end = nullptr;
+  errno = 0;
+  v = c.empty() ? 0 : std::strtoll(c.c_str(), &end, 10);
+  if (c.empty() || end != c.c_str() + c.size() || errno == ERANGE || std::isspace(static_cast<unsigned char>(c[0])))
+    at.fail(std::string(name) + " '" + c + "' is not a whole number");
+}
+void parse(const std::string& c, int& v, const Where& at, const char* name) {
+  std::int64_t w = 0;
+  parse(c, w, at, name);
+  if (w < std::numeric_limits<int>::min() || w > std::numeric_limits<int>::max())
+    at.fail(std::string(name) + " '" + c + "' is out of range");
+  v = int(w);
+}
 template <class E>
-E parse_enum(const std::string& s, std::initializer_list<E> all, const std::string& what) {
+void parse_enum(const std::string& c, E& v, std::initializer_list<E> all, const Where& at, const char* name) {
   for (E e : all)
-    if (analysis::to_string(e) == s) return e;
-  throw ConfigError("results.csv: unknown " + what + " '" + s + "'");
+    if (analysis::to_string(e) == c) {
+      v = e;
+      return;
+    }
+  at.fail(std::string("unknown ") + name + " '" + c + "'");
+}
+void parse(const std::string& c, analysis::Failure& v, const Where& at, const char* name) {
+  using analysis::Failure;
+  parse_enum(c, v, {Failure::none, Failure::nonfinite, Failure::touch, Failure::stall, Failure::tilt}, at, name);
+}
+void parse(const std::string& c, analysis::Gait& v, const Where& at, const char* name) {
+  using analysis::Gait;
+  parse_enum(c, v, {Gait::unstable, Gait::crawl, Gait::bounce}, at, name);
 }
 
 }  // namespace
@@ -37,9 +74,11 @@ E parse_enum(const std::string& s, std::initializer_list<E> all, const std::stri
 std::string results_header(const SweepSpec& s) {
   std::string h = "run,cell";
   for (const Axis& a : s.axes) h += "," + a.name;
-  h += ",state,status,failure,failure_time,gait";
-  for (const char* m : kMeasures) h += std::string(",") + m;
-  h += ",steps,strokes\n";
+  h += ",state,status";
+#define PODIA_X(type, name, init, meaning) h += "," #name;
+  PODIA_RUN_MEASURES(PODIA_X)
+#undef PODIA_X
+  h += '\n';
   return h;
 }
 
@@ -53,21 +92,12 @@ void append_result(std::string& out, const SweepSpec& s, std::int64_t run, const
   // piecewise appends: GCC 12 warns falsely (-Wrestrict) on `out += "," + std::to_string(..)`
   out += ',';
   out += std::to_string(run % s.states);
-  out += m.failure == analysis::Failure::none ? ",ok," : ",failed,";
-  out += analysis::to_string(m.failure);
-  out += ',';
-  put(out, m.failure_time);
-  out += ',';
-  out += analysis::to_string(m.gait);
-  analysis::RunMeasures copy = m;
-  for (int i = 0; i < int(std::size(kMeasures)); ++i) {
-    out += ',';
-    put(out, *measure_field(copy, i));
-  }
-  out += ',';
-  out += std::to_string(m.steps);
-  out += ',';
-  out += std::to_string(m.strokes);
+  out += m.failure == analysis::Failure::none ? ",ok" : ",failed";
+#define PODIA_X(type, name, init, meaning) \
+  out += ',';                              \
+  put(out, m.name);
+  PODIA_RUN_MEASURES(PODIA_X)
+#undef PODIA_X
   out += '\n';
 }
 
@@ -78,30 +108,33 @@ std::vector<analysis::RunMeasures> read_results(const std::string& path, const S
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::size_t last = text.rfind('\n');
   if (last == std::string::npos) return rows;
-  text.resize(last + 1);  // a row cut by a kill is dropped
+  text.resize(last + 1);  // the last line, cut by a kill before its newline, is dropped
   std::stringstream ss(text);
   std::string line;
   std::getline(ss, line);
   if (line + "\n" != results_header(s)) throw ConfigError("--resume: " + path + " belongs to a different sweep (header differs)");
-  const std::size_t lead = 2 + s.axes.size() + 1;  // run, cell, axes, state
+  const std::size_t lead = 2 + s.axes.size() + 2;  // run, cell, axes, state, status
+  const std::size_t columns = lead + std::size_t(analysis::run_measure_fields);
   while (std::getline(ss, line)) {
+    const Where at{path, rows.size() + 2};  // the header is line 1
     std::vector<std::string> c;
-    std::stringstream ls(line);
-    std::string x;
-    while (std::getline(ls, x, ',')) c.push_back(x);
-    if (c.size() != lead + 4 + std::size(kMeasures) + 2)
-      throw ConfigError("--resume: " + path + ": row " + std::to_string(rows.size() + 1) + " has " + std::to_string(c.size()) + " columns");
-    if (std::stoll(c[0]) != std::int64_t(rows.size()))
-      throw ConfigError("--resume: " + path + ": runs out of order at row " + std::to_string(rows.size() + 1));
+    std::size_t from = 0;
+    for (std::size_t comma; (comma = line.find(',', from)) != std::string::npos; from = comma + 1)
+      c.push_back(line.substr(from, comma - from));
+    c.push_back(line.substr(from));
+    if (c.size() < columns)
+      at.fail("partial row: " + std::to_string(c.size()) + " of " + std::to_string(columns) + " columns");
+    if (c.size() > columns)
+      at.fail(std::to_string(c.size()) + " columns, expected " + std::to_string(columns));
+    std::int64_t run = 0;
+    parse(c[0], run, at, "run");
+    if (run != std::int64_t(rows.size()))
+      at.fail("run " + c[0] + " where run " + std::to_string(rows.size()) + " belongs (runs out of order)");
     analysis::RunMeasures m;
-    using analysis::Failure;
-    using analysis::Gait;
-    m.failure = parse_enum(c[lead + 1], {Failure::none, Failure::nonfinite, Failure::touch, Failure::stall, Failure::tilt}, "failure");
-    m.failure_time = std::stod(c[lead + 2]);
-    m.gait = parse_enum(c[lead + 3], {Gait::unstable, Gait::crawl, Gait::bounce}, "gait");
-    for (int i = 0; i < int(std::size(kMeasures)); ++i) *measure_field(m, i) = std::stod(c[lead + 4 + std::size_t(i)]);
-    m.steps = std::stoi(c[lead + 4 + std::size(kMeasures)]);
-    m.strokes = std::stoi(c[lead + 5 + std::size(kMeasures)]);
+    std::size_t k = lead;
+#define PODIA_X(type, name, init, meaning) parse(c[k++], m.name, at, #name);
+    PODIA_RUN_MEASURES(PODIA_X)
+#undef PODIA_X
     rows.push_back(m);
   }
   return rows;

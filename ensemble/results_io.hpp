@@ -11,12 +11,14 @@
 
 namespace podia {
 
-/// `run,cell,<axes>,state,status,failure,failure_time,gait,<measures>`.
+/// `run,cell,<axes>,state,status,<PODIA_RUN_MEASURES, in order>`.
 std::string results_header(const SweepSpec& s);
 /// One results row (with its newline).
 void append_result(std::string& out, const SweepSpec& s, std::int64_t run, const analysis::RunMeasures& m);
-/// Reads the complete rows of a (possibly cut) results file; throws ConfigError if the file
-/// does not belong to this sweep (header differs, or run numbers out of order).
+/// Reads the rows of a results file whose last line may be cut (what a kill mid-write leaves:
+/// it is dropped). Every other row must be whole: a ConfigError naming file and line for a
+/// header that differs (another sweep), a row with too few or too many columns, a cell that is
+/// not entirely a number (or a known failure / gait name), or a run number out of place.
 std::vector<analysis::RunMeasures> read_results(const std::string& path, const SweepSpec& s);
 
 std::string cells_header(const SweepSpec& s);

@@ -77,10 +77,11 @@ inline void set(T& v, std::size_t i, double x) {
 }
 }  // namespace lane
 
-/// Copies instance `s` into lane i of a batch.
+/// Copies instance `s` into lane i of a run's SoA state: `L` and the foot view `f` (`feet`
+/// feet). The one packing for every backend: a CPU batch (lane vectors, stride 1) and a GPU
+/// thread's column (T = double, i = 0, stride the block's instance count).
 template <class T>
-inline void pack(BatchStorage<T>& b, std::size_t i, const Instance& s) {
-  auto& L = b.lanes;
+inline void pack(Lanes<T>& L, const Feet<T>& f, int feet, std::size_t i, const Instance& s) {
   lane::set(L.body.x, i, s.body.x);
   lane::set(L.body.y, i, s.body.y);
   lane::set(L.body.beta, i, s.body.beta);
@@ -92,20 +93,19 @@ inline void pack(BatchStorage<T>& b, std::size_t i, const Instance& s) {
   lane::set(L.alive, i, s.alive);
   lane::set(L.fail, i, s.fail);
   lane::set(L.fail_time, i, s.fail_time);
-  for (int n = 0; n < b.feet; ++n) {
-    lane::set(b.gx[n], i, s.gx[n]);
-    lane::set(b.gy[n], i, s.gy[n]);
-    lane::set(b.mode[n], i, s.mode[n]);
-    lane::set(b.att[n], i, s.att[n]);
-    lane::set(b.ready[n], i, s.ready[n]);
-    lane::set(b.fmax[n], i, s.fmax[n]);
+  for (int n = 0; n < feet; ++n) {
+    lane::set(f.gx[n], i, s.gx[n]);
+    lane::set(f.gy[n], i, s.gy[n]);
+    lane::set(f.mode[n], i, s.mode[n]);
+    lane::set(f.att[n], i, s.att[n]);
+    lane::set(f.ready[n], i, s.ready[n]);
+    lane::set(f.fmax[n], i, s.fmax[n]);
   }
 }
 
-/// Copies lane i of a batch out into `s` (whose foot arrays are resized as needed).
+/// Copies lane i of a run's SoA state out into `s` (whose foot arrays are resized as needed).
 template <class T>
-inline void unpack(const BatchStorage<T>& b, std::size_t i, Instance& s) {
-  const auto& L = b.lanes;
+inline void unpack(const Lanes<T>& L, const Feet<T>& f, int feet, std::size_t i, Instance& s) {
   s.body = {double(lane::get(L.body.x, i)), double(lane::get(L.body.y, i)), double(lane::get(L.body.beta, i)),
             double(lane::get(L.body.vx, i)), double(lane::get(L.body.vy, i)), double(lane::get(L.body.w, i)),
             double(lane::get(L.body.W, i))};
@@ -113,15 +113,27 @@ inline void unpack(const BatchStorage<T>& b, std::size_t i, Instance& s) {
   s.alive = lane::get(L.alive, i);
   s.fail = lane::get(L.fail, i);
   s.fail_time = lane::get(L.fail_time, i);
-  for (auto* v : {&s.gx, &s.gy, &s.mode, &s.att, &s.ready, &s.fmax}) v->resize(std::size_t(b.feet));
-  for (int n = 0; n < b.feet; ++n) {
-    s.gx[n] = lane::get(b.gx[n], i);
-    s.gy[n] = lane::get(b.gy[n], i);
-    s.mode[n] = lane::get(b.mode[n], i);
-    s.att[n] = lane::get(b.att[n], i);
-    s.ready[n] = lane::get(b.ready[n], i);
-    s.fmax[n] = lane::get(b.fmax[n], i);
+  for (auto* v : {&s.gx, &s.gy, &s.mode, &s.att, &s.ready, &s.fmax}) v->resize(std::size_t(feet));
+  for (int n = 0; n < feet; ++n) {
+    s.gx[n] = lane::get(f.gx[n], i);
+    s.gy[n] = lane::get(f.gy[n], i);
+    s.mode[n] = lane::get(f.mode[n], i);
+    s.att[n] = lane::get(f.att[n], i);
+    s.ready[n] = lane::get(f.ready[n], i);
+    s.fmax[n] = lane::get(f.fmax[n], i);
   }
+}
+
+/// Copies instance `s` into lane i of a batch.
+template <class T>
+inline void pack(BatchStorage<T>& b, std::size_t i, const Instance& s) {
+  pack(b.lanes, b.view(), b.feet, i, s);
+}
+
+/// Copies lane i of a batch out into `s` (whose foot arrays are resized as needed).
+template <class T>
+inline void unpack(const BatchStorage<T>& b, std::size_t i, Instance& s) {
+  unpack(b.lanes, const_cast<BatchStorage<T>&>(b).view(), b.feet, i, s);
 }
 
 }  // namespace podia

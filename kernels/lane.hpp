@@ -72,6 +72,13 @@ PODIA_HD inline double fms(double a, double b, double c) { return ::fma(a, b, -c
 PODIA_HD inline float fms(float a, float b, float c) { return ::fmaf(a, b, -c); }
 /// The lanes where m holds, as bits (lane k is bit k): host-side bookkeeping over lanes.
 PODIA_HD inline unsigned bits(bool m) { return m ? 1u : 0u; }
+#if defined(__CUDACC__)
+/// The inverse of `bits` for one lane (the only lane type device code has): bit 0 of b.
+template <class T>
+PODIA_HD inline bool from_bits(unsigned b) {
+  return (b & 1u) != 0;
+}
+#endif
 
 // ---- SIMD batches ----------------------------------------------------------------------
 #if !defined(__CUDACC__)
