@@ -60,8 +60,11 @@ add_subdirectory(presets)
 add_subdirectory(analysis)
 add_subdirectory(ensemble)
 
-# The CUDA backend (cuda/, podia::cuda): builds wherever nvcc is found, GPU or not.
-option(PODIA_WITH_CUDA "Build the CUDA backend when a CUDA compiler is found" ON)
+# The CUDA backend (cuda/, podia::cuda). Its host half (the driver and the host emulator of the
+# GPU's math) builds everywhere, so CPU-only CI runs tests/cuda; only the kernel translation unit
+# needs nvcc, and is added where check_language(CUDA) finds one (GPU present or not).
+option(PODIA_WITH_CUDA "Build the CUDA device code when a CUDA compiler is found" ON)
+set(PODIA_HAVE_CUDA_DEVICE OFF)
 if(PODIA_WITH_CUDA)
   include(CheckLanguage)
   check_language(CUDA)
@@ -70,11 +73,12 @@ if(PODIA_WITH_CUDA)
       set(CMAKE_CUDA_ARCHITECTURES 80 90)
     endif()
     enable_language(CUDA)
-    add_subdirectory(cuda)
+    set(PODIA_HAVE_CUDA_DEVICE ON)
   else()
-    message(STATUS "podia: no CUDA compiler found; building without the CUDA backend")
+    message(STATUS "podia: no CUDA compiler found; the CUDA backend has its host emulator only")
   endif()
 endif()
+add_subdirectory(cuda)
 option(PODIA_WITH_RENDER "Build render/ (OpenCV images and movies)" ON)
 if(PODIA_WITH_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)

@@ -43,8 +43,8 @@ TerrainDesc terrain_desc(const Terrain& t) {
 }
 
 /// Host and device bytes one run of a block takes.
-std::size_t bytes_per_run(const EngineConfig& cfg, const ReduceConfig& rc, int traj_cap) {
-  return sizeof(InstanceConst) + sizeof(Lanes<double>) + sizeof(RunReduction) +
+std::size_t bytes_per_run(const EngineConfig& cfg, const analysis::ReduceConfig& rc, int traj_cap) {
+  return sizeof(InstanceConst) + sizeof(Lanes<double>) + sizeof(analysis::RunTotals) + sizeof(int) +
          sizeof(double) * (std::size_t(feet_arrays) * std::size_t(cfg.feet) + std::size_t(rc.spectrum_cap) +
                            4 * std::size_t(traj_cap));
 }
@@ -54,7 +54,8 @@ struct Block {
   std::vector<InstanceConst> consts;
   std::vector<Lanes<double>> lanes;
   std::vector<double> feet;
-  std::vector<RunReduction> red;
+  std::vector<analysis::RunTotals> red;
+  std::vector<int> traj_n;
   std::vector<double> spectrum_y, traj;
   std::vector<int> order;  ///< slot -> index in the block's runs
   DeviceJob job;
@@ -65,9 +66,8 @@ DeviceJob job_template(const EngineConfig& cfg) {
   DeviceJob j;
   j.feet = cfg.feet;
   j.step = cfg.step;
-  j.steps = std::llround(cfg.t_end / cfg.dt);
-  j.sample_every = std::max<std::int64_t>(1, std::llround(cfg.windows.sample_dt / cfg.dt));
-  j.reduce = reduce_config(cfg.windows, cfg.rule);
+  j.clock = engine_clock(cfg);
+  j.reduce = analysis::reduce_config(cfg.windows, cfg.rule);
   return j;
 }
 
@@ -91,6 +91,7 @@ void pack_block(const EngineConfig& cfg, const std::vector<RunInput>& runs, int 
   b.consts.resize(std::size_t(n));
   b.lanes.resize(std::size_t(n));
   b.red.resize(std::size_t(n));
+  b.traj_n.assign(std::size_t(n), 0);
   b.feet.assign(std::size_t(feet_arrays) * std::size_t(N) * std::size_t(n), 0.0);
   b.spectrum_y.assign(std::size_t(b.job.reduce.spectrum_cap) * std::size_t(n), 0.0);
   b.traj.assign(std::size_t(traj_cap) * 4 * std::size_t(n), 0.0);
@@ -98,6 +99,7 @@ void pack_block(const EngineConfig& cfg, const std::vector<RunInput>& runs, int 
   b.job.lanes = b.lanes.data();
   b.job.feet_data = b.feet.data();
   b.job.red = b.red.data();
+  b.job.traj_n = b.traj_n.data();
   b.job.spectrum_y = b.spectrum_y.data();
   b.job.traj = b.traj.data();
   const DeviceJob& job = b.job;
@@ -108,18 +110,8 @@ void pack_block(const EngineConfig& cfg, const std::vector<RunInput>& runs, int 
       InstanceConst& c = b.consts[std::size_t(s)];
       c.p = load_params<double>(&mp);  // the CPU's own constants, bit for bit
       c.refine = in.refine;
-      c.h = std::ldexp(cfg.dt, -in.refine);
       c.swing_theta = in.model.direction * in.model.dtheta;
-      const Instance& st = in.initial;
-      Lanes<double>& L = b.lanes[std::size_t(s)];
-      L.body = st.body;
-      L.t = st.t;
-      L.alive = st.alive;
-      L.fail = st.fail;
-      L.fail_time = st.fail_time;
-      const std::vector<double>* src[6] = {&st.gx, &st.gy, &st.mode, &st.att, &st.ready, &st.fmax};
-      for (int k = 0; k < 6; ++k)
-        for (int f = 0; f < N; ++f) job.array(k)[std::size_t(f) * std::size_t(n) + std::size_t(s)] = (*src[k])[std::size_t(f)];
+      pack(b.lanes[std::size_t(s)], feet_of(job, s), N, 0, in.initial);
     }
   });
 }
@@ -154,12 +146,13 @@ void finish_block(const EngineConfig& cfg, const std::vector<RunInput>& runs, co
     std::vector<double> y;
     y.reserve(std::size_t(cap));
     for (int s = r.begin(); s != r.end(); ++s) {
-      const RunReduction& red = b.red[std::size_t(s)];
+      const analysis::RunTotals& red = b.red[std::size_t(s)];
+      const Lanes<double>& L = b.lanes[std::size_t(s)];
       const int ns = std::min(red.spec_n, cap);
       y.resize(std::size_t(ns));
       for (int k = 0; k < ns; ++k) y[std::size_t(k)] = b.spectrum_y[std::size_t(k) * std::size_t(n) + std::size_t(s)];
       const int run = b.order[std::size_t(s)];
-      out[run] = finish(red, y, runs[std::size_t(run)].model.direction, cfg.windows, cfg.rule);
+      out[run] = finish(red, y, L.fail, L.fail_time, runs[std::size_t(run)].model.direction, cfg.windows, cfg.rule);
     }
   });
 }
@@ -183,7 +176,7 @@ void run_ensemble_on(Executor ex, const EngineConfig& cfg, std::int64_t first, s
                      std::int64_t max_block) {
   if (count <= 0) return;
   if (ex == Executor::device) require_device();
-  const ReduceConfig rc = reduce_config(cfg.windows, cfg.rule);
+  const analysis::ReduceConfig rc = analysis::reduce_config(cfg.windows, cfg.rule);
   std::int64_t block = max_block > 0 ? max_block : max_block_runs;
   if (ex == Executor::device) {
     // Leave a third of the free memory (and the runtime's own) alone.
@@ -230,13 +223,12 @@ Trajectories simulate_cuda(const EngineConfig& cfg, std::span<const RunInput> ru
   std::vector<RunInput> runs(runs_in.begin(), runs_in.end());
   for (const RunInput& in : runs) check_input(cfg, in);
   const DeviceJob tmpl = job_template(cfg);
-  const int cap = int(tmpl.steps / tmpl.sample_every) + 1;
+  const int cap = int(tmpl.clock.steps / tmpl.clock.sample_every) + 1;
   Block b;
   pack_block(cfg, runs, cap, b);
   BlockTiming timing;
   execute(ex, cfg, b, timing);
   const int n = int(runs.size());
-  const int N = cfg.feet;
   Trajectories out;
   out.capacity = cap;
   out.samples.assign(std::size_t(n), 0);
@@ -246,25 +238,14 @@ Trajectories simulate_cuda(const EngineConfig& cfg, std::span<const RunInput> ru
   finish_block(cfg, runs, b, out.measures.data());
   for (int s = 0; s < n; ++s) {
     const int run = b.order[std::size_t(s)];
-    const int ns = b.red[std::size_t(s)].traj_n;
+    const int ns = b.traj_n[std::size_t(s)];
     out.samples[std::size_t(run)] = ns;
     std::vector<double>* dst[4] = {&out.x, &out.y, &out.beta, &out.W};
     for (int k = 0; k < ns; ++k)
       for (int c = 0; c < 4; ++c)
         (*dst[c])[std::size_t(run) * std::size_t(cap) + std::size_t(k)] =
             b.traj[(std::size_t(k) * 4 + std::size_t(c)) * std::size_t(n) + std::size_t(s)];
-    Instance& fin = out.final[std::size_t(run)];
-    const Lanes<double>& L = b.lanes[std::size_t(s)];
-    fin.body = L.body;
-    fin.t = L.t;
-    fin.alive = L.alive;
-    fin.fail = L.fail;
-    fin.fail_time = L.fail_time;
-    std::vector<double>* fv[6] = {&fin.gx, &fin.gy, &fin.mode, &fin.att, &fin.ready, &fin.fmax};
-    for (int k = 0; k < 6; ++k) {
-      fv[k]->resize(std::size_t(N));
-      for (int f = 0; f < N; ++f) (*fv[k])[std::size_t(f)] = b.job.array(k)[std::size_t(f) * std::size_t(n) + std::size_t(s)];
-    }
+    unpack(b.lanes[std::size_t(s)], feet_of(b.job, s), cfg.feet, 0, out.final[std::size_t(run)]);
   }
   return out;
 }

@@ -92,7 +92,8 @@ Timing run(const DeviceJob& h, const TerrainDesc& ter) {
   const std::size_t traj_cells = std::size_t(h.traj_cap) * 4 * n;
   auto t0 = std::chrono::steady_clock::now();
   Buffer consts(n * sizeof(InstanceConst)), lanes(n * sizeof(Lanes<double>));
-  Buffer feet(std::size_t(feet_arrays) * foot_cells * sizeof(double)), red(n * sizeof(RunReduction));
+  Buffer feet(std::size_t(feet_arrays) * foot_cells * sizeof(double)), red(n * sizeof(analysis::RunTotals));
+  Buffer traj_n(n * sizeof(int));
   Buffer spec(spec_cells * sizeof(double)), traj(traj_cells * sizeof(double));
   check(cudaMemcpy(consts.p, h.consts, n * sizeof(InstanceConst), cudaMemcpyHostToDevice), "copy constants");
   check(cudaMemcpy(lanes.p, h.lanes, n * sizeof(Lanes<double>), cudaMemcpyHostToDevice), "copy state");
@@ -104,7 +105,8 @@ Timing run(const DeviceJob& h, const TerrainDesc& ter) {
   d.consts = consts.as<InstanceConst>();
   d.lanes = lanes.as<Lanes<double>>();
   d.feet_data = feet.as<double>();
-  d.red = red.as<RunReduction>();
+  d.red = red.as<analysis::RunTotals>();
+  d.traj_n = traj_n.as<int>();
   d.spectrum_y = spec.as<double>();
   d.traj = traj.as<double>();
   const int threads = 128;
@@ -121,7 +123,8 @@ Timing run(const DeviceJob& h, const TerrainDesc& ter) {
 
   t0 = std::chrono::steady_clock::now();
   check(cudaMemcpy(h.lanes, lanes.p, n * sizeof(Lanes<double>), cudaMemcpyDeviceToHost), "copy state back");
-  check(cudaMemcpy(h.red, red.p, n * sizeof(RunReduction), cudaMemcpyDeviceToHost), "copy reductions back");
+  check(cudaMemcpy(h.red, red.p, n * sizeof(analysis::RunTotals), cudaMemcpyDeviceToHost), "copy reductions back");
+  check(cudaMemcpy(h.traj_n, traj_n.p, n * sizeof(int), cudaMemcpyDeviceToHost), "copy trajectory counts back");
   if (spec_cells)
     check(cudaMemcpy(h.spectrum_y, spec.p, spec_cells * sizeof(double), cudaMemcpyDeviceToHost), "copy spectrum back");
   if (traj_cells)

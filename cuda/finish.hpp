@@ -1,25 +1,20 @@
 #pragma once
-/// The host half of the GPU reducer: a run's RunReduction (and its spectrum-window y samples)
-/// becomes analysis::RunMeasures by the rule of analysis::RunAccumulator::finish: earliest
-/// failure (the integrator's wins ties), window coverage, the stall clause (c), the gait rule.
+/// The host half of a GPU run: its totals (the reducer every backend runs,
+/// analysis/run_totals.hpp), its spectrum-window y samples and the integrator's failure become
+/// analysis::RunMeasures by analysis::finish_run, the CPU engine's rule.
 #include <span>
 
 #include "analysis/rule.hpp"
 #include "analysis/run_measures.hpp"
-#include "cuda/job.hpp"
 #include "ensemble/engine.hpp"
 
 namespace podia::cuda {
 
-/// The reducer's windows and thresholds from the analysis ones (spectrum_cap: room to allocate).
-ReduceConfig reduce_config(const analysis::Windows& w, const analysis::Rule& rule);
-
-/// The integrator's FailBits as a failure clause: the CPU engine's mapping.
-using podia::kernel_failure;
-
-/// analysis::finish_run (the rule RunAccumulator::finish applies) on a device reduction. `spectrum_y`: the run's y samples in the
-/// spectrum window, r.spec_n of them (fewer only if the capacity ran out).
-analysis::RunMeasures finish(const RunReduction& r, std::span<const double> spectrum_y, double direction,
-                             const analysis::Windows& w, const analysis::Rule& rule);
+/// The run's measures. `spectrum_y`: its y samples in the spectrum window, r.spec_n of them
+/// (fewer only if the room ran out); `fail_bits`, `fail_time`: the integrator's FailBits and
+/// when (the final Lanes' fail and fail_time).
+analysis::RunMeasures finish(const analysis::RunTotals& r, std::span<const double> spectrum_y, double fail_bits,
+                             double fail_time, double direction, const analysis::Windows& w,
+                             const analysis::Rule& rule);
 
 }  // namespace podia::cuda

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <thread>
 #include <vector>
@@ -12,7 +13,6 @@
 #include "config/run_config.hpp"
 #include "cuda/backend.hpp"
 #include "ensemble/engine.hpp"
-#include "ensemble/sweep.hpp"
 #include "ensemble/simulate.hpp"
 #include "ensemble/sweep.hpp"
 #include "presets/presets.hpp"
@@ -87,33 +87,27 @@ inline bool close(double a, double b, double rel) {
   return std::fabs(a - b) <= rel * std::max({std::fabs(a), std::fabs(b), 1e-300}) || std::fabs(a - b) <= 1e-15;
 }
 
-/// Every field of two run measures agrees (names the first that does not).
+inline bool close(int a, int b, double) { return a == b; }
+inline bool close(analysis::Failure a, analysis::Failure b, double) { return a == b; }
+inline bool close(analysis::Gait a, analysis::Gait b, double) { return a == b; }
+inline std::string shown(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+inline std::string shown(int v) { return std::to_string(v); }
+inline std::string shown(analysis::Failure f) { return std::string(to_string(f)); }
+inline std::string shown(analysis::Gait g) { return std::string(to_string(g)); }
+
+/// Every field of two run measures agrees (names the first that does not). Driven by
+/// PODIA_RUN_MEASURES: a measure added there is compared here too.
 inline ::testing::AssertionResult same_measures(const analysis::RunMeasures& a, const analysis::RunMeasures& b,
                                                 double rel) {
-  if (a.failure != b.failure)
-    return ::testing::AssertionFailure() << "failure " << to_string(a.failure) << " vs " << to_string(b.failure);
-  if (a.gait != b.gait) return ::testing::AssertionFailure() << "gait " << to_string(a.gait) << " vs " << to_string(b.gait);
-  if (a.steps != b.steps) return ::testing::AssertionFailure() << "steps " << a.steps << " vs " << b.steps;
-  if (a.strokes != b.strokes) return ::testing::AssertionFailure() << "strokes " << a.strokes << " vs " << b.strokes;
-  const std::pair<const char*, std::pair<double, double>> fields[] = {
-      {"failure_time", {a.failure_time, b.failure_time}},
-      {"x_displacement", {a.x_displacement, b.x_displacement}},
-      {"mean_speed", {a.mean_speed, b.mean_speed}},
-      {"mean_height", {a.mean_height, b.mean_height}},
-      {"max_abs_beta", {a.max_abs_beta, b.max_abs_beta}},
-      {"min_clearance", {a.min_clearance, b.min_clearance}},
-      {"mean_p", {a.mean_p, b.mean_p}},
-      {"frequency", {a.frequency, b.frequency}},
-      {"peak_share", {a.peak_share, b.peak_share}},
-      {"y_std", {a.y_std, b.y_std}},
-      {"band_amplitude", {a.band_amplitude, b.band_amplitude}},
-      {"cost_of_locomotion", {a.cost_of_locomotion, b.cost_of_locomotion}},
-      {"cost_of_transport", {a.cost_of_transport, b.cost_of_transport}},
-      {"mean_stroke", {a.mean_stroke, b.mean_stroke}},
-  };
-  for (const auto& [name, v] : fields)
-    if (!close(v.first, v.second, rel))
-      return ::testing::AssertionFailure() << name << " " << v.first << " vs " << v.second;
+#define PODIA_X(type, name, init, meaning)                                                        \
+  if (!close(a.name, b.name, rel))                                                                \
+    return ::testing::AssertionFailure() << #name " " << shown(a.name) << " vs " << shown(b.name);
+  PODIA_RUN_MEASURES(PODIA_X)
+#undef PODIA_X
   return ::testing::AssertionSuccess();
 }
 
