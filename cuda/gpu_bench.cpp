@@ -42,7 +42,7 @@ int throughput(double t_end, std::int64_t max_n) {
   analysis::Rule r;
   r.beta_max = c.step.beta_max;
   const EngineConfig e = engine_config(c, w, r);
-  const std::int64_t steps = std::llround(t_end / c.dt);
+  const std::int64_t steps = engine_clock(e).steps;
   std::printf("device: %s\n", cuda::device_description().c_str());
   std::printf("crawl preset, N = %d, t_end = %g (%lld steps of dt = %g), each instance its own random start\n",
               c.model.feet, t_end, (long long)steps, c.dt);

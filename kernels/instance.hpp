@@ -133,6 +133,7 @@ inline void pack(BatchStorage<T>& b, std::size_t i, const Instance& s) {
 /// Copies lane i of a batch out into `s` (whose foot arrays are resized as needed).
 template <class T>
 inline void unpack(const BatchStorage<T>& b, std::size_t i, Instance& s) {
+  // view() hands out the arrays' pointers; unpack only reads through them
   unpack(b.lanes, const_cast<BatchStorage<T>&>(b).view(), b.feet, i, s);
 }
 

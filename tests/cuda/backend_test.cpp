@@ -29,6 +29,24 @@ TEST(CudaBackend, ThrowsOneLineWithoutGpu) {
   }
 }
 
+TEST(CudaBackend, WithoutNvccSaysSoAndTheEmulatorStillRuns) {
+#if PODIA_HAVE_CUDA_DEVICE
+  GTEST_SKIP() << "built with nvcc: the device code is here";
+#else
+  std::string why;
+  EXPECT_FALSE(cuda_available(&why));
+  EXPECT_EQ(why.rfind("built without a CUDA compiler", 0), 0u) << why;
+  EXPECT_EQ(device_description(), why);
+  const RunConfig c = test::run_preset("crawl", "t_end = 2.0");
+  const RunInput in = test::input_of(c, 0);
+  EXPECT_THROW(simulate_cuda(test::engine_of(c), std::span<const RunInput>(&in, 1), Executor::device),
+               std::runtime_error);
+  const Trajectories tr = simulate_cuda(test::engine_of(c), std::span<const RunInput>(&in, 1), Executor::host);
+  EXPECT_EQ(tr.samples[0], tr.capacity);  // t = 0, 0.05, ..., 2: every sample of a stable run
+  EXPECT_GT(tr.x[std::size_t(tr.capacity - 1)], tr.x[0]);  // it crawled forward
+#endif
+}
+
 TEST(CudaBackend, TrajectoriesMatchCpuToT20) {
   PODIA_REQUIRE_GPU();
   for (const char* name : {"crawl", "bounce", "walker2", "wavy-fine", "wavy-long", "stairs-wide", "stairs-narrow"}) {
