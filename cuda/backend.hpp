@@ -4,9 +4,11 @@
 /// One thread integrates one run in double precision with the kernels/ physics, its state kept
 /// on the GPU for the whole integration (SoA, instance fastest) and its measures reduced in the
 /// thread; only per-run reductions (and the spectrum window's y samples, whose FFT is the
-/// host's analysis::vertical_spectrum) come back. Results equal the CPU engine's: device code
-/// is compiled without fused multiply-add, and the order parameter's angles use podia::atan2
-/// (kernels/trig.hpp), so device and host agree bit for bit by construction.
+/// host's analysis::vertical_spectrum) come back. Results equal the CPU engine's: a thread runs
+/// the CPU engine's own driver (ensemble/driver.hpp, one lane), sampler (ensemble/sampler.hpp)
+/// and reducer (analysis/run_totals.hpp), device code is compiled without fused multiply-add,
+/// and the foot angles use podia::atan2 (kernels/trig.hpp): device and host agree bit for bit
+/// by construction. Without nvcc only the host emulator is built (Executor::host).
 ///
 /// Plain C++: no CUDA type appears here, so any target may include it.
 #include <cstdint>

@@ -86,7 +86,7 @@ void run_chunk(const ChunkJob& job) {
           for (std::size_t k = 0; k < W; ++k) first[k] = sched.active[k];
           sample(t0, first);
         }
-        run_lanes(p, b.lanes, N, f, b.scratch(), ter, cfg.step, clock, sched, obs, sample, finish);
+        run_lanes(p, b, ter, cfg.step, clock, sched, obs, sample, finish);
       },
       cfg.terrain);
 }

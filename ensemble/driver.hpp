@@ -151,6 +151,13 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
   }
 }
 
+/// run_lanes over a CPU batch's own storage.
+template <class T, class Ter, class Obs, class Sample, class Finish>
+void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const StepConfig& cfg, const Clock& clock,
+               LaneSchedule<lane::width<T>>& sched, Obs& obs, Sample&& on_sample, Finish&& on_finish) {
+  run_lanes(p, b.lanes, b.feet, b.view(), b.scratch(), terrain, cfg, clock, sched, obs, on_sample, on_finish);
+}
+
 /// Integrates one batch, no refills. `on_sample(double t)` suits one lane (the scalar path);
 /// lane vectors take `on_sample(const double* t, const bool* which)`.
 template <class T, class Ter, class Obs, class Sample>
@@ -171,8 +178,7 @@ void run_batch(const LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, c
       if (which[0]) on_sample(t[0]);
     }
   };
-  run_lanes(lp, b.lanes, b.feet, b.view(), b.scratch(), terrain, cfg, clock, sched, obs, sample,
-            [](std::size_t) { return false; });
+  run_lanes(lp, b, terrain, cfg, clock, sched, obs, sample, [](std::size_t) { return false; });
 }
 
 }  // namespace podia
