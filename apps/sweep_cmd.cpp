@@ -145,7 +145,7 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
   // caps: 1e11 steps is hours on a workstation; 8 GB of results is rank 0's whole memory
   check_estimate("sweep of " + std::to_string(total) + " runs", sweep_estimate(spec), 1e11, 8e9, a.allow_large);
   const Distributed world = Distributed::world();
-  const std::unique_ptr<Backend> backend = make_backend(a.backend, ecfg, opt, world);
+  const std::unique_ptr<Backend> backend = make_backend(a.backend, ecfg, opt, world, spec.groups());
   check_same_everywhere(sweep_key(spec, opt.precision));  // before anything is written
   const auto make = [&](std::int64_t r) { return spec.make(r); };
   if (!world.root()) {

@@ -33,8 +33,11 @@ class Backend {
 
 /// The backend for `--backend which` (cpu, cuda or auto) in this job: several MPI ranks make
 /// `mpi`; `auto` takes cuda where a usable GPU is present and the precision is double.
-/// Throws ConfigError (exit 2) for a backend this build or machine cannot give.
+/// Throws ConfigError (exit 2) for a backend this build or machine cannot give. `groups`: the
+/// sweep's engine groups (SweepConfig::groups); the GPU runs one, so `auto` keeps a grouped
+/// sweep on the CPU and `cuda` refuses it.
 std::unique_ptr<Backend> make_backend(const std::string& which, const EngineConfig& cfg,
-                                      const EngineOptions& opt, const Distributed& world);
+                                      const EngineOptions& opt, const Distributed& world,
+                                      std::int64_t groups = 1);
 
 }  // namespace podia

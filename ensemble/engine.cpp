@@ -118,7 +118,7 @@ void integrate_group(const EngineConfig& cfg, ChunkFn fn, std::vector<RunInput>&
     w.models[std::size_t(i)] = in.model;
     w.initial[std::size_t(i)] = std::move(in.initial);
     w.refine[std::size_t(i)] = in.refine;
-    w.acc.emplace_back(cfg.feet, in.model.direction, cfg.windows);
+    w.acc.emplace_back(cfg.feet, in.model.direction, cfg.windows, cfg.rule.beta_max);
   }
   // Lanes of a batch should share a step length: order by refinement, stably.
   w.order.resize(std::size_t(n));
