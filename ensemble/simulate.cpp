@@ -6,6 +6,8 @@
 
 #include "ensemble/driver.hpp"
 #include "ensemble/random.hpp"
+#include "kernels/foot.hpp"
+#include "kernels/trig.hpp"
 
 namespace podia {
 
@@ -30,13 +32,19 @@ void sample_row(const Model& m, const Instance& s, double t, std::vector<double>
   const Model* mp = &m;
   const LaneParams<double> p = load_params<double>(&mp);
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  // theta_n as the ensemble's sampler takes it (kernels/foot_angle.hpp: the kernels' sincos and
+  // podia::atan2), so a run's angles here and in a sweep are the same bits
+  double sbeta, cbeta;
+  sincos(s.body.beta, sbeta, cbeta);
   for (int n = 0; n < N; ++n) {
+    const double dn = foot_offset(n, N, p);
+    const double theta = podia::atan2(s.gx[n] - (s.body.x + dn * cbeta), (s.body.y + dn * sbeta) - s.gy[n]);
     const double px = s.body.x + m.offset(n) * std::cos(s.body.beta);
     const double py = s.body.y + m.offset(n) * std::sin(s.body.beta);
     const double vx = px - s.gx[n], vy = py - s.gy[n];
     const double l = std::hypot(vx, vy);
     const bool att = s.att[n] > 0.5;
-    out[base + n] = att ? std::atan2(-vx, vy) : m.direction * m.dtheta;  // a detached foot hangs at its swing angle
+    out[base + n] = att ? theta : m.direction * m.dtheta;  // a detached foot hangs at its swing angle
     out[base + N + n] = att ? l : nan;
     out[base + 2 * N + n] = att ? active_force(l, s.mode[n], s.fmax[n], p) : 0.0;
   }

@@ -11,6 +11,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
+#include "ensemble/driver.hpp"
+#include "ensemble/sampler.hpp"
 #include "support.hpp"
 
 namespace podia {
@@ -215,6 +219,42 @@ TEST(Stiffness, RefinedRunMatchesAFineReferenceAndTheUnrefinedDoesNot) {
               e_ref, e_off, ref.final.body.x);
   EXPECT_LT(e_ref, 1e-3);
   EXPECT_LT(5 * e_ref, e_off);
+}
+
+}  // namespace
+}  // namespace podia
+
+namespace podia {
+namespace {
+
+TEST(Simulate, ItsFootAnglesAreTheSweepSamplersBitForBit) {
+  // simulate's theta columns and the ensemble's sampler (ensemble/sampler.hpp, what every
+  // backend's reducer is fed) give the same bits for the same state: both take the kernels'
+  // sincos and podia::atan2 (with std::atan2, about 6% of the crawl's angles differ by an ulp).
+  int compared = 0;
+  for (int seed = 0; seed < 6; ++seed) {
+    const RunConfig c = test::preset_config("crawl", {"t_end=5", "seed=" + std::to_string(seed)});
+    const SimulateResult r = simulate(c);
+    const int N = c.model.feet;
+    std::vector<double> row;
+    sample_row(c.model, r.final, r.final.t, row);
+    BatchStorage<double> b(N);
+    pack(b, 0, r.final);
+    const Model* mp = &c.model;
+    const LaneParams<double> p = load_params<double>(&mp);
+    std::vector<double> theta(static_cast<std::size_t>(N));
+    const Strided<double> th{theta.data(), 1};
+    const double t = r.final.t, swing = c.model.direction * c.model.dtheta;
+    const bool which = true;
+    sample_lanes(p, N, FlatTerrain{}, b.lanes, b.view(), 0.0, 1e9, &t, &which, &swing, &th,
+                 [](std::size_t, double, double, double, double, double, Strided<const double>, double) {});
+    for (int n = 0; n < N; ++n) {
+      EXPECT_EQ(std::memcmp(&row[std::size_t(5 + n)], &theta[std::size_t(n)], sizeof(double)), 0)
+          << "seed " << seed << ", foot " << n << ": " << row[std::size_t(5 + n)] << " vs " << theta[std::size_t(n)];
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 60);
 }
 
 }  // namespace
