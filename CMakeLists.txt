@@ -13,6 +13,12 @@ option(PODIA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PODIA_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(PODIA_NATIVE "Tune everything to this CPU (-march=native)" OFF)
 option(PODIA_SANITIZE "Address and undefined-behaviour sanitizers" OFF)
+# The Python module (python/) is optional: without Python 3 and pybind11 podia configures and
+# builds as before, with no module.
+option(PODIA_WITH_PYTHON "Build the Python module `podia` when Python 3 and pybind11 are found" ON)
+# Every library goes into the shared libpodia (podia::podia) and the Python module.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
@@ -77,11 +83,30 @@ if(PODIA_WITH_CUDA)
   endif()
 endif()
 add_subdirectory(backend)  # cpu / mpi / cuda behind one interface: after cuda/, which it may link
+add_subdirectory(api)      # the one driver (podia::driver) and the public library (podia::podia)
+if(PODIA_WITH_PYTHON)
+  # Debian's interpreter has the python3-* packages; a pyenv python3 earlier on PATH may not
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for")
+  endif()
+  find_package(Python 3 COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python_FOUND AND pybind11_FOUND)
+    # where `cmake --install` puts the module: Debian's python3 reads <prefix>/lib/python3/dist-packages
+    set(PODIA_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING "the module's folder under the prefix")
+    add_subdirectory(python)
+  else()
+    message(STATUS "podia: Python 3 or pybind11 not found; building without the Python module")
+  endif()
+endif()
 option(PODIA_WITH_RENDER "Build render/ (OpenCV images and movies)" ON)
 if(PODIA_WITH_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
 add_subdirectory(apps)
+
+include(cmake/install.cmake)  # cmake --install, find_package(podia), cpack -G DEB
 
 if(PODIA_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -17,7 +17,7 @@ add_executable(podia podia.cpp simulate_cmd.cpp sweep_cmd.cpp reproduce_cmd.cpp 
 add_dependencies(podia podia_version)
 target_include_directories(podia PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # --backend: podia::backend decides cpu / mpi / cuda (and links podia::cuda where it was built)
-target_link_libraries(podia PRIVATE podia::ensemble podia::presets podia::backend podia::io podia_files CLI11::CLI11
+target_link_libraries(podia PRIVATE podia::driver podia::ensemble podia::presets podia::backend podia::io podia_files CLI11::CLI11
                                     podia_warnings)
 if(TARGET podia::render)
   target_link_libraries(podia PRIVATE podia::render)

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/rule.hpp"
+#include "api/driver.hpp"
 #include "apps/files.hpp"
 #include "apps/out_folder.hpp"
 #include "config/run_config.hpp"
@@ -42,30 +43,6 @@ nlohmann::json state_json(const Instance& s) {
           {"foot_attached", s.att}};
 }
 
-std::string fail_name(double bits) {
-  const int b = int(bits);
-  if (b & fail_nonfinite) return "nonfinite";
-  if (b & fail_touch) return "touch";
-  if (b & fail_tilt) return "tilt";
-  return "none";
-}
-
-/// The run's verdict as a sweep gives it: the same run through the ensemble engine (scalar
-/// lanes, one run), so failure clause, failure time and gait are the sweep's, bit for bit.
-/// The windows and the rule are the config's ([measure], [rule]; the sweep's defaults otherwise).
-analysis::RunMeasures verdict(const SimulateConfig& sc, const SimulateResult& r) {
-  const RunConfig& cfg = sc.run;
-  RunInput in;
-  in.model = cfg.model;
-  in.initial = initial_state(cfg, r.theta0);
-  in.refine = r.refine;
-  analysis::RunMeasures m;
-  run_ensemble(engine_config(cfg, sc.windows, sc.rule), {Isa::scalar, Precision::f64, 1, 1}, 0, 1,
-               [&](std::int64_t) { return in; },
-               [&](std::int64_t, std::span<const analysis::RunMeasures> b) { m = b[0]; });
-  return m;
-}
-
 }  // namespace
 
 int run_simulate(const SimulateArgs& a) {
@@ -73,7 +50,7 @@ int run_simulate(const SimulateArgs& a) {
   const std::vector<std::string>& sets = a.sets;
   const bool images = a.images, movie = a.movie;
   check_out(out);  // before any work: a file in the way is named now, not after the run
-  const SimulateConfig sc = resolve_simulate(run_table(preset, file, sets));  // preset < file < --set
+  const SimulateConfig sc = driver::resolve_run_request({preset, file, sets});  // preset < file < --set
   const RunConfig& cfg = sc.run;
   {
     // samples kept in memory until written: (t_end / sample_dt + 1) rows of 5 + 3N doubles
@@ -85,10 +62,10 @@ int run_simulate(const SimulateArgs& a) {
   }
   const auto lock = claim_out(out);  // one podia per folder
   if (holds_sweep(out)) throw ConfigError("--out '" + out + "': holds a podia sweep; a run needs its own folder");
-  const auto t0 = std::chrono::steady_clock::now();
-  const SimulateResult r = simulate(cfg, 0, sc.rule);
-  const analysis::RunMeasures v = verdict(sc, r);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const driver::RunOutput run = driver::simulate_run(sc);
+  const SimulateResult& r = run.result;
+  const analysis::RunMeasures& v = run.verdict;
+  const double wall = run.wall_seconds;
   const analysis::Windows& windows = sc.windows;
   const analysis::Rule& rule = sc.rule;
   const bool failed = v.failure != analysis::Failure::none;
@@ -131,14 +108,7 @@ int run_simulate(const SimulateArgs& a) {
     j["theta0_used"] = r.theta0;
     j["dt_used"] = r.dt_used;
     j["stiffness_refinement"] = r.refine;
-    // the sweep's verdict (same engine, windows and rule as a one-run sweep), and what the
-    // integrator itself stopped on (clauses a, b, d; the stall clause c needs the windows)
-    j["status"] = {{"status", failed ? "failed" : "ok"},
-                   {"failed", failed},
-                   {"failure", std::string(analysis::to_string(v.failure))},
-                   {"failure_time", failed ? nlohmann::json(v.failure_time) : nlohmann::json()},
-                   {"gait", std::string(analysis::to_string(v.gait))},
-                   {"integrator_stop", fail_name(r.final.fail)}};
+    j["status"] = driver::run_status(run);
     j["measures"] = analysis::to_json(v);
     j["measure"] = analysis::to_json(windows);
     j["rule"] = analysis::to_json(rule);

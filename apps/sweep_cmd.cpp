@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/cells.hpp"
+#include "api/driver.hpp"
 #include "apps/files.hpp"
 #include "apps/out_folder.hpp"
 #include "apps/progress.hpp"
@@ -124,22 +125,10 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
   // before any work: a file in the way is named now, not after the run (rank 0 writes, and
   // --out only has to be reachable from rank 0)
   if (Distributed::world().root()) check_out(a.out);
-  const toml::table doc = sweep_table(a.preset, a.config, a.sets);
-  const std::string base_dir = a.config.empty() ? "." : fs::path(a.config).parent_path().string();
-  const SweepSpec spec = parse_sweep(doc, base_dir.empty() ? "." : base_dir);
-  EngineOptions opt;
-  try {
-    opt.isa = parse_isa(a.isa);
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(e.what());
-  }
-  if (a.precision == "double") opt.precision = Precision::f64;
-  else if (a.precision == "float") opt.precision = Precision::f32;
-  else throw ConfigError("--precision '" + a.precision + "': must be double or float");
-  if (a.threads < 0) throw ConfigError("--threads: must be >= 1");
-  opt.threads = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-  if (a.chunk < 1) throw ConfigError("--chunk: must be >= 1");
-  opt.chunk = a.chunk;
+  const driver::SweepRequest request{a.preset, a.config, "", a.sets, a.isa, a.precision, a.backend, a.threads, a.chunk};
+  const driver::PreparedSweep prepared = driver::prepare_sweep(request);  // preset < file < --set, checked
+  const SweepSpec& spec = prepared.spec;
+  const EngineOptions& opt = prepared.opt;
   const EngineConfig ecfg = spec.engine();
   const std::int64_t total = spec.runs();
   // caps: 1e11 steps is hours on a workstation; 8 GB of results is rank 0's whole memory
@@ -216,37 +205,11 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
   const double wall = progress.elapsed();
 
   // cells and limits
-  std::vector<analysis::CellStats> cells(std::size_t(spec.cells()));
-  std::string cells_text = cells_header(spec);
-  for (std::int64_t c = 0; c < spec.cells(); ++c) {
-    cells[std::size_t(c)] = analysis::cell_stats(std::span<const analysis::RunMeasures>(
-        all.data() + c * spec.states, std::size_t(spec.states)));
-    append_cell(cells_text, spec, c, cells[std::size_t(c)]);
-  }
-  nlohmann::json j = spec.to_json();
-  j["podia_version"] = PODIA_VERSION;
-  j["seed"] = spec.base.seed;
-  j["config_file"] = a.config;
-  j["preset"] = a.preset;
-  j["set"] = a.sets;
-  j.update(backend->describe());  // backend, isa, lanes, threads, chunk (ranks, device)
-  j["precision"] = a.precision;
-  j["resumed_runs"] = skip;
-  j["wall_seconds"] = wall;
-  j["runs_per_second"] = wall > 0 ? double(total - skip) / wall : 0.0;
-  std::int64_t failed = 0, bounced = 0;
-  for (const auto& m : all) {
-    failed += m.failure != analysis::Failure::none;
-    bounced += m.gait == analysis::Gait::bounce;
-  }
-  j["summary"] = {{"failed", failed}, {"bounce", bounced}, {"crawl", total - failed - bounced}};
-  const bool grid2 = spec.perturb == Perturb::none && spec.axes.size() == 2;
-  if (grid2) {
-    const analysis::Limits L = analysis::stability_limits(spec.axes[0].values, spec.axes[1].values, cells);
-    j["limits"] = {{"along", spec.axes[0].name}, {"limited", spec.axes[1].name},
-                   {"lower", analysis::to_json(L.lower)}, {"upper", analysis::to_json(L.upper)},
-                   {"boundary", analysis::to_json(L.boundary)}};
-  }
+  driver::SweepFindings findings = driver::analyse_sweep(spec, all);
+  const std::string cells_text = driver::cells_csv(spec, findings.cells);
+  const nlohmann::json j = driver::sweep_metadata(request, spec, *backend, findings, skip, wall);
+  const std::int64_t failed = findings.summary["failed"], bounced = findings.summary["bounce"];
+  const bool grid2 = !findings.limits.is_null();
   // images of an earlier state of this folder would not match the new tables
   for (const char* img : kSweepImages) io::remove_file(dir / img);
   OutputSet files{dir};
@@ -272,7 +235,7 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
   }
   if (outcome) {
     outcome->summary = j;
-    outcome->cells = std::move(cells);
+    outcome->cells = std::move(findings.cells);
     outcome->runs = std::move(all);
   }
   return 0;

@@ -81,7 +81,8 @@ std::vector<Key> build() {
   return t;
 }
 
-/// The range column: the check, or "any" for a free word or path.
+}  // namespace
+
 std::string range_text(const Key& k) {
   if (k.type == "path") return "a file";
   if (k.type == "word") {
@@ -91,8 +92,6 @@ std::string range_text(const Key& k) {
   }
   return k.check.describe();
 }
-
-}  // namespace
 
 std::string number_text(double v) {
   // pi and its simple fractions as such (pi/6, not 0.523598775598)

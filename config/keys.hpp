@@ -87,6 +87,8 @@ const Key* find(std::string_view table, std::string_view name);
 /// The keys of one table.
 std::vector<const Key*> of(std::string_view table);
 
+/// The range column of a key: its check in words, its choices ("a | b"), or "a file".
+std::string range_text(const Key& k);
 /// The table as aligned text (`podia keys`) or as a Markdown table (the README's).
 std::string format_text();
 std::string format_markdown();

@@ -162,10 +162,36 @@ toml::table run_table(const std::string& preset, const std::string& file, const 
   return t;
 }
 
-toml::table sweep_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets) {
+namespace {
+
+/// The sweep preset `preset` (none if empty), with `config` (may be null) merged over it.
+toml::table preset_and_config(const std::string& preset, const toml::table* config) {
   toml::table t;
   if (!preset.empty()) t = preset_table(preset, presets::sweep_preset(preset), presets::sweep_preset_names(), "sweep");
-  if (!file.empty()) merge_into(t, parse_toml_file(file));
+  if (config) merge_into(t, *config);
+  return t;
+}
+
+/// The last layers of a sweep table: the axis order, then the `--set`s.
+toml::table finish_sweep_table(toml::table t, const std::vector<std::string>& sets);
+
+}  // namespace
+
+toml::table sweep_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets) {
+  if (file.empty()) return finish_sweep_table(preset_and_config(preset, nullptr), sets);
+  const toml::table config = parse_toml_file(file);
+  return finish_sweep_table(preset_and_config(preset, &config), sets);
+}
+
+toml::table sweep_table_text(const std::string& preset, std::string_view text, std::string_view origin,
+                             const std::vector<std::string>& sets) {
+  const toml::table config = parse_toml(text, origin);
+  return finish_sweep_table(preset_and_config(preset, &config), sets);
+}
+
+namespace {
+
+toml::table finish_sweep_table(toml::table t, const std::vector<std::string>& sets) {
   // Remember the order the axes were written in (toml++ keeps keys sorted) before --set
   // replaces nodes and their source positions.
   if (toml::table* sw = t.get_as<toml::table>("sweep"); sw && !sw->contains("order")) {
@@ -189,6 +215,8 @@ toml::table sweep_table(const std::string& preset, const std::string& file, cons
   }
   return t;
 }
+
+}  // namespace
 
 SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_dir) {
   for (auto&& [k, v] : doc) {

@@ -81,6 +81,9 @@ inline constexpr std::int64_t max_sweep_runs = std::int64_t(1) << 40;
 /// Builds the layered sweep table: preset text, then a file, then `--set`s (a bare key
 /// means model.KEY).
 toml::table sweep_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets);
+/// The same, with the config given as TOML text (`origin` names it in messages) instead of a file.
+toml::table sweep_table_text(const std::string& preset, std::string_view text, std::string_view origin,
+                             const std::vector<std::string>& sets);
 /// Builds the layered run table of `podia simulate`: preset, then file, then `--set`s.
 toml::table run_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets);
 

@@ -1,0 +1,168 @@
+// podia._podia: the compiled half of the Python module, a thin layer over the public C++ API
+// (<podia/podia.hpp>). The Python half (podia/__init__.py) turns what this returns into numpy
+// arrays and pandas DataFrames. Nothing here prints.
+#include <atomic>
+#include <csignal>
+#include <exception>
+#include <optional>
+
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "podia/podia.hpp"
+
+namespace py = pybind11;
+
+namespace {
+
+/// Set by SIGINT while a sweep runs with the GIL released; the next block of runs stops it.
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) { g_interrupted.store(true); }
+
+/// Thrown out of the progress hook to stop a sweep (Ctrl-C, or the callback raised).
+struct Stop {};
+
+/// SIGINT sets g_interrupted while one of these lives (on the main thread only, where Python
+/// itself handles signals); the earlier handler comes back after.
+class SigintGuard {
+ public:
+  SigintGuard() {
+    g_interrupted.store(false);
+    const py::object threading = py::module_::import("threading");
+    if (threading.attr("current_thread")().is(threading.attr("main_thread")())) {
+      previous_ = std::signal(SIGINT, on_sigint);
+      installed_ = true;
+    }
+  }
+  ~SigintGuard() {
+    if (installed_) std::signal(SIGINT, previous_);
+  }
+  SigintGuard(const SigintGuard&) = delete;
+  SigintGuard& operator=(const SigintGuard&) = delete;
+
+ private:
+  void (*previous_)(int) = SIG_DFL;
+  bool installed_ = false;
+};
+
+py::dict run_dict(const podia::api::Run& r) {
+  py::dict d;
+  d["feet"] = r.feet;
+  d["columns"] = r.columns;
+  const py::ssize_t rows = py::ssize_t(r.rows()), cols = py::ssize_t(r.columns.size());
+  py::array_t<double> samples({rows, cols});
+  std::copy(r.samples.begin(), r.samples.end(), samples.mutable_data());
+  d["samples"] = samples;
+  py::list t, foot, kind;
+  for (const auto& e : r.events) {
+    t.append(e.t);
+    foot.append(e.foot);
+    kind.append(e.kind);
+  }
+  d["event_t"] = t;
+  d["event_foot"] = foot;
+  d["event_kind"] = kind;
+  d["status"] = r.status;
+  d["failure"] = r.failure;
+  d["failure_time"] = r.failure_time;
+  d["gait"] = r.gait;
+  d["measures_json"] = r.measures_json;
+  d["parameters_json"] = r.parameters_json;
+  d["json"] = r.json;
+  return d;
+}
+
+py::dict sweep_dict(const podia::api::SweepResult& r) {
+  py::dict d;
+  d["results_csv"] = r.results_csv;
+  d["cells_csv"] = r.cells_csv;
+  d["metadata_json"] = r.metadata_json;
+  d["runs"] = r.runs;
+  d["cells"] = r.cells;
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_podia, m) {
+  m.doc() = "podia's compiled core; use the podia package (podia.simulate, podia.sweep, podia.keys)";
+  // config/'s ConfigError, through the public API: the command's message, as ValueError
+  py::register_exception<podia::api::InvalidInput>(m, "InvalidInput", PyExc_ValueError);
+
+  m.def("version", &podia::api::version);
+  m.def("keys", [] {
+    py::list out;
+    for (const auto& k : podia::api::keys()) {
+      py::dict d;
+      d["key"] = k.key;
+      d["table"] = k.table;
+      d["name"] = k.name;
+      d["type"] = k.type;
+      d["default"] = k.defaults;
+      d["range"] = k.range;
+      d["unit"] = k.unit;
+      d["sweep"] = k.sweep;
+      d["meaning"] = k.meaning;
+      out.append(d);
+    }
+    return out;
+  });
+  m.def(
+      "simulate",
+      [](const std::string& preset, const std::string& config, const std::vector<std::string>& sets) {
+        podia::api::Run r;
+        {
+          py::gil_scoped_release release;
+          r = podia::api::simulate({preset, config, sets});
+        }
+        return run_dict(r);
+      },
+      py::arg("preset"), py::arg("config"), py::arg("sets"));
+  m.def(
+      "sweep",
+      [](const std::string& preset, const std::string& config, const std::string& config_text,
+         const std::vector<std::string>& sets, int threads, int chunk, const std::string& precision,
+         const std::string& isa, const std::string& backend, std::optional<py::function> progress) {
+        podia::api::SweepOptions o;
+        o.preset = preset;
+        o.config = config;
+        o.config_text = config_text;
+        o.set = sets;
+        o.threads = threads;
+        o.chunk = chunk;
+        o.precision = precision;
+        o.isa = isa;
+        o.backend = backend;
+        std::exception_ptr raised;  // what the callback raised, rethrown with the GIL held
+        o.progress = [&](std::int64_t done, std::int64_t total) {
+          if (g_interrupted.load()) throw Stop{};
+          if (!progress) return;
+          py::gil_scoped_acquire gil;
+          try {
+            (*progress)(done, total);
+          } catch (py::error_already_set&) {
+            raised = std::current_exception();
+            throw Stop{};
+          }
+        };
+        SigintGuard guard;
+        podia::api::SweepResult r;
+        try {
+          py::gil_scoped_release release;
+          r = podia::api::sweep(o);
+        } catch (const Stop&) {
+          if (raised) std::rethrow_exception(raised);
+          PyErr_SetNone(PyExc_KeyboardInterrupt);
+          throw py::error_already_set();
+        }
+        if (g_interrupted.load()) {  // Ctrl-C during the last block: still an interruption
+          PyErr_SetNone(PyExc_KeyboardInterrupt);
+          throw py::error_already_set();
+        }
+        return sweep_dict(r);
+      },
+      py::arg("preset"), py::arg("config"), py::arg("config_text"), py::arg("sets"), py::arg("threads"),
+      py::arg("chunk"), py::arg("precision"), py::arg("isa"), py::arg("backend"), py::arg("progress"));
+}

@@ -1,0 +1,231 @@
+"""podia: an ensemble simulator of sea-star locomotion, from Python.
+
+After *Sea star inspired crawling and bouncing* (Heydari, Johnson, Ellers, McHenry, Kanso).
+The same driver as the ``podia`` command runs underneath, so the numbers are the command's.
+
+>>> import podia
+>>> run = podia.simulate(preset="crawl", t_end=10)
+>>> run.verdict["gait"]
+'crawl'
+>>> s = podia.sweep(preset="phase-mg-fmax", set={"sweep.mg": [1.5], "sweep.initial_states": 2, "t_end": 10})
+>>> len(s.results) == s.metadata["runs"]
+True
+
+See docs/python.md for every call, and ``podia.plot`` for the figures.
+"""
+
+import io as _io
+import json as _json
+import math as _math
+import os as _os
+
+import numpy as _np
+import pandas as _pd
+
+from . import _podia
+
+__all__ = ["simulate", "sweep", "keys", "version", "Run", "Sweep", "toml_value", "toml_document", "plot"]
+__version__ = _podia.version()
+
+
+def version():
+    """The podia version every output records, e.g. ``'0.1.0+e01aa03'``.
+
+    >>> podia.version()  # doctest: +SKIP
+    '0.1.0+e01aa03'
+    """
+    return _podia.version()
+
+
+def toml_value(v):
+    """A Python value as a TOML value, as ``--set key=VALUE`` takes it.
+
+    Numbers keep every digit (``repr``), lists and tuples become arrays, dicts inline tables,
+    strings are given as they are (``terrain="wavy"`` is ``--set terrain=wavy``).
+
+    >>> podia.toml_value([0.5, -0.5])
+    '[0.5, -0.5]'
+    """
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, _np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, _np.floating)):
+        f = float(v)
+        if _math.isnan(f):
+            return "nan"
+        if _math.isinf(f):
+            return "inf" if f > 0 else "-inf"
+        return repr(f)
+    if isinstance(v, str):
+        return v
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k} = {_quoted(x)}" for k, x in v.items()) + "}"
+    if isinstance(v, (list, tuple, _np.ndarray)):
+        return "[" + ", ".join(_quoted(x) for x in v) + "]"
+    raise TypeError(f"podia: cannot give {type(v).__name__} {v!r} as a TOML value")
+
+
+def _quoted(v):
+    """A value inside an array or inline table: strings are TOML strings there."""
+    return _json.dumps(v) if isinstance(v, str) else toml_value(v)
+
+
+def toml_document(tables):
+    """A dict of TOML tables (``{"model": {...}, "sweep": {...}}``) as TOML text, in the dict's
+    order (a sweep's axes are taken in the order they are written).
+
+    >>> print(podia.toml_document({"model": {"mg": 2.0}}))
+    [model]
+    mg = 2.0
+    <BLANKLINE>
+    """
+    lines = []
+    for name, table in tables.items():
+        if not isinstance(table, dict):
+            raise ValueError(f"config: '{name}': must be a table (a dict)")
+        lines.append(f"[{name}]")
+        lines += [f"{k} = {_quoted(v)}" for k, v in table.items()]
+    return "\n".join(lines) + "\n"
+
+
+def _sets(set_, keys_):
+    """``--set`` strings from a dict of dotted keys and from keyword arguments."""
+    out = []
+    for k, v in list((set_ or {}).items()) + list(keys_.items()):
+        out.append(f"{k}={toml_value(v)}")
+    return out
+
+
+class Run:
+    """One run, as ``podia simulate`` makes it.
+
+    Attributes: ``t, x, y, beta, W`` (numpy arrays, one value a sample); ``theta, l, fa``
+    (shaped (N, samples): foot n's angle, length (NaN while detached) and active force);
+    ``events`` (a DataFrame ``t, foot, kind``); ``verdict`` (a dict: ``status``, ``failure``,
+    ``failure_time``, ``gait``); ``measures`` (a dict, run.json's ``measures``);
+    ``parameters`` (the resolved parameters, a dict); ``trajectory`` (a DataFrame with
+    trajectory.csv's columns); ``json`` (run.json's content, less the wall time and the final
+    state).
+    """
+
+    def __init__(self, d):
+        samples = d["samples"]
+        n = d["feet"]
+        self.feet = n
+        self.columns = list(d["columns"])
+        self.samples = samples
+        self.t, self.x, self.y, self.beta, self.W = (samples[:, i].copy() for i in range(5))
+        self.theta = samples[:, 5:5 + n].T.copy()
+        self.l = samples[:, 5 + n:5 + 2 * n].T.copy()
+        self.fa = samples[:, 5 + 2 * n:5 + 3 * n].T.copy()
+        self.events = _pd.DataFrame({"t": _np.asarray(d["event_t"], dtype=float),
+                                     "foot": _np.asarray(d["event_foot"], dtype=_np.int64),
+                                     "kind": _pd.Series(d["event_kind"], dtype=object)})
+        self.verdict = {"status": d["status"], "failure": d["failure"],
+                        "failure_time": d["failure_time"], "gait": d["gait"]}
+        self.status, self.failure, self.gait = d["status"], d["failure"], d["gait"]
+        self.failure_time = d["failure_time"]
+        self.measures = _json.loads(d["measures_json"])
+        self.parameters = _json.loads(d["parameters_json"])
+        self.json = _json.loads(d["json"])
+
+    @property
+    def trajectory(self):
+        """The samples as a DataFrame with trajectory.csv's columns."""
+        return _pd.DataFrame(self.samples, columns=self.columns)
+
+    def __repr__(self):
+        v = self.verdict
+        what = v["gait"] if v["status"] == "ok" else f"{v['failure']} at t = {v['failure_time']:g}"
+        return f"<podia.Run {self.feet} feet, {len(self.t)} samples, {len(self.events)} events, {v['status']}: {what}>"
+
+
+class Sweep:
+    """A finished sweep, as ``podia sweep`` makes it (nothing is written).
+
+    Attributes: ``results`` (one row a run: results.csv's columns), ``cells`` (one row a
+    cell: cells.csv's), as DataFrames; ``metadata`` (sweep.json's content, a dict: the
+    resolved sweep, ``summary``, ``limits`` of a 2-axis grid, where it ran); ``results_csv``
+    and ``cells_csv`` (the tables as the exact text the command writes).
+    """
+
+    def __init__(self, d):
+        self.results_csv = d["results_csv"]
+        self.cells_csv = d["cells_csv"]
+        self.results = _pd.read_csv(_io.StringIO(self.results_csv), float_precision="round_trip")  # every digit
+        self.cells = _pd.read_csv(_io.StringIO(self.cells_csv), float_precision="round_trip")
+        self.metadata = _json.loads(d["metadata_json"])
+        self.summary = self.metadata.get("summary", {})
+        self.limits = self.metadata.get("limits")
+        self.axes = [a["name"] for a in self.metadata.get("axes", [])]
+
+    def __repr__(self):
+        s = self.summary
+        return (f"<podia.Sweep {len(self.results)} runs in {len(self.cells)} cells: "
+                f"{s.get('crawl', 0)} crawl, {s.get('bounce', 0)} bounce, {s.get('failed', 0)} failed>")
+
+
+def simulate(preset="crawl", config=None, set=None, **keys):
+    """One run on the scalar reference path, as ``podia simulate --preset PRESET``.
+
+    ``preset``: a run preset (walker2, crawl, bounce, wavy-fine, wavy-long, stairs-wide,
+    stairs-narrow) or None; ``config``: a TOML file; ``set``: a dict of dotted keys as
+    ``--set`` takes them (``{"rule.beta_max": 0.3}``); ``**keys``: model keys
+    (``mg=2.0, theta0=[...]``), applied last. Returns a :class:`Run`.
+    Raises ValueError naming the key and its range on a bad key or value.
+
+    >>> run = podia.simulate(preset="bounce", t_end=20, fmax=1.35)
+    >>> run.theta.shape
+    (10, 401)
+    """
+    return Run(_podia.simulate(preset or "", _os.fspath(config) if config else "", _sets(set, keys)))
+
+
+def sweep(config=None, preset=None, set=None, threads=0, precision="double", isa="auto", chunk=64,
+          backend="cpu", progress=None):
+    """A whole sweep in this process, as ``podia sweep``: preset < config < set.
+
+    ``config``: a TOML file path, or a dict of its tables (``{"model": {...}, "sweep":
+    {"mg": [1.5, 2.0], "fmax": {"from": 0.5, "to": 2.0, "steps": 4}}}``); ``preset``: a sweep
+    preset (robust-ic, robust-fmax, phase-mg-fmax, phase-gamma-fmax, phase-gamma-mg); ``set``:
+    a dict of dotted keys as ``--set`` (a bare key means ``model.KEY``); ``threads`` (0: every
+    core), ``precision`` ("double" or "float"), ``isa`` (auto, scalar, sse2, avx2, avx512),
+    ``chunk``, ``backend`` (cpu, cuda, auto) as the command's flags; ``progress``: called as
+    ``progress(done, total)`` after every block of runs (an exception it raises stops the
+    sweep). The GIL is released while the runs integrate; Ctrl-C stops the sweep with
+    KeyboardInterrupt. Returns a :class:`Sweep`. Raises ValueError naming the key and its
+    range on a bad key or value, before any work.
+
+    >>> s = podia.sweep(preset="phase-mg-fmax", set={"sweep.mg": [1.5], "sweep.initial_states": 2})
+    >>> s.cells[["mg", "fmax"]].shape
+    (16, 2)
+    """
+    if config is None and preset is None:
+        raise ValueError("sweep: give a config or a preset (or both)")
+    path, text = "", ""
+    if isinstance(config, dict):
+        text = toml_document(config)
+    elif config is not None:
+        path = _os.fspath(config)
+    return Sweep(_podia.sweep(preset or "", path, text, _sets(set, {}), int(threads), int(chunk), precision, isa,
+                              backend, progress))
+
+
+def __getattr__(name):
+    """``podia.plot`` is imported on first use (matplotlib is slow to import)."""
+    if name == "plot":
+        import importlib
+        return importlib.import_module(".plot", __name__)
+    raise AttributeError(f"module 'podia' has no attribute '{name}'")
+
+
+def keys():
+    """The parameter table (config/keys.hpp, what ``podia keys`` prints) as a DataFrame:
+    ``key, table, name, type, default, range, unit, sweep, meaning``, one row a key.
+
+    >>> k = podia.keys().set_index("key")
+    >>> k.loc["model.mg", "range"]
+    '> 0'
+    """
+    return _pd.DataFrame(_podia.keys())

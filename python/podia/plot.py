@@ -1,0 +1,188 @@
+"""podia.plot: matplotlib figures of a sweep and of a run.
+
+Every function returns a ``matplotlib.figure.Figure`` (shown inline in Jupyter) and, given
+``path``, also writes it: the suffix picks the format (``.png``, ``.pdf``, ``.svg``), and a path
+without a suffix writes every format in ``formats``. pyplot is not used, so no display is needed.
+
+>>> s = podia.sweep(preset="phase-mg-fmax", set={"sweep.initial_states": 2, "t_end": 10})
+>>> podia.plot.phase_map(s, path="phase.pdf")  # doctest: +SKIP
+"""
+
+import os as _os
+
+import numpy as _np
+from matplotlib.colors import ListedColormap as _ListedColormap
+from matplotlib.figure import Figure as _Figure
+
+__all__ = ["phase_map", "robustness", "run_figure", "save", "gait_of_cells", "GAITS"]
+
+#: The categories of ``phase_map(kind="gait")``, in the order of their colours.
+GAITS = ("unstable", "crawl", "bounce")
+_GAIT_COLOURS = ("#9e9e9e", "#3b75af", "#ef8636")
+
+
+def save(fig, path, formats=("png", "pdf", "svg"), dpi=150):
+    """Writes ``fig`` to ``path``; a path without a suffix gets one file per format. Returns
+    the paths written.
+
+    >>> podia.plot.save(fig, "out/run", formats=("png", "svg"))  # doctest: +SKIP
+    ['out/run.png', 'out/run.svg']
+    """
+    path = _os.fspath(path)
+    root, ext = _os.path.splitext(path)
+    paths = [path] if ext else [f"{root}.{f}" for f in formats]
+    for p in paths:
+        folder = _os.path.dirname(p)
+        if folder:
+            _os.makedirs(folder, exist_ok=True)
+        fig.savefig(p, dpi=dpi)
+    return paths
+
+
+def _grid(sweep, column):
+    """A cells column as a (len(b), len(a)) array over the two axes (a across, b up)."""
+    if len(sweep.axes) != 2:
+        raise ValueError(f"phase map: needs a sweep over two axes (this one has {len(sweep.axes)})")
+    a, b = sweep.axes
+    cells = sweep.cells
+    av, bv = _np.unique(cells[a].to_numpy()), _np.unique(cells[b].to_numpy())
+    grid = _np.full((len(bv), len(av)), _np.nan)
+    ia, ib = _np.searchsorted(av, cells[a].to_numpy()), _np.searchsorted(bv, cells[b].to_numpy())
+    grid[ib, ia] = column(cells)
+    return a, b, av, bv, grid
+
+
+def _edges(v):
+    """Cell edges around sorted centres (half-way between; one step beyond the ends)."""
+    if len(v) == 1:
+        return _np.array([v[0] - 0.5, v[0] + 0.5])
+    mid = (v[1:] + v[:-1]) / 2
+    return _np.concatenate([[2 * v[0] - mid[0]], mid, [2 * v[-1] - mid[-1]]])
+
+
+def gait_of_cells(cells, fail_threshold=0.5):
+    """Each cell's category as an index into GAITS: unstable when at least ``fail_threshold``
+    of its runs failed, else the more frequent of crawl and bounce."""
+    fail = cells["fail_fraction"].to_numpy()
+    bounce = cells["bounce_fraction"].to_numpy() > cells["crawl_fraction"].to_numpy()
+    return _np.where(fail >= fail_threshold, 0, _np.where(bounce, 2, 1))
+
+
+def phase_map(sweep, kind="gait", value="bounce_fraction", limits=True, ax=None, path=None, formats=("png", "pdf", "svg")):
+    """The phase map of a two-axis sweep (a :class:`podia.Sweep`).
+
+    ``kind="gait"``: each cell coloured unstable / crawl / bounce (:func:`gait_of_cells`);
+    ``kind="fraction"``: the cells column ``value`` (``bounce_fraction``, ``fail_fraction``,
+    ``p_mean``, ``speed_mean``, ...) as a colour map. ``limits`` draws sweep.json's stability
+    limits (lower, upper, boundary) over it.
+
+    >>> fig = podia.plot.phase_map(s, kind="fraction", value="p_mean", path="phase_p.svg")  # doctest: +SKIP
+    """
+    fig = ax.figure if ax is not None else _Figure(figsize=(6, 4.5), layout="constrained")
+    ax = ax if ax is not None else fig.add_subplot()
+    if kind == "gait":
+        a, b, av, bv, grid = _grid(sweep, gait_of_cells)
+        mesh = ax.pcolormesh(_edges(av), _edges(bv), grid, cmap=_ListedColormap(_GAIT_COLOURS), vmin=-0.5, vmax=2.5)
+        bar = fig.colorbar(mesh, ax=ax, ticks=[0, 1, 2])
+        bar.ax.set_yticklabels(GAITS)
+    elif kind == "fraction":
+        if value not in sweep.cells.columns:
+            raise ValueError(f"phase map: no cells column '{value}' (have {', '.join(sweep.cells.columns)})")
+        a, b, av, bv, grid = _grid(sweep, lambda c: c[value].to_numpy())
+        frac = value.endswith("_fraction")
+        mesh = ax.pcolormesh(_edges(av), _edges(bv), grid, cmap="viridis",
+                             vmin=0 if frac else None, vmax=1 if frac else None)
+        fig.colorbar(mesh, ax=ax, label=value)
+    else:
+        raise ValueError(f"phase map: kind '{kind}': must be gait or fraction")
+    lim = sweep.limits
+    if limits and lim:
+        for name, style in (("lower", "k--"), ("upper", "k-"), ("boundary", "w:")):
+            curve = lim.get(name) or {}
+            x = _np.asarray(curve.get("along", []), dtype=float)
+            y = _np.asarray([_np.nan if v is None else v for v in curve.get("value", [])], dtype=float)
+            if len(x) and _np.isfinite(y).any():
+                ax.plot(x, y, style, lw=1.5, label=name)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="upper left", fontsize="small")
+    ax.set_xlabel(a)
+    ax.set_ylabel(b)
+    ax.set_title(f"{len(sweep.results)} runs, {len(sweep.cells)} cells")
+    if path is not None:
+        save(fig, path, formats)
+    return fig
+
+
+def robustness(sweep, path=None, formats=("png", "pdf", "svg")):
+    """The Monte Carlo robustness figure of a perturbation sweep (robust-ic, robust-fmax):
+    failure rate, p, x-displacement and mean height against the noise level; runs as dots
+    (failed runs grey), the mean +- std of the successful runs as a band.
+
+    >>> s = podia.sweep(preset="robust-ic", set={"perturb.runs": 4, "t_end": 10})
+    >>> fig = podia.plot.robustness(s, path="robustness.png")  # doctest: +SKIP
+    """
+    if len(sweep.axes) != 1:
+        raise ValueError("robustness: needs a sweep over one noise level (a [perturb] sweep)")
+    level = sweep.axes[0]
+    r = sweep.results
+    x = r[level].to_numpy()
+    ok = (r["status"] == "ok").to_numpy()
+    levels = _np.unique(x)
+    fig = _Figure(figsize=(9, 6.5), layout="constrained")
+    axes = fig.subplots(2, 2, sharex=True)
+    rate = [1 - ok[x == v].mean() for v in levels]
+    axes[0, 0].plot(levels, rate, "o-", color="#c0392b")
+    axes[0, 0].set_ylim(-0.05, 1.05)
+    axes[0, 0].set_ylabel("failure rate")
+    width = (levels.max() - levels.min()) / max(len(levels), 1) * 0.15 if len(levels) > 1 else 0.01
+    jitter = _np.random.default_rng(0).uniform(-width, width, len(x))
+    for ax, col in zip((axes[0, 1], axes[1, 0], axes[1, 1]), ("mean_p", "x_displacement", "mean_height")):
+        y = r[col].to_numpy(dtype=float)
+        ax.scatter(x[~ok] + jitter[~ok], y[~ok], s=6, color="#b0b0b0")
+        ax.scatter(x[ok] + jitter[ok], y[ok], s=6, color="#3b75af")
+        mean = _np.array([_np.nanmean(y[(x == v) & ok]) if ((x == v) & ok).any() else _np.nan for v in levels])
+        std = _np.array([_np.nanstd(y[(x == v) & ok]) if ((x == v) & ok).sum() > 1 else 0.0 for v in levels])
+        ax.plot(levels, mean, "-", color="#1f3b5a")
+        ax.fill_between(levels, mean - std, mean + std, color="#3b75af", alpha=0.25)
+        ax.set_ylabel(col)
+    for ax in axes[1]:
+        ax.set_xlabel(level)
+    if path is not None:
+        save(fig, path, formats)
+    return fig
+
+
+def run_figure(run, path=None, formats=("png", "pdf", "svg")):
+    """The figure of one run (a :class:`podia.Run`): the body's path, the tilt, the foot
+    angles, lengths and active forces against time, the events as ticks.
+
+    >>> fig = podia.plot.run_figure(podia.simulate(preset="crawl", t_end=20), path="run.pdf")  # doctest: +SKIP
+    """
+    fig = _Figure(figsize=(10, 8), layout="constrained")
+    axes = fig.subplots(3, 2)
+    axes[0, 0].plot(run.x, run.y, color="#1f3b5a")
+    axes[0, 0].set_xlabel("x")
+    axes[0, 0].set_ylabel("y")
+    axes[0, 0].set_title("path of the body")
+    axes[0, 1].plot(run.t, run.beta, color="#1f3b5a")
+    axes[0, 1].set_ylabel("beta (rad)")
+    for ax, data, name in ((axes[1, 0], run.theta, "theta (rad)"), (axes[1, 1], run.l, "l"),
+                           (axes[2, 0], run.fa, "fa")):
+        for n in range(run.feet):
+            ax.plot(run.t, data[n], lw=0.7)
+        ax.set_ylabel(name)
+    ev = run.events
+    kinds = sorted(ev["kind"].unique()) if len(ev) else []
+    for i, k in enumerate(kinds):
+        e = ev[ev["kind"] == k]
+        axes[2, 1].plot(e["t"], e["foot"] + 0.15 * (i - len(kinds) / 2), "|", ms=5, label=k)
+    axes[2, 1].set_ylabel("foot")
+    if kinds:
+        axes[2, 1].legend(loc="upper right", fontsize="x-small", ncol=len(kinds))
+    for ax in (axes[0, 1], axes[1, 0], axes[1, 1], axes[2, 0], axes[2, 1]):
+        ax.set_xlabel("t")
+    v = run.verdict
+    fig.suptitle(f"{run.feet} feet: {v['status']}, {v['gait'] if v['status'] == 'ok' else v['failure']}")
+    if path is not None:
+        save(fig, path, formats)
+    return fig
