@@ -70,7 +70,7 @@ struct Run {
   std::vector<std::pair<std::string, double>> measures;  ///< the numeric measures (run.json's "measures")
   std::string measures_json;         ///< run.json's "measures", whole
   std::string parameters_json;       ///< the resolved parameters (run.json's "parameters")
-  std::string json;                  ///< run.json's content less the wall time
+  std::string json;                  ///< run.json's content, less the wall time and the final state
   std::size_t rows() const { return columns.empty() ? 0 : samples.size() / columns.size(); }
 };
 
