@@ -41,3 +41,26 @@ endif()
 if(PODIA_WITH_MPI AND TARGET MPI::MPI_CXX)
   add_subdirectory(mpi)
 endif()
+
+# The Python module (pytest, against the command), its examples, and the installed tree:
+# a consumer project (examples/) built against `cmake --install`, and the .deb.
+if(TARGET podia_python)
+  set(PODIA_PY_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "PODIA_EXE=$<TARGET_FILE:podia>" "MPLBACKEND=Agg")
+  add_test(NAME python.podia COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME examples.crawl_bounce COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/crawl_bounce.py
+                                              --t-end 10 --out ${CMAKE_CURRENT_BINARY_DIR}/examples/crawl_bounce)
+  add_test(NAME examples.phase_map COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/phase_map.py
+                                           --mg 2 --fmax 3 --states 2 --t-end 8 --out ${CMAKE_CURRENT_BINARY_DIR}/examples/phase_map)
+  set_tests_properties(python.podia examples.crawl_bounce examples.phase_map PROPERTIES ENVIRONMENT "${PODIA_PY_ENV}")
+  set_tests_properties(examples.crawl_bounce PROPERTIES PASS_REGULAR_EXPRESSION "crawl: .*bounce: .*crawl_bounce.pdf")
+  set_tests_properties(examples.phase_map PROPERTIES PASS_REGULAR_EXPRESSION "12 runs.*phase_gait.png.*phase_bounce.svg")
+endif()
+add_test(NAME install.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${PROJECT_BINARY_DIR}
+                                       ${PROJECT_SOURCE_DIR} ${Python_EXECUTABLE})
+find_program(PODIA_DPKG_DEB dpkg-deb)
+if(PODIA_DPKG_DEB)
+  add_test(NAME install.package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/package_test.sh ${PROJECT_BINARY_DIR}
+                                        ${Python_EXECUTABLE})
+  # both install the whole tree; one at a time
+  set_tests_properties(install.consumer install.package PROPERTIES RESOURCE_LOCK podia_install)
+endif()

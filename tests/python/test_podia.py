@@ -1,0 +1,197 @@
+"""The Python module against the command: the same inputs give the same numbers (the same
+bytes, for the sweep's tables), bad input raises ValueError in the command's words, nothing is
+printed, the figures are written. Run by ctest (python.podia) with PODIA_EXE set to the
+command and PYTHONPATH to build/python."""
+
+import io
+import json
+import os
+import signal
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import podia
+
+PODIA = os.environ.get("PODIA_EXE", "podia")
+def read_csv(path):
+    """Every digit: pandas' default float parser may be one ulp off."""
+    return pd.read_csv(path, float_precision="round_trip")
+
+
+SMALL = {"sweep.mg": [1.5, 2.5], "sweep.fmax": [0.6, 1.4, 3.0], "sweep.initial_states": 2, "t_end": 8}
+
+
+def command(*args, ok=True):
+    p = subprocess.run([PODIA, *args], capture_output=True, text=True)
+    if ok:
+        assert p.returncode == 0, p.stderr
+    return p
+
+
+def sets(d):
+    out = []
+    for k, v in d.items():
+        out += ["--set", f"{k}={podia.toml_value(v)}"]
+    return out
+
+
+def test_simulate_equals_the_command(tmp_path):
+    run = podia.simulate(preset="bounce", t_end=10, mg=1.6)
+    command("simulate", "--preset", "bounce", "--set", "t_end=10", "--set", "mg=1.6", "--out", str(tmp_path),
+            "--no-images")
+    traj = read_csv(tmp_path / "trajectory.csv")
+    assert list(traj.columns) == run.columns
+    n = run.feet
+    assert run.theta.shape == (n, len(traj)) and run.l.shape == (n, len(traj)) and run.fa.shape == (n, len(traj))
+    np.testing.assert_array_equal(run.t, traj["t"].to_numpy())
+    np.testing.assert_array_equal(run.y, traj["y"].to_numpy())
+    np.testing.assert_array_equal(run.W, traj["W"].to_numpy())
+    np.testing.assert_array_equal(run.theta[3], traj["theta_3"].to_numpy())
+    np.testing.assert_array_equal(run.l, traj[[f"l_{i}" for i in range(n)]].to_numpy().T)  # NaN where detached
+    np.testing.assert_array_equal(run.fa[n - 1], traj[f"fa_{n - 1}"].to_numpy())
+    ev = read_csv(tmp_path / "events.csv")
+    assert len(run.events) == len(ev) > 0
+    np.testing.assert_array_equal(run.events["t"].to_numpy(), ev["t"].to_numpy())
+    assert run.events["kind"].tolist() == ev["kind"].tolist()
+    assert run.events["foot"].tolist() == ev["foot"].tolist()
+    doc = json.loads((tmp_path / "run.json").read_text())
+    assert run.measures == doc["measures"]
+    assert run.parameters == doc["parameters"]
+    for k in ("status", "failure", "gait"):
+        assert run.verdict[k] == doc["status"][k]
+    assert run.parameters["mg"] == 1.6
+
+
+def test_simulate_crawl_default_measures():
+    run = podia.simulate(preset="crawl", t_end=10)
+    assert 0 <= run.measures["mean_p"] <= 1
+    assert run.verdict["status"] in ("ok", "failed")
+    assert isinstance(run.events, pd.DataFrame) and list(run.events.columns) == ["t", "foot", "kind"]
+
+
+def test_sweep_equals_the_command_byte_for_byte(tmp_path):
+    s = podia.sweep(preset="phase-mg-fmax", set=SMALL, threads=2)
+    command("sweep", "--preset", "phase-mg-fmax", *sets(SMALL), "--out", str(tmp_path), "--quiet", "--no-images")
+    assert s.results_csv == (tmp_path / "results.csv").read_text()
+    assert s.cells_csv == (tmp_path / "cells.csv").read_text()
+    pd.testing.assert_frame_equal(s.results, read_csv(tmp_path / "results.csv"))
+    pd.testing.assert_frame_equal(s.cells, read_csv(tmp_path / "cells.csv"))
+    doc = json.loads((tmp_path / "sweep.json").read_text())
+    assert s.metadata["summary"] == doc["summary"]
+    assert s.metadata["limits"] == doc["limits"]
+    assert s.metadata["runs"] == doc["runs"] == len(s.results) == 12
+    assert s.axes == ["mg", "fmax"] and len(s.cells) == 6
+
+
+def test_sweep_config_dict_equals_a_config_file(tmp_path):
+    config = {"model": {"preset": "crawl", "t_end": 6.0},
+              "sweep": {"fmax": {"from": 0.5, "to": 2.0, "steps": 3}, "mg": [1.0, 2.0], "initial_states": 2}}
+    s = podia.sweep(config=config, precision="float", isa="scalar", threads=1)
+    toml = tmp_path / "sweep.toml"
+    toml.write_text(podia.toml_document(config))
+    out = tmp_path / "out"
+    command("sweep", str(toml), "--precision", "float", "--out", str(out), "--quiet", "--no-images")
+    assert s.results_csv == (out / "results.csv").read_text()
+    assert s.axes == ["fmax", "mg"]  # the dict's order, as a file's
+    assert podia.sweep(config=str(toml), precision="float").results_csv == s.results_csv
+
+
+def test_threads_chunk_and_isa_do_not_change_results():
+    a = podia.sweep(preset="phase-mg-fmax", set=SMALL, threads=1, chunk=3, isa="scalar")
+    b = podia.sweep(preset="phase-mg-fmax", set=SMALL, threads=2, chunk=64)
+    assert a.results_csv == b.results_csv
+
+
+def test_bad_keys_and_values_raise_value_error_in_the_commands_words(tmp_path):
+    with pytest.raises(ValueError) as e:
+        podia.simulate(preset="crawl", mg=-1.0)
+    msg = str(e.value)
+    assert "key 'mg'" in msg and "> 0" in msg
+    p = command("simulate", "--preset", "crawl", "--set", "mg=-1.0", "--out", str(tmp_path / "x"), ok=False)
+    assert p.returncode == 2 and msg in p.stderr
+    with pytest.raises(ValueError, match="rule.bounce_p"):
+        podia.sweep(preset="phase-mg-fmax", set={"rule.bounce_p": 2.0})
+    with pytest.raises(ValueError, match="no_such_key"):
+        podia.simulate(preset="crawl", no_such_key=1)
+    with pytest.raises(ValueError, match="nope"):
+        podia.sweep(preset="nope")
+    with pytest.raises(ValueError, match="--precision"):
+        podia.sweep(preset="phase-mg-fmax", set=SMALL, precision="half")
+
+
+def test_nothing_is_printed(capfd):
+    podia.simulate(preset="crawl", t_end=2)
+    podia.sweep(preset="phase-mg-fmax", set=SMALL)
+    with pytest.raises(ValueError):
+        podia.simulate(preset="crawl", mg=0)
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""
+
+
+def test_keys_is_the_parameter_table():
+    k = podia.keys()
+    md = command("keys", "--markdown").stdout
+    rows = [line.split("|")[1].strip().strip("`") for line in md.splitlines()[2:] if line.startswith("| `")]
+    assert k["key"].tolist() == rows
+    row = k.set_index("key").loc["model.mg"]
+    assert row["range"] == "> 0" and row["table"] == "model" and row["name"] == "mg"
+
+
+def test_progress_callback_and_its_exception():
+    seen = []
+    podia.sweep(preset="phase-mg-fmax", set=SMALL, chunk=2, threads=1, progress=lambda d, t: seen.append((d, t)))
+    assert seen[-1] == (12, 12) and len(seen) == 6 and [d for d, _ in seen] == sorted(d for d, _ in seen)
+
+    def stop(done, total):
+        raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        podia.sweep(preset="phase-mg-fmax", set=SMALL, chunk=2, threads=1, progress=stop)
+
+
+def test_the_gil_is_released_while_a_sweep_runs():
+    ticks, result = [], {}
+    worker = threading.Thread(target=lambda: result.update(s=podia.sweep(preset="phase-mg-fmax", set=SMALL, threads=1)))
+    worker.start()
+    while worker.is_alive():
+        ticks.append(time.monotonic())
+        time.sleep(0.001)
+    worker.join()
+    assert len(result["s"].results) == 12
+    assert len(ticks) > 5  # the main thread ran Python while the sweep integrated
+
+
+def test_ctrl_c_interrupts_a_sweep():
+    big = {"sweep.initial_states": 50, "t_end": 100}  # minutes of work: only an interruption ends it soon
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    t0 = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        podia.sweep(preset="phase-mg-fmax", set=big, threads=1, chunk=4)
+    assert time.monotonic() - t0 < 20
+    with pytest.raises(KeyboardInterrupt):  # Python's own handler is back: Ctrl-C outside a sweep
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(1)
+
+
+def test_plots_write_png_pdf_svg(tmp_path):
+    s = podia.sweep(preset="phase-mg-fmax", set=SMALL)
+    assert podia.plot.gait_of_cells(s.cells).shape == (6,)
+    written = podia.plot.save(podia.plot.phase_map(s), tmp_path / "phase")
+    written += podia.plot.save(podia.plot.phase_map(s, kind="fraction", value="p_mean"), tmp_path / "p.svg")
+    r = podia.sweep(preset="robust-ic", set={"perturb.runs": 3, "perturb.theta0_std": [0.0, 0.3], "t_end": 5})
+    written += podia.plot.save(podia.plot.robustness(r), tmp_path / "robust.pdf")
+    podia.plot.run_figure(podia.simulate(preset="crawl", t_end=5), path=tmp_path / "run.png")
+    written.append(str(tmp_path / "run.png"))
+    magic = {".png": b"\x89PNG", ".pdf": b"%PDF", ".svg": b"<?xml"}
+    assert sorted(os.path.basename(p) for p in written) == ["p.svg", "phase.pdf", "phase.png", "phase.svg",
+                                                            "robust.pdf", "run.png"]
+    for p in written:
+        assert open(p, "rb").read(5).startswith(magic[os.path.splitext(p)[1]]), p
+    with pytest.raises(ValueError, match="two axes"):
+        podia.plot.phase_map(r)
