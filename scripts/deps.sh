@@ -3,7 +3,11 @@
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config git strace libeigen3-dev libtbb-dev libxsimd-dev libopencv-dev
       libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libgtest-dev libgmock-dev
-      libbenchmark-dev libboost-dev ffmpeg libopenmpi-dev openmpi-bin)
+      libbenchmark-dev libboost-dev ffmpeg libopenmpi-dev openmpi-bin
+      # the Python module (built for Debian's /usr/bin/python3) and its tests; dpkg-dev and file
+      # for cpack -G DEB (dpkg-shlibdeps)
+      python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pandas python3-matplotlib python3-pytest
+      dpkg-dev file)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
