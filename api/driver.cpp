@@ -9,7 +9,6 @@
 #include "config/sweep_config.hpp"
 #include "ensemble/distributed.hpp"
 #include "ensemble/results_io.hpp"
-
 #include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 
 namespace podia::driver {
@@ -30,9 +29,12 @@ PreparedSweep prepare_sweep(const SweepRequest& r) {
   } catch (const std::invalid_argument& e) {
     throw ConfigError(e.what());
   }
-  if (r.precision == "double") opt.precision = Precision::f64;
-  else if (r.precision == "float") opt.precision = Precision::f32;
-  else throw ConfigError("--precision '" + r.precision + "': must be double or float");
+  if (r.precision == "double")
+    opt.precision = Precision::f64;
+  else if (r.precision == "float")
+    opt.precision = Precision::f32;
+  else
+    throw ConfigError("--precision '" + r.precision + "': must be double or float");
   if (r.threads < 0) throw ConfigError("--threads: must be >= 1");
   opt.threads = r.threads > 0 ? r.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   if (r.chunk < 1) throw ConfigError("--chunk: must be >= 1");
@@ -44,17 +46,21 @@ SweepFindings analyse_sweep(const SweepSpec& spec, std::span<const analysis::Run
   SweepFindings f;
   f.cells.resize(std::size_t(spec.cells()));
   for (std::int64_t c = 0; c < spec.cells(); ++c)
-    f.cells[std::size_t(c)] = analysis::cell_stats(runs.subspan(std::size_t(c * spec.states), std::size_t(spec.states)));
+    f.cells[std::size_t(c)] =
+        analysis::cell_stats(runs.subspan(std::size_t(c * spec.states), std::size_t(spec.states)));
   std::int64_t failed = 0, bounced = 0;
   for (const auto& m : runs) {
     failed += m.failure != analysis::Failure::none;
     bounced += m.gait == analysis::Gait::bounce;
   }
-  f.summary = {{"failed", failed}, {"bounce", bounced}, {"crawl", std::int64_t(runs.size()) - failed - bounced}};
+  f.summary = {
+      {"failed", failed}, {"bounce", bounced}, {"crawl", std::int64_t(runs.size()) - failed - bounced}};
   if (spec.perturb == Perturb::none && spec.axes.size() == 2) {
     const analysis::Limits L = analysis::stability_limits(spec.axes[0].values, spec.axes[1].values, f.cells);
-    f.limits = {{"along", spec.axes[0].name}, {"limited", spec.axes[1].name},
-                {"lower", analysis::to_json(L.lower)}, {"upper", analysis::to_json(L.upper)},
+    f.limits = {{"along", spec.axes[0].name},
+                {"limited", spec.axes[1].name},
+                {"lower", analysis::to_json(L.lower)},
+                {"upper", analysis::to_json(L.upper)},
                 {"boundary", analysis::to_json(L.boundary)}};
   }
   return f;
@@ -90,18 +96,21 @@ std::string cells_csv(const SweepSpec& spec, std::span<const analysis::CellStats
   return text;
 }
 
-SweepOutput run_sweep(const SweepRequest& r, const std::function<void(std::int64_t, std::int64_t)>& progress) {
+SweepOutput run_sweep(const SweepRequest& r,
+                      const std::function<void(std::int64_t, std::int64_t)>& progress) {
   SweepOutput out{prepare_sweep(r), {}, {}, {}};
   const SweepSpec& spec = out.prepared.spec;
   const std::int64_t total = spec.runs();
-  const std::unique_ptr<Backend> backend = make_backend(r.backend, spec.engine(), out.prepared.opt, Distributed{});
+  const std::unique_ptr<Backend> backend =
+      make_backend(r.backend, spec.engine(), out.prepared.opt, Distributed{});
   out.runs.reserve(std::size_t(total));
   const auto t0 = std::chrono::steady_clock::now();
-  backend->run(0, total, [&](std::int64_t run) { return spec.make(run); },
-               [&](std::int64_t, std::span<const analysis::RunMeasures> block) {
-                 out.runs.insert(out.runs.end(), block.begin(), block.end());
-                 if (progress) progress(std::int64_t(out.runs.size()), total);
-               });
+  backend->run(
+      0, total, [&](std::int64_t run) { return spec.make(run); },
+      [&](std::int64_t, std::span<const analysis::RunMeasures> block) {
+        out.runs.insert(out.runs.end(), block.begin(), block.end());
+        if (progress) progress(std::int64_t(out.runs.size()), total);
+      });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.findings = analyse_sweep(spec, out.runs);
   out.metadata = sweep_metadata(r, spec, *backend, out.findings, 0, wall);
@@ -121,9 +130,10 @@ RunOutput simulate_run(const SimulateConfig& sc) {
   in.model = cfg.model;
   in.initial = initial_state(cfg, o.result.theta0);
   in.refine = o.result.refine;
-  run_ensemble(engine_config(cfg, sc.windows, sc.rule), {Isa::scalar, Precision::f64, 1, 1}, 0, 1,
-               [&](std::int64_t) { return in; },
-               [&](std::int64_t, std::span<const analysis::RunMeasures> b) { o.verdict = b[0]; });
+  run_ensemble(
+      engine_config(cfg, sc.windows, sc.rule), {Isa::scalar, Precision::f64, 1, 1}, 0, 1,
+      [&](std::int64_t) { return in; },
+      [&](std::int64_t, std::span<const analysis::RunMeasures> b) { o.verdict = b[0]; });
   o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return o;
 }

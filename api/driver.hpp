@@ -7,11 +7,10 @@
 /// Nothing here prints.
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "analysis/cells.hpp"
 #include "analysis/run_measures.hpp"
@@ -26,9 +25,9 @@ namespace podia::driver {
 /// What a sweep is made of, as `podia sweep` takes it: the layers (preset < config < sets) and
 /// where to run it. None of threads, chunk, isa and backend changes a result.
 struct SweepRequest {
-  std::string preset;           ///< a sweep preset, or empty
-  std::string config;           ///< a TOML file, or empty
-  std::string config_text;      ///< or the config as TOML text (used when `config` is empty)
+  std::string preset;             ///< a sweep preset, or empty
+  std::string config;             ///< a TOML file, or empty
+  std::string config_text;        ///< or the config as TOML text (used when `config` is empty)
   std::vector<std::string> sets;  ///< "key=value" (TOML values), applied last; a bare key means model.KEY
   std::string isa = "auto", precision = "double";
   std::string backend = "cpu";  ///< cpu, cuda or auto
@@ -74,7 +73,8 @@ struct SweepOutput {
 /// Runs every run of a sweep in this process (no MPI ranks), without writing anything.
 /// `progress(done, total)` is called after every block of runs, on one thread at a time; an
 /// exception it throws stops the sweep and comes out of run_sweep.
-SweepOutput run_sweep(const SweepRequest& r, const std::function<void(std::int64_t, std::int64_t)>& progress = {});
+SweepOutput run_sweep(const SweepRequest& r,
+                      const std::function<void(std::int64_t, std::int64_t)>& progress = {});
 
 /// What a run is made of, as `podia simulate` takes it.
 struct RunRequest {

@@ -6,7 +6,6 @@
 #include "api/driver.hpp"
 #include "config/keys.hpp"
 #include "config/run_config.hpp"
-
 #include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 
 namespace podia::api {
@@ -59,11 +58,20 @@ Run simulate(const SimulateOptions& o) {
       if (it->is_number()) out.measures.emplace_back(it.key(), it->get<double>());
     out.measures_json = measures.dump();
     out.parameters_json = to_json(sc.run).dump();
-    const nlohmann::json j = {{"podia_version", PODIA_VERSION}, {"command", "simulate"},  {"preset", o.preset},
-                              {"config_file", o.config},        {"set", o.set},            {"parameters", to_json(sc.run)},
-                              {"seed", sc.run.seed},            {"theta0_used", r.theta0}, {"dt_used", r.dt_used},
-                              {"stiffness_refinement", r.refine}, {"status", status},      {"measures", measures},
-                              {"measure", analysis::to_json(sc.windows)}, {"rule", analysis::to_json(sc.rule)},
+    const nlohmann::json j = {{"podia_version", PODIA_VERSION},
+                              {"command", "simulate"},
+                              {"preset", o.preset},
+                              {"config_file", o.config},
+                              {"set", o.set},
+                              {"parameters", to_json(sc.run)},
+                              {"seed", sc.run.seed},
+                              {"theta0_used", r.theta0},
+                              {"dt_used", r.dt_used},
+                              {"stiffness_refinement", r.refine},
+                              {"status", status},
+                              {"measures", measures},
+                              {"measure", analysis::to_json(sc.windows)},
+                              {"rule", analysis::to_json(sc.rule)},
                               {"events", r.events.size()}};
     out.json = j.dump(2);
     return out;
@@ -72,8 +80,8 @@ Run simulate(const SimulateOptions& o) {
 
 SweepResult sweep(const SweepOptions& o) {
   return checked([&] {
-    const driver::SweepRequest request{o.preset, o.config, o.config_text, o.set, o.isa,
-                                       o.precision, o.backend, o.threads, o.chunk};
+    const driver::SweepRequest request{o.preset,    o.config,  o.config_text, o.set,  o.isa,
+                                       o.precision, o.backend, o.threads,     o.chunk};
     const driver::SweepOutput s = driver::run_sweep(request, o.progress);
     SweepResult out;
     out.results_csv = driver::results_csv(s.prepared.spec, s.runs);

@@ -1,15 +1,15 @@
 // podia._podia: the compiled half of the Python module, a thin layer over the public C++ API
 // (<podia/podia.hpp>). The Python half (podia/__init__.py) turns what this returns into numpy
 // arrays and pandas DataFrames. Nothing here prints.
-#include <atomic>
-#include <csignal>
-#include <exception>
-#include <optional>
-
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+
+#include <atomic>
+#include <csignal>
+#include <exception>
+#include <optional>
 
 #include "podia/podia.hpp"
 

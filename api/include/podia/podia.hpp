@@ -33,7 +33,7 @@ struct Key {
   std::string defaults;  ///< the default, as printed
   std::string range;     ///< "> 0", "flat | wavy | stairs", ...
   std::string unit;
-  std::string sweep;     ///< yes, yes (grouped), no
+  std::string sweep;  ///< yes, yes (grouped), no
   std::string meaning;
 };
 
@@ -63,14 +63,14 @@ struct Run {
   std::vector<std::string> columns;  ///< t, x, y, beta, W, theta_0.., l_0.., fa_0.. (trajectory.csv's)
   std::vector<double> samples;       ///< one row a sample_dt: (rows x columns), row-major
   std::vector<Event> events;
-  std::string status;                ///< ok or failed
-  std::string failure;               ///< none, nonfinite, touch, stall, tilt
-  double failure_time = 0;           ///< NaN unless failed
-  std::string gait;                  ///< crawl, bounce or none
+  std::string status;                                    ///< ok or failed
+  std::string failure;                                   ///< none, nonfinite, touch, stall, tilt
+  double failure_time = 0;                               ///< NaN unless failed
+  std::string gait;                                      ///< crawl, bounce or none
   std::vector<std::pair<std::string, double>> measures;  ///< the numeric measures (run.json's "measures")
-  std::string measures_json;         ///< run.json's "measures", whole
-  std::string parameters_json;       ///< the resolved parameters (run.json's "parameters")
-  std::string json;                  ///< run.json's content, less the wall time and the final state
+  std::string measures_json;                             ///< run.json's "measures", whole
+  std::string parameters_json;  ///< the resolved parameters (run.json's "parameters")
+  std::string json;             ///< run.json's content, less the wall time and the final state
   std::size_t rows() const { return columns.empty() ? 0 : samples.size() / columns.size(); }
 };
 
@@ -80,15 +80,15 @@ Run simulate(const SimulateOptions& o);
 
 /// What a sweep is made of, as `podia sweep` takes it: preset < config < set.
 struct SweepOptions {
-  std::string preset;            ///< a sweep preset, or empty
-  std::string config;            ///< a TOML file, or empty
-  std::string config_text;       ///< or the config as TOML text (when `config` is empty)
-  std::vector<std::string> set;  ///< "key=value" as --set; a bare key means model.KEY
-  int threads = 0;               ///< 0: every core
-  int chunk = 64;                ///< runs per chunk
+  std::string preset;                ///< a sweep preset, or empty
+  std::string config;                ///< a TOML file, or empty
+  std::string config_text;           ///< or the config as TOML text (when `config` is empty)
+  std::vector<std::string> set;      ///< "key=value" as --set; a bare key means model.KEY
+  int threads = 0;                   ///< 0: every core
+  int chunk = 64;                    ///< runs per chunk
   std::string precision = "double";  ///< double or float
-  std::string isa = "auto";      ///< auto, scalar, sse2, avx2, avx512
-  std::string backend = "cpu";   ///< cpu, cuda or auto
+  std::string isa = "auto";          ///< auto, scalar, sse2, avx2, avx512
+  std::string backend = "cpu";       ///< cpu, cuda or auto
   /// Called after every block of finished runs with (runs done, runs in all), on one thread
   /// at a time (not always the caller's); an exception it throws stops the sweep and comes
   /// out of sweep().
