@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numeric>
 #include <sstream>
 #include <string>
@@ -43,14 +44,6 @@ struct Claim {
   bool agrees;
 };
 
-/// The measures of one run preset (a one-run sweep through the engine).
-RunMeasures measure_run(const std::string& preset) {
-  const SweepSpec s = parse_sweep(sweep_table("", "", {"model.preset=\"" + preset + "\""}));
-  RunMeasures m;
-  run_ensemble(s.engine(), {best_isa(), Precision::f64, 1, 8}, 0, 1, [&](std::int64_t r) { return s.make(r); },
-               [&](std::int64_t, std::span<const RunMeasures> b) { m = b[0]; });
-  return m;
-}
 
 /// Least-squares slope of y against x.
 double slope(const std::vector<double>& x, const std::vector<double>& y) {
@@ -127,6 +120,7 @@ int run_reproduce(const ReproduceArgs& a) {
   // ---- single runs: figures (and movies in the full study) -----------------------------
   const std::vector<std::string> runs = {"walker2", "crawl", "bounce", "wavy-fine", "wavy-long", "stairs-wide",
                                          "stairs-narrow"};
+  std::map<std::string, driver::RunOutput> ran;  // each run's outcome, typed (never read back from its files)
   for (const auto& r : runs) {
     say("run " + r);
     SimulateArgs s;
@@ -134,25 +128,16 @@ int run_reproduce(const ReproduceArgs& a) {
     s.out = (dir / "runs" / r).string();
     s.movie = !a.quick && (r == "walker2" || r == "crawl" || r == "bounce" || r == "wavy-fine" || r == "stairs-wide");
     s.quiet = true;
-    run_simulate(s);  // replaces an earlier run's files in that folder, nothing else
+    run_simulate(s, &ran[r]);  // replaces an earlier run's files in that folder, nothing else
   }
-  // walker: speed and stride period from its outputs
+  auto measure_run = [&](const std::string& r) { return ran.at(r).verdict; };
+  // walker: speed and stride period
   {
-    std::ifstream rj(dir / "runs/walker2/run.json");
-    const auto j = nlohmann::json::parse(rj);
-    const double x = j["final_state"]["x"], t = j["final_state"]["t"];
-    std::ifstream ev(dir / "runs/walker2/events.csv");
-    std::string line;
-    std::getline(ev, line);
+    const SimulateResult& w_run = ran.at("walker2").result;
+    const double x = w_run.final.body.x, t = w_run.final.t;
     std::vector<double> detach0;
-    while (std::getline(ev, line)) {
-      std::stringstream ls(line);
-      std::string tt, foot, kind;
-      std::getline(ls, tt, ',');
-      std::getline(ls, foot, ',');
-      std::getline(ls, kind, ',');
-      if (foot == "0" && kind == "detach" && std::stod(tt) > t / 2) detach0.push_back(std::stod(tt));
-    }
+    for (const EventRecord& e : w_run.events)
+      if (e.foot == 0 && e.kind == EventKind::detach && e.t > t / 2) detach0.push_back(e.t);
     const double stride = detach0.size() > 1 ? (detach0.back() - detach0.front()) / double(detach0.size() - 1) : NAN;
     const RunMeasures w = measure_run("walker2");
     claims.push_back({"two-foot walker", "walks forward in anti-phase, about 0.68 length units a time unit (MODEL §5)",
@@ -210,7 +195,7 @@ int run_reproduce(const ReproduceArgs& a) {
     const SweepOutcome o = sweep(which, mc);
     std::vector<double> level, fail, speed_std;
     for (std::size_t c = 0; c < o.cells.size(); ++c) {
-      level.push_back(o.summary["axes"][0]["values"][c].get<double>());
+      level.push_back(o.axes[0].values[c]);
       fail.push_back(o.cells[c].fail_fraction);
       speed_std.push_back(o.cells[c].speed_std);
     }
@@ -242,25 +227,22 @@ int run_reproduce(const ReproduceArgs& a) {
   {
     const SweepOutcome o = sweep("phase-mg-fmax", grid("mg", range(0.5, 3.0, n1), "fmax", range(0.2, 3.2, n2)));
     collect_costs(o);
-    const auto& L = o.summary["limits"];
-    const double up = L["upper"]["slope"].is_null() ? NAN : L["upper"]["slope"].get<double>();
-    std::vector<double> lower;
-    for (const auto& v : L["lower"]["value"]) lower.push_back(v.is_null() ? NAN : v.get<double>());
-    std::vector<double> upper;
-    for (const auto& v : L["upper"]["value"]) upper.push_back(v.is_null() ? NAN : v.get<double>());
+    const analysis::Limits L = o.limits.value();  // a two-axis grid has them
+    const double up = L.upper.slope;
+    const std::vector<double>& lower = L.lower.value;
+    const std::vector<double>& upper = L.upper.value;
     claims.push_back({"(mg, F_max) at gamma = 50 (Fig. 9a)", "F_max bounded below and above for stable motion",
                       "lower limit " + join(lower) + "; upper limit " + join(upper) + " along mg",
                       std::count_if(lower.begin(), lower.end(), [](double v) { return std::isfinite(v); }) > 0 &&
                           std::count_if(upper.begin(), upper.end(), [](double v) { return std::isfinite(v); }) > 0});
     claims.push_back({"(mg, F_max) at gamma = 50 (Fig. 9a)", "upper F_max limit grows with mg at slope about 0.7",
-                      "slope " + num(up) + " (r2 " + (L["upper"]["r2"].is_null() ? "n/a" : num(L["upper"]["r2"].get<double>())) +
+                      "slope " + num(up) + " (r2 " + (std::isnan(L.upper.r2) ? "n/a" : num(L.upper.r2)) +
                           "; MODEL §5 expects 0.5-0.6)",
                       std::abs(up - 0.7) < 0.15});
   }
   auto bounce_share = [](const SweepOutcome& o, int axis, bool low_half) {
     // mean bounce fraction over cells in the lower / upper half of one axis
-    const auto& ax = o.summary["axes"];
-    const std::size_t n0 = ax[0]["values"].size(), n1b = ax[1]["values"].size();
+    const std::size_t n0 = o.axes[0].values.size(), n1b = o.axes[1].values.size();
     double sum = 0;
     int cnt = 0;
     for (std::size_t i = 0; i < n0; ++i)

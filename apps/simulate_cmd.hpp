@@ -2,6 +2,8 @@
 #include <string>
 #include <vector>
 
+#include "api/driver.hpp"
+
 namespace podia {
 
 struct SimulateArgs {
@@ -16,6 +18,8 @@ struct SimulateArgs {
 /// run.json (+ run.png, run.mp4), and reports the sweep's verdict on the run (failure clause
 /// and time, gait) under the sweep's default windows and rule. A folder holding an earlier
 /// run has all of that run's files replaced; a folder holding a sweep is refused.
-int run_simulate(const SimulateArgs& a);
+/// `outcome`, when given, receives the run and its verdict (for callers that go on from it:
+/// podia reproduce).
+int run_simulate(const SimulateArgs& a, driver::RunOutput* outcome = nullptr);
 
 }  // namespace podia

@@ -1,4 +1,5 @@
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -6,6 +7,7 @@
 
 #include "analysis/cells.hpp"
 #include "analysis/run_measures.hpp"
+#include "config/sweep_config.hpp"
 
 namespace podia {
 
@@ -22,7 +24,9 @@ struct SweepArgs {
 
 /// What a finished sweep found, for callers that go on from it (podia reproduce).
 struct SweepOutcome {
-  nlohmann::json summary;                    ///< sweep.json's content
+  std::vector<Axis> axes;                    ///< the grid's axes (the Monte Carlo level last)
+  std::optional<analysis::Limits> limits;    ///< a two-axis grid's stability limits and fits
+  nlohmann::json summary;                    ///< sweep.json's content, for the record
   std::vector<analysis::CellStats> cells;    ///< cell-major
   std::vector<analysis::RunMeasures> runs;   ///< run order
 };

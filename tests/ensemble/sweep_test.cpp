@@ -151,15 +151,18 @@ TEST(Sweep, PaperCasesGetTheirVerdicts) {
   EXPECT_LT(std::abs(stall.mean_speed), 0.05);
 }
 
+/// The ConfigError of the phase-mg-fmax preset with `sets`, or "no error".
+std::string sweep_error(const std::vector<std::string>& sets) {
+  try {
+    parse_sweep(sweep_table("phase-mg-fmax", "", sets));
+  } catch (const ConfigError& e) {
+    return std::string(e.what());
+  }
+  return std::string("no error");
+}
+
 TEST(Sweep, BadSweepFilesNameTheField) {
-  auto message = [](std::vector<std::string> sets) {
-    try {
-      parse_sweep(sweep_table("phase-mg-fmax", "", sets));
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto message = sweep_error;
   EXPECT_NE(message({"sweep.bogus=[1,2]"}).find("sweep.bogus"), std::string::npos);
   EXPECT_NE(message({"sweep.mg=[]"}).find("sweep.mg"), std::string::npos);
   EXPECT_NE(message({"sweep.mg={from=1,to=2,steps=0}"}).find("sweep.mg.steps"), std::string::npos);
@@ -276,14 +279,7 @@ TEST(SweepAxes, SweptSpacingCarriesTheBodyLengthWithIt) {
 }
 
 TEST(SweepAxes, EachValueHasOneHome) {
-  auto message = [](std::vector<std::string> sets) {
-    try {
-      parse_sweep(sweep_table("phase-mg-fmax", "", sets));
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto message = sweep_error;
   // beta_max is the rule's: a model.beta_max is refused, naming its home
   EXPECT_NE(message({"model.beta_max=0.001"}).find("rule.beta_max"), std::string::npos);
   // and the rule's value reaches the integrator's tilt backstop
@@ -300,14 +296,7 @@ TEST(SweepAxes, EachValueHasOneHome) {
 }
 
 TEST(SweepAxes, NonsenseIsRefusedBeforeAnyWork) {
-  auto message = [](std::vector<std::string> sets) {
-    try {
-      parse_sweep(sweep_table("phase-mg-fmax", "", sets));
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto message = sweep_error;
   EXPECT_NE(message({"model.dt=1e-300"}).find("model.t_end"), std::string::npos);   // too many steps
   EXPECT_NE(message({"sweep.initial_states=4294967297"}).find("sweep.initial_states"), std::string::npos);
   EXPECT_NE(message({"sweep.mg={from=0.5,to=3,steps=65536}", "sweep.fmax={from=0.2,to=3,steps=65536}",
