@@ -1,5 +1,5 @@
 /// The `podia` command line: `simulate` (one run, the scalar reference path), `sweep`
-/// (ensembles on SIMD lanes, threads and MPI ranks), `render` (images from outputs) and
+/// (ensembles on SIMD lanes, threads and MPI ranks), `boundary` (stability limits by bisection), `render` (images from outputs) and
 /// `reproduce` (the paper's cases beside its claims).
 #include <cerrno>
 #include <cstdio>
@@ -10,10 +10,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/boundary_cmd.hpp"
 #include "apps/reproduce_cmd.hpp"
 #include "apps/simulate_cmd.hpp"
 #include "apps/sweep_cmd.hpp"
 #if PODIA_HAVE_RENDER
+#include "render/boundary.hpp"
 #include "render/render.hpp"
 #endif
 #include "config/keys.hpp"
@@ -89,13 +91,31 @@ static int podia_main(int argc, char** argv) {
   sweep->add_flag("--allow-large", sw.allow_large, "run even when the estimated steps or memory are over the caps");
   sweep->add_flag("--dry-run", sw.dry_run, "resolve and check the sweep, print its size; write nothing");
 
+  podia::BoundaryArgs bd;
+  auto* bnd = app.add_subcommand("boundary", "find where a cell statistic crosses a level along an axis (stability limits, "
+                                             "crawl/bounce transition) by scan and bisection; write boundary.csv, results.csv, boundary.json");
+  bnd->add_option("config", bd.config, "boundary TOML file (a sweep's tables plus [boundary])")->check(CLI::ExistingFile);
+  bnd->add_option("--preset", bd.preset, "boundary-fmax, boundary-mg-fmax, boundary-gamma-fmax, boundary-gamma-mg");
+  bnd->add_option("--set", bd.sets, "table.key=value (TOML value; a bare key means model.key), applied last; repeatable");
+  bnd->add_option("--out", bd.out, "output folder")->required();
+  bnd->add_option("--over", bd.over, "a podia sweep folder of the same plane: draw boundary.png over its phase map");
+  bnd->add_option("--threads", bd.threads, "worker threads (default: every core)")->check(at_least_one(" (leave --threads out for every core)"));
+  bnd->add_option("--chunk", bd.chunk, "runs per chunk handed to a thread")->check(at_least_one(""));
+  bnd->add_option("--isa", bd.isa, "auto, scalar, sse2, avx2, avx512");
+  bnd->add_option("--precision", bd.precision, "double or float");
+  bnd->add_option("--backend", bd.backend, "cpu, cuda, or auto");
+  bnd->add_flag("--resume", bd.resume, "reuse the runs already in DIR's checkpoint");
+  bnd->add_flag("--quiet", bd.quiet, "print nothing");
+  bnd->add_flag("!--no-images", bd.images, "do not draw boundary.png");
+  bnd->add_flag("--dry-run", bd.dry_run, "resolve and check the search, print its size; write nothing");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   // only sweeps are spread over MPI ranks: the other ranks leave everything else to rank 0
-  if (!*sweep && !podia::Distributed::world().root()) return 0;
+  if (!*sweep && !*bnd && !podia::Distributed::world().root()) return 0;
   try {
     if (*keys_cmd) {
       std::fputs((keys_markdown ? podia::keys::format_markdown() : podia::keys::format_text()).c_str(), stdout);
@@ -111,7 +131,8 @@ static int podia_main(int argc, char** argv) {
       if (!lock.locked()) throw ConfigError("render: another podia is writing into '" + render_dir + "'; wait for it");
       podia::io::remove_stale_temporaries(render_dir);
       std::vector<std::string> made;
-      if (fs::exists(fs::path(render_dir) / "results.csv")) made = podia::render::render_sweep_dir(render_dir);
+      if (fs::exists(fs::path(render_dir) / "boundary.csv")) made = podia::render::render_boundary_dir(render_dir);
+      else if (fs::exists(fs::path(render_dir) / "results.csv")) made = podia::render::render_sweep_dir(render_dir);
       else if (fs::exists(fs::path(render_dir) / "trajectory.csv")) made = podia::render::render_run_dir(render_dir, render_movie);
       else throw ConfigError("render: '" + render_dir + "' holds neither a sweep (results.csv) nor a run (trajectory.csv)");
       for (const auto& f : made) std::printf("%s\n", f.c_str());
@@ -119,6 +140,10 @@ static int podia_main(int argc, char** argv) {
 #else
       throw ConfigError("render: this build has no render/ (OpenCV)");
 #endif
+    }
+    if (*bnd) {
+      if (bd.config.empty() == bd.preset.empty()) throw ConfigError("boundary: give a CONFIG.toml or --preset NAME (one of them)");
+      return podia::run_boundary(bd);
     }
     if (*sweep) {
       if (sw.config.empty() == sw.preset.empty()) throw ConfigError("sweep: give a CONFIG.toml or --preset NAME (one of them)");

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "config/run_config.hpp"
+#include "config/boundary_keys.hpp"
 #include "config/sweep_keys.hpp"
 
 namespace podia::keys {
@@ -66,18 +67,22 @@ std::vector<Key> build() {
   PODIA_ROW("sweep", key, type, def, check, sweep, unit, show, meaning)
 #define PODIA_PERTURB_ROW(key, type, def, check, sweep, unit, show, meaning) \
   PODIA_ROW("perturb", key, type, def, check, sweep, unit, show, meaning)
+#define PODIA_BOUNDARY_ROW(key, type, def, check, sweep, unit, show, meaning) \
+  PODIA_ROW("boundary", key, type, def, check, sweep, unit, show, meaning)
   PODIA_MODEL_KEYS(PODIA_MODEL_ROW)
   PODIA_RUN_KEYS(PODIA_MODEL_ROW)
   PODIA_WINDOW_KEYS(PODIA_MEASURE_ROW)
   PODIA_RULE_KEYS(PODIA_RULE_ROW)
   PODIA_SWEEP_KEYS(PODIA_SWEEP_ROW)
   PODIA_PERTURB_KEYS(PODIA_PERTURB_ROW)
+  PODIA_BOUNDARY_KEYS(PODIA_BOUNDARY_ROW)
 #undef PODIA_ROW
 #undef PODIA_MODEL_ROW
 #undef PODIA_MEASURE_ROW
 #undef PODIA_RULE_ROW
 #undef PODIA_SWEEP_ROW
 #undef PODIA_PERTURB_ROW
+#undef PODIA_BOUNDARY_ROW
   return t;
 }
 

@@ -68,7 +68,7 @@ constexpr std::string_view to_string(Sweep s) {
 
 /// One key of the table.
 struct Key {
-  std::string_view table;    ///< "model", "measure", "rule", "sweep" or "perturb"
+  std::string_view table;    ///< "model", "measure", "rule", "sweep", "perturb" or "boundary"
   std::string_view name;     ///< as written in TOML and --set (inside its table)
   std::string_view type;     ///< "number", "whole number", "word", "list", "number or list"
   Check check;
@@ -80,7 +80,7 @@ struct Key {
   std::string dotted() const { return std::string(table) + "." + std::string(name); }
 };
 
-/// Every key, table by table: model, measure, rule, sweep, perturb.
+/// Every key, table by table: model, measure, rule, sweep, perturb, boundary.
 const std::vector<Key>& table();
 /// The row of `table.name`, or nothing.
 const Key* find(std::string_view table, std::string_view name);

@@ -166,6 +166,10 @@ toml::table sweep_table(const std::string& preset, const std::string& file, cons
   toml::table t;
   if (!preset.empty()) t = preset_table(preset, presets::sweep_preset(preset), presets::sweep_preset_names(), "sweep");
   if (!file.empty()) merge_into(t, parse_toml_file(file));
+  return finish_sweep_table(std::move(t), sets);
+}
+
+toml::table finish_sweep_table(toml::table t, const std::vector<std::string>& sets) {
   // Remember the order the axes were written in (toml++ keeps keys sorted) before --set
   // replaces nodes and their source positions.
   if (toml::table* sw = t.get_as<toml::table>("sweep"); sw && !sw->contains("order")) {

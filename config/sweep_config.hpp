@@ -81,6 +81,9 @@ inline constexpr std::int64_t max_sweep_runs = std::int64_t(1) << 40;
 /// Builds the layered sweep table: preset text, then a file, then `--set`s (a bare key
 /// means model.KEY).
 toml::table sweep_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets);
+/// The rest of sweep_table, for a document layered elsewhere (a boundary's): records the axes'
+/// written order, then applies the `--set`s.
+toml::table finish_sweep_table(toml::table t, const std::vector<std::string>& sets);
 /// Builds the layered run table of `podia simulate`: preset, then file, then `--set`s.
 toml::table run_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets);
 

@@ -57,7 +57,40 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 5> kSweeps =
      "mg = {from = 0.5, to = 3.0, steps = 11}\ninitial_states = 8\n"},
 }};
 
+// Boundaries (podia boundary) of the three phase planes: the inner axis's steps are the coarse
+// scan (0.3 apart on F_max), bisected to [boundary] resolution; 16 starts a probe.
+constexpr std::array<std::pair<std::string_view, std::string_view>, 4> kBoundaries = {{
+    {"boundary-fmax",
+     "# Where does the crawl case stop crawling? F_max limits and the transition at mg = 1.5.\n"
+     "[model]\npreset = \"crawl\"\n[sweep]\nfmax = {from = 0.2, to = 3.2, steps = 11}\ninitial_states = 16\n"
+     "[boundary]\nresolution = 0.01\n"},
+    {"boundary-mg-fmax",
+     "# (mg, F_max) at gamma = 50: the F_max limits and the transition at 100 values of mg.\n"
+     "[model]\npreset = \"crawl\"\ngamma = 50.0\n[sweep]\nmg = {from = 0.5, to = 3.0, steps = 100}\n"
+     "fmax = {from = 0.2, to = 3.2, steps = 11}\ninitial_states = 16\n[boundary]\nresolution = 0.01\n"},
+    {"boundary-gamma-fmax",
+     "# (gamma, F_max) at mg = 2.\n"
+     "[model]\npreset = \"crawl\"\nmg = 2.0\n[sweep]\ngamma = {from = 10.0, to = 100.0, steps = 46}\n"
+     "fmax = {from = 0.2, to = 3.2, steps = 11}\ninitial_states = 16\n[boundary]\nresolution = 0.01\n"},
+    {"boundary-gamma-mg",
+     "# (gamma, mg) at F_max = 1.5: the mg limits at each gamma.\n"
+     "[model]\npreset = \"crawl\"\nfmax = 1.5\n[sweep]\ngamma = {from = 10.0, to = 100.0, steps = 46}\n"
+     "mg = {from = 0.5, to = 3.0, steps = 11}\ninitial_states = 16\n[boundary]\nresolution = 0.01\n"},
+}};
+
 }  // namespace
+
+std::optional<std::string_view> boundary_preset(std::string_view name) {
+  for (auto&& [n, text] : kBoundaries)
+    if (n == name) return text;
+  return std::nullopt;
+}
+
+std::vector<std::string_view> boundary_preset_names() {
+  std::vector<std::string_view> out;
+  for (auto&& [n, text] : kBoundaries) out.push_back(n);
+  return out;
+}
 
 std::optional<std::string_view> sweep_preset(std::string_view name) {
   for (auto&& [n, text] : kSweeps)

@@ -19,5 +19,8 @@ std::vector<std::string_view> run_preset_names();
 std::optional<std::string_view> sweep_preset(std::string_view name);
 /// The names of every sweep preset.
 std::vector<std::string_view> sweep_preset_names();
+/// The TOML text of a boundary preset (podia boundary), or nothing.
+std::optional<std::string_view> boundary_preset(std::string_view name);
+std::vector<std::string_view> boundary_preset_names();
 
 }  // namespace podia::presets

@@ -9,6 +9,7 @@ add_library(podia_render
   run_data.cpp
   run_figure.cpp
   movie.cpp
+  boundary.cpp
   render.cpp)
 add_library(podia::render ALIAS podia_render)
 

@@ -1,0 +1,286 @@
+#include "apps/boundary_cmd.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/cells.hpp"
+#include "apps/files.hpp"
+#include "apps/out_folder.hpp"
+#include "backend/backend.hpp"
+#include "config/boundary_config.hpp"
+#include "ensemble/boundary.hpp"
+#include "ensemble/distributed.hpp"
+#include "ensemble/results_io.hpp"
+#include "io/io.hpp"
+
+#include "podia_version.hpp"
+#if PODIA_HAVE_RENDER
+#include "render/boundary.hpp"
+#endif
+
+namespace podia {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Everything that can change a result (as sweep_identity in sweep_cmd.cpp): threads, chunk,
+/// ISA, ranks, backend, quiet and images do not.
+nlohmann::json boundary_identity(const BoundarySpec& spec, const std::string& precision) {
+  nlohmann::json s = spec.to_json();
+  s.erase("initial_states_file");
+  nlohmann::json j = {{"podia_version", PODIA_VERSION}, {"precision", precision}, {"boundary", s}};
+  if (!spec.grid.state_theta.empty()) j["initial_states"] = {{"theta", spec.grid.state_theta}, {"y0", spec.grid.state_y0}};
+  return j;
+}
+
+/// The checkpoint's rows are numbered in the order the probes were integrated (the search is
+/// a pure function of the results, so the same order comes again on --resume); this spec
+/// writes and reads them with results_io's functions: no axes, one run a "cell".
+SweepSpec sequence_spec(const SweepSpec& grid) {
+  SweepSpec s = grid;
+  s.axes.clear();
+  s.states = 1;
+  return s;
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+std::string shown(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+}  // namespace
+
+int run_boundary(const BoundaryArgs& a) {
+  const Distributed world = Distributed::world();
+  if (world.root()) check_out(a.out);
+  const toml::table doc = boundary_table(a.preset, a.config, a.sets);
+  const std::string base_dir = a.config.empty() ? "." : fs::path(a.config).parent_path().string();
+  const BoundarySpec spec = parse_boundary(doc, base_dir.empty() ? "." : base_dir);
+  EngineOptions opt;
+  try {
+    opt.isa = parse_isa(a.isa);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
+  if (a.precision == "double") opt.precision = Precision::f64;
+  else if (a.precision == "float") opt.precision = Precision::f32;
+  else throw ConfigError("--precision '" + a.precision + "': must be double or float");
+  opt.threads = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  if (a.chunk < 1) throw ConfigError("--chunk: must be >= 1");
+  opt.chunk = a.chunk;
+  if (!a.over.empty() && !fs::exists(fs::path(a.over) / "cells.csv"))
+    throw ConfigError("--over '" + a.over + "': not a podia sweep folder (no cells.csv)");
+  const std::unique_ptr<Backend> backend = make_backend(a.backend, spec.grid.engine(), opt, world);
+  check_same_everywhere(sweep_key(spec.grid, opt.precision) ^ fingerprint(to_json(spec.settings).dump()));
+  std::vector<std::int64_t> current;  // this round's grid runs
+  const auto make = [&](std::int64_t r) { return spec.grid.make(current[std::size_t(r)]); };
+  if (!world.root()) {  // another rank: integrate each round rank 0 broadcasts, until an empty one
+    for (;;) {
+      current.clear();
+      broadcast_runs(current);
+      if (current.empty()) return 0;
+      backend->run(0, std::int64_t(current.size()), make, {});
+    }
+  }
+  const std::int64_t scan_runs = std::int64_t(spec.columns()) * std::int64_t(spec.scan.size()) * spec.grid.states;
+  if (a.dry_run) {
+    std::printf("podia boundary: %d column(s) x %zu scan probes x %d starts = %lld scan runs, then bisection to %s "
+                "(the grid would be %lld runs): checked; nothing written\n",
+                spec.columns(), spec.scan.size(), spec.grid.states, (long long)scan_runs,
+                shown(spec.settings.resolution).c_str(), (long long)spec.grid_runs());
+    return 0;
+  }
+
+  const fs::path dir(a.out);
+  const fs::path partial = dir / ".results.csv.partial";
+  const fs::path identity_file = dir / kBoundaryIdentityFile;
+  const auto lock = claim_out(dir);
+  if (holds_run(dir)) throw ConfigError("--out '" + a.out + "': holds a podia simulate run; a boundary needs its own folder");
+  if (fs::exists(dir / ".podia-sweep.json")) throw ConfigError("--out '" + a.out + "': holds a podia sweep; a boundary needs its own folder");
+  const nlohmann::json identity = boundary_identity(spec, a.precision);
+  const SweepSpec seq = sequence_spec(spec.grid);
+  std::vector<analysis::RunMeasures> kept;
+  if (a.resume) {
+    if (fs::exists(identity_file)) {
+      std::ifstream in(identity_file);
+      nlohmann::json was;
+      try {
+        was = nlohmann::json::parse(in);
+      } catch (const nlohmann::json::exception&) {
+        throw ConfigError("--resume: " + identity_file.string() + " is damaged; cannot check the search");
+      }
+      if (was != identity) {
+        std::string key = "the configuration";
+        for (const char* k : {"podia_version", "precision", "initial_states"})
+          if (was.value(k, nlohmann::json()) != identity.value(k, nlohmann::json())) key = k;
+        for (auto it = identity["boundary"].begin(); it != identity["boundary"].end(); ++it)
+          if (was["boundary"].value(it.key(), nlohmann::json()) != it.value()) { key = it.key(); break; }
+        throw ConfigError("--resume: " + a.out + " holds a different boundary search (" + key +
+                          " differs); rerun with the same configuration, or use another folder");
+      }
+    } else if (fs::exists(partial) || fs::exists(dir / "results.csv")) {
+      throw ConfigError("--resume: " + a.out + " has no " + kBoundaryIdentityFile + ", so it cannot be checked to be this search");
+    }
+    if (fs::exists(partial)) {
+      try {
+        kept = read_results(partial.string(), seq);
+      } catch (const std::logic_error&) {
+        throw ConfigError("--resume: " + partial.string() + " is damaged (a cell that is not a number); it cannot be resumed");
+      }
+    }
+  } else if (holds_sweep(dir) || fs::exists(identity_file)) {
+    throw ConfigError("--out '" + a.out + "': already holds a boundary search (use --resume, or another folder)");
+  }
+  if (!fs::exists(identity_file)) io::write_atomic(identity_file, identity.dump(2) + "\n");
+  {
+    std::string text = results_header(seq);
+    for (std::size_t r = 0; r < kept.size(); ++r) append_result(text, seq, std::int64_t(r), kept[r]);
+    io::write_atomic(partial, text);
+  }
+  io::AppendFile checkpoint(partial, false);
+  if (!a.quiet)
+    std::fprintf(stderr, "podia boundary: %d column(s), scan of %zu probes x %d starts, bisection to %s on %s (%s)\n",
+                 spec.columns(), spec.scan.size(), spec.grid.states, shown(spec.settings.resolution).c_str(),
+                 spec.inner().name.c_str(), backend->summary().c_str());
+  const auto t0 = std::chrono::steady_clock::now();
+  std::int64_t sequence = 0;  // rows in the checkpoint so far
+  double integrate_seconds = 0;
+  std::int64_t integrated = 0;
+  int round = 0;
+  const RoundRunner runner = [&](const std::vector<std::int64_t>& runs) {
+    std::vector<analysis::RunMeasures> out(runs.size());
+    const std::size_t reuse = std::min(runs.size(), kept.size() > std::size_t(sequence) ? kept.size() - std::size_t(sequence) : 0);
+    std::copy(kept.begin() + sequence, kept.begin() + sequence + std::ptrdiff_t(reuse), out.begin());
+    current.assign(runs.begin() + std::ptrdiff_t(reuse), runs.end());
+    const std::int64_t base = sequence + std::int64_t(reuse);
+    if (!current.empty()) {
+      broadcast_runs(current);
+      const auto r0 = std::chrono::steady_clock::now();
+      backend->run(0, std::int64_t(current.size()), make, [&](std::int64_t first, std::span<const analysis::RunMeasures> block) {
+        std::string text;
+        for (std::size_t i = 0; i < block.size(); ++i) {
+          append_result(text, seq, base + first + std::int64_t(i), block[i]);
+          out[reuse + std::size_t(first) + i] = block[i];
+        }
+        checkpoint.append(text);
+        checkpoint.sync(1.0);
+      });
+      integrate_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+      integrated += std::int64_t(current.size());
+    }
+    sequence += std::int64_t(runs.size());
+    if (!a.quiet)
+      std::fprintf(stderr, "podia boundary: round %d: %lld runs (%lld probes)%s\n", round, (long long)runs.size(),
+                   (long long)(runs.size() / std::size_t(spec.grid.states)), reuse ? ", some from the checkpoint" : "");
+    ++round;
+    return out;
+  };
+  BoundaryResult R;
+  try {
+    R = find_boundaries(spec, runner);
+  } catch (...) {
+    current.clear();
+    broadcast_runs(current);  // the other ranks stop
+    throw;
+  }
+  current.clear();
+  broadcast_runs(current);
+  checkpoint.close();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // tables
+  const SweepSpec& g = spec.grid;
+  const int K = g.states;
+  std::string results = results_header(g), probes = cells_header(g);
+  for (const auto& [cell, runs] : R.probes) {
+    for (int k = 0; k < K; ++k) append_result(results, g, cell * K + k, runs[std::size_t(k)]);
+    append_cell(probes, g, cell, analysis::cell_stats(runs));
+  }
+  const std::string outer = spec.has_outer() ? g.axes.front().name : "";
+  std::string table = (outer.empty() ? "" : outer + ",") + "kind,estimate,interval_lo,interval_hi,bracket_lo,bracket_hi,probes,runs,note\n";
+  nlohmann::json crossings = nlohmann::json::array();
+  auto jnum = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  for (const Crossing& x : R.crossings) {
+    const double ov = spec.has_outer() ? g.axes.front().values[std::size_t(x.column)] : 0.0;
+    if (!outer.empty()) table += num(ov) + ",";
+    table += x.kind + "," + num(x.estimate) + "," + num(x.lo) + "," + num(x.hi) + "," + num(x.bracket_lo) + "," +
+             num(x.bracket_hi) + "," + std::to_string(x.probes) + "," + std::to_string(std::int64_t(x.probes) * K) + "," +
+             x.note + "\n";
+    nlohmann::json c = {{"kind", x.kind}, {"estimate", jnum(x.estimate)}, {"interval", {jnum(x.lo), jnum(x.hi)}},
+                        {"bracket", {jnum(x.bracket_lo), jnum(x.bracket_hi)}}, {"probes", x.probes}};
+    if (!outer.empty()) c[outer] = ov;
+    if (!x.note.empty()) c["note"] = x.note;
+    crossings.push_back(c);
+  }
+  nlohmann::json j = spec.to_json();
+  j["podia_version"] = PODIA_VERSION;
+  j["seed"] = g.base.seed;
+  j["config_file"] = a.config;
+  j["preset"] = a.preset;
+  j["set"] = a.sets;
+  j.update(backend->describe());
+  j["precision"] = a.precision;
+  j["rounds"] = R.rounds;
+  j["probe_runs"] = R.runs;
+  j["probes"] = R.probes.size();
+  j["grid_runs"] = spec.grid_runs();
+  j["run_ratio"] = R.runs > 0 ? double(spec.grid_runs()) / double(R.runs) : 0.0;
+  j["resumed_runs"] = std::int64_t(kept.size());
+  j["wall_seconds"] = wall;
+  j["runs_per_second"] = integrate_seconds > 0 ? double(integrated) / integrate_seconds : 0.0;
+  j["column_runs"] = R.column_runs;
+  j["crossings"] = crossings;
+  nlohmann::json fits = nlohmann::json::array();
+  for (const BoundaryFit& f : R.fits) fits.push_back(to_json(f));
+  j["fits"] = fits;
+  for (const char* img : {"boundary.png"}) io::remove_file(dir / img);
+  OutputSet files{dir};
+  files.open("boundary.csv") << table;
+  files.open("probes.csv") << probes;
+  files.open("boundary.json") << j.dump(2) << '\n';
+  files.open("results.csv") << results;  // last: a folder with results.csv holds a finished search
+  files.commit();
+  io::remove_file(partial);
+#if PODIA_HAVE_RENDER
+  if (a.images && spec.has_outer()) render::render_boundary_dir(dir.string(), a.over);
+#endif
+  if (!a.quiet) {
+    std::printf("podia boundary: %lld runs in %d rounds (%zu probes; the grid at this resolution: %lld runs, %.1fx) in "
+                "%.2f s, %.0f runs/s -> %s\n",
+                (long long)R.runs, R.rounds, R.probes.size(), (long long)spec.grid_runs(), j["run_ratio"].get<double>(),
+                wall, j["runs_per_second"].get<double>(), a.out.c_str());
+    if (!spec.has_outer()) {
+      for (const Crossing& x : R.crossings) {
+        if (x.resolved())
+          std::printf("  %-16s %s = %s  [%s, %s]\n", x.kind.c_str(), spec.inner().name.c_str(), shown(x.estimate).c_str(),
+                      shown(x.lo).c_str(), shown(x.hi).c_str());
+        else
+          std::printf("  %-16s %s\n", x.kind.c_str(), x.note.c_str());
+      }
+    } else {
+      for (const BoundaryFit& f : R.fits)
+        std::printf("  %-16s %s vs %s: slope %s +- %s, intercept %s (%d columns)\n", f.kind.c_str(),
+                    spec.inner().name.c_str(), outer.c_str(), shown(f.curve.slope).c_str(),
+                    shown(1.96 * f.slope_se).c_str(), shown(f.curve.intercept).c_str(), f.curve.points);
+    }
+  }
+  return 0;
+}
+
+}  // namespace podia

@@ -1,0 +1,39 @@
+#pragma once
+/// A boundary document (`podia boundary`): a sweep document (config/sweep_config.hpp) plus a
+/// [boundary] table (config/boundary_keys.hpp). Only the input lives here; ensemble/boundary.hpp
+/// turns it into probes.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include "config/boundary_keys.hpp"
+#include "config/keys.hpp"
+
+namespace podia {
+
+/// The [boundary] table, resolved and checked.
+struct BoundarySettings {
+#define PODIA_BOUNDARY_MEMBER(key, type, def, ...) type key = def;
+  PODIA_BOUNDARY_KEYS(PODIA_BOUNDARY_MEMBER)
+#undef PODIA_BOUNDARY_MEMBER
+};
+
+/// Reads a [boundary] table (null: the defaults). An unknown key, a value outside its range and,
+/// for `measure = "limits"`, a level outside [0, 1] are ConfigErrors naming `boundary.KEY`.
+BoundarySettings resolve_boundary(const toml::table* table);
+
+/// The name of a measure ("limits", "mean_p", ...).
+std::string to_string(BoundaryMeasure m);
+
+nlohmann::json to_json(const BoundarySettings& s);
+
+/// The layered document of `podia boundary`: a boundary preset, then a file, then `--set`s (a
+/// bare key means model.KEY), with the axes' written order recorded as `podia sweep` does.
+toml::table boundary_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets);
+
+/// The document without its [boundary] table: what parse_sweep reads.
+toml::table sweep_part(const toml::table& doc);
+
+}  // namespace podia

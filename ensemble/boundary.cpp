@@ -1,0 +1,365 @@
+#include "ensemble/boundary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <Eigen/Dense>
+
+#include "ensemble/distributed.hpp"
+#if PODIA_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace podia {
+namespace {
+
+[[noreturn]] void fail(const std::string& key, const std::string& what) { throw ConfigError("key '" + key + "': " + what); }
+
+/// A run measure by its name (the names of RunMeasures' fields and of results.csv's columns).
+double field(const analysis::RunMeasures& m, BoundaryMeasure which) {
+  switch (which) {
+    case BoundaryMeasure::mean_p: return m.mean_p;
+    case BoundaryMeasure::mean_speed: return m.mean_speed;
+    case BoundaryMeasure::mean_height: return m.mean_height;
+    case BoundaryMeasure::x_displacement: return m.x_displacement;
+    case BoundaryMeasure::y_std: return m.y_std;
+    case BoundaryMeasure::band_amplitude: return m.band_amplitude;
+    case BoundaryMeasure::frequency: return m.frequency;
+    case BoundaryMeasure::cost_of_locomotion: return m.cost_of_locomotion;
+    case BoundaryMeasure::cost_of_transport: return m.cost_of_transport;
+    case BoundaryMeasure::mean_stroke: return m.mean_stroke;
+    case BoundaryMeasure::limits: break;
+  }
+  return analysis::RunMeasures::nan;
+}
+
+/// One bracket of one statistic in one column: grid indices a < b whose probes differ in side.
+struct Bracket {
+  int column;
+  Statistic stat;
+  int a, b;        ///< current ends
+  int A, B;        ///< the scan bracket it started as
+  bool rising;     ///< side(b) (the statistic at b is >= the level)
+  int probes = 2;
+  std::string dead;  ///< why it stopped unresolved
+};
+
+std::string kind_of(Statistic s, bool rising) {
+  switch (s) {
+    case Statistic::fail: return rising ? "upper" : "lower";
+    case Statistic::bounce: return rising ? "transition" : "transition_back";
+    case Statistic::measure: return rising ? "rise" : "fall";
+  }
+  return "";
+}
+
+std::string none_kind(Statistic s) {
+  return s == Statistic::fail ? "no_limit" : s == Statistic::bounce ? "no_transition" : "no_crossing";
+}
+
+std::string stat_name(Statistic s, BoundaryMeasure m) {
+  return s == Statistic::fail ? "failure fraction" : s == Statistic::bounce ? "bounce fraction among stable runs"
+                                                                            : to_string(m) + " mean";
+}
+
+}  // namespace
+
+nlohmann::json BoundarySpec::to_json() const {
+  nlohmann::json j = grid.to_json();
+  j["kind"] = "boundary";
+  j["boundary"] = podia::to_json(settings);
+  j["boundary"]["inner"] = inner().name;
+  if (has_outer()) j["boundary"]["outer"] = grid.axes.front().name;
+  j["boundary"]["grid_step"] = inner_points() > 1 ? (inner().values.back() - inner().values.front()) / (inner_points() - 1) : 0.0;
+  std::vector<double> sv;
+  for (int i : scan) sv.push_back(inner_value(i));
+  j["boundary"]["scan"] = sv;
+  return j;
+}
+
+BoundarySpec parse_boundary(const toml::table& doc, const std::string& base_dir) {
+  BoundarySpec b;
+  const toml::node* bt = doc.get("boundary");
+  if (bt && !bt->is_table()) throw ConfigError("key 'boundary': must be a table");
+  b.settings = resolve_boundary(bt ? bt->as_table() : nullptr);
+  const toml::table rest = sweep_part(doc);
+  b.grid = parse_sweep(rest, base_dir);
+  SweepSpec& g = b.grid;
+  if (g.perturb != Perturb::none) fail("perturb", "a boundary searches a grid; a Monte Carlo [perturb] table has none");
+  if (g.axes.empty() || g.axes.size() > 2)
+    fail("sweep", "a boundary needs one axis (the inner, searched along) or two (outer, inner); got " +
+                      std::to_string(g.axes.size()));
+  const Axis& in = g.axes.back();
+  const std::string key = "sweep." + in.name;
+  // the inner axis: a continuous number, given as a range
+  std::string table = "model", name = in.name;
+  if (const auto dot = in.name.find('.'); dot != std::string::npos) table = in.name.substr(0, dot), name = in.name.substr(dot + 1);
+  const keys::Key* row = keys::find(table, name);
+  if (!row || (row->type != "number" && row->type != "number or list"))
+    fail(key, "the inner axis must be a continuous number (it is a " + std::string(row ? row->type : "?") + ")");
+  const toml::table* sw = rest.get_as<toml::table>("sweep");
+  const toml::node* node = sw ? sw->get(in.name) : nullptr;
+  if (!node || !node->is_table() || in.values.size() < 2)
+    fail(key, "the inner axis must be a range {from = a, to = b, steps = n} with n >= 2 (its steps are the coarse scan)");
+  const double from = in.values.front(), to = in.values.back(), res = b.settings.resolution;
+  if (!(res < to - from))
+    fail("boundary.resolution", "must be below the inner range " + keys::number_text(to - from) + " (got " +
+                                    keys::number_text(res) + ")");
+  const double steps = std::round((to - from) / res);
+  if (steps > 1e6) fail("boundary.resolution", "makes more than 1000000 grid points along " + in.name);
+  const int n = int(steps) + 1;
+  // the scan, snapped to the grid
+  const std::vector<double> coarse = in.values;
+  std::vector<double> fine(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) fine[std::size_t(i)] = from + (to - from) * double(i) / double(n - 1);  // as axis_values
+  std::set<int> scan;
+  for (double x : coarse) scan.insert(int(std::lround((x - from) / (to - from) * double(n - 1))));
+  b.scan.assign(scan.begin(), scan.end());
+  g.axes.back().values = std::move(fine);
+  if (g.cells() > max_sweep_runs / g.states) fail("boundary.resolution", "makes a grid of more than 2^40 runs");
+  // every grid value must make a valid cell (the scan's were checked by parse_sweep)
+  for (int i = 0; i < n; ++i) (void)g.cell(i);
+  g.group_engines.clear();
+  if (g.groups() > 1)
+    for (std::int64_t grp = 0; grp < g.groups(); ++grp) {
+      const CellConfig c = g.cell(g.first_cell_of_group(grp));
+      g.group_engines.push_back(engine_config(c.run, c.windows, c.rule));
+    }
+  return b;
+}
+
+ProbeValue probe_value(Statistic stat, BoundaryMeasure measure, std::span<const analysis::RunMeasures> runs, double level) {
+  const double nan = analysis::RunMeasures::nan;
+  int stable = 0, bounce = 0;
+  for (const auto& m : runs) {
+    stable += m.failure == analysis::Failure::none;
+    bounce += m.gait == analysis::Gait::bounce;
+  }
+  const int K = int(runs.size());
+  const double binom = std::sqrt(level * (1 - level));
+  switch (stat) {
+    case Statistic::fail:
+      return {K ? double(K - stable) / K : nan, K ? binom / std::sqrt(double(K)) : nan, K};
+    case Statistic::bounce:
+      return {stable ? double(bounce) / stable : nan, stable ? binom / std::sqrt(double(stable)) : nan, stable};
+    case Statistic::measure: {
+      double sum = 0, sq = 0;
+      int c = 0;
+      for (const auto& m : runs)
+        if (const double v = field(m, measure); std::isfinite(v)) sum += v, sq += v * v, ++c;
+      if (c == 0) return {nan, nan, 0};
+      const double mean = sum / c;
+      const double var = c > 1 ? std::max(0.0, (sq - c * mean * mean) / (c - 1)) : nan;
+      return {mean, std::sqrt(var / c), c};
+    }
+  }
+  return {nan, nan, 0};
+}
+
+BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_round) {
+  const int C = spec.columns(), K = spec.grid.states;
+  const double L = spec.settings.level;
+  const BoundaryMeasure bm = spec.settings.measure;
+  std::vector<Statistic> stats;
+  if (bm == BoundaryMeasure::limits) stats = {Statistic::fail, Statistic::bounce};
+  else stats = {Statistic::measure};
+  BoundaryResult R;
+  R.column_runs.assign(std::size_t(C), 0);
+  R.column_probes.assign(std::size_t(C), 0);
+  auto cell_of = [&](int c, int i) { return std::int64_t(c) * spec.inner_points() + i; };
+  auto value = [&](Statistic s, int c, int i) {
+    const auto& runs = R.probes.at(cell_of(c, i));
+    return probe_value(s, bm, runs, L);
+  };
+  // one round: every requested probe not yet integrated, all columns in one call
+  auto integrate = [&](std::set<std::pair<int, int>> want) {
+    std::vector<std::int64_t> runs;
+    std::vector<std::pair<int, int>> fresh;
+    for (auto [c, i] : want)
+      if (!R.probes.count(cell_of(c, i))) {
+        fresh.push_back({c, i});
+        for (int k = 0; k < K; ++k) runs.push_back(spec.grid_run(c, i, k));
+      }
+    if (runs.empty()) return;
+    const std::vector<analysis::RunMeasures> got = run_round(runs);
+    if (got.size() != runs.size()) throw std::logic_error("boundary: a round returned the wrong number of runs");
+    for (std::size_t p = 0; p < fresh.size(); ++p) {
+      auto [c, i] = fresh[p];
+      R.probes[cell_of(c, i)].assign(got.begin() + std::ptrdiff_t(p * std::size_t(K)),
+                                     got.begin() + std::ptrdiff_t((p + 1) * std::size_t(K)));
+      R.column_runs[std::size_t(c)] += K;
+      ++R.column_probes[std::size_t(c)];
+    }
+    R.runs += std::int64_t(runs.size());
+    ++R.rounds;
+  };
+
+  // round 0: the coarse scan
+  std::set<std::pair<int, int>> want;
+  for (int c = 0; c < C; ++c)
+    for (int i : spec.scan) want.insert({c, i});
+  integrate(want);
+  // brackets between neighbouring scan probes of different sides
+  std::vector<Bracket> open, done;
+  std::vector<std::vector<bool>> any(std::size_t(C), std::vector<bool>(stats.size(), false));
+  for (int c = 0; c < C; ++c)
+    for (std::size_t si = 0; si < stats.size(); ++si)
+      for (std::size_t j = 0; j + 1 < spec.scan.size(); ++j) {
+        const int a = spec.scan[j], b = spec.scan[j + 1];
+        const double fa = value(stats[si], c, a).value, fb = value(stats[si], c, b).value;
+        if (!std::isfinite(fa) || !std::isfinite(fb) || (fa >= L) == (fb >= L)) continue;
+        open.push_back({c, stats[si], a, b, a, b, fb >= L, 2, {}});
+        any[std::size_t(c)][si] = true;
+      }
+  if (open.empty()) {
+    std::string what;
+    for (Statistic s : stats) what += (what.empty() ? "" : " or the ") + stat_name(s, bm);
+    throw ConfigError("boundary: no crossing of the " + what + " at level " + keys::number_text(L) + " in " +
+                      spec.inner().name + " " + keys::number_text(spec.inner().values.front()) + " .. " +
+                      keys::number_text(spec.inner().values.back()) + " in any column (widen the range or change the level)");
+  }
+  // bisection: every open bracket's midpoint, all columns in one round
+  while (!open.empty()) {
+    want.clear();
+    for (const Bracket& br : open)
+      if (br.b - br.a > 1) want.insert({br.column, (br.a + br.b) / 2});
+    integrate(want);
+    std::vector<Bracket> still;
+    for (Bracket& br : open) {
+      if (br.b - br.a <= 1) {
+        done.push_back(br);
+        continue;
+      }
+      const int m = (br.a + br.b) / 2;
+      ++br.probes;
+      const double fm = value(br.stat, br.column, m).value;
+      if (!std::isfinite(fm)) {
+        br.dead = stat_name(br.stat, bm) + " undefined at " + spec.inner().name + " = " +
+                  keys::number_text(spec.inner_value(m));
+        done.push_back(br);
+        continue;
+      }
+      ((fm >= L) == br.rising ? br.b : br.a) = m;
+      still.push_back(br);
+    }
+    open = std::move(still);
+  }
+
+  // estimates and intervals
+  std::vector<std::vector<Crossing>> by_column(static_cast<std::size_t>(C));
+  for (const Bracket& br : done) {
+    Crossing x;
+    x.column = br.column;
+    x.kind = kind_of(br.stat, br.rising);
+    x.probes = br.probes;
+    x.bracket_lo = spec.inner_value(br.a);
+    x.bracket_hi = spec.inner_value(br.b);
+    if (!br.dead.empty()) {
+      x.note = br.dead;
+      by_column[std::size_t(br.column)].push_back(x);
+      continue;
+    }
+    const ProbeValue va = value(br.stat, br.column, br.a), vb = value(br.stat, br.column, br.b);
+    const double xa = x.bracket_lo, xb = x.bracket_hi;
+    x.estimate = xa + (L - va.value) / (vb.value - va.value) * (xb - xa);
+    // the local slope: a line through the column's probes near the final bracket
+    const int span = std::max(4, (br.B - br.A) / 4);
+    std::vector<double> px, py;
+    for (int i = std::max(br.A, br.a - span); i <= std::min(br.B, br.b + span); ++i)
+      if (R.probes.count(cell_of(br.column, i)))
+        if (const double v = value(br.stat, br.column, i).value; std::isfinite(v)) px.push_back(spec.inner_value(i)), py.push_back(v);
+    double half = analysis::RunMeasures::nan;
+    if (px.size() >= 2) {
+      Eigen::MatrixXd A(Eigen::Index(px.size()), 2);
+      Eigen::VectorXd y(Eigen::Index(px.size()));
+      for (std::size_t i = 0; i < px.size(); ++i) A(Eigen::Index(i), 0) = 1, A(Eigen::Index(i), 1) = px[i], y(Eigen::Index(i)) = py[i];
+      const Eigen::VectorXd c = A.colPivHouseholderQr().solve(y);
+      const double slope = c(1), spread = std::max(va.spread, vb.spread);
+      if ((slope > 0) == br.rising && slope != 0 && std::isfinite(spread)) half = 1.96 * spread / std::abs(slope);
+    }
+    const double A_ = spec.inner_value(br.A), B_ = spec.inner_value(br.B);
+    x.lo = std::isfinite(half) ? std::max(A_, std::min(xa, x.estimate - half)) : A_;
+    x.hi = std::isfinite(half) ? std::min(B_, std::max(xb, x.estimate + half)) : B_;
+    by_column[std::size_t(br.column)].push_back(x);
+  }
+  for (int c = 0; c < C; ++c) {
+    auto& v = by_column[std::size_t(c)];
+    for (std::size_t si = 0; si < stats.size(); ++si)
+      if (!any[std::size_t(c)][si]) {
+        Crossing x;
+        x.column = c;
+        x.kind = none_kind(stats[si]);
+        x.note = "no crossing of the " + stat_name(stats[si], bm) + " at " + keys::number_text(L) + " in range";
+        v.push_back(x);
+      }
+    std::stable_sort(v.begin(), v.end(), [](const Crossing& p, const Crossing& q) {
+      const double a = p.resolved() ? p.estimate : p.bracket_lo, b = q.resolved() ? q.estimate : q.bracket_lo;
+      if (std::isnan(a) != std::isnan(b)) return std::isnan(b);  // the "none"s last
+      return a < b;
+    });
+    R.crossings.insert(R.crossings.end(), v.begin(), v.end());
+  }
+  R.fits = fit_boundaries(spec, R.crossings);
+  return R;
+}
+
+std::vector<BoundaryFit> fit_boundaries(const BoundarySpec& spec, const std::vector<Crossing>& crossings) {
+  std::vector<BoundaryFit> fits;
+  if (!spec.has_outer()) return fits;
+  const auto& outer = spec.grid.axes.front().values;
+  for (const char* kind : {"lower", "upper", "transition", "transition_back", "rise", "fall"}) {
+    BoundaryFit f;
+    f.kind = kind;
+    f.curve.along = outer;
+    f.curve.value.assign(outer.size(), analysis::RunMeasures::nan);
+    bool seen = false;
+    for (const Crossing& x : crossings)  // the first crossing of this kind in each column
+      if (x.kind == kind && x.resolved() && std::isnan(f.curve.value[std::size_t(x.column)]))
+        f.curve.value[std::size_t(x.column)] = x.estimate, seen = true;
+    if (!seen) continue;
+    analysis::fit_line(f.curve);
+    // standard errors of the line: s^2 = SS_res / (n - 2), se(slope) = s / sqrt(Sxx)
+    f.slope_se = f.intercept_se = analysis::RunMeasures::nan;
+    double n = 0, mx = 0, sxx = 0, ss = 0, sx2 = 0;
+    for (std::size_t i = 0; i < outer.size(); ++i)
+      if (std::isfinite(f.curve.value[i])) n += 1, mx += outer[i];
+    if (n > 2 && std::isfinite(f.curve.slope)) {
+      mx /= n;
+      for (std::size_t i = 0; i < outer.size(); ++i)
+        if (const double v = f.curve.value[i]; std::isfinite(v)) {
+          const double r = v - (f.curve.slope * outer[i] + f.curve.intercept);
+          ss += r * r, sxx += (outer[i] - mx) * (outer[i] - mx), sx2 += outer[i] * outer[i];
+        }
+      const double s2 = ss / (n - 2);
+      f.slope_se = std::sqrt(s2 / sxx);
+      f.intercept_se = std::sqrt(s2 * sx2 / (n * sxx));
+    }
+    fits.push_back(std::move(f));
+  }
+  return fits;
+}
+
+nlohmann::json to_json(const BoundaryFit& f) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  nlohmann::json j = analysis::to_json(f.curve);
+  j["kind"] = f.kind;
+  j["slope_se"] = num(f.slope_se);
+  j["intercept_se"] = num(f.intercept_se);
+  j["slope_interval"] = {num(f.curve.slope - 1.96 * f.slope_se), num(f.curve.slope + 1.96 * f.slope_se)};
+  return j;
+}
+
+void broadcast_runs(std::vector<std::int64_t>& runs) {
+#if PODIA_HAVE_MPI
+  if (Distributed::world().size <= 1) return;
+  long long n = (long long)runs.size();
+  MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  runs.resize(std::size_t(n));
+  if (n > 0) MPI_Bcast(runs.data(), int(n), MPI_INT64_T, 0, MPI_COMM_WORLD);
+#else
+  (void)runs;
+#endif
+}
+
+}  // namespace podia

@@ -1,0 +1,130 @@
+#pragma once
+/// The probe scheduler of `podia boundary`: for every value of the outer axis (a column), where
+/// along the inner axis a probe's statistic crosses a level.
+///
+/// A probe is a cell of K starts at one (outer, inner) point. Probes lie on a fine grid of the
+/// inner axis, from + (to - from) i / (n - 1) with n = round((to - from) / resolution) + 1, the
+/// values of a sweep with `steps = n`: probe (column c, index i) is cell c n + i of that grid
+/// sweep, its runs c n K + i K + k (k = 0..K-1, state k the sweep's draw k). So a probe equals the
+/// grid sweep's cell bit for bit, and nothing depends on threads, chunks or rounds.
+///
+/// Method, every column at once:
+///   round 0   the coarse scan: the document's inner axis (`steps` values), snapped to the grid;
+///   brackets  each pair of neighbouring scan probes whose statistics lie on either side of the
+///             level (side = value >= level) is a bracket; there may be several a column;
+///   round r   every open bracket (b - a > 1 grid steps) probes its midpoint and keeps the half
+///             whose ends differ in side, until b - a = 1 (the resolution). All the round's new
+///             probes, of all columns, go to the engine in one call, so lanes and threads stay full.
+///   estimate  the level's linear interpolation between the final bracket's two probes;
+///   interval  estimate -+ 1.96 s / |slope|: s the statistic's spread at the level (binomial
+///             sqrt(L (1 - L) / K) for a fraction, over the runs it counts; the standard error
+///             of the mean for a measure), the slope a least-squares line (Eigen) through the
+///             column's probes within 4 grid steps (or a quarter of the scan bracket) of the final
+///             bracket; never narrower than the bracket, never wider than the scan bracket.
+/// Statistics (measure = "limits"): the failure fraction (falling through the level: "lower",
+/// rising: "upper") and the bounce fraction among stable runs (rising: "transition", falling:
+/// "transition_back"; undefined where no run is stable, and a bracket that meets such a probe
+/// ends unresolved). Otherwise the mean of one run measure over its finite values ("rise",
+/// "fall"). A column without a crossing of a statistic is reported as such ("no_limit",
+/// "no_transition", "no_crossing"), never invented.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/cells.hpp"
+#include "analysis/run_measures.hpp"
+#include "config/boundary_config.hpp"
+#include "ensemble/sweep.hpp"
+
+namespace podia {
+
+/// A boundary search, resolved and checked.
+struct BoundarySpec {
+  SweepSpec grid;               ///< the probes' grid sweep: [outer,] inner refined to the resolution
+  BoundarySettings settings;
+  std::vector<int> scan;        ///< grid indices of the coarse scan, ascending
+  int columns() const { return has_outer() ? int(grid.axes.front().values.size()) : 1; }
+  int inner_points() const { return int(grid.axes.back().values.size()); }
+  bool has_outer() const { return grid.axes.size() == 2; }
+  const Axis& inner() const { return grid.axes.back(); }
+  double inner_value(int i) const { return inner().values[std::size_t(i)]; }
+  /// The grid sweep's run of start k of probe (column, i).
+  std::int64_t grid_run(int column, int i, int k) const {
+    return (std::int64_t(column) * inner_points() + i) * grid.states + k;
+  }
+  /// The grid sweep's runs a full grid at this resolution would take.
+  std::int64_t grid_runs() const { return grid.runs(); }
+  nlohmann::json to_json() const;
+};
+
+/// Resolves and checks a boundary document (sweep tables plus [boundary]); a ConfigError names
+/// the key: not one or two axes, a Monte Carlo table, an inner axis that is not a continuous
+/// number given as {from, to, steps}, a resolution not below the inner range, a bad [boundary] key.
+BoundarySpec parse_boundary(const toml::table& doc, const std::string& base_dir = ".");
+
+/// What a statistic is over one probe's runs.
+struct ProbeValue {
+  double value;   ///< NaN when undefined (no stable run; no finite measure)
+  double spread;  ///< its standard error at the level (see above)
+  int n;          ///< runs it counts
+};
+
+/// One of the statistics a search follows.
+enum class Statistic { fail, bounce, measure };
+
+/// The statistic `stat` over a probe's runs (`measure` names the field for Statistic::measure).
+ProbeValue probe_value(Statistic stat, BoundaryMeasure measure, std::span<const analysis::RunMeasures> runs,
+                       double level);
+
+/// A crossing found in one column, or a column's "none".
+struct Crossing {
+  int column = 0;
+  std::string kind;            ///< lower, upper, transition, transition_back, rise, fall; or no_*
+  double estimate = analysis::RunMeasures::nan, lo = estimate, hi = estimate;  ///< NaN for no_*
+  double bracket_lo = estimate, bracket_hi = estimate;  ///< the final bracket's inner values
+  int probes = 0;              ///< probes of this bracket (its scan ends and midpoints)
+  std::string note;            ///< why it is unresolved, if it is
+  bool resolved() const { return estimate == estimate; }
+};
+
+/// A boundary kind against the outer axis: the first crossing of that kind in each column,
+/// with a least-squares line and the standard errors of its slope and intercept.
+struct BoundaryFit {
+  std::string kind;
+  analysis::LimitCurve curve;
+  double slope_se, intercept_se;
+};
+
+struct BoundaryResult {
+  std::vector<Crossing> crossings;           ///< column by column, inner ascending
+  std::map<std::int64_t, std::vector<analysis::RunMeasures>> probes;  ///< by grid cell
+  std::vector<std::int64_t> column_runs;     ///< runs integrated in each column
+  std::vector<int> column_probes;
+  int rounds = 0;
+  std::int64_t runs = 0;
+  std::vector<BoundaryFit> fits;
+};
+
+/// Integrates one round's runs (grid runs, in this order) and returns their measures in order.
+using RoundRunner = std::function<std::vector<analysis::RunMeasures>(const std::vector<std::int64_t>& grid_runs)>;
+
+/// Runs the search (above). Throws ConfigError when no column of any statistic has a crossing
+/// after the scan: nothing to bisect, the range or the level is wrong.
+BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_round);
+
+/// Line fits of each kind against the outer axis (empty without an outer axis).
+std::vector<BoundaryFit> fit_boundaries(const BoundarySpec& spec, const std::vector<Crossing>& crossings);
+
+nlohmann::json to_json(const BoundaryFit& f);
+
+/// An MPI job's rounds: rank 0's list of grid runs, copied to every rank (collective; call it
+/// on all ranks; nothing with one rank). The other ranks integrate each round's runs through
+/// the same Backend call; an empty list ends the search.
+void broadcast_runs(std::vector<std::int64_t>& runs);
+
+}  // namespace podia
