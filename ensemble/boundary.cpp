@@ -195,60 +195,8 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
     ++R.rounds;
   };
 
-  // round 0: the coarse scan
-  std::set<std::pair<int, int>> want;
-  for (int c = 0; c < C; ++c)
-    for (int i : spec.scan) want.insert({c, i});
-  integrate(want);
-  // brackets between neighbouring scan probes of different sides
-  std::vector<Bracket> open, done;
-  std::vector<std::vector<bool>> any(std::size_t(C), std::vector<bool>(stats.size(), false));
-  for (int c = 0; c < C; ++c)
-    for (std::size_t si = 0; si < stats.size(); ++si)
-      for (std::size_t j = 0; j + 1 < spec.scan.size(); ++j) {
-        const int a = spec.scan[j], b = spec.scan[j + 1];
-        const double fa = value(stats[si], c, a).value, fb = value(stats[si], c, b).value;
-        if (!std::isfinite(fa) || !std::isfinite(fb) || (fa >= L) == (fb >= L)) continue;
-        open.push_back({c, stats[si], a, b, a, b, fb >= L, 2, {}});
-        any[std::size_t(c)][si] = true;
-      }
-  if (open.empty()) {
-    std::string what;
-    for (Statistic s : stats) what += (what.empty() ? "" : " or the ") + stat_name(s, bm);
-    throw ConfigError("boundary: no crossing of the " + what + " at level " + keys::number_text(L) + " in " +
-                      spec.inner().name + " " + keys::number_text(spec.inner().values.front()) + " .. " +
-                      keys::number_text(spec.inner().values.back()) + " in any column (widen the range or change the level)");
-  }
-  // bisection: every open bracket's midpoint, all columns in one round
-  while (!open.empty()) {
-    want.clear();
-    for (const Bracket& br : open)
-      if (br.b - br.a > 1) want.insert({br.column, (br.a + br.b) / 2});
-    integrate(want);
-    std::vector<Bracket> still;
-    for (Bracket& br : open) {
-      if (br.b - br.a <= 1) {
-        done.push_back(br);
-        continue;
-      }
-      const int m = (br.a + br.b) / 2;
-      ++br.probes;
-      const double fm = value(br.stat, br.column, m).value;
-      if (!std::isfinite(fm)) {
-        br.dead = stat_name(br.stat, bm) + " undefined at " + spec.inner().name + " = " +
-                  keys::number_text(spec.inner_value(m));
-        done.push_back(br);
-        continue;
-      }
-      ((fm >= L) == br.rising ? br.b : br.a) = m;
-      still.push_back(br);
-    }
-    open = std::move(still);
-  }
-
-  // estimates and intervals
-  std::vector<std::vector<Crossing>> by_column(static_cast<std::size_t>(C));
-  for (const Bracket& br : done) {
+  // the final bracket's estimate and interval
+  auto estimate = [&](const Bracket& br) {
     Crossing x;
     x.column = br.column;
     x.kind = kind_of(br.stat, br.rising);
@@ -257,8 +205,7 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
     x.bracket_hi = spec.inner_value(br.b);
     if (!br.dead.empty()) {
       x.note = br.dead;
-      by_column[std::size_t(br.column)].push_back(x);
-      continue;
+      return x;
     }
     const ProbeValue va = value(br.stat, br.column, br.a), vb = value(br.stat, br.column, br.b);
     const double xa = x.bracket_lo, xb = x.bracket_hi;
@@ -281,8 +228,138 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
     const double A_ = spec.inner_value(br.A), B_ = spec.inner_value(br.B);
     x.lo = std::isfinite(half) ? std::max(A_, std::min(xa, x.estimate - half)) : A_;
     x.hi = std::isfinite(half) ? std::min(B_, std::max(xb, x.estimate + half)) : B_;
-    by_column[std::size_t(br.column)].push_back(x);
+    return x;
+  };
+
+  // Two passes. Anchors (even columns, and the last) are scanned; each other column is seeded
+  // from its neighbours' final brackets: for each of their crossings (the same kinds, the same
+  // number of each, all resolved), a bracket from the lowest neighbour bracket end - 2 grid
+  // steps to the highest + 2, probed at both ends. If every seed holds (its ends differ in side,
+  // the right way, and seeds of one statistic do not overlap), the column skips the scan;
+  // otherwise it is scanned like an anchor.
+  const int n = spec.inner_points();
+  auto anchor = [&](int c) { return c % 2 == 0 || c == C - 1; };
+  std::vector<Bracket> open, done;
+  std::vector<std::vector<bool>> any(std::size_t(C), std::vector<bool>(stats.size(), false));
+  std::set<int> scanning;  // columns whose scan is in this round
+  std::map<int, std::vector<Bracket>> seeding;  // columns whose seeds are probed in this round
+  for (int c = 0; c < C; ++c)
+    if (anchor(c)) scanning.insert(c);
+  bool seeded_pass = false;
+  auto stat_index = [&](Statistic st) { return std::size_t(std::find(stats.begin(), stats.end(), st) - stats.begin()); };
+  for (;;) {
+    std::set<std::pair<int, int>> want;
+    for (const Bracket& br : open)
+      if (br.b - br.a > 1) want.insert({br.column, (br.a + br.b) / 2});
+    for (int c : scanning)
+      for (int i : spec.scan) want.insert({c, i});
+    for (const auto& [c, seeds] : seeding)
+      for (const Bracket& br : seeds) want.insert({c, br.a}), want.insert({c, br.b});
+    if (want.empty() && open.empty()) {
+      if (seeded_pass) break;
+      seeded_pass = true;
+      if (done.empty()) {
+        std::string what;
+        for (Statistic st : stats) what += (what.empty() ? "" : " or the ") + stat_name(st, bm);
+        throw ConfigError("boundary: no crossing of the " + what + " at level " + keys::number_text(L) + " in " +
+                          spec.inner().name + " " + keys::number_text(spec.inner().values.front()) + " .. " +
+                          keys::number_text(spec.inner().values.back()) +
+                          " in any column (widen the range or change the level)");
+      }
+      // seeds for the other columns from their anchors' final brackets
+      std::map<int, std::vector<const Bracket*>> by_col;
+      for (const Bracket& br : done) by_col[br.column].push_back(&br);
+      for (int c = 0; c < C; ++c) {
+        if (anchor(c)) continue;
+        bool ok = true;
+        std::map<std::pair<Statistic, bool>, std::vector<std::pair<int, int>>> ranges[2];
+        int side = 0;
+        for (int nb : {c - 1, c + 1}) {
+          for (std::size_t si = 0; si < stats.size(); ++si) ok = ok && any[std::size_t(nb)][si];
+          for (const Bracket* br : by_col[nb]) {
+            ok = ok && br->dead.empty();
+            ranges[side][{br->stat, br->rising}].push_back({br->a, br->b});
+          }
+          ++side;
+        }
+        ok = ok && ranges[0].size() == ranges[1].size();
+        std::vector<Bracket> seeds;
+        for (auto& [key, r0] : ranges[0]) {
+          if (!ok) break;
+          auto it = ranges[1].find(key);
+          if (it == ranges[1].end() || it->second.size() != r0.size()) {
+            ok = false;
+            break;
+          }
+          std::sort(r0.begin(), r0.end());
+          std::sort(it->second.begin(), it->second.end());
+          for (std::size_t o = 0; o < r0.size(); ++o) {
+            const int a = std::max(0, std::min(r0[o].first, it->second[o].first) - 2);
+            const int b = std::min(n - 1, std::max(r0[o].second, it->second[o].second) + 2);
+            seeds.push_back({c, key.first, a, b, a, b, key.second, 2, {}});
+          }
+        }
+        // seeds of one statistic must not overlap
+        for (std::size_t i = 0; ok && i < seeds.size(); ++i)
+          for (std::size_t k = i + 1; ok && k < seeds.size(); ++k)
+            if (seeds[i].stat == seeds[k].stat && seeds[i].a <= seeds[k].b && seeds[k].a <= seeds[i].b) ok = false;
+        if (ok) seeding[c] = std::move(seeds);
+        else scanning.insert(c);
+      }
+      continue;
+    }
+    integrate(want);
+    // bisection: keep the half whose ends differ in side
+    std::vector<Bracket> still;
+    for (Bracket& br : open) {
+      if (br.b - br.a <= 1) {
+        done.push_back(br);
+        continue;
+      }
+      const int m = (br.a + br.b) / 2;
+      ++br.probes;
+      const double fm = value(br.stat, br.column, m).value;
+      if (!std::isfinite(fm)) {
+        br.dead = stat_name(br.stat, bm) + " undefined at " + spec.inner().name + " = " + keys::number_text(spec.inner_value(m));
+        done.push_back(br);
+        continue;
+      }
+      ((fm >= L) == br.rising ? br.b : br.a) = m;
+      still.push_back(br);
+    }
+    // new brackets: between neighbouring scan probes of different sides
+    for (int c : scanning)
+      for (std::size_t si = 0; si < stats.size(); ++si)
+        for (std::size_t j = 0; j + 1 < spec.scan.size(); ++j) {
+          const int a = spec.scan[j], b = spec.scan[j + 1];
+          const double fa = value(stats[si], c, a).value, fb = value(stats[si], c, b).value;
+          if (!std::isfinite(fa) || !std::isfinite(fb) || (fa >= L) == (fb >= L)) continue;
+          still.push_back({c, stats[si], a, b, a, b, fb >= L, 2, {}});
+          any[std::size_t(c)][si] = true;
+        }
+    scanning.clear();
+    // seeds that hold become brackets; a column with one that does not is scanned next round
+    for (auto& [c, seeds] : seeding) {
+      bool hold = true;
+      for (const Bracket& br : seeds) {
+        const double fa = value(br.stat, c, br.a).value, fb = value(br.stat, c, br.b).value;
+        hold = hold && std::isfinite(fa) && std::isfinite(fb) && (fb >= L) == br.rising && (fa >= L) != br.rising;
+      }
+      if (!hold) {
+        scanning.insert(c);
+        continue;
+      }
+      for (const Bracket& br : seeds) {
+        still.push_back(br);
+        any[std::size_t(c)][stat_index(br.stat)] = true;
+      }
+    }
+    seeding.clear();
+    open = std::move(still);
   }
+
+  std::vector<std::vector<Crossing>> by_column(static_cast<std::size_t>(C));
+  for (const Bracket& br : done) by_column[std::size_t(br.column)].push_back(estimate(br));
   for (int c = 0; c < C; ++c) {
     auto& v = by_column[std::size_t(c)];
     for (std::size_t si = 0; si < stats.size(); ++si)
