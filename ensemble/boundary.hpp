@@ -8,13 +8,20 @@
 /// sweep, its runs c n K + i K + k (k = 0..K-1, state k the sweep's draw k). So a probe equals the
 /// grid sweep's cell bit for bit, and nothing depends on threads, chunks or rounds.
 ///
-/// Method, every column at once:
+/// Method, every column at once (every round, all the columns' new probes in one engine call):
 ///   round 0   the coarse scan: the document's inner axis (`steps` values), snapped to the grid;
 ///   brackets  each pair of neighbouring scan probes whose statistics lie on either side of the
 ///             level (side = value >= level) is a bracket; there may be several a column;
 ///   round r   every open bracket (b - a > 1 grid steps) probes its midpoint and keeps the half
 ///             whose ends differ in side, until b - a = 1 (the resolution). All the round's new
 ///             probes, of all columns, go to the engine in one call, so lanes and threads stay full.
+///   seeding   the scan is made only in the anchor columns (even ones, and the last); once they
+///             are resolved, each other column is seeded from its two neighbours: for each of
+///             their crossings (the same kinds and number of each, all resolved) a bracket from
+///             the lowest neighbour bracket end - 2 grid steps to the highest + 2, probed at both
+///             ends in one round. Seeds that hold are bisected; a column with one that does not
+///             (or whose neighbours differ) is scanned after all. A seeded column can miss a
+///             crossing that neither neighbour has (a narrow band between two columns);
 ///   estimate  the level's linear interpolation between the final bracket's two probes;
 ///   interval  estimate -+ 1.96 s / |slope|: s the statistic's spread at the level (binomial
 ///             sqrt(L (1 - L) / K) for a fraction, over the runs it counts; the standard error

@@ -1,0 +1,132 @@
+// apps/boundary_cmd.cpp: `podia boundary` end to end, run as a child process: the tables of a
+// small one-axis search, its results rows equal to the grid sweep's at the same points, --resume
+// after a kill, and bad documents (exit 2, one line naming the key).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string podia_bin = std::string(PODIA_BINARY_DIR) + "/apps/podia";
+// the crawl case at t = 8 (windows inside it), F_max 0.2..3.2 scanned in 4, to 0.1, 4 starts
+const std::string windows = "--set model.t_end=8 --set measure.metric_from=6 --set measure.metric_to=8 "
+                            "--set measure.spectrum_from=4 --set measure.spectrum_to=8 --set measure.stroke_from=4 "
+                            "--set measure.stroke_to=8 --set sweep.initial_states=4 --quiet --no-images ";
+const std::string small = "--preset boundary-fmax --set 'sweep.fmax={from=0.2,to=3.2,steps=4}' "
+                          "--set boundary.resolution=0.1 " + windows;
+
+struct Scratch {
+  fs::path root;
+  explicit Scratch(const std::string& name) {
+    root = fs::temp_directory_path() / ("podia_boundary_cli_" + std::to_string(::getpid()) + "_" + name);
+    fs::remove_all(root);
+    fs::create_directories(root);
+  }
+  ~Scratch() { fs::remove_all(root); }
+};
+
+int run_podia(const std::string& args, const fs::path& err) {
+  const std::string cmd = "'" + podia_bin + "' " + args + " >/dev/null 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> lines(const std::string& s) {
+  std::vector<std::string> v;
+  std::stringstream ss(s);
+  for (std::string l; std::getline(ss, l);) v.push_back(l);
+  return v;
+}
+
+TEST(BoundaryCli, WritesItsTablesAndItsRowsAreTheGridSweeps) {
+  Scratch s("tables");
+  const fs::path a = s.root / "a";
+  ASSERT_EQ(run_podia("boundary " + small + " --threads 2 --out '" + a.string() + "'", s.root / "err"), 0) << slurp(s.root / "err");
+  for (const char* f : {"boundary.csv", "results.csv", "probes.csv", "boundary.json"}) EXPECT_TRUE(fs::exists(a / f)) << f;
+  EXPECT_FALSE(fs::exists(a / ".results.csv.partial"));
+  const auto j = nlohmann::json::parse(slurp(a / "boundary.json"));
+  EXPECT_EQ(j["boundary"]["measure"], "limits");
+  EXPECT_EQ(j["grid_runs"], 31 * 4);
+  EXPECT_LT(j["probe_runs"].get<int>(), 31 * 4);
+  EXPECT_TRUE(j.contains("rule") && j.contains("seed") && j.contains("podia_version"));
+  const auto b = lines(slurp(a / "boundary.csv"));
+  ASSERT_GE(b.size(), 3u);  // the header, and a row for each statistic at least
+  EXPECT_EQ(b[0], "kind,estimate,interval_lo,interval_hi,bracket_lo,bracket_hi,probes,runs,note");
+  // the same search on 1 thread and chunks of 3: the same bytes
+  const fs::path c = s.root / "c";
+  ASSERT_EQ(run_podia("boundary " + small + " --threads 1 --chunk 3 --out '" + c.string() + "'", s.root / "err"), 0);
+  EXPECT_EQ(slurp(a / "results.csv"), slurp(c / "results.csv"));
+  EXPECT_EQ(slurp(a / "boundary.csv"), slurp(c / "boundary.csv"));
+  // every probe row is the grid sweep's row of the same run number
+  const fs::path g = s.root / "g";
+  ASSERT_EQ(run_podia("sweep --preset phase-mg-fmax --set 'sweep.mg=[1.5]' --set 'sweep.fmax={from=0.2,to=3.2,steps=31}' "
+                      "--set model.gamma=50 " + windows + " --out '" + g.string() + "'", s.root / "err"), 0)
+      << slurp(s.root / "err");
+  std::map<std::string, std::string> grid;  // run -> the row after run,cell,mg
+  for (const auto& l : lines(slurp(g / "results.csv"))) {
+    const auto c1 = l.find(','), c2 = l.find(',', c1 + 1), c3 = l.find(',', c2 + 1);
+    grid[l.substr(0, c1)] = l.substr(c1 + 1, c2 - c1) + l.substr(c3 + 1);  // cell, then from fmax on
+  }
+  const auto rows = lines(slurp(a / "results.csv"));
+  ASSERT_GT(rows.size(), 5u);
+  EXPECT_EQ(rows[0].substr(0, 14), "run,cell,fmax,");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto c1 = rows[i].find(',');
+    ASSERT_TRUE(grid.count(rows[i].substr(0, c1))) << rows[i];
+    EXPECT_EQ(rows[i].substr(c1 + 1), grid[rows[i].substr(0, c1)]) << "run " << rows[i].substr(0, c1);
+  }
+}
+
+TEST(BoundaryCli, ResumesAfterAKillToTheSameBytes) {
+  Scratch s("resume");
+  const fs::path a = s.root / "a", b = s.root / "b";
+  ASSERT_EQ(run_podia("boundary " + small + " --out '" + a.string() + "'", s.root / "err"), 0);
+  // killed after a moment (anywhere: before, inside or after the rounds), then resumed
+  const std::string cmd = "timeout -s KILL 0.3 '" + podia_bin + "' boundary " + small + " --threads 1 --out '" + b.string() +
+                          "' >/dev/null 2>&1";
+  (void)std::system(cmd.c_str());
+  ASSERT_EQ(run_podia("boundary " + small + " --resume --out '" + b.string() + "'", s.root / "err"), 0) << slurp(s.root / "err");
+  EXPECT_EQ(slurp(a / "results.csv"), slurp(b / "results.csv"));
+  EXPECT_EQ(slurp(a / "boundary.csv"), slurp(b / "boundary.csv"));
+  // a different search in that folder is refused, naming what differs
+  EXPECT_EQ(run_podia("boundary " + small + " --set boundary.resolution=0.2 --resume --out '" + b.string() + "'", s.root / "err"), 2);
+  EXPECT_NE(slurp(s.root / "err").find("boundary"), std::string::npos);
+  // and without --resume, a finished search is not overwritten
+  EXPECT_EQ(run_podia("boundary " + small + " --out '" + b.string() + "'", s.root / "err"), 2);
+}
+
+void expect_refused(const std::string& sets, const std::string& names) {
+  Scratch s("bad");
+  const fs::path out = s.root / "out";
+  EXPECT_EQ(run_podia("boundary " + small + sets + " --out '" + out.string() + "'", s.root / "err"), 2) << sets;
+  const std::string err = slurp(s.root / "err");
+  EXPECT_NE(err.find(names), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+}
+
+TEST(BoundaryCli, BadDocumentsAreOneLineErrorsWithExit2) {
+  expect_refused("--set boundary.level=1.5", "boundary.level");
+  expect_refused("--set 'sweep.fmax=[0.5,1.0]'", "sweep.fmax");
+  expect_refused("--set 'sweep.seed={from=0,to=9,steps=3}' --set 'sweep.order=[\"seed\"]'", "sweep");
+  expect_refused("--set boundary.measure=\"mean_p\" --set boundary.level=7", "no crossing");  // none in range
+}
+
+}  // namespace
