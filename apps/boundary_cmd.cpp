@@ -100,8 +100,8 @@ int run_boundary(const BoundaryArgs& a) {
   }
   const std::int64_t scan_runs = std::int64_t(spec.columns()) * std::int64_t(spec.scan.size()) * spec.grid.states;
   if (a.dry_run) {
-    std::printf("podia boundary: %d column(s) x %zu scan probes x %d starts = %lld scan runs, then bisection to %s "
-                "(the grid would be %lld runs): checked; nothing written\n",
+    std::printf("podia boundary: %d column(s), at most %zu scan probes x %d starts each (%lld runs; seeded columns skip "
+                "theirs), then bisection to %s (the grid would be %lld runs): checked; nothing written\n",
                 spec.columns(), spec.scan.size(), spec.grid.states, (long long)scan_runs,
                 shown(spec.settings.resolution).c_str(), (long long)spec.grid_runs());
     return 0;
