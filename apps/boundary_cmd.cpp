@@ -6,9 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <thread>
-
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "analysis/cells.hpp"
 #include "apps/files.hpp"
@@ -19,7 +18,6 @@
 #include "ensemble/distributed.hpp"
 #include "ensemble/results_io.hpp"
 #include "io/io.hpp"
-
 #include "podia_version.hpp"
 #if PODIA_HAVE_RENDER
 #include "render/boundary.hpp"
@@ -37,7 +35,8 @@ nlohmann::json boundary_identity(const BoundarySpec& spec, const std::string& pr
   nlohmann::json s = spec.to_json();
   s.erase("initial_states_file");
   nlohmann::json j = {{"podia_version", PODIA_VERSION}, {"precision", precision}, {"boundary", s}};
-  if (!spec.grid.state_theta.empty()) j["initial_states"] = {{"theta", spec.grid.state_theta}, {"y0", spec.grid.state_y0}};
+  if (!spec.grid.state_theta.empty())
+    j["initial_states"] = {{"theta", spec.grid.state_theta}, {"y0", spec.grid.state_y0}};
   return j;
 }
 
@@ -78,9 +77,12 @@ int run_boundary(const BoundaryArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw ConfigError(e.what());
   }
-  if (a.precision == "double") opt.precision = Precision::f64;
-  else if (a.precision == "float") opt.precision = Precision::f32;
-  else throw ConfigError("--precision '" + a.precision + "': must be double or float");
+  if (a.precision == "double")
+    opt.precision = Precision::f64;
+  else if (a.precision == "float")
+    opt.precision = Precision::f32;
+  else
+    throw ConfigError("--precision '" + a.precision + "': must be double or float");
   opt.threads = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   if (a.chunk < 1) throw ConfigError("--chunk: must be >= 1");
   opt.chunk = a.chunk;
@@ -98,12 +100,15 @@ int run_boundary(const BoundaryArgs& a) {
       backend->run(0, std::int64_t(current.size()), make, {});
     }
   }
-  const std::int64_t scan_runs = std::int64_t(spec.columns()) * std::int64_t(spec.scan.size()) * spec.grid.states;
+  const std::int64_t scan_runs =
+      std::int64_t(spec.columns()) * std::int64_t(spec.scan.size()) * spec.grid.states;
   if (a.dry_run) {
-    std::printf("podia boundary: %d column(s), at most %zu scan probes x %d starts each (%lld runs; seeded columns skip "
-                "theirs), then bisection to %s (the grid would be %lld runs): checked; nothing written\n",
-                spec.columns(), spec.scan.size(), spec.grid.states, (long long)scan_runs,
-                shown(spec.settings.resolution).c_str(), (long long)spec.grid_runs());
+    std::printf(
+        "podia boundary: %d column(s), at most %zu scan probes x %d starts each (%lld runs; seeded columns "
+        "skip "
+        "theirs), then bisection to %s (the grid would be %lld runs): checked; nothing written\n",
+        spec.columns(), spec.scan.size(), spec.grid.states, (long long)scan_runs,
+        shown(spec.settings.resolution).c_str(), (long long)spec.grid_runs());
     return 0;
   }
 
@@ -111,8 +116,10 @@ int run_boundary(const BoundaryArgs& a) {
   const fs::path partial = dir / ".results.csv.partial";
   const fs::path identity_file = dir / kBoundaryIdentityFile;
   const auto lock = claim_out(dir);
-  if (holds_run(dir)) throw ConfigError("--out '" + a.out + "': holds a podia simulate run; a boundary needs its own folder");
-  if (fs::exists(dir / ".podia-sweep.json")) throw ConfigError("--out '" + a.out + "': holds a podia sweep; a boundary needs its own folder");
+  if (holds_run(dir))
+    throw ConfigError("--out '" + a.out + "': holds a podia simulate run; a boundary needs its own folder");
+  if (fs::exists(dir / ".podia-sweep.json"))
+    throw ConfigError("--out '" + a.out + "': holds a podia sweep; a boundary needs its own folder");
   const nlohmann::json identity = boundary_identity(spec, a.precision);
   const SweepSpec seq = sequence_spec(spec.grid);
   std::vector<analysis::RunMeasures> kept;
@@ -130,22 +137,28 @@ int run_boundary(const BoundaryArgs& a) {
         for (const char* k : {"podia_version", "precision", "initial_states"})
           if (was.value(k, nlohmann::json()) != identity.value(k, nlohmann::json())) key = k;
         for (auto it = identity["boundary"].begin(); it != identity["boundary"].end(); ++it)
-          if (was["boundary"].value(it.key(), nlohmann::json()) != it.value()) { key = it.key(); break; }
+          if (was["boundary"].value(it.key(), nlohmann::json()) != it.value()) {
+            key = it.key();
+            break;
+          }
         throw ConfigError("--resume: " + a.out + " holds a different boundary search (" + key +
                           " differs); rerun with the same configuration, or use another folder");
       }
     } else if (fs::exists(partial) || fs::exists(dir / "results.csv")) {
-      throw ConfigError("--resume: " + a.out + " has no " + kBoundaryIdentityFile + ", so it cannot be checked to be this search");
+      throw ConfigError("--resume: " + a.out + " has no " + kBoundaryIdentityFile +
+                        ", so it cannot be checked to be this search");
     }
     if (fs::exists(partial)) {
       try {
         kept = read_results(partial.string(), seq);
       } catch (const std::logic_error&) {
-        throw ConfigError("--resume: " + partial.string() + " is damaged (a cell that is not a number); it cannot be resumed");
+        throw ConfigError("--resume: " + partial.string() +
+                          " is damaged (a cell that is not a number); it cannot be resumed");
       }
     }
   } else if (holds_sweep(dir) || fs::exists(identity_file)) {
-    throw ConfigError("--out '" + a.out + "': already holds a boundary search (use --resume, or another folder)");
+    throw ConfigError("--out '" + a.out +
+                      "': already holds a boundary search (use --resume, or another folder)");
   }
   if (!fs::exists(identity_file)) io::write_atomic(identity_file, identity.dump(2) + "\n");
   {
@@ -155,7 +168,8 @@ int run_boundary(const BoundaryArgs& a) {
   }
   io::AppendFile checkpoint(partial, false);
   if (!a.quiet)
-    std::fprintf(stderr, "podia boundary: %d column(s), scan of %zu probes x %d starts, bisection to %s on %s (%s)\n",
+    std::fprintf(stderr,
+                 "podia boundary: %d column(s), scan of %zu probes x %d starts, bisection to %s on %s (%s)\n",
                  spec.columns(), spec.scan.size(), spec.grid.states, shown(spec.settings.resolution).c_str(),
                  spec.inner().name.c_str(), backend->summary().c_str());
   const auto t0 = std::chrono::steady_clock::now();
@@ -165,29 +179,32 @@ int run_boundary(const BoundaryArgs& a) {
   int round = 0;
   const RoundRunner runner = [&](const std::vector<std::int64_t>& runs) {
     std::vector<analysis::RunMeasures> out(runs.size());
-    const std::size_t reuse = std::min(runs.size(), kept.size() > std::size_t(sequence) ? kept.size() - std::size_t(sequence) : 0);
+    const std::size_t reuse =
+        std::min(runs.size(), kept.size() > std::size_t(sequence) ? kept.size() - std::size_t(sequence) : 0);
     std::copy(kept.begin() + sequence, kept.begin() + sequence + std::ptrdiff_t(reuse), out.begin());
     current.assign(runs.begin() + std::ptrdiff_t(reuse), runs.end());
     const std::int64_t base = sequence + std::int64_t(reuse);
     if (!current.empty()) {
       broadcast_runs(current);
       const auto r0 = std::chrono::steady_clock::now();
-      backend->run(0, std::int64_t(current.size()), make, [&](std::int64_t first, std::span<const analysis::RunMeasures> block) {
-        std::string text;
-        for (std::size_t i = 0; i < block.size(); ++i) {
-          append_result(text, seq, base + first + std::int64_t(i), block[i]);
-          out[reuse + std::size_t(first) + i] = block[i];
-        }
-        checkpoint.append(text);
-        checkpoint.sync(1.0);
-      });
+      backend->run(0, std::int64_t(current.size()), make,
+                   [&](std::int64_t first, std::span<const analysis::RunMeasures> block) {
+                     std::string text;
+                     for (std::size_t i = 0; i < block.size(); ++i) {
+                       append_result(text, seq, base + first + std::int64_t(i), block[i]);
+                       out[reuse + std::size_t(first) + i] = block[i];
+                     }
+                     checkpoint.append(text);
+                     checkpoint.sync(1.0);
+                   });
       integrate_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
       integrated += std::int64_t(current.size());
     }
     sequence += std::int64_t(runs.size());
     if (!a.quiet)
-      std::fprintf(stderr, "podia boundary: round %d: %lld runs (%lld probes)%s\n", round, (long long)runs.size(),
-                   (long long)(runs.size() / std::size_t(spec.grid.states)), reuse ? ", some from the checkpoint" : "");
+      std::fprintf(stderr, "podia boundary: round %d: %lld runs (%lld probes)%s\n", round,
+                   (long long)runs.size(), (long long)(runs.size() / std::size_t(spec.grid.states)),
+                   reuse ? ", some from the checkpoint" : "");
     ++round;
     return out;
   };
@@ -213,17 +230,21 @@ int run_boundary(const BoundaryArgs& a) {
     append_cell(probes, g, cell, analysis::cell_stats(runs));
   }
   const std::string outer = spec.has_outer() ? g.axes.front().name : "";
-  std::string table = (outer.empty() ? "" : outer + ",") + "kind,estimate,interval_lo,interval_hi,bracket_lo,bracket_hi,probes,runs,note\n";
+  std::string table = (outer.empty() ? "" : outer + ",") +
+                      "kind,estimate,interval_lo,interval_hi,bracket_lo,bracket_hi,probes,runs,note\n";
   nlohmann::json crossings = nlohmann::json::array();
   auto jnum = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   for (const Crossing& x : R.crossings) {
     const double ov = spec.has_outer() ? g.axes.front().values[std::size_t(x.column)] : 0.0;
     if (!outer.empty()) table += num(ov) + ",";
-    table += x.kind + "," + num(x.estimate) + "," + num(x.lo) + "," + num(x.hi) + "," + num(x.bracket_lo) + "," +
-             num(x.bracket_hi) + "," + std::to_string(x.probes) + "," + std::to_string(std::int64_t(x.probes) * K) + "," +
-             x.note + "\n";
-    nlohmann::json c = {{"kind", x.kind}, {"estimate", jnum(x.estimate)}, {"interval", {jnum(x.lo), jnum(x.hi)}},
-                        {"bracket", {jnum(x.bracket_lo), jnum(x.bracket_hi)}}, {"probes", x.probes}};
+    table += x.kind + "," + num(x.estimate) + "," + num(x.lo) + "," + num(x.hi) + "," + num(x.bracket_lo) +
+             "," + num(x.bracket_hi) + "," + std::to_string(x.probes) + "," +
+             std::to_string(std::int64_t(x.probes) * K) + "," + x.note + "\n";
+    nlohmann::json c = {{"kind", x.kind},
+                        {"estimate", jnum(x.estimate)},
+                        {"interval", {jnum(x.lo), jnum(x.hi)}},
+                        {"bracket", {jnum(x.bracket_lo), jnum(x.bracket_hi)}},
+                        {"probes", x.probes}};
     if (!outer.empty()) c[outer] = ov;
     if (!x.note.empty()) c["note"] = x.note;
     crossings.push_back(c);
@@ -261,15 +282,17 @@ int run_boundary(const BoundaryArgs& a) {
   if (a.images && spec.has_outer()) render::render_boundary_dir(dir.string(), a.over);
 #endif
   if (!a.quiet) {
-    std::printf("podia boundary: %lld runs in %d rounds (%zu probes; the grid at this resolution: %lld runs, %.1fx) in "
-                "%.2f s, %.0f runs/s -> %s\n",
-                (long long)R.runs, R.rounds, R.probes.size(), (long long)spec.grid_runs(), j["run_ratio"].get<double>(),
-                wall, j["runs_per_second"].get<double>(), a.out.c_str());
+    std::printf(
+        "podia boundary: %lld runs in %d rounds (%zu probes; the grid at this resolution: %lld runs, %.1fx) "
+        "in "
+        "%.2f s, %.0f runs/s -> %s\n",
+        (long long)R.runs, R.rounds, R.probes.size(), (long long)spec.grid_runs(),
+        j["run_ratio"].get<double>(), wall, j["runs_per_second"].get<double>(), a.out.c_str());
     if (!spec.has_outer()) {
       for (const Crossing& x : R.crossings) {
         if (x.resolved())
-          std::printf("  %-16s %s = %s  [%s, %s]\n", x.kind.c_str(), spec.inner().name.c_str(), shown(x.estimate).c_str(),
-                      shown(x.lo).c_str(), shown(x.hi).c_str());
+          std::printf("  %-16s %s = %s  [%s, %s]\n", x.kind.c_str(), spec.inner().name.c_str(),
+                      shown(x.estimate).c_str(), shown(x.lo).c_str(), shown(x.hi).c_str());
         else
           std::printf("  %-16s %s\n", x.kind.c_str(), x.note.c_str());
       }

@@ -7,7 +7,7 @@ namespace podia {
 struct BoundaryArgs {
   std::string config, preset, out, isa = "auto", precision = "double";
   std::string backend = "cpu";  ///< cpu, cuda, or auto
-  std::string over;             ///< a podia sweep folder of the same plane: boundary.png draws over its phase map
+  std::string over;  ///< a podia sweep folder of the same plane: boundary.png draws over its phase map
   std::vector<std::string> sets;
   int threads = 0;  ///< 0: every core
   int chunk = 64;

@@ -18,7 +18,7 @@ void read(const toml::node& n, const keys::Key& k, double& out) {
 }
 
 template <class E>
-  requires std::is_enum_v<E>
+requires std::is_enum_v<E>
 void read(const toml::node& n, const keys::Key& k, E& out) {
   const int i = n.is_string() ? k.check.choice_index(*n.value<std::string>()) : -1;
   if (i < 0) fail(std::string(k.name), "must be one of " + k.check.describe());
@@ -42,7 +42,8 @@ BoundarySettings resolve_boundary(const toml::table* table) {
   PODIA_BOUNDARY_KEYS(PODIA_READ_BOUNDARY)
 #undef PODIA_READ_BOUNDARY
   if (s.measure == BoundaryMeasure::limits && !(s.level >= 0 && s.level <= 1))
-    fail("level", "must be >= 0 and <= 1 for measure = \"limits\", a fraction (got " + keys::number_text(s.level) + ")");
+    fail("level", "must be >= 0 and <= 1 for measure = \"limits\", a fraction (got " +
+                      keys::number_text(s.level) + ")");
   return s;
 }
 
@@ -50,7 +51,8 @@ nlohmann::json to_json(const BoundarySettings& s) {
   return {{"measure", to_string(s.measure)}, {"level", s.level}, {"resolution", s.resolution}};
 }
 
-toml::table boundary_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets) {
+toml::table boundary_table(const std::string& preset, const std::string& file,
+                           const std::vector<std::string>& sets) {
   toml::table t;
   if (!preset.empty())
     t = preset_table(preset, presets::boundary_preset(preset), presets::boundary_preset_names(), "boundary");

@@ -2,11 +2,11 @@
 /// A boundary document (`podia boundary`): a sweep document (config/sweep_config.hpp) plus a
 /// [boundary] table (config/boundary_keys.hpp). Only the input lives here; ensemble/boundary.hpp
 /// turns it into probes.
-#include <string>
-#include <vector>
+#include <toml++/toml.h>
 
 #include <nlohmann/json.hpp>
-#include <toml++/toml.h>
+#include <string>
+#include <vector>
 
 #include "config/boundary_keys.hpp"
 #include "config/keys.hpp"
@@ -31,7 +31,8 @@ nlohmann::json to_json(const BoundarySettings& s);
 
 /// The layered document of `podia boundary`: a boundary preset, then a file, then `--set`s (a
 /// bare key means model.KEY), with the axes' written order recorded as `podia sweep` does.
-toml::table boundary_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets);
+toml::table boundary_table(const std::string& preset, const std::string& file,
+                           const std::vector<std::string>& sets);
 
 /// The document without its [boundary] table: what parse_sweep reads.
 toml::table sweep_part(const toml::table& doc);

@@ -1,10 +1,9 @@
 #include "ensemble/boundary.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <set>
-
-#include <Eigen/Dense>
 
 #include "ensemble/distributed.hpp"
 #if PODIA_HAVE_MPI
@@ -14,22 +13,35 @@
 namespace podia {
 namespace {
 
-[[noreturn]] void fail(const std::string& key, const std::string& what) { throw ConfigError("key '" + key + "': " + what); }
+[[noreturn]] void fail(const std::string& key, const std::string& what) {
+  throw ConfigError("key '" + key + "': " + what);
+}
 
 /// A run measure by its name (the names of RunMeasures' fields and of results.csv's columns).
 double field(const analysis::RunMeasures& m, BoundaryMeasure which) {
   switch (which) {
-    case BoundaryMeasure::mean_p: return m.mean_p;
-    case BoundaryMeasure::mean_speed: return m.mean_speed;
-    case BoundaryMeasure::mean_height: return m.mean_height;
-    case BoundaryMeasure::x_displacement: return m.x_displacement;
-    case BoundaryMeasure::y_std: return m.y_std;
-    case BoundaryMeasure::band_amplitude: return m.band_amplitude;
-    case BoundaryMeasure::frequency: return m.frequency;
-    case BoundaryMeasure::cost_of_locomotion: return m.cost_of_locomotion;
-    case BoundaryMeasure::cost_of_transport: return m.cost_of_transport;
-    case BoundaryMeasure::mean_stroke: return m.mean_stroke;
-    case BoundaryMeasure::limits: break;
+    case BoundaryMeasure::mean_p:
+      return m.mean_p;
+    case BoundaryMeasure::mean_speed:
+      return m.mean_speed;
+    case BoundaryMeasure::mean_height:
+      return m.mean_height;
+    case BoundaryMeasure::x_displacement:
+      return m.x_displacement;
+    case BoundaryMeasure::y_std:
+      return m.y_std;
+    case BoundaryMeasure::band_amplitude:
+      return m.band_amplitude;
+    case BoundaryMeasure::frequency:
+      return m.frequency;
+    case BoundaryMeasure::cost_of_locomotion:
+      return m.cost_of_locomotion;
+    case BoundaryMeasure::cost_of_transport:
+      return m.cost_of_transport;
+    case BoundaryMeasure::mean_stroke:
+      return m.mean_stroke;
+    case BoundaryMeasure::limits:
+      break;
   }
   return analysis::RunMeasures::nan;
 }
@@ -38,18 +50,21 @@ double field(const analysis::RunMeasures& m, BoundaryMeasure which) {
 struct Bracket {
   int column;
   Statistic stat;
-  int a, b;        ///< current ends
-  int A, B;        ///< the scan bracket it started as
-  bool rising;     ///< side(b) (the statistic at b is >= the level)
+  int a, b;     ///< current ends
+  int A, B;     ///< the scan bracket it started as
+  bool rising;  ///< side(b) (the statistic at b is >= the level)
   int probes = 2;
   std::string dead;  ///< why it stopped unresolved
 };
 
 std::string kind_of(Statistic s, bool rising) {
   switch (s) {
-    case Statistic::fail: return rising ? "upper" : "lower";
-    case Statistic::bounce: return rising ? "transition" : "transition_back";
-    case Statistic::measure: return rising ? "rise" : "fall";
+    case Statistic::fail:
+      return rising ? "upper" : "lower";
+    case Statistic::bounce:
+      return rising ? "transition" : "transition_back";
+    case Statistic::measure:
+      return rising ? "rise" : "fall";
   }
   return "";
 }
@@ -59,8 +74,9 @@ std::string none_kind(Statistic s) {
 }
 
 std::string stat_name(Statistic s, BoundaryMeasure m) {
-  return s == Statistic::fail ? "failure fraction" : s == Statistic::bounce ? "bounce fraction among stable runs"
-                                                                            : to_string(m) + " mean";
+  return s == Statistic::fail     ? "failure fraction"
+         : s == Statistic::bounce ? "bounce fraction among stable runs"
+                                  : to_string(m) + " mean";
 }
 
 }  // namespace
@@ -71,7 +87,8 @@ nlohmann::json BoundarySpec::to_json() const {
   j["boundary"] = podia::to_json(settings);
   j["boundary"]["inner"] = inner().name;
   if (has_outer()) j["boundary"]["outer"] = grid.axes.front().name;
-  j["boundary"]["grid_step"] = inner_points() > 1 ? (inner().values.back() - inner().values.front()) / (inner_points() - 1) : 0.0;
+  j["boundary"]["grid_step"] =
+      inner_points() > 1 ? (inner().values.back() - inner().values.front()) / (inner_points() - 1) : 0.0;
   std::vector<double> sv;
   for (int i : scan) sv.push_back(inner_value(i));
   j["boundary"]["scan"] = sv;
@@ -86,7 +103,8 @@ BoundarySpec parse_boundary(const toml::table& doc, const std::string& base_dir)
   const toml::table rest = sweep_part(doc);
   b.grid = parse_sweep(rest, base_dir);
   SweepSpec& g = b.grid;
-  if (g.perturb != Perturb::none) fail("perturb", "a boundary searches a grid; a Monte Carlo [perturb] table has none");
+  if (g.perturb != Perturb::none)
+    fail("perturb", "a boundary searches a grid; a Monte Carlo [perturb] table has none");
   if (g.axes.empty() || g.axes.size() > 2)
     fail("sweep", "a boundary needs one axis (the inner, searched along) or two (outer, inner); got " +
                       std::to_string(g.axes.size()));
@@ -94,14 +112,18 @@ BoundarySpec parse_boundary(const toml::table& doc, const std::string& base_dir)
   const std::string key = "sweep." + in.name;
   // the inner axis: a continuous number, given as a range
   std::string table = "model", name = in.name;
-  if (const auto dot = in.name.find('.'); dot != std::string::npos) table = in.name.substr(0, dot), name = in.name.substr(dot + 1);
+  if (const auto dot = in.name.find('.'); dot != std::string::npos)
+    table = in.name.substr(0, dot), name = in.name.substr(dot + 1);
   const keys::Key* row = keys::find(table, name);
   if (!row || (row->type != "number" && row->type != "number or list"))
-    fail(key, "the inner axis must be a continuous number (it is a " + std::string(row ? row->type : "?") + ")");
+    fail(key,
+         "the inner axis must be a continuous number (it is a " + std::string(row ? row->type : "?") + ")");
   const toml::table* sw = rest.get_as<toml::table>("sweep");
   const toml::node* node = sw ? sw->get(in.name) : nullptr;
   if (!node || !node->is_table() || in.values.size() < 2)
-    fail(key, "the inner axis must be a range {from = a, to = b, steps = n} with n >= 2 (its steps are the coarse scan)");
+    fail(key,
+         "the inner axis must be a range {from = a, to = b, steps = n} with n >= 2 (its steps are the coarse "
+         "scan)");
   const double from = in.values.front(), to = in.values.back(), res = b.settings.resolution;
   if (!(res < to - from))
     fail("boundary.resolution", "must be below the inner range " + keys::number_text(to - from) + " (got " +
@@ -112,12 +134,14 @@ BoundarySpec parse_boundary(const toml::table& doc, const std::string& base_dir)
   // the scan, snapped to the grid
   const std::vector<double> coarse = in.values;
   std::vector<double> fine(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) fine[std::size_t(i)] = from + (to - from) * double(i) / double(n - 1);  // as axis_values
+  for (int i = 0; i < n; ++i)
+    fine[std::size_t(i)] = from + (to - from) * double(i) / double(n - 1);  // as axis_values
   std::set<int> scan;
   for (double x : coarse) scan.insert(int(std::lround((x - from) / (to - from) * double(n - 1))));
   b.scan.assign(scan.begin(), scan.end());
   g.axes.back().values = std::move(fine);
-  if (g.cells() > max_sweep_runs / g.states) fail("boundary.resolution", "makes a grid of more than 2^40 runs");
+  if (g.cells() > max_sweep_runs / g.states)
+    fail("boundary.resolution", "makes a grid of more than 2^40 runs");
   // every grid value must make a valid cell (the scan's were checked by parse_sweep)
   for (int i = 0; i < n; ++i) (void)g.cell(i);
   g.group_engines.clear();
@@ -129,7 +153,8 @@ BoundarySpec parse_boundary(const toml::table& doc, const std::string& base_dir)
   return b;
 }
 
-ProbeValue probe_value(Statistic stat, BoundaryMeasure measure, std::span<const analysis::RunMeasures> runs, double level) {
+ProbeValue probe_value(Statistic stat, BoundaryMeasure measure, std::span<const analysis::RunMeasures> runs,
+                       double level) {
   const double nan = analysis::RunMeasures::nan;
   int stable = 0, bounce = 0;
   for (const auto& m : runs) {
@@ -142,7 +167,8 @@ ProbeValue probe_value(Statistic stat, BoundaryMeasure measure, std::span<const 
     case Statistic::fail:
       return {K ? double(K - stable) / K : nan, K ? binom / std::sqrt(double(K)) : nan, K};
     case Statistic::bounce:
-      return {stable ? double(bounce) / stable : nan, stable ? binom / std::sqrt(double(stable)) : nan, stable};
+      return {stable ? double(bounce) / stable : nan, stable ? binom / std::sqrt(double(stable)) : nan,
+              stable};
     case Statistic::measure: {
       double sum = 0, sq = 0;
       int c = 0;
@@ -162,8 +188,10 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
   const double L = spec.settings.level;
   const BoundaryMeasure bm = spec.settings.measure;
   std::vector<Statistic> stats;
-  if (bm == BoundaryMeasure::limits) stats = {Statistic::fail, Statistic::bounce};
-  else stats = {Statistic::measure};
+  if (bm == BoundaryMeasure::limits)
+    stats = {Statistic::fail, Statistic::bounce};
+  else
+    stats = {Statistic::measure};
   BoundaryResult R;
   R.column_runs.assign(std::size_t(C), 0);
   R.column_probes.assign(std::size_t(C), 0);
@@ -183,7 +211,8 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
       }
     if (runs.empty()) return;
     const std::vector<analysis::RunMeasures> got = run_round(runs);
-    if (got.size() != runs.size()) throw std::logic_error("boundary: a round returned the wrong number of runs");
+    if (got.size() != runs.size())
+      throw std::logic_error("boundary: a round returned the wrong number of runs");
     for (std::size_t p = 0; p < fresh.size(); ++p) {
       auto [c, i] = fresh[p];
       R.probes[cell_of(c, i)].assign(got.begin() + std::ptrdiff_t(p * std::size_t(K)),
@@ -215,15 +244,18 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
     std::vector<double> px, py;
     for (int i = std::max(br.A, br.a - span); i <= std::min(br.B, br.b + span); ++i)
       if (R.probes.count(cell_of(br.column, i)))
-        if (const double v = value(br.stat, br.column, i).value; std::isfinite(v)) px.push_back(spec.inner_value(i)), py.push_back(v);
+        if (const double v = value(br.stat, br.column, i).value; std::isfinite(v))
+          px.push_back(spec.inner_value(i)), py.push_back(v);
     double half = analysis::RunMeasures::nan;
     if (px.size() >= 2) {
       Eigen::MatrixXd A(Eigen::Index(px.size()), 2);
       Eigen::VectorXd y(Eigen::Index(px.size()));
-      for (std::size_t i = 0; i < px.size(); ++i) A(Eigen::Index(i), 0) = 1, A(Eigen::Index(i), 1) = px[i], y(Eigen::Index(i)) = py[i];
+      for (std::size_t i = 0; i < px.size(); ++i)
+        A(Eigen::Index(i), 0) = 1, A(Eigen::Index(i), 1) = px[i], y(Eigen::Index(i)) = py[i];
       const Eigen::VectorXd c = A.colPivHouseholderQr().solve(y);
       const double slope = c(1), spread = std::max(va.spread, vb.spread);
-      if ((slope > 0) == br.rising && slope != 0 && std::isfinite(spread)) half = 1.96 * spread / std::abs(slope);
+      if ((slope > 0) == br.rising && slope != 0 && std::isfinite(spread))
+        half = 1.96 * spread / std::abs(slope);
     }
     const double A_ = spec.inner_value(br.A), B_ = spec.inner_value(br.B);
     x.lo = std::isfinite(half) ? std::max(A_, std::min(xa, x.estimate - half)) : A_;
@@ -241,12 +273,14 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
   auto anchor = [&](int c) { return c % 2 == 0 || c == C - 1; };
   std::vector<Bracket> open, done;
   std::vector<std::vector<bool>> any(std::size_t(C), std::vector<bool>(stats.size(), false));
-  std::set<int> scanning;  // columns whose scan is in this round
+  std::set<int> scanning;                       // columns whose scan is in this round
   std::map<int, std::vector<Bracket>> seeding;  // columns whose seeds are probed in this round
   for (int c = 0; c < C; ++c)
     if (anchor(c)) scanning.insert(c);
   bool seeded_pass = false;
-  auto stat_index = [&](Statistic st) { return std::size_t(std::find(stats.begin(), stats.end(), st) - stats.begin()); };
+  auto stat_index = [&](Statistic st) {
+    return std::size_t(std::find(stats.begin(), stats.end(), st) - stats.begin());
+  };
   for (;;) {
     std::set<std::pair<int, int>> want;
     for (const Bracket& br : open)
@@ -261,9 +295,9 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
       if (done.empty()) {
         std::string what;
         for (Statistic st : stats) what += (what.empty() ? "" : " or the ") + stat_name(st, bm);
-        throw ConfigError("boundary: no crossing of the " + what + " at level " + keys::number_text(L) + " in " +
-                          spec.inner().name + " " + keys::number_text(spec.inner().values.front()) + " .. " +
-                          keys::number_text(spec.inner().values.back()) +
+        throw ConfigError("boundary: no crossing of the " + what + " at level " + keys::number_text(L) +
+                          " in " + spec.inner().name + " " + keys::number_text(spec.inner().values.front()) +
+                          " .. " + keys::number_text(spec.inner().values.back()) +
                           " in any column (widen the range or change the level)");
       }
       // seeds for the other columns from their anchors' final brackets
@@ -302,9 +336,12 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
         // seeds of one statistic must not overlap
         for (std::size_t i = 0; ok && i < seeds.size(); ++i)
           for (std::size_t k = i + 1; ok && k < seeds.size(); ++k)
-            if (seeds[i].stat == seeds[k].stat && seeds[i].a <= seeds[k].b && seeds[k].a <= seeds[i].b) ok = false;
-        if (ok) seeding[c] = std::move(seeds);
-        else scanning.insert(c);
+            if (seeds[i].stat == seeds[k].stat && seeds[i].a <= seeds[k].b && seeds[k].a <= seeds[i].b)
+              ok = false;
+        if (ok)
+          seeding[c] = std::move(seeds);
+        else
+          scanning.insert(c);
       }
       continue;
     }
@@ -320,7 +357,8 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
       ++br.probes;
       const double fm = value(br.stat, br.column, m).value;
       if (!std::isfinite(fm)) {
-        br.dead = stat_name(br.stat, bm) + " undefined at " + spec.inner().name + " = " + keys::number_text(spec.inner_value(m));
+        br.dead = stat_name(br.stat, bm) + " undefined at " + spec.inner().name + " = " +
+                  keys::number_text(spec.inner_value(m));
         done.push_back(br);
         continue;
       }
@@ -343,7 +381,8 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
       bool hold = true;
       for (const Bracket& br : seeds) {
         const double fa = value(br.stat, c, br.a).value, fb = value(br.stat, c, br.b).value;
-        hold = hold && std::isfinite(fa) && std::isfinite(fb) && (fb >= L) == br.rising && (fa >= L) != br.rising;
+        hold = hold && std::isfinite(fa) && std::isfinite(fb) && (fb >= L) == br.rising &&
+               (fa >= L) != br.rising;
       }
       if (!hold) {
         scanning.insert(c);
@@ -367,7 +406,8 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
         Crossing x;
         x.column = c;
         x.kind = none_kind(stats[si]);
-        x.note = "no crossing of the " + stat_name(stats[si], bm) + " at " + keys::number_text(L) + " in range";
+        x.note =
+            "no crossing of the " + stat_name(stats[si], bm) + " at " + keys::number_text(L) + " in range";
         v.push_back(x);
       }
     std::stable_sort(v.begin(), v.end(), [](const Crossing& p, const Crossing& q) {

@@ -37,11 +37,10 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "analysis/cells.hpp"
 #include "analysis/run_measures.hpp"
@@ -52,9 +51,9 @@ namespace podia {
 
 /// A boundary search, resolved and checked.
 struct BoundarySpec {
-  SweepSpec grid;               ///< the probes' grid sweep: [outer,] inner refined to the resolution
+  SweepSpec grid;  ///< the probes' grid sweep: [outer,] inner refined to the resolution
   BoundarySettings settings;
-  std::vector<int> scan;        ///< grid indices of the coarse scan, ascending
+  std::vector<int> scan;  ///< grid indices of the coarse scan, ascending
   int columns() const { return has_outer() ? int(grid.axes.front().values.size()) : 1; }
   int inner_points() const { return int(grid.axes.back().values.size()); }
   bool has_outer() const { return grid.axes.size() == 2; }
@@ -91,11 +90,11 @@ ProbeValue probe_value(Statistic stat, BoundaryMeasure measure, std::span<const 
 /// A crossing found in one column, or a column's "none".
 struct Crossing {
   int column = 0;
-  std::string kind;            ///< lower, upper, transition, transition_back, rise, fall; or no_*
+  std::string kind;  ///< lower, upper, transition, transition_back, rise, fall; or no_*
   double estimate = analysis::RunMeasures::nan, lo = estimate, hi = estimate;  ///< NaN for no_*
   double bracket_lo = estimate, bracket_hi = estimate;  ///< the final bracket's inner values
-  int probes = 0;              ///< probes of this bracket (its scan ends and midpoints)
-  std::string note;            ///< why it is unresolved, if it is
+  int probes = 0;    ///< probes of this bracket (its scan ends and midpoints)
+  std::string note;  ///< why it is unresolved, if it is
   bool resolved() const { return estimate == estimate; }
 };
 
@@ -108,9 +107,9 @@ struct BoundaryFit {
 };
 
 struct BoundaryResult {
-  std::vector<Crossing> crossings;           ///< column by column, inner ascending
+  std::vector<Crossing> crossings;                                    ///< column by column, inner ascending
   std::map<std::int64_t, std::vector<analysis::RunMeasures>> probes;  ///< by grid cell
-  std::vector<std::int64_t> column_runs;     ///< runs integrated in each column
+  std::vector<std::int64_t> column_runs;                              ///< runs integrated in each column
   std::vector<int> column_probes;
   int rounds = 0;
   std::int64_t runs = 0;
@@ -118,7 +117,8 @@ struct BoundaryResult {
 };
 
 /// Integrates one round's runs (grid runs, in this order) and returns their measures in order.
-using RoundRunner = std::function<std::vector<analysis::RunMeasures>(const std::vector<std::int64_t>& grid_runs)>;
+using RoundRunner =
+    std::function<std::vector<analysis::RunMeasures>(const std::vector<std::int64_t>& grid_runs)>;
 
 /// Runs the search (above). Throws ConfigError when no column of any statistic has a crossing
 /// after the scan: nothing to bisect, the range or the level is wrong.

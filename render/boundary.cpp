@@ -5,10 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 #include "render/grid_map.hpp"
 #include "render/plot.hpp"
@@ -35,8 +34,9 @@ double frac_index(const std::vector<double>& vals, double v) {
 
 const std::vector<std::pair<std::string, cv::Scalar>>& kinds() {
   static const std::vector<std::pair<std::string, cv::Scalar>> k = {
-      {"lower", {200, 90, 20}},      {"upper", {30, 30, 210}},     {"transition", {20, 150, 250}},
-      {"transition_back", {160, 60, 160}}, {"rise", {200, 90, 20}}, {"fall", {30, 30, 210}}};
+      {"lower", {200, 90, 20}},       {"upper", {30, 30, 210}},
+      {"transition", {20, 150, 250}}, {"transition_back", {160, 60, 160}},
+      {"rise", {200, 90, 20}},        {"fall", {30, 30, 210}}};
   return k;
 }
 
@@ -55,7 +55,8 @@ std::vector<std::string> render_boundary_dir(const std::string& dir, const std::
   const std::string outer = j["boundary"].value("outer", ""), inner = j["boundary"].value("inner", "");
   if (outer.empty()) return {};  // one column: nothing to draw against
   const Table t = Table::read((d / "boundary.csv").string());
-  const auto ov = t.numbers(outer), est = t.numbers("estimate"), lo = t.numbers("interval_lo"), hi = t.numbers("interval_hi");
+  const auto ov = t.numbers(outer), est = t.numbers("estimate"), lo = t.numbers("interval_lo"),
+             hi = t.numbers("interval_hi");
   const auto& kind = t.text("kind");
   // per kind, the first crossing of each column (as the fits take them)
   std::map<std::string, Curve> curves;
@@ -68,8 +69,9 @@ std::vector<std::string> render_boundary_dir(const std::string& dir, const std::
   std::vector<LegendItem> legend;
   for (const auto& [k, col] : kinds())
     if (curves.count(k)) legend.push_back({k + " (band: interval)", col});
-  const std::string title = "Boundaries in (" + outer + ", " + inner + "): " + j["boundary"].value("measure", "") +
-                            " at level " + fmt_num(j["boundary"].value("level", 0.5)) + ", resolution " +
+  const std::string title = "Boundaries in (" + outer + ", " + inner +
+                            "): " + j["boundary"].value("measure", "") + " at level " +
+                            fmt_num(j["boundary"].value("level", 0.5)) + ", resolution " +
                             fmt_num(j["boundary"].value("resolution", 0.0));
   cv::Mat img;
   if (!over.empty()) {
@@ -82,7 +84,9 @@ std::vector<std::string> render_boundary_dir(const std::string& dir, const std::
     const GridLayout Lg = layout_grid_map(spec);
     img = draw_grid_map(spec);
     auto px = [&](double x) { return Lg.plot.x + (frac_index(s.axes[0].values, x) + 0.5) * Lg.cw; };
-    auto py = [&](double y) { return Lg.plot.y + (double(Lg.ny) - 1 - frac_index(s.axes[1].values, y) + 0.5) * Lg.ch; };
+    auto py = [&](double y) {
+      return Lg.plot.y + (double(Lg.ny) - 1 - frac_index(s.axes[1].values, y) + 0.5) * Lg.ch;
+    };
     cv::Mat layer = img.clone();
     for (const auto& [k, col] : kinds()) {
       if (!curves.count(k)) continue;

@@ -1,6 +1,7 @@
 // apps/boundary_cmd.cpp: `podia boundary` end to end, run as a child process: the tables of a
 // small one-axis search, its results rows equal to the grid sweep's at the same points, --resume
 // after a kill, and bad documents (exit 2, one line naming the key).
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -8,11 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -20,11 +19,14 @@ namespace fs = std::filesystem;
 
 const std::string podia_bin = std::string(PODIA_BINARY_DIR) + "/apps/podia";
 // the crawl case at t = 8 (windows inside it), F_max 0.2..3.2 scanned in 4, to 0.1, 4 starts
-const std::string windows = "--set model.t_end=8 --set measure.metric_from=6 --set measure.metric_to=8 "
-                            "--set measure.spectrum_from=4 --set measure.spectrum_to=8 --set measure.stroke_from=4 "
-                            "--set measure.stroke_to=8 --set sweep.initial_states=4 --quiet --no-images ";
-const std::string small = "--preset boundary-fmax --set 'sweep.fmax={from=0.2,to=3.2,steps=4}' "
-                          "--set boundary.resolution=0.1 " + windows;
+const std::string windows =
+    "--set model.t_end=8 --set measure.metric_from=6 --set measure.metric_to=8 "
+    "--set measure.spectrum_from=4 --set measure.spectrum_to=8 --set measure.stroke_from=4 "
+    "--set measure.stroke_to=8 --set sweep.initial_states=4 --quiet --no-images ";
+const std::string small =
+    "--preset boundary-fmax --set 'sweep.fmax={from=0.2,to=3.2,steps=4}' "
+    "--set boundary.resolution=0.1 " +
+    windows;
 
 struct Scratch {
   fs::path root;
@@ -59,8 +61,10 @@ std::vector<std::string> lines(const std::string& s) {
 TEST(BoundaryCli, WritesItsTablesAndItsRowsAreTheGridSweeps) {
   Scratch s("tables");
   const fs::path a = s.root / "a";
-  ASSERT_EQ(run_podia("boundary " + small + " --threads 2 --out '" + a.string() + "'", s.root / "err"), 0) << slurp(s.root / "err");
-  for (const char* f : {"boundary.csv", "results.csv", "probes.csv", "boundary.json"}) EXPECT_TRUE(fs::exists(a / f)) << f;
+  ASSERT_EQ(run_podia("boundary " + small + " --threads 2 --out '" + a.string() + "'", s.root / "err"), 0)
+      << slurp(s.root / "err");
+  for (const char* f : {"boundary.csv", "results.csv", "probes.csv", "boundary.json"})
+    EXPECT_TRUE(fs::exists(a / f)) << f;
   EXPECT_FALSE(fs::exists(a / ".results.csv.partial"));
   const auto j = nlohmann::json::parse(slurp(a / "boundary.json"));
   EXPECT_EQ(j["boundary"]["measure"], "limits");
@@ -72,13 +76,20 @@ TEST(BoundaryCli, WritesItsTablesAndItsRowsAreTheGridSweeps) {
   EXPECT_EQ(b[0], "kind,estimate,interval_lo,interval_hi,bracket_lo,bracket_hi,probes,runs,note");
   // the same search on 1 thread and chunks of 3: the same bytes
   const fs::path c = s.root / "c";
-  ASSERT_EQ(run_podia("boundary " + small + " --threads 1 --chunk 3 --out '" + c.string() + "'", s.root / "err"), 0);
+  ASSERT_EQ(
+      run_podia("boundary " + small + " --threads 1 --chunk 3 --out '" + c.string() + "'", s.root / "err"),
+      0);
   EXPECT_EQ(slurp(a / "results.csv"), slurp(c / "results.csv"));
   EXPECT_EQ(slurp(a / "boundary.csv"), slurp(c / "boundary.csv"));
   // every probe row is the grid sweep's row of the same run number
   const fs::path g = s.root / "g";
-  ASSERT_EQ(run_podia("sweep --preset phase-mg-fmax --set 'sweep.mg=[1.5]' --set 'sweep.fmax={from=0.2,to=3.2,steps=31}' "
-                      "--set model.gamma=50 " + windows + " --out '" + g.string() + "'", s.root / "err"), 0)
+  ASSERT_EQ(
+      run_podia(
+          "sweep --preset phase-mg-fmax --set 'sweep.mg=[1.5]' --set 'sweep.fmax={from=0.2,to=3.2,steps=31}' "
+          "--set model.gamma=50 " +
+              windows + " --out '" + g.string() + "'",
+          s.root / "err"),
+      0)
       << slurp(s.root / "err");
   std::map<std::string, std::string> grid;  // run -> the row after run,cell,mg
   for (const auto& l : lines(slurp(g / "results.csv"))) {
@@ -100,14 +111,18 @@ TEST(BoundaryCli, ResumesAfterAKillToTheSameBytes) {
   const fs::path a = s.root / "a", b = s.root / "b";
   ASSERT_EQ(run_podia("boundary " + small + " --out '" + a.string() + "'", s.root / "err"), 0);
   // killed after a moment (anywhere: before, inside or after the rounds), then resumed
-  const std::string cmd = "timeout -s KILL 0.3 '" + podia_bin + "' boundary " + small + " --threads 1 --out '" + b.string() +
-                          "' >/dev/null 2>&1";
+  const std::string cmd = "timeout -s KILL 0.3 '" + podia_bin + "' boundary " + small +
+                          " --threads 1 --out '" + b.string() + "' >/dev/null 2>&1";
   (void)std::system(cmd.c_str());
-  ASSERT_EQ(run_podia("boundary " + small + " --resume --out '" + b.string() + "'", s.root / "err"), 0) << slurp(s.root / "err");
+  ASSERT_EQ(run_podia("boundary " + small + " --resume --out '" + b.string() + "'", s.root / "err"), 0)
+      << slurp(s.root / "err");
   EXPECT_EQ(slurp(a / "results.csv"), slurp(b / "results.csv"));
   EXPECT_EQ(slurp(a / "boundary.csv"), slurp(b / "boundary.csv"));
   // a different search in that folder is refused, naming what differs
-  EXPECT_EQ(run_podia("boundary " + small + " --set boundary.resolution=0.2 --resume --out '" + b.string() + "'", s.root / "err"), 2);
+  EXPECT_EQ(
+      run_podia("boundary " + small + " --set boundary.resolution=0.2 --resume --out '" + b.string() + "'",
+                s.root / "err"),
+      2);
   EXPECT_NE(slurp(s.root / "err").find("boundary"), std::string::npos);
   // and without --resume, a finished search is not overwritten
   EXPECT_EQ(run_podia("boundary " + small + " --out '" + b.string() + "'", s.root / "err"), 2);
@@ -116,7 +131,8 @@ TEST(BoundaryCli, ResumesAfterAKillToTheSameBytes) {
 void expect_refused(const std::string& sets, const std::string& names) {
   Scratch s("bad");
   const fs::path out = s.root / "out";
-  EXPECT_EQ(run_podia("boundary " + small + sets + " --out '" + out.string() + "'", s.root / "err"), 2) << sets;
+  EXPECT_EQ(run_podia("boundary " + small + sets + " --out '" + out.string() + "'", s.root / "err"), 2)
+      << sets;
   const std::string err = slurp(s.root / "err");
   EXPECT_NE(err.find(names), std::string::npos) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;

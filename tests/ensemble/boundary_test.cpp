@@ -3,10 +3,10 @@
 // errors of bad boundary documents, and real probes equal to the grid sweep's cells bit for bit.
 #include "ensemble/boundary.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <map>
-
-#include <gtest/gtest.h>
 
 #include "config/boundary_config.hpp"
 #include "config/run_config.hpp"
@@ -16,12 +16,16 @@ namespace podia {
 namespace {
 
 /// As the command reads a document: the axes in their written order (outer first, inner last).
-BoundarySpec spec_of(const std::string& text) { return parse_boundary(finish_sweep_table(parse_toml(text, "test"), {})); }
+BoundarySpec spec_of(const std::string& text) {
+  return parse_boundary(finish_sweep_table(parse_toml(text, "test"), {}));
+}
 
 /// A synthetic ensemble: start k of the probe at inner value x fails (a stall) when x >= thr(k, outer),
 /// and a stable start bounces when x >= bthr(outer).
-RoundRunner synthetic(const BoundarySpec& spec, std::function<double(int, double)> thr, std::vector<std::int64_t>* seen = nullptr,
-                      std::function<double(double)> bthr = [](double) { return 1e9; }) {
+RoundRunner synthetic(
+    const BoundarySpec& spec, std::function<double(int, double)> thr,
+    std::vector<std::int64_t>* seen = nullptr,
+    std::function<double(double)> bthr = [](double) { return 1e9; }) {
   return [&spec, thr, seen, bthr](const std::vector<std::int64_t>& runs) {
     std::vector<analysis::RunMeasures> out;
     for (std::int64_t r : runs) {
@@ -32,8 +36,9 @@ RoundRunner synthetic(const BoundarySpec& spec, std::function<double(int, double
       analysis::RunMeasures m;
       const bool fails = spec.inner_value(i) >= thr(k, outer);
       m.failure = fails ? analysis::Failure::stall : analysis::Failure::none;
-      m.gait = fails ? analysis::Gait::unstable
-                     : spec.inner_value(i) >= bthr(outer) ? analysis::Gait::bounce : analysis::Gait::crawl;
+      m.gait = fails                                ? analysis::Gait::unstable
+               : spec.inner_value(i) >= bthr(outer) ? analysis::Gait::bounce
+                                                    : analysis::Gait::crawl;
       m.mean_p = spec.inner_value(i);  // a measure that is the inner value itself
       out.push_back(m);
     }
@@ -41,8 +46,9 @@ RoundRunner synthetic(const BoundarySpec& spec, std::function<double(int, double
   };
 }
 
-const char* kOneAxis = "[model]\npreset = \"crawl\"\n[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n"
-                       "initial_states = 4\n[boundary]\nresolution = 0.1\n";
+const char* kOneAxis =
+    "[model]\npreset = \"crawl\"\n[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n"
+    "initial_states = 4\n[boundary]\nresolution = 0.1\n";
 
 TEST(Boundary, GridIsTheSweepsAtTheResolutionAndTheScanIsSnappedToIt) {
   const BoundarySpec s = spec_of(kOneAxis);
@@ -58,7 +64,8 @@ TEST(Boundary, BisectsAStepToTheResolution) {
   // (0, 0.5); midpoints 0.2 (f 0), 0.3 (0), 0.4 (0) -> (0.4, 0.5); the level 0.5 interpolates to 0.45.
   const BoundarySpec s = spec_of(kOneAxis);
   std::vector<std::int64_t> seen;
-  const BoundaryResult R = find_boundaries(s, synthetic(s, [](int, double) { return 0.43; }, &seen));
+  const BoundaryResult R = find_boundaries(s, synthetic(
+                                                  s, [](int, double) { return 0.43; }, &seen));
   ASSERT_EQ(R.crossings.size(), 2u);
   const Crossing& up = R.crossings[0];
   EXPECT_EQ(up.kind, "upper");
@@ -71,11 +78,11 @@ TEST(Boundary, BisectsAStepToTheResolution) {
   // every stable run crawls: the bounce fraction never crosses, and says so
   EXPECT_EQ(R.crossings[1].kind, "no_transition");
   EXPECT_FALSE(R.crossings[1].resolved());
-  EXPECT_EQ(R.rounds, 4);           // scan + 3 bisection rounds
-  EXPECT_EQ(R.runs, 6 * 4);         // 6 probes of 4 starts
-  EXPECT_EQ(seen.size(), 24u);      // each probe integrated once
-  EXPECT_EQ(R.probes.count(4), 1u); // probe (0, 0.4)
-  EXPECT_EQ(R.probes.count(1), 0u); // 0.1 never probed
+  EXPECT_EQ(R.rounds, 4);            // scan + 3 bisection rounds
+  EXPECT_EQ(R.runs, 6 * 4);          // 6 probes of 4 starts
+  EXPECT_EQ(seen.size(), 24u);       // each probe integrated once
+  EXPECT_EQ(R.probes.count(4), 1u);  // probe (0, 0.4)
+  EXPECT_EQ(R.probes.count(1), 0u);  // 0.1 never probed
 }
 
 TEST(Boundary, BisectsAGradedFractionAndInterpolatesTheLevel) {
@@ -104,8 +111,9 @@ TEST(Boundary, FindsSeveralCrossingsInOneColumnAndAMeasuresMean) {
   EXPECT_EQ(R.crossings[0].kind, "rise");
   EXPECT_NEAR(R.crossings[0].estimate, 0.62, 1e-12);
   // a stable band [0.25, 0.75): a lower and an upper limit in one column
-  const BoundarySpec b = spec_of("[model]\npreset = \"crawl\"\n[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 5}\n"
-                                 "initial_states = 2\n[boundary]\nresolution = 0.05\n");
+  const BoundarySpec b = spec_of(
+      "[model]\npreset = \"crawl\"\n[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 5}\n"
+      "initial_states = 2\n[boundary]\nresolution = 0.05\n");
   const RoundRunner band = [&b](const std::vector<std::int64_t>& runs) {
     std::vector<analysis::RunMeasures> out;
     for (std::int64_t r : runs) {
@@ -130,8 +138,9 @@ TEST(Boundary, FindsSeveralCrossingsInOneColumnAndAMeasuresMean) {
 
 TEST(Boundary, SeedsAColumnFromItsNeighboursAndFallsBackToAScan) {
   // three mg columns; stable runs bounce from x = 0.1 + 0.2 mg and fail from 0.6 + 0.2 mg (+ a hair)
-  const std::string doc = "[model]\npreset = \"crawl\"\n[sweep]\nmg = [0.5, 1.0, 1.5]\n"
-                          "fmax = {from = 0.0, to = 1.0, steps = 11}\ninitial_states = 2\n[boundary]\nresolution = 0.01\n";
+  const std::string doc =
+      "[model]\npreset = \"crawl\"\n[sweep]\nmg = [0.5, 1.0, 1.5]\n"
+      "fmax = {from = 0.0, to = 1.0, steps = 11}\ninitial_states = 2\n[boundary]\nresolution = 0.01\n";
   const BoundarySpec s = spec_of(doc);
   ASSERT_EQ(s.columns(), 3);
   auto thr = [](int, double mg) { return 0.6 + 0.2 * mg + 0.001; };
@@ -152,19 +161,24 @@ TEST(Boundary, SeedsAColumnFromItsNeighboursAndFallsBackToAScan) {
   EXPECT_EQ(R.column_probes[1], 4 + 4 + 4);
   EXPECT_FALSE(R.probes.count(std::int64_t(1) * 101 + 100));  // its scan end (1.0) was never probed
   // a middle column unlike its neighbours (no crossing in range) fails its seeds and is scanned
-  const BoundaryResult F = find_boundaries(
-      s, synthetic(s, [&](int k, double mg) { return mg == 1.0 ? 5.0 : thr(k, mg); }, nullptr, [&](double mg) { return mg == 1.0 ? 5.0 : bthr(mg); }));
+  const BoundaryResult F =
+      find_boundaries(s, synthetic(
+                             s, [&](int k, double mg) { return mg == 1.0 ? 5.0 : thr(k, mg); }, nullptr,
+                             [&](double mg) { return mg == 1.0 ? 5.0 : bthr(mg); }));
   int none1 = 0;
-  for (const Crossing& x : F.crossings) none1 += x.column == 1 && (x.kind == "no_limit" || x.kind == "no_transition");
+  for (const Crossing& x : F.crossings)
+    none1 += x.column == 1 && (x.kind == "no_limit" || x.kind == "no_transition");
   EXPECT_EQ(none1, 2);
   EXPECT_TRUE(F.probes.count(std::int64_t(1) * 101 + 100));  // scanned after all
 }
 
 TEST(Boundary, LineFitsAgainstTheOuterAxis) {
-  const BoundarySpec s = spec_of("[model]\npreset = \"crawl\"\n[sweep]\nmg = {from = 0.5, to = 2.5, steps = 5}\n"
-                                 "fmax = {from = 0.0, to = 2.0, steps = 3}\ninitial_states = 1\n[boundary]\nresolution = 0.01\n");
+  const BoundarySpec s = spec_of(
+      "[model]\npreset = \"crawl\"\n[sweep]\nmg = {from = 0.5, to = 2.5, steps = 5}\n"
+      "fmax = {from = 0.0, to = 2.0, steps = 3}\ninitial_states = 1\n[boundary]\nresolution = 0.01\n");
   // fails from x = 0.5 mg + 0.2 (+ a hair): the estimate is the bracket's interpolation, 0.5 mg + 0.2 + 0.005
-  const BoundaryResult R = find_boundaries(s, synthetic(s, [](int, double mg) { return 0.5 * mg + 0.2 + 0.001; }));
+  const BoundaryResult R =
+      find_boundaries(s, synthetic(s, [](int, double mg) { return 0.5 * mg + 0.2 + 0.001; }));
   ASSERT_EQ(R.fits.size(), 1u);
   EXPECT_EQ(R.fits[0].kind, "upper");
   EXPECT_NEAR(R.fits[0].curve.slope, 0.5, 1e-9);
@@ -179,7 +193,8 @@ TEST(Boundary, NoCrossingAnywhereIsAnError) {
     (void)find_boundaries(s, synthetic(s, [](int, double) { return 5.0; }));
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("no crossing of the failure fraction"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no crossing of the failure fraction"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -194,34 +209,44 @@ void expect_error(const std::string& doc, const std::string& names) {
 
 TEST(Boundary, BadDocumentsErrByName) {
   const std::string m = "[model]\npreset = \"crawl\"\n";
-  expect_error(m + "[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n[boundary]\nlevel = 1.5\n", "boundary.level");
-  expect_error(m + "[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n[boundary]\nmeasure = \"speed\"\n", "boundary.measure");
-  expect_error(m + "[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n[boundary]\nstep = 1\n", "boundary.step");
-  expect_error(m + "[sweep]\nseed = {from = 0, to = 10, steps = 3}\n", "sweep.seed");           // not continuous
-  expect_error(m + "[sweep]\nfmax = [0.5, 1.0]\n", "sweep.fmax");                                 // not a range
-  expect_error(m + "[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n[boundary]\nresolution = 2.0\n", "boundary.resolution");
-  expect_error(m + "[sweep]\nmg = [1.0]\ngamma = [50.0]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n", "sweep");
+  expect_error(m + "[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n[boundary]\nlevel = 1.5\n",
+               "boundary.level");
+  expect_error(m + "[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n[boundary]\nmeasure = \"speed\"\n",
+               "boundary.measure");
+  expect_error(m + "[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n[boundary]\nstep = 1\n",
+               "boundary.step");
+  expect_error(m + "[sweep]\nseed = {from = 0, to = 10, steps = 3}\n", "sweep.seed");  // not continuous
+  expect_error(m + "[sweep]\nfmax = [0.5, 1.0]\n", "sweep.fmax");                      // not a range
+  expect_error(m + "[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n[boundary]\nresolution = 2.0\n",
+               "boundary.resolution");
+  expect_error(m + "[sweep]\nmg = [1.0]\ngamma = [50.0]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n",
+               "sweep");
   // a level outside [0, 1] is fine for a measure's mean
-  EXPECT_NO_THROW(spec_of(m + "[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n[boundary]\nmeasure = \"mean_speed\"\nlevel = 1.5\n"));
+  EXPECT_NO_THROW(spec_of(m + "[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n[boundary]\nmeasure = "
+                              "\"mean_speed\"\nlevel = 1.5\n"));
 }
 
 TEST(Boundary, ProbesEqualTheGridSweepsCellsBitForBit) {
   // a real search (t = 6) and the grid sweep at the same resolution: every probe run equals the
   // grid's run of the same number, and the search does not depend on threads or chunks
-  const std::string model = "[model]\npreset = \"crawl\"\nt_end = 6.0\n[measure]\nmetric_from = 4.0\nmetric_to = 6.0\n"
-                            "spectrum_from = 3.0\nspectrum_to = 6.0\nstroke_from = 3.0\nstroke_to = 6.0\n";
-  const BoundarySpec b = spec_of(model + "[sweep]\nfmax = {from = 0.2, to = 3.2, steps = 4}\ninitial_states = 3\n"
-                                         "[boundary]\nresolution = 0.25\n");
-  const SweepSpec grid = parse_sweep(parse_toml(model + "[sweep]\nfmax = {from = 0.2, to = 3.2, steps = 13}\ninitial_states = 3\n", "grid"));
+  const std::string model =
+      "[model]\npreset = \"crawl\"\nt_end = 6.0\n[measure]\nmetric_from = 4.0\nmetric_to = 6.0\n"
+      "spectrum_from = 3.0\nspectrum_to = 6.0\nstroke_from = 3.0\nstroke_to = 6.0\n";
+  const BoundarySpec b = spec_of(model +
+                                 "[sweep]\nfmax = {from = 0.2, to = 3.2, steps = 4}\ninitial_states = 3\n"
+                                 "[boundary]\nresolution = 0.25\n");
+  const SweepSpec grid = parse_sweep(
+      parse_toml(model + "[sweep]\nfmax = {from = 0.2, to = 3.2, steps = 13}\ninitial_states = 3\n", "grid"));
   ASSERT_EQ(b.inner_points(), 13);
   std::vector<analysis::RunMeasures> all(std::size_t(grid.runs()));
   EngineOptions opt;
   opt.isa = best_isa();
   opt.threads = 2;
-  run_ensemble(grid.engine(), opt, 0, grid.runs(), [&](std::int64_t r) { return grid.make(r); },
-               [&](std::int64_t first, std::span<const analysis::RunMeasures> blk) {
-                 std::copy(blk.begin(), blk.end(), all.begin() + first);
-               });
+  run_ensemble(
+      grid.engine(), opt, 0, grid.runs(), [&](std::int64_t r) { return grid.make(r); },
+      [&](std::int64_t first, std::span<const analysis::RunMeasures> blk) {
+        std::copy(blk.begin(), blk.end(), all.begin() + first);
+      });
   auto search = [&](int threads, int chunk, std::vector<std::int64_t>& seen) {
     EngineOptions o = opt;
     o.threads = threads;
@@ -229,15 +254,20 @@ TEST(Boundary, ProbesEqualTheGridSweepsCellsBitForBit) {
     std::vector<analysis::RunMeasures> got_all;
     const RoundRunner run = [&](const std::vector<std::int64_t>& runs) {
       std::vector<analysis::RunMeasures> out(runs.size());
-      run_ensemble(b.grid.engine(), o, 0, std::int64_t(runs.size()), [&](std::int64_t i) { return b.grid.make(runs[std::size_t(i)]); },
-                   [&](std::int64_t first, std::span<const analysis::RunMeasures> blk) { std::copy(blk.begin(), blk.end(), out.begin() + first); });
+      run_ensemble(
+          b.grid.engine(), o, 0, std::int64_t(runs.size()),
+          [&](std::int64_t i) { return b.grid.make(runs[std::size_t(i)]); },
+          [&](std::int64_t first, std::span<const analysis::RunMeasures> blk) {
+            std::copy(blk.begin(), blk.end(), out.begin() + first);
+          });
       seen.insert(seen.end(), runs.begin(), runs.end());
       got_all.insert(got_all.end(), out.begin(), out.end());
       return out;
     };
     std::string text;
     try {
-      for (const Crossing& x : find_boundaries(b, run).crossings) text += x.kind + " " + std::to_string(x.estimate) + "\n";
+      for (const Crossing& x : find_boundaries(b, run).crossings)
+        text += x.kind + " " + std::to_string(x.estimate) + "\n";
     } catch (const ConfigError& e) {
       text = e.what();  // no crossing at t = 6 is a result too; the runs still compare
     }

@@ -2,12 +2,11 @@
 // their own axes, and over a sweep's phase map of the same plane; a missing file is named.
 #include "render/boundary.hpp"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
 namespace {
@@ -29,8 +28,10 @@ struct Folder {
 // an upper limit rising 1.0 -> 2.0 with mg 0.5 -> 2.5, +-0.1; mg = 1.5 has none
 const char* kCsv =
     "mg,kind,estimate,interval_lo,interval_hi,bracket_lo,bracket_hi,probes,runs,note\n"
-    "0.5,upper,1.0,0.9,1.1,0.99,1.0,6,96,\n1.5,no_limit,,,,,,0,0,no crossing\n2.5,upper,2.0,1.9,2.1,1.99,2.0,6,96,\n";
-const char* kJson = R"({"boundary": {"outer": "mg", "inner": "fmax", "measure": "limits", "level": 0.5, "resolution": 0.01}})";
+    "0.5,upper,1.0,0.9,1.1,0.99,1.0,6,96,\n1.5,no_limit,,,,,,0,0,no "
+    "crossing\n2.5,upper,2.0,1.9,2.1,1.99,2.0,6,96,\n";
+const char* kJson =
+    R"({"boundary": {"outer": "mg", "inner": "fmax", "measure": "limits", "level": 0.5, "resolution": 0.01}})";
 
 int red_pixels(const cv::Mat& img) {
   int n = 0;
@@ -52,18 +53,26 @@ TEST(BoundaryFigure, DrawsTheCurvesAndOverAPhaseMap) {
   ASSERT_FALSE(alone.empty());
   EXPECT_GT(red_pixels(alone), 100);  // the curve is drawn
   // over a 3 x 3 sweep of the same plane
-  f.write("s/sweep.json", R"({"kind": "grid", "axes": [{"name": "mg", "values": [0.5, 1.5, 2.5]}, {"name": "fmax", "values": [0.5, 1.5, 2.5]}]})");
-  std::string cells = "cell,mg,fmax,runs,fail_fraction,crawl_fraction,bounce_fraction,p_mean,p_std,speed_mean,speed_std,cost_mean,cot_mean\n";
+  f.write(
+      "s/sweep.json",
+      R"({"kind": "grid", "axes": [{"name": "mg", "values": [0.5, 1.5, 2.5]}, {"name": "fmax", "values": [0.5, 1.5, 2.5]}]})");
+  std::string cells =
+      "cell,mg,fmax,runs,fail_fraction,crawl_fraction,bounce_fraction,p_mean,p_std,speed_mean,speed_std,cost_"
+      "mean,cot_mean\n";
   for (int i = 0; i < 9; ++i)
-    cells += std::to_string(i) + "," + std::to_string(0.5 + i / 3) + "," + std::to_string(0.5 + i % 3) + ",4,0,1,0,0.3,0,0.1,0,1,1\n";
+    cells += std::to_string(i) + "," + std::to_string(0.5 + i / 3) + "," + std::to_string(0.5 + i % 3) +
+             ",4,0,1,0,0.3,0,0.1,0,1,1\n";
   f.write("s/cells.csv", cells);
   const auto over = podia::render::render_boundary_dir((f.root / "b").string(), (f.root / "s").string());
   const cv::Mat on_map = cv::imread(over[0]);
   ASSERT_FALSE(on_map.empty());
   EXPECT_GT(red_pixels(on_map), 50);
   // a sweep of another plane is refused, naming it
-  f.write("s/sweep.json", R"({"kind": "grid", "axes": [{"name": "gamma", "values": [1, 2, 3]}, {"name": "fmax", "values": [0.5, 1.5, 2.5]}]})");
-  EXPECT_THROW(podia::render::render_boundary_dir((f.root / "b").string(), (f.root / "s").string()), std::runtime_error);
+  f.write(
+      "s/sweep.json",
+      R"({"kind": "grid", "axes": [{"name": "gamma", "values": [1, 2, 3]}, {"name": "fmax", "values": [0.5, 1.5, 2.5]}]})");
+  EXPECT_THROW(podia::render::render_boundary_dir((f.root / "b").string(), (f.root / "s").string()),
+               std::runtime_error);
 }
 
 TEST(BoundaryFigure, AMissingFileIsNamed) {
