@@ -1,11 +1,10 @@
 // Cell statistics and stability limits of a phase diagram (see cells.hpp for definitions).
 #include "analysis/cells.hpp"
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <Eigen/Dense>
 
 namespace podia::analysis {
 namespace {
@@ -57,10 +56,14 @@ CellStats cell_stats(std::span<const RunMeasures> runs) {
   c.fail_fraction = static_cast<double>(fail) / c.runs;
   c.crawl_fraction = static_cast<double>(crawl) / c.runs;
   c.bounce_fraction = static_cast<double>(bounce) / c.runs;
-  moments(runs, [](const RunMeasures& r) { return r.mean_p; }, c.p_mean, &c.p_std);
-  moments(runs, [](const RunMeasures& r) { return r.mean_speed; }, c.speed_mean, &c.speed_std);
-  moments(runs, [](const RunMeasures& r) { return r.cost_of_locomotion; }, c.cost_mean, nullptr);
-  moments(runs, [](const RunMeasures& r) { return r.cost_of_transport; }, c.cot_mean, nullptr);
+  moments(
+      runs, [](const RunMeasures& r) { return r.mean_p; }, c.p_mean, &c.p_std);
+  moments(
+      runs, [](const RunMeasures& r) { return r.mean_speed; }, c.speed_mean, &c.speed_std);
+  moments(
+      runs, [](const RunMeasures& r) { return r.cost_of_locomotion; }, c.cost_mean, nullptr);
+  moments(
+      runs, [](const RunMeasures& r) { return r.cost_of_transport; }, c.cot_mean, nullptr);
   return c;
 }
 
@@ -68,8 +71,7 @@ void fit_line(LimitCurve& curve) {
   curve.slope = curve.intercept = curve.r2 = nan;
   std::vector<int> idx;
   for (std::size_t i = 0; i < curve.value.size(); ++i) {
-    if (std::isfinite(curve.along[i]) && std::isfinite(curve.value[i]))
-      idx.push_back(static_cast<int>(i));
+    if (std::isfinite(curve.along[i]) && std::isfinite(curve.value[i])) idx.push_back(static_cast<int>(i));
   }
   curve.points = static_cast<int>(idx.size());
   if (curve.points < 2) return;
@@ -90,8 +92,7 @@ void fit_line(LimitCurve& curve) {
 }
 
 Limits stability_limits(std::span<const double> axis_a, std::span<const double> axis_b,
-                        std::span<const CellStats> cells, double fail_threshold,
-                        double bounce_threshold) {
+                        std::span<const CellStats> cells, double fail_threshold, double bounce_threshold) {
   const std::size_t na = axis_a.size(), nb = axis_b.size();
   if (cells.size() != na * nb)
     throw std::invalid_argument("stability_limits: cells.size() != axis_a.size() * axis_b.size()");
@@ -172,8 +173,8 @@ void to_json(nlohmann::json& j, const CellStats& c) { j = to_json(c); }
 nlohmann::json to_json(const LimitCurve& c) {
   nlohmann::json values = nlohmann::json::array();
   for (double v : c.value) values.push_back(num(v));
-  return {{"along", c.along},         {"value", values},   {"slope", num(c.slope)},
-          {"intercept", num(c.intercept)}, {"r2", num(c.r2)}, {"points", c.points}};
+  return {{"along", c.along}, {"value", values},   {"slope", num(c.slope)}, {"intercept", num(c.intercept)},
+          {"r2", num(c.r2)},  {"points", c.points}};
 }
 void to_json(nlohmann::json& j, const LimitCurve& c) { j = to_json(c); }
 

@@ -26,14 +26,14 @@ namespace podia::analysis {
 
 /// Statistics of one phase-diagram cell.
 struct CellStats {
-  int runs = 0;            ///< runs in the cell
-  double fail_fraction;    ///< share of unstable runs (any failure clause)
-  double crawl_fraction;   ///< share of crawls
-  double bounce_fraction;  ///< share of bounces
-  double p_mean, p_std;    ///< order parameter over stable runs
+  int runs = 0;                  ///< runs in the cell
+  double fail_fraction;          ///< share of unstable runs (any failure clause)
+  double crawl_fraction;         ///< share of crawls
+  double bounce_fraction;        ///< share of bounces
+  double p_mean, p_std;          ///< order parameter over stable runs
   double speed_mean, speed_std;  ///< mean speed along e over stable runs
-  double cost_mean;        ///< cost of locomotion, mean over stable runs
-  double cot_mean;         ///< cost of transport, mean over stable runs
+  double cost_mean;              ///< cost of locomotion, mean over stable runs
+  double cot_mean;               ///< cost of transport, mean over stable runs
 };
 
 /// Aggregate the runs of one cell (definitions above). Non-finite values of a measure are
@@ -42,10 +42,10 @@ CellStats cell_stats(std::span<const RunMeasures> runs);
 
 /// One limit as a function of the other axis, with its straight-line fit.
 struct LimitCurve {
-  std::vector<double> along;  ///< axis_a values
-  std::vector<double> value;  ///< limit on axis_b at each, NaN where none was seen
+  std::vector<double> along;    ///< axis_a values
+  std::vector<double> value;    ///< limit on axis_b at each, NaN where none was seen
   double slope, intercept, r2;  ///< least-squares line over the finite points; NaN if < 2
-  int points;                 ///< finite points used in the fit
+  int points;                   ///< finite points used in the fit
 };
 
 /// The three curves of a phase diagram.

@@ -5,8 +5,8 @@ namespace podia::analysis {
 
 double order_parameter(std::span<const double> theta, std::vector<double>& scratch, double eps) {
   scratch.resize(theta.size());
-  return order_parameter(Strided<const double>{theta.data(), 1}, int(theta.size()), Strided<double>{scratch.data(), 1},
-                         eps);
+  return order_parameter(Strided<const double>{theta.data(), 1}, int(theta.size()),
+                         Strided<double>{scratch.data(), 1}, eps);
 }
 
 double order_parameter(std::span<const double> theta, double eps) {

@@ -6,10 +6,9 @@
 //                    (c) mean speed along e over the metric window < stall_speed -> stall
 //                    (d) |beta| > beta_max                         -> Failure::tilt
 //   gait: unstable if failed; bounce if mean p over the metric window >= bounce_p; else crawl.
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <string_view>
-
-#include <nlohmann/json.hpp>
 
 namespace podia::analysis {
 
@@ -17,21 +16,23 @@ namespace podia::analysis {
 /// kernels/model_keys.hpp: key, type, default, check, sweep, unit, shown, meaning). Windows are
 /// inclusive, in model time; `podia sweep` scales the defaults to t_end (the last fifth and the
 /// second half: ensemble/sweep.hpp default_windows).
-#define PODIA_WINDOW_KEYS(X)                                                                           \
-  X(metric_from, double, 80.0, ge(0), group, "T", "0.8 t_end", "start of the metric window (speed, height, p, cost)") \
-  X(metric_to, double, 100.0, ge(0), group, "T", "t_end", "end of the metric window")                   \
+#define PODIA_WINDOW_KEYS(X)                                                                              \
+  X(metric_from, double, 80.0, ge(0), group, "T", "0.8 t_end",                                            \
+    "start of the metric window (speed, height, p, cost)")                                                \
+  X(metric_to, double, 100.0, ge(0), group, "T", "t_end", "end of the metric window")                     \
   X(spectrum_from, double, 50.0, ge(0), group, "T", "0.5 t_end", "start of the vertical-spectrum window") \
-  X(spectrum_to, double, 100.0, ge(0), group, "T", "t_end", "end of the vertical-spectrum window")      \
-  X(stroke_from, double, 50.0, ge(0), group, "T", "0.5 t_end", "start of the power-stroke window")      \
-  X(stroke_to, double, 100.0, ge(0), group, "T", "t_end", "end of the power-stroke window")             \
-  X(order_eps, double, std::numbers::pi / 50, open(0, std::numbers::pi), group, "rad", "pi/50",          \
+  X(spectrum_to, double, 100.0, ge(0), group, "T", "t_end", "end of the vertical-spectrum window")        \
+  X(stroke_from, double, 50.0, ge(0), group, "T", "0.5 t_end", "start of the power-stroke window")        \
+  X(stroke_to, double, 100.0, ge(0), group, "T", "t_end", "end of the power-stroke window")               \
+  X(order_eps, double, std::numbers::pi / 50, open(0, std::numbers::pi), group, "rad", "pi/50",           \
     "order parameter: a gap wider than this starts a new cluster")
 
 /// The thresholds of the failure and gait rules, each declared once (as above).
-#define PODIA_RULE_KEYS(X)                                                                              \
-  X(stall_speed, double, 0.05, ge(0), group, "L/T", "", "clause (c): a mean speed along e below this is a stall") \
-  X(beta_max, double, 0.5, open(0, std::numbers::pi), group, "rad", "",                                 \
-    "clause (d): |beta| above this is a tilt failure (the integrator stops there too)")                  \
+#define PODIA_RULE_KEYS(X)                                                              \
+  X(stall_speed, double, 0.05, ge(0), group, "L/T", "",                                 \
+    "clause (c): a mean speed along e below this is a stall")                           \
+  X(beta_max, double, 0.5, open(0, std::numbers::pi), group, "rad", "",                 \
+    "clause (d): |beta| above this is a tilt failure (the integrator stops there too)") \
   X(bounce_p, double, 0.8, closed(0, 1), group, "-", "", "gait: a mean p at or above this is a bounce")
 
 /// Where each measure is taken. `sample_dt` is not a key of its own here: it is the run's
@@ -58,11 +59,16 @@ enum class Gait { unstable, crawl, bounce };
 /// Lower-case name of a failure clause ("none", "nonfinite", "touch", "stall", "tilt").
 constexpr std::string_view to_string(Failure f) {
   switch (f) {
-    case Failure::none: return "none";
-    case Failure::nonfinite: return "nonfinite";
-    case Failure::touch: return "touch";
-    case Failure::stall: return "stall";
-    case Failure::tilt: return "tilt";
+    case Failure::none:
+      return "none";
+    case Failure::nonfinite:
+      return "nonfinite";
+    case Failure::touch:
+      return "touch";
+    case Failure::stall:
+      return "stall";
+    case Failure::tilt:
+      return "tilt";
   }
   return "?";
 }
@@ -70,9 +76,12 @@ constexpr std::string_view to_string(Failure f) {
 /// Lower-case name of a gait ("unstable", "crawl", "bounce").
 constexpr std::string_view to_string(Gait g) {
   switch (g) {
-    case Gait::unstable: return "unstable";
-    case Gait::crawl: return "crawl";
-    case Gait::bounce: return "bounce";
+    case Gait::unstable:
+      return "unstable";
+    case Gait::crawl:
+      return "crawl";
+    case Gait::bounce:
+      return "bounce";
   }
   return "?";
 }

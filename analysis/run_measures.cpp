@@ -43,8 +43,8 @@ void RunAccumulator::reset() {
   std::fill(attach_t_.begin(), attach_t_.end(), nan_value());
 }
 
-void RunAccumulator::sample(double t, double x, double y, double beta, double W, std::span<const double> theta,
-                            double clearance) {
+void RunAccumulator::sample(double t, double x, double y, double beta, double W,
+                            std::span<const double> theta, double clearance) {
   assert(static_cast<int>(theta.size()) == feet_);
   // Samples closer than sample_dt (a caller's own clock) may outgrow the room: make more.
   if (r_.spec_n >= rc_.spectrum_cap && inside(t, rc_.spectrum_from, rc_.spectrum_to)) {
@@ -67,8 +67,8 @@ RunMeasures RunAccumulator::finish(Failure kernel_failure, double failure_time, 
                     failure_time);
 }
 
-RunMeasures finish_run(const RunTotals& r, std::span<const double> spectrum_y, double direction, const Windows& w,
-                       const Rule& rule, Failure kernel_failure, double failure_time) {
+RunMeasures finish_run(const RunTotals& r, std::span<const double> spectrum_y, double direction,
+                       const Windows& w, const Rule& rule, Failure kernel_failure, double failure_time) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   constexpr double tol = 1e-9;  // time tolerance on window edges
   RunMeasures m;

@@ -15,10 +15,9 @@
 //   max_abs_beta, min_clearance, steps (detach events): over the whole run.
 // Failure clauses (a)-(d) and the gait rule: see rule.hpp.
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <span>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "analysis/rule.hpp"
 #include "analysis/run_totals.hpp"
@@ -32,24 +31,24 @@ namespace podia::analysis {
 /// measure is one line here (and computing it in finish_run). Types are double, int, Failure
 /// or Gait (spelled in full, so the list expands in any namespace); a window's measure starts
 /// NaN (see RunMeasures).
-#define PODIA_RUN_MEASURES(X)                                                                        \
+#define PODIA_RUN_MEASURES(X)                                                                          \
   X(::podia::analysis::Failure, failure, Failure::none, "which clause failed the run, none if stable") \
-  X(double, failure_time, nan, "when it failed (metric_to for a stall), NaN if stable")             \
-  X(::podia::analysis::Gait, gait, Gait::unstable, "crawl, bounce or unstable (rule.hpp)")              \
-  X(double, x_displacement, nan, "x(last) - x(first) over the metric window")                      \
-  X(double, mean_speed, nan, "along e over the metric window")                                      \
-  X(double, mean_height, nan, "mean y over the metric window")                                      \
-  X(double, max_abs_beta, nan, "max |beta| over the whole run")                                     \
-  X(double, min_clearance, nan, "min body-point height above terrain, whole run")                   \
-  X(double, mean_p, nan, "time-mean order parameter over the metric window")                        \
-  X(double, frequency, nan, "dominant frequency of y over the spectrum window")                     \
-  X(double, peak_share, nan, "spectral power share of the peak (+-1 bin)")                          \
-  X(double, y_std, nan, "standard deviation of y over the spectrum window")                         \
-  X(double, band_amplitude, nan, "amplitude of the peak band (a sine's A)")                         \
-  X(double, cost_of_locomotion, nan, "(mean P_a over metric window) / x-distance in it")            \
-  X(double, cost_of_transport, nan, "(W(t1) - W(t0)) / x-distance over the metric window")          \
-  X(double, mean_stroke, nan, "mean power-stroke duration in the stroke window")                    \
-  X(int, steps, 0, "detach events over the whole run")                                              \
+  X(double, failure_time, nan, "when it failed (metric_to for a stall), NaN if stable")                \
+  X(::podia::analysis::Gait, gait, Gait::unstable, "crawl, bounce or unstable (rule.hpp)")             \
+  X(double, x_displacement, nan, "x(last) - x(first) over the metric window")                          \
+  X(double, mean_speed, nan, "along e over the metric window")                                         \
+  X(double, mean_height, nan, "mean y over the metric window")                                         \
+  X(double, max_abs_beta, nan, "max |beta| over the whole run")                                        \
+  X(double, min_clearance, nan, "min body-point height above terrain, whole run")                      \
+  X(double, mean_p, nan, "time-mean order parameter over the metric window")                           \
+  X(double, frequency, nan, "dominant frequency of y over the spectrum window")                        \
+  X(double, peak_share, nan, "spectral power share of the peak (+-1 bin)")                             \
+  X(double, y_std, nan, "standard deviation of y over the spectrum window")                            \
+  X(double, band_amplitude, nan, "amplitude of the peak band (a sine's A)")                            \
+  X(double, cost_of_locomotion, nan, "(mean P_a over metric window) / x-distance in it")               \
+  X(double, cost_of_transport, nan, "(W(t1) - W(t0)) / x-distance over the metric window")             \
+  X(double, mean_stroke, nan, "mean power-stroke duration in the stroke window")                       \
+  X(int, steps, 0, "detach events over the whole run")                                                 \
   X(int, strokes, 0, "strokes counted in mean_stroke")
 
 /// Everything one run reports (fields: PODIA_RUN_MEASURES). A measure that needs a window is
@@ -78,8 +77,8 @@ void to_json(nlohmann::json& j, const RunMeasures& m);
 /// and when; a NaN time means "at the last sample"). The samples' clauses are a backstop and
 /// the earliest failure wins (the kernel's on a tie); then the stall clause (c) and the gait
 /// rule. `direction`: e, +1 or -1.
-RunMeasures finish_run(const RunTotals& r, std::span<const double> spectrum_y, double direction, const Windows& w,
-                       const Rule& rule, Failure kernel_failure, double failure_time);
+RunMeasures finish_run(const RunTotals& r, std::span<const double> spectrum_y, double direction,
+                       const Windows& w, const Rule& rule, Failure kernel_failure, double failure_time);
 
 /// The reducer's windows and thresholds from the analysis ones, with room for the spectrum
 /// window's y samples at one sample every sample_dt.

@@ -41,28 +41,28 @@ struct ReduceConfig {
 
 /// The fields of RunTotals, each once: X(type, name, value at the start of a run, meaning).
 /// Times are NaN while the thing has not happened; sums start at 0.
-#define PODIA_RUN_TOTALS(X)                                                                     \
-  X(double, last_t, nan_value(), "time of the last sample")                                     \
-  X(double, max_abs_beta, nan_value(), "max |beta| over the finite samples")                    \
-  X(double, min_clearance, nan_value(), "min clearance over the finite samples")                \
-  X(double, nonfinite_time, nan_value(), "first sample with a non-finite value: clause (a)")    \
-  X(double, touch_time, nan_value(), "first sample with clearance <= 0, or touch event: (b)")   \
-  X(double, tilt_time, nan_value(), "first sample with |beta| > beta_max: clause (d)")          \
-  X(double, m_t0, nan_value(), "first sample inside the metric window: t")                      \
-  X(double, m_x0, nan_value(), "... its x")                                                     \
-  X(double, m_W0, nan_value(), "... its W")                                                     \
-  X(double, m_t1, nan_value(), "last sample inside the metric window: t")                       \
-  X(double, m_x1, nan_value(), "... its x")                                                     \
-  X(double, m_W1, nan_value(), "... its W")                                                     \
-  X(double, y_sum, 0.0, "sum of y over the metric window")                                      \
-  X(double, p_sum, 0.0, "sum of p(theta) over the metric window's samples with p != NaN")       \
-  X(double, spec_t0, nan_value(), "first sample time inside the spectrum window")               \
-  X(double, spec_t1, nan_value(), "last sample time inside the spectrum window")                \
-  X(double, stroke_sum, 0.0, "sum of the counted strokes' durations")                           \
-  X(int, steps, 0, "detach events")                                                             \
-  X(int, metric_n, 0, "samples inside the metric window")                                       \
-  X(int, p_n, 0, "of those, samples with p != NaN")                                             \
-  X(int, spec_n, 0, "samples inside the spectrum window (stored: at most spectrum_cap)")        \
+#define PODIA_RUN_TOTALS(X)                                                                   \
+  X(double, last_t, nan_value(), "time of the last sample")                                   \
+  X(double, max_abs_beta, nan_value(), "max |beta| over the finite samples")                  \
+  X(double, min_clearance, nan_value(), "min clearance over the finite samples")              \
+  X(double, nonfinite_time, nan_value(), "first sample with a non-finite value: clause (a)")  \
+  X(double, touch_time, nan_value(), "first sample with clearance <= 0, or touch event: (b)") \
+  X(double, tilt_time, nan_value(), "first sample with |beta| > beta_max: clause (d)")        \
+  X(double, m_t0, nan_value(), "first sample inside the metric window: t")                    \
+  X(double, m_x0, nan_value(), "... its x")                                                   \
+  X(double, m_W0, nan_value(), "... its W")                                                   \
+  X(double, m_t1, nan_value(), "last sample inside the metric window: t")                     \
+  X(double, m_x1, nan_value(), "... its x")                                                   \
+  X(double, m_W1, nan_value(), "... its W")                                                   \
+  X(double, y_sum, 0.0, "sum of y over the metric window")                                    \
+  X(double, p_sum, 0.0, "sum of p(theta) over the metric window's samples with p != NaN")     \
+  X(double, spec_t0, nan_value(), "first sample time inside the spectrum window")             \
+  X(double, spec_t1, nan_value(), "last sample time inside the spectrum window")              \
+  X(double, stroke_sum, 0.0, "sum of the counted strokes' durations")                         \
+  X(int, steps, 0, "detach events")                                                           \
+  X(int, metric_n, 0, "samples inside the metric window")                                     \
+  X(int, p_n, 0, "of those, samples with p != NaN")                                           \
+  X(int, spec_n, 0, "samples inside the spectrum window (stored: at most spectrum_cap)")      \
   X(int, strokes, 0, "strokes counted in stroke_sum")
 
 /// What the reducer keeps of one run (fields: PODIA_RUN_TOTALS). Trivially copyable: a
@@ -84,9 +84,9 @@ PODIA_HD inline void reset(RunTotals& r) {
 /// foot); `sort`: room for N angles, where the order parameter sorts (it may be theta itself);
 /// `spectrum_y`: room for w.spectrum_cap y samples. A non-finite x, y, beta, W or clearance
 /// marks clause (a) at t and the sample is otherwise ignored; clearance <= 0 marks clause (b).
-PODIA_HD inline void reduce_sample(RunTotals& r, const ReduceConfig& w, double t, double x, double y, double beta,
-                                   double W, Strided<const double> theta, Strided<double> sort, int feet,
-                                   double clearance, Strided<double> spectrum_y) {
+PODIA_HD inline void reduce_sample(RunTotals& r, const ReduceConfig& w, double t, double x, double y,
+                                   double beta, double W, Strided<const double> theta, Strided<double> sort,
+                                   int feet, double clearance, Strided<double> spectrum_y) {
   r.last_t = t;
   if (!(is_finite(x) && is_finite(y) && is_finite(beta) && is_finite(W) && is_finite(clearance))) {
     if (is_nan(r.nonfinite_time)) r.nonfinite_time = t;
@@ -129,8 +129,8 @@ PODIA_HD inline void reduce_sample(RunTotals& r, const ReduceConfig& w, double t
 /// An event of `foot` at time t: attach starts a power stroke, detach ends it (and counts a
 /// step); touch marks clause (b); push and pull are ignored. `attach_t`: per-foot attach
 /// time, NaN before the foot's first attach (a foot attached at t = 0 has no whole stroke).
-PODIA_HD inline void reduce_event(RunTotals& r, const ReduceConfig& w, Strided<double> attach_t, double t, int foot,
-                                  EventKind kind) {
+PODIA_HD inline void reduce_event(RunTotals& r, const ReduceConfig& w, Strided<double> attach_t, double t,
+                                  int foot, EventKind kind) {
   switch (kind) {
     case EventKind::attach:
       attach_t[foot] = t;

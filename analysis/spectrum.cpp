@@ -5,9 +5,8 @@
 #include <cmath>
 #include <complex>
 #include <limits>
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace podia::analysis {
 

@@ -78,8 +78,8 @@ void check_estimate(const std::string& what, const Estimate& e, double max_steps
   if (allow_large) return;
   const bool steps_over = !(e.run_steps <= max_steps), bytes_over = !(e.bytes <= max_bytes);  // NaN is over
   if (!steps_over && !bytes_over) return;
-  throw ConfigError(what + ": estimated " + describe(e) + ", over the cap of " + sci(max_steps) + " steps and " +
-                    human_bytes(max_bytes) + "; pass --allow-large to run it anyway");
+  throw ConfigError(what + ": estimated " + describe(e) + ", over the cap of " + sci(max_steps) +
+                    " steps and " + human_bytes(max_bytes) + "; pass --allow-large to run it anyway");
 }
 
 }  // namespace podia

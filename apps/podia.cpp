@@ -1,6 +1,7 @@
 /// The `podia` command line: `simulate` (one run, the scalar reference path), `sweep`
-/// (ensembles on SIMD lanes, threads and MPI ranks), `render` (images from outputs) and
-/// `reproduce` (the paper's cases beside its claims).
+/// (ensembles on SIMD lanes, threads and MPI ranks), `boundary` (stability limits by bisection), `render`
+/// (images from outputs) and `reproduce` (the paper's cases beside its claims).
+#include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -8,19 +9,18 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
+#include "apps/boundary_cmd.hpp"
 #include "apps/reproduce_cmd.hpp"
 #include "apps/simulate_cmd.hpp"
 #include "apps/sweep_cmd.hpp"
 #if PODIA_HAVE_RENDER
+#include "render/boundary.hpp"
 #include "render/render.hpp"
 #endif
 #include "config/keys.hpp"
 #include "config/run_config.hpp"
 #include "ensemble/distributed.hpp"
 #include "io/io.hpp"
-
 #include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 
 using podia::ConfigError;
@@ -28,18 +28,17 @@ using podia::ConfigError;
 /// --threads and --chunk: a whole number >= 1 (0 and negatives are refused, not read as "all cores").
 static CLI::Validator at_least_one(const std::string& hint) {
   return CLI::Validator(
-    [hint](std::string& v) {
-      try {
-        std::size_t used = 0;
-        const long n = std::stol(v, &used);
-        if (used == v.size() && n >= 1) return std::string();
-      } catch (const std::exception&) {
-      }
-      return "'" + v + "' must be a whole number >= 1" + hint;
-    },
-    "INT>=1");
+      [hint](std::string& v) {
+        try {
+          std::size_t used = 0;
+          const long n = std::stol(v, &used);
+          if (used == v.size() && n >= 1) return std::string();
+        } catch (const std::exception&) {
+        }
+        return "'" + v + "' must be a whole number >= 1" + hint;
+      },
+      "INT>=1");
 }
-
 
 static int podia_main(int argc, char** argv) {
   CLI::App app{"podia: ensemble simulator of sea-star locomotion (Heydari et al.)"};
@@ -48,37 +47,47 @@ static int podia_main(int argc, char** argv) {
 
   podia::SimulateArgs sa;
   auto* sim = app.add_subcommand("simulate", "integrate one run; write trajectory.csv, events.csv, run.json");
-  sim->add_option("--preset", sa.preset, "a paper case: walker2, crawl, bounce, wavy-fine, wavy-long, stairs-wide, stairs-narrow");
+  sim->add_option("--preset", sa.preset,
+                  "a paper case: walker2, crawl, bounce, wavy-fine, wavy-long, stairs-wide, stairs-narrow");
   sim->add_option("--config", sa.config, "a TOML file of parameter keys")->check(CLI::ExistingFile);
   sim->add_option("--set", sa.sets, "key=value (TOML value), applied last; repeatable");
   sim->add_option("--out", sa.out, "output folder")->required();
   sim->add_flag("!--no-images", sa.images, "do not draw run.png");
   sim->add_flag("--movie", sa.movie, "also write run.mp4 (H.264; run.avi if that fails)");
-  sim->add_flag("--allow-large", sa.allow_large, "run even when the estimated steps or memory are over the caps");
+  sim->add_flag("--allow-large", sa.allow_large,
+                "run even when the estimated steps or memory are over the caps");
 
   std::string render_dir;
   bool render_movie = false;
-  auto* render_cmd = app.add_subcommand("render", "redraw the images of a sweep or run folder without rerunning");
+  auto* render_cmd =
+      app.add_subcommand("render", "redraw the images of a sweep or run folder without rerunning");
   render_cmd->add_option("DIR", render_dir, "a podia sweep or podia simulate output folder")->required();
   render_cmd->add_flag("--movie", render_movie, "for a run folder, also write run.mp4");
 
   podia::ReproduceArgs ra;
-  auto* repro = app.add_subcommand("reproduce", "run every case of the paper and write REPORT.md beside its claims");
+  auto* repro =
+      app.add_subcommand("reproduce", "run every case of the paper and write REPORT.md beside its claims");
   repro->add_option("--out", ra.out, "output folder")->required();
   repro->add_flag("--quick", ra.quick, "coarse grids and few runs (minutes)");
-  repro->add_option("--threads", ra.threads, "worker threads (default: every core)")->check(at_least_one(" (leave --threads out for every core)"));
+  repro->add_option("--threads", ra.threads, "worker threads (default: every core)")
+      ->check(at_least_one(" (leave --threads out for every core)"));
 
   bool keys_markdown = false;
-  auto* keys_cmd = app.add_subcommand("keys", "list every parameter key: table, type, default, range, unit, whether a sweep may vary it");
+  auto* keys_cmd = app.add_subcommand(
+      "keys", "list every parameter key: table, type, default, range, unit, whether a sweep may vary it");
   keys_cmd->add_flag("--markdown", keys_markdown, "as a Markdown table (the README's)");
 
   podia::SweepArgs sw;
-  auto* sweep = app.add_subcommand("sweep", "integrate a parameter sweep or Monte Carlo study; write results.csv, cells.csv, sweep.json");
+  auto* sweep = app.add_subcommand(
+      "sweep", "integrate a parameter sweep or Monte Carlo study; write results.csv, cells.csv, sweep.json");
   sweep->add_option("config", sw.config, "sweep TOML file")->check(CLI::ExistingFile);
-  sweep->add_option("--preset", sw.preset, "robust-ic, robust-fmax, phase-mg-fmax, phase-gamma-fmax, phase-gamma-mg");
-  sweep->add_option("--set", sw.sets, "table.key=value (TOML value; a bare key means model.key), applied last; repeatable");
+  sweep->add_option("--preset", sw.preset,
+                    "robust-ic, robust-fmax, phase-mg-fmax, phase-gamma-fmax, phase-gamma-mg");
+  sweep->add_option("--set", sw.sets,
+                    "table.key=value (TOML value; a bare key means model.key), applied last; repeatable");
   sweep->add_option("--out", sw.out, "output folder")->required();
-  sweep->add_option("--threads", sw.threads, "worker threads (default: every core)")->check(at_least_one(" (leave --threads out for every core)"));
+  sweep->add_option("--threads", sw.threads, "worker threads (default: every core)")
+      ->check(at_least_one(" (leave --threads out for every core)"));
   sweep->add_option("--chunk", sw.chunk, "runs per chunk handed to a thread")->check(at_least_one(""));
   sweep->add_option("--isa", sw.isa, "auto, scalar, sse2, avx2, avx512");
   sweep->add_option("--precision", sw.precision, "double or float");
@@ -86,8 +95,34 @@ static int podia_main(int argc, char** argv) {
   sweep->add_flag("--resume", sw.resume, "skip the runs already written in DIR");
   sweep->add_flag("--quiet", sw.quiet, "print nothing");
   sweep->add_flag("!--no-images", sw.images, "do not draw the images");
-  sweep->add_flag("--allow-large", sw.allow_large, "run even when the estimated steps or memory are over the caps");
+  sweep->add_flag("--allow-large", sw.allow_large,
+                  "run even when the estimated steps or memory are over the caps");
   sweep->add_flag("--dry-run", sw.dry_run, "resolve and check the sweep, print its size; write nothing");
+
+  podia::BoundaryArgs bd;
+  auto* bnd = app.add_subcommand(
+      "boundary",
+      "find where a cell statistic crosses a level along an axis (stability limits, "
+      "crawl/bounce transition) by scan and bisection; write boundary.csv, results.csv, boundary.json");
+  bnd->add_option("config", bd.config, "boundary TOML file (a sweep's tables plus [boundary])")
+      ->check(CLI::ExistingFile);
+  bnd->add_option("--preset", bd.preset,
+                  "boundary-fmax, boundary-mg-fmax, boundary-gamma-fmax, boundary-gamma-mg");
+  bnd->add_option("--set", bd.sets,
+                  "table.key=value (TOML value; a bare key means model.key), applied last; repeatable");
+  bnd->add_option("--out", bd.out, "output folder")->required();
+  bnd->add_option("--over", bd.over,
+                  "a podia sweep folder of the same plane: draw boundary.png over its phase map");
+  bnd->add_option("--threads", bd.threads, "worker threads (default: every core)")
+      ->check(at_least_one(" (leave --threads out for every core)"));
+  bnd->add_option("--chunk", bd.chunk, "runs per chunk handed to a thread")->check(at_least_one(""));
+  bnd->add_option("--isa", bd.isa, "auto, scalar, sse2, avx2, avx512");
+  bnd->add_option("--precision", bd.precision, "double or float");
+  bnd->add_option("--backend", bd.backend, "cpu, cuda, or auto");
+  bnd->add_flag("--resume", bd.resume, "reuse the runs already in DIR's checkpoint");
+  bnd->add_flag("--quiet", bd.quiet, "print nothing");
+  bnd->add_flag("!--no-images", bd.images, "do not draw boundary.png");
+  bnd->add_flag("--dry-run", bd.dry_run, "resolve and check the search, print its size; write nothing");
 
   try {
     app.parse(argc, argv);
@@ -95,10 +130,11 @@ static int podia_main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   // only sweeps are spread over MPI ranks: the other ranks leave everything else to rank 0
-  if (!*sweep && !podia::Distributed::world().root()) return 0;
+  if (!*sweep && !*bnd && !podia::Distributed::world().root()) return 0;
   try {
     if (*keys_cmd) {
-      std::fputs((keys_markdown ? podia::keys::format_markdown() : podia::keys::format_text()).c_str(), stdout);
+      std::fputs((keys_markdown ? podia::keys::format_markdown() : podia::keys::format_text()).c_str(),
+                 stdout);
       return 0;
     }
     if (*sim) return podia::run_simulate(sa);
@@ -108,20 +144,33 @@ static int podia_main(int argc, char** argv) {
       namespace fs = std::filesystem;
       if (!fs::is_directory(render_dir)) throw ConfigError("render: '" + render_dir + "' is not a folder");
       const podia::io::FolderLock lock(render_dir);  // not while a sweep or run is writing there
-      if (!lock.locked()) throw ConfigError("render: another podia is writing into '" + render_dir + "'; wait for it");
+      if (!lock.locked())
+        throw ConfigError("render: another podia is writing into '" + render_dir + "'; wait for it");
       podia::io::remove_stale_temporaries(render_dir);
       std::vector<std::string> made;
-      if (fs::exists(fs::path(render_dir) / "results.csv")) made = podia::render::render_sweep_dir(render_dir);
-      else if (fs::exists(fs::path(render_dir) / "trajectory.csv")) made = podia::render::render_run_dir(render_dir, render_movie);
-      else throw ConfigError("render: '" + render_dir + "' holds neither a sweep (results.csv) nor a run (trajectory.csv)");
+      if (fs::exists(fs::path(render_dir) / "boundary.csv"))
+        made = podia::render::render_boundary_dir(render_dir);
+      else if (fs::exists(fs::path(render_dir) / "results.csv"))
+        made = podia::render::render_sweep_dir(render_dir);
+      else if (fs::exists(fs::path(render_dir) / "trajectory.csv"))
+        made = podia::render::render_run_dir(render_dir, render_movie);
+      else
+        throw ConfigError("render: '" + render_dir +
+                          "' holds neither a sweep (results.csv) nor a run (trajectory.csv)");
       for (const auto& f : made) std::printf("%s\n", f.c_str());
       return 0;
 #else
       throw ConfigError("render: this build has no render/ (OpenCV)");
 #endif
     }
+    if (*bnd) {
+      if (bd.config.empty() == bd.preset.empty())
+        throw ConfigError("boundary: give a CONFIG.toml or --preset NAME (one of them)");
+      return podia::run_boundary(bd);
+    }
     if (*sweep) {
-      if (sw.config.empty() == sw.preset.empty()) throw ConfigError("sweep: give a CONFIG.toml or --preset NAME (one of them)");
+      if (sw.config.empty() == sw.preset.empty())
+        throw ConfigError("sweep: give a CONFIG.toml or --preset NAME (one of them)");
       return podia::run_sweep(sw);
     }
   } catch (const ConfigError& e) {
@@ -136,7 +185,8 @@ static int podia_main(int argc, char** argv) {
 
 /// Under mpirun/srun every rank runs this; `podia sweep` spreads its runs across them.
 int main(int argc, char** argv) {
-  podia::io::install_signal_cleanup();  // SIGINT/SIGTERM: remove temporaries and locks, then die of the signal
+  podia::io::install_signal_cleanup();  // SIGINT/SIGTERM: remove temporaries and locks, then die of the
+                                        // signal
   try {
     podia::mpi_init(&argc, &argv);
   } catch (const std::exception& e) {

@@ -1,12 +1,12 @@
 #pragma once
 /// A progress report on stderr: a redrawn bar on a terminal, a plain line every ~10% (or
 /// 10 s) otherwise, nothing when quiet. No Debian C++ package does this.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <string>
-
-#include <unistd.h>
 
 namespace podia {
 
@@ -34,11 +34,14 @@ class Progress {
       if (!last && decile == last_decile_ && el - last_draw_ < 10) return;
       last_decile_ = decile;
       last_draw_ = el;
-      std::fprintf(stderr, "podia sweep: %lld/%lld runs  %s\n", (long long)done_, (long long)total_, rate_text(el).c_str());
+      std::fprintf(stderr, "podia sweep: %lld/%lld runs  %s\n", (long long)done_, (long long)total_,
+                   rate_text(el).c_str());
     }
     std::fflush(stderr);
   }
-  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
 
  private:
   std::string rate_text(double el) const {

@@ -2,12 +2,11 @@
 
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "analysis/rule.hpp"
 #include "api/driver.hpp"
@@ -29,18 +28,9 @@ namespace podia {
 namespace {
 
 nlohmann::json state_json(const Instance& s) {
-  return {{"t", s.t},
-          {"x", s.body.x},
-          {"y", s.body.y},
-          {"beta", s.body.beta},
-          {"vx", s.body.vx},
-          {"vy", s.body.vy},
-          {"beta_rate", s.body.w},
-          {"W", s.body.W},
-          {"foot_gx", s.gx},
-          {"foot_gy", s.gy},
-          {"foot_mode", s.mode},
-          {"foot_attached", s.att}};
+  return {{"t", s.t},        {"x", s.body.x},   {"y", s.body.y},         {"beta", s.body.beta},
+          {"vx", s.body.vx}, {"vy", s.body.vy}, {"beta_rate", s.body.w}, {"W", s.body.W},
+          {"foot_gx", s.gx}, {"foot_gy", s.gy}, {"foot_mode", s.mode},   {"foot_attached", s.att}};
 }
 
 }  // namespace
@@ -55,13 +45,15 @@ int run_simulate(const SimulateArgs& a, driver::RunOutput* outcome) {
   {
     // samples kept in memory until written: (t_end / sample_dt + 1) rows of 5 + 3N doubles
     const double rows = std::floor(cfg.t_end / cfg.sample_dt) + 1;
-    const double steps = std::ldexp(cfg.t_end / cfg.dt, stiffness_refinement(cfg.model, cfg.dt, cfg.stiffness, cfg.stiffness_factor));
+    const double steps = std::ldexp(
+        cfg.t_end / cfg.dt, stiffness_refinement(cfg.model, cfg.dt, cfg.stiffness, cfg.stiffness_factor));
     const double bytes = rows * double(5 + 3 * cfg.model.feet) * 8.0;
     // caps: 1e9 steps is minutes on one core; 4 GB of samples (and more as CSV text)
     check_estimate("simulate of t_end = " + exact(cfg.t_end), {2 * steps, bytes}, 2e9, 4e9, a.allow_large);
   }
   const auto lock = claim_out(out);  // one podia per folder
-  if (holds_sweep(out)) throw ConfigError("--out '" + out + "': holds a podia sweep; a run needs its own folder");
+  if (holds_sweep(out))
+    throw ConfigError("--out '" + out + "': holds a podia sweep; a run needs its own folder");
   const driver::RunOutput run = driver::simulate_run(sc);
   const SimulateResult& r = run.result;
   const analysis::RunMeasures& v = run.verdict;
@@ -124,14 +116,15 @@ int run_simulate(const SimulateArgs& a, driver::RunOutput* outcome) {
   (void)images;
   (void)movie;
 #endif
-  const std::string status = failed ? "failed: " + std::string(analysis::to_string(v.failure)) + " at t = " + exact(v.failure_time)
-                                    : "ok: " + std::string(analysis::to_string(v.gait));
-  if (!a.quiet) std::printf("podia simulate: %s t = %g, x = %.4f, y = %.4f, %zu events, %s (%.3f s) -> %s\n",
-              preset.empty() ? "config" : preset.c_str(), r.final.t, r.final.body.x, r.final.body.y,
-              r.events.size(), status.c_str(), wall, out.c_str());
+  const std::string status =
+      failed ? "failed: " + std::string(analysis::to_string(v.failure)) + " at t = " + exact(v.failure_time)
+             : "ok: " + std::string(analysis::to_string(v.gait));
+  if (!a.quiet)
+    std::printf("podia simulate: %s t = %g, x = %.4f, y = %.4f, %zu events, %s (%.3f s) -> %s\n",
+                preset.empty() ? "config" : preset.c_str(), r.final.t, r.final.body.x, r.final.body.y,
+                r.events.size(), status.c_str(), wall, out.c_str());
   if (outcome) *outcome = run;
   return 0;
 }
-
 
 }  // namespace podia

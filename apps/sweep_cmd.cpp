@@ -5,10 +5,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
-
-#include <nlohmann/json.hpp>
 
 #include "analysis/cells.hpp"
 #include "api/driver.hpp"
@@ -20,7 +19,6 @@
 #include "ensemble/results_io.hpp"
 #include "ensemble/sweep.hpp"
 #include "io/io.hpp"
-
 #include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 #if PODIA_HAVE_RENDER
 #include "render/render.hpp"
@@ -66,8 +64,9 @@ std::string display_key(const std::string& path) {
 /// Keys compared first, so the message names what the user changed, not what follows from it
 /// (more initial states also change `runs` and `cells`).
 const std::vector<std::string>& key_order() {
-  static const std::vector<std::string> order = {"sweep", "initial_states", "precision", "podia_version", "model", "axes",
-                                                 "states_per_cell", "perturb", "kind", "measure", "rule"};
+  static const std::vector<std::string> order = {
+      "sweep",           "initial_states", "precision", "podia_version", "model", "axes",
+      "states_per_cell", "perturb",        "kind",      "measure",       "rule"};
   return order;
 }
 
@@ -83,7 +82,8 @@ std::string first_difference(const nlohmann::json& was, const nlohmann::json& no
       for (auto it = j->begin(); it != j->end(); ++it)
         if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) keys.push_back(it.key());
     for (const auto& k : keys) {
-      const nlohmann::json a = was.contains(k) ? was[k] : nlohmann::json(), b = now.contains(k) ? now[k] : nlohmann::json();
+      const nlohmann::json a = was.contains(k) ? was[k] : nlohmann::json(),
+                           b = now.contains(k) ? now[k] : nlohmann::json();
       const std::string d = first_difference(a, b, at.empty() ? k : at + "." + k);
       if (!d.empty()) return d;
     }
@@ -92,7 +92,8 @@ std::string first_difference(const nlohmann::json& was, const nlohmann::json& no
   if (was.is_array() && now.is_array() && was.size() == now.size() && !was.empty() && was[0].is_object()) {
     for (std::size_t i = 0; i < was.size(); ++i) {
       const auto& n = now[i];
-      const std::string name = n.contains("name") && n["name"].is_string() ? n["name"].get<std::string>() : std::to_string(i);
+      const std::string name =
+          n.contains("name") && n["name"].is_string() ? n["name"].get<std::string>() : std::to_string(i);
       const std::string d = first_difference(was[i], now[i], at + "[" + name + "]");
       if (!d.empty()) return d;
     }
@@ -108,7 +109,8 @@ nlohmann::json read_identity(const fs::path& p) {
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception&) {
-    throw ConfigError("--resume: " + p.string() + " is not a podia sweep identity (damaged?); cannot check the sweep");
+    throw ConfigError("--resume: " + p.string() +
+                      " is not a podia sweep identity (damaged?); cannot check the sweep");
   }
 }
 
@@ -125,14 +127,16 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
   // before any work: a file in the way is named now, not after the run (rank 0 writes, and
   // --out only has to be reachable from rank 0)
   if (Distributed::world().root()) check_out(a.out);
-  const driver::SweepRequest request{a.preset, a.config, "", a.sets, a.isa, a.precision, a.backend, a.threads, a.chunk};
+  const driver::SweepRequest request{a.preset,    a.config,  "",        a.sets, a.isa,
+                                     a.precision, a.backend, a.threads, a.chunk};
   const driver::PreparedSweep prepared = driver::prepare_sweep(request);  // preset < file < --set, checked
   const SweepSpec& spec = prepared.spec;
   const EngineOptions& opt = prepared.opt;
   const EngineConfig ecfg = spec.engine();
   const std::int64_t total = spec.runs();
   // caps: 1e11 steps is hours on a workstation; 8 GB of results is rank 0's whole memory
-  check_estimate("sweep of " + std::to_string(total) + " runs", sweep_estimate(spec), 1e11, 8e9, a.allow_large);
+  check_estimate("sweep of " + std::to_string(total) + " runs", sweep_estimate(spec), 1e11, 8e9,
+                 a.allow_large);
   const Distributed world = Distributed::world();
   const std::unique_ptr<Backend> backend = make_backend(a.backend, ecfg, opt, world, spec.groups());
   check_same_everywhere(sweep_key(spec, opt.precision));  // before anything is written
@@ -148,14 +152,16 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
     return 0;
   }
   if (!a.quiet)  // before the work: what it will take
-    std::fprintf(stderr, "podia sweep: %lld runs, estimated %s\n", (long long)total, describe(sweep_estimate(spec)).c_str());
+    std::fprintf(stderr, "podia sweep: %lld runs, estimated %s\n", (long long)total,
+                 describe(sweep_estimate(spec)).c_str());
 
   const fs::path dir(a.out);
   const fs::path partial = dir / ".results.csv.partial";
   const fs::path final_results = dir / "results.csv";
   const fs::path identity_file = dir / kSweepIdentityFile;
   const auto lock = claim_out(dir);  // one podia per folder, from here to the end
-  if (holds_run(dir)) throw ConfigError("--out '" + a.out + "': holds a podia simulate run; a sweep needs its own folder");
+  if (holds_run(dir))
+    throw ConfigError("--out '" + a.out + "': holds a podia simulate run; a sweep needs its own folder");
   const nlohmann::json identity = sweep_identity(spec, a.precision);
   std::vector<analysis::RunMeasures> all;
   if (a.resume) {
@@ -173,10 +179,12 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
       try {
         all = read_results(kept.string(), spec);
       } catch (const std::logic_error& e) {  // std::stod/stoll on a damaged row
-        throw ConfigError("--resume: " + kept.string() + " is damaged (a cell that is not a number); it cannot be resumed");
+        throw ConfigError("--resume: " + kept.string() +
+                          " is damaged (a cell that is not a number); it cannot be resumed");
       }
     }
-    if (std::int64_t(all.size()) > total) throw ConfigError("--resume: " + dir.string() + " holds more runs than this sweep has");
+    if (std::int64_t(all.size()) > total)
+      throw ConfigError("--resume: " + dir.string() + " holds more runs than this sweep has");
   } else if (holds_sweep(dir)) {
     throw ConfigError("--out '" + a.out + "': already holds a sweep (use --resume, or another folder)");
   }
@@ -194,7 +202,8 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
   io::AppendFile checkpoint(partial, false);
   const auto on_block = [&](std::int64_t first, std::span<const analysis::RunMeasures> block) {
     std::string text;
-    for (std::size_t i = 0; i < block.size(); ++i) append_result(text, spec, first + std::int64_t(i), block[i]);
+    for (std::size_t i = 0; i < block.size(); ++i)
+      append_result(text, spec, first + std::int64_t(i), block[i]);
     checkpoint.append(text);  // one checked write of whole rows: a kill keeps every row before it
     checkpoint.sync(1.0);     // on the disk too, at most once a second
     all.insert(all.end(), block.begin(), block.end());
@@ -221,16 +230,17 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
   if (a.images) render::render_sweep_dir(dir.string());
 #endif
   if (!a.quiet) {
-    std::printf("podia sweep: %lld runs (%lld cells x %d) in %.2f s, %.0f runs/s, %s: "
-                "%lld failed, %lld bounce -> %s\n",
-                (long long)total, (long long)spec.cells(), spec.states, wall, j["runs_per_second"].get<double>(),
-                backend->summary().c_str(), (long long)failed, (long long)bounced, a.out.c_str());
+    std::printf(
+        "podia sweep: %lld runs (%lld cells x %d) in %.2f s, %.0f runs/s, %s: "
+        "%lld failed, %lld bounce -> %s\n",
+        (long long)total, (long long)spec.cells(), spec.states, wall, j["runs_per_second"].get<double>(),
+        backend->summary().c_str(), (long long)failed, (long long)bounced, a.out.c_str());
     if (grid2) {
       const auto& up = j["limits"]["upper"];
       if (!up["slope"].is_null())
         std::printf("  upper %s limit vs %s: slope %.3f (r2 %.3f, %d points)\n", spec.axes[1].name.c_str(),
-                    spec.axes[0].name.c_str(), up["slope"].get<double>(), up["r2"].is_null() ? 0.0 : up["r2"].get<double>(),
-                    up["points"].get<int>());
+                    spec.axes[0].name.c_str(), up["slope"].get<double>(),
+                    up["r2"].is_null() ? 0.0 : up["r2"].get<double>(), up["points"].get<int>());
     }
   }
   if (outcome) {

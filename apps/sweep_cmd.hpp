@@ -1,9 +1,8 @@
 #pragma once
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "analysis/cells.hpp"
 #include "analysis/run_measures.hpp"
@@ -24,11 +23,11 @@ struct SweepArgs {
 
 /// What a finished sweep found, for callers that go on from it (podia reproduce).
 struct SweepOutcome {
-  std::vector<Axis> axes;                    ///< the grid's axes (the Monte Carlo level last)
-  std::optional<analysis::Limits> limits;    ///< a two-axis grid's stability limits and fits
-  nlohmann::json summary;                    ///< sweep.json's content, for the record
-  std::vector<analysis::CellStats> cells;    ///< cell-major
-  std::vector<analysis::RunMeasures> runs;   ///< run order
+  std::vector<Axis> axes;                   ///< the grid's axes (the Monte Carlo level last)
+  std::optional<analysis::Limits> limits;   ///< a two-axis grid's stability limits and fits
+  nlohmann::json summary;                   ///< sweep.json's content, for the record
+  std::vector<analysis::CellStats> cells;   ///< cell-major
+  std::vector<analysis::RunMeasures> runs;  ///< run order
 };
 
 /// `podia sweep`: integrates every run, writes results.csv, cells.csv, sweep.json (+ images).

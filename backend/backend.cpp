@@ -62,7 +62,8 @@ class CudaBackend final : public Backend {
 }  // namespace
 
 std::unique_ptr<Backend> make_backend(const std::string& which, const EngineConfig& cfg,
-                                      const EngineOptions& opt, const Distributed& world, std::int64_t groups) {
+                                      const EngineOptions& opt, const Distributed& world,
+                                      std::int64_t groups) {
   if (which != "cpu" && which != "cuda" && which != "auto")
     throw ConfigError("--backend '" + which + "': must be cpu, cuda or auto");
   bool use_cuda = false;
@@ -83,8 +84,10 @@ std::unique_ptr<Backend> make_backend(const std::string& which, const EngineConf
   }
   if (groups > 1 && use_cuda) {  // the device integrates one engine group
     if (which == "cuda")
-      throw ConfigError("--backend cuda: this sweep varies keys shared by a batch (dt, t_end, terrain, measure or "
-                        "rule keys: " + std::to_string(groups) + " groups); the GPU runs one group (use --backend cpu)");
+      throw ConfigError(
+          "--backend cuda: this sweep varies keys shared by a batch (dt, t_end, terrain, measure or "
+          "rule keys: " +
+          std::to_string(groups) + " groups); the GPU runs one group (use --backend cpu)");
     use_cuda = false;
   }
   if (world.size > 1 && use_cuda) {  // MPI ranks integrate on their CPUs (for now)

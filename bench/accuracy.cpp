@@ -67,13 +67,14 @@ std::vector<analysis::RunMeasures> run_podia_runs(const char* preset, double dt,
   opt.isa = isa;
   std::vector<analysis::RunMeasures> out(static_cast<std::size_t>(count));
   const auto t0 = std::chrono::steady_clock::now();
-  run_ensemble(engine_config(c), opt, first, count,
-               [&](std::int64_t run) {
-                 return RunInput{c.model, initial_state(c, initial_angles(c, std::uint64_t(run))), 0};
-               },
-               [&](std::int64_t r0, std::span<const analysis::RunMeasures> m) {
-                 for (std::size_t i = 0; i < m.size(); ++i) out[std::size_t(r0 - first) + i] = m[i];
-               });
+  run_ensemble(
+      engine_config(c), opt, first, count,
+      [&](std::int64_t run) {
+        return RunInput{c.model, initial_state(c, initial_angles(c, std::uint64_t(run))), 0};
+      },
+      [&](std::int64_t r0, std::span<const analysis::RunMeasures> m) {
+        for (std::size_t i = 0; i < m.size(); ++i) out[std::size_t(r0 - first) + i] = m[i];
+      });
   *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
@@ -106,8 +107,8 @@ Stats run_peer(const char* preset, double dt, std::uint64_t run = 0) {
     if ((i + 1) % every == 0 && peer.alive()) sample(double(i + 1) * dt);
   }
   const analysis::Failure f = !peer.alive() ? (peer.failure() == fail_touch  ? analysis::Failure::touch
-                                                : peer.failure() == fail_tilt ? analysis::Failure::tilt
-                                                                              : analysis::Failure::nonfinite)
+                                               : peer.failure() == fail_tilt ? analysis::Failure::tilt
+                                                                             : analysis::Failure::nonfinite)
                                             : analysis::Failure::none;
   const analysis::RunMeasures m = acc.finish(f, peer.alive() ? std::nan("") : peer.fail_time(), rule);
   return finish(m, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -135,8 +136,8 @@ void equal_accuracy(const char* preset) {
     const Stats ref = run_podia(preset, 1e-4, true, k), ref2 = run_podia(preset, 5e-5, true, k);
     refs.push_back(ref);
     const bool ok = ref.stable && ref2.stable && max_err(ref2, ref) < 1e-3;
-    std::printf("  %s start %d: reference speed %.6f height %.6f p %.4f; dt 5e-5 vs 1e-4: %.4f%%%s\n", preset, k,
-                ref.speed, ref.height, ref.p, 100 * max_err(ref2, ref), ok ? "" : " (excluded)");
+    std::printf("  %s start %d: reference speed %.6f height %.6f p %.4f; dt 5e-5 vs 1e-4: %.4f%%%s\n", preset,
+                k, ref.speed, ref.height, ref.p, 100 * max_err(ref2, ref), ok ? "" : " (excluded)");
     if (ok) counted.push_back(k);
   }
   // the largest dt of the ladder with every counted start within 1% (0 if none)
@@ -157,22 +158,24 @@ void equal_accuracy(const char* preset) {
   };
   [[maybe_unused]] const auto [dt_podia, podia_check_s] =
       search("podia located", podia_dts, [&](double dt, int k) { return run_podia(preset, dt, true, k); });
-  const auto [dt_peer, peer_run_s] =
-      search("odeint peer", peer_dts, [&](double dt, int k) { return run_peer(preset, dt, std::uint64_t(k)); });
+  const auto [dt_peer, peer_run_s] = search(
+      "odeint peer", peer_dts, [&](double dt, int k) { return run_peer(preset, dt, std::uint64_t(k)); });
   if (dt_podia == 0 || dt_peer == 0) {
     std::printf("%s: no dt of a ladder reaches 1%% on the %zu counted starts\n", preset, counted.size());
     return;
   }
-  std::printf("| preset | starts counted | podia located dt | peer dt | peer / run | podia scalar / run | "
-              "podia SIMD double / run | peer / podia scalar | peer / podia SIMD |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| preset | starts counted | podia located dt | peer dt | peer / run | podia scalar / run | "
+      "podia SIMD double / run | peer / podia scalar | peer / podia SIMD "
+      "|\n|---|---|---|---|---|---|---|---|---|\n");
   const Isa wide = best_isa();
   double s_scalar = 0, s_wide = 0;
   run_podia_runs(preset, dt_podia, true, Isa::scalar, 0, kTime, &s_scalar);
   run_podia_runs(preset, dt_podia, true, wide, 0, kTime, &s_wide);
   const double per_scalar = s_scalar / kTime, per_wide = s_wide / kTime;
-  std::printf("| %s | %zu of %d | %g | %g | %.2f ms | %.3f ms | %s %.4f ms | **%.0fx** | **%.0fx** |\n", preset,
-              counted.size(), kCheck, dt_podia, dt_peer, 1e3 * peer_run_s, 1e3 * per_scalar, to_string(wide).c_str(),
-              1e3 * per_wide, peer_run_s / per_scalar, peer_run_s / per_wide);
+  std::printf("| %s | %zu of %d | %g | %g | %.2f ms | %.3f ms | %s %.4f ms | **%.0fx** | **%.0fx** |\n",
+              preset, counted.size(), kCheck, dt_podia, dt_peer, 1e3 * peer_run_s, 1e3 * per_scalar,
+              to_string(wide).c_str(), 1e3 * per_wide, peer_run_s / per_scalar, peer_run_s / per_wide);
   std::fflush(stdout);
 }
 
@@ -184,20 +187,23 @@ int main(int argc, char** argv) {
     std::string scheme;
     double dt;
   };
-  const std::vector<Row> rows = {{"podia located", 2e-2}, {"podia located", 1e-2}, {"podia located", 5e-3},
+  const std::vector<Row> rows = {{"podia located", 2e-2},  {"podia located", 1e-2},  {"podia located", 5e-3},
                                  {"podia step-end", 1e-2}, {"podia step-end", 1e-3}, {"odeint peer", 1e-2},
-                                 {"odeint peer", 1e-3},    {"odeint peer", 5e-4},
-                                 {"odeint peer", 2e-4},    {"odeint peer", 1e-4}};
+                                 {"odeint peer", 1e-3},    {"odeint peer", 5e-4},    {"odeint peer", 2e-4},
+                                 {"odeint peer", 1e-4}};
   if (!quick)
-    std::printf("Equal accuracy, measured: the largest dt with every counted start within 1%% of its reference;\n"
-              "wall time per run at that dt, 1 thread\n");
+    std::printf(
+        "Equal accuracy, measured: the largest dt with every counted start within 1%% of its reference;\n"
+        "wall time per run at that dt, 1 thread\n");
   if (!quick)
     for (const char* preset : {"crawl", "bounce"}) equal_accuracy(preset);
   for (const char* preset : {"crawl", "bounce"}) {
     const Stats ref = run_podia(preset, 1e-4, true);
-    std::printf("\n%s: reference podia located dt = 1e-4: speed %.6f  height %.6f  p %.6f  (%s, %.2f s)\n", preset,
-                ref.speed, ref.height, ref.p, ref.stable ? "stable" : "FAILED", ref.seconds);
-    std::printf("| scheme | dt | steps | mean speed | err | mean height | err | mean p | err | max err | wall s (1 run, scalar) |\n");
+    std::printf("\n%s: reference podia located dt = 1e-4: speed %.6f  height %.6f  p %.6f  (%s, %.2f s)\n",
+                preset, ref.speed, ref.height, ref.p, ref.stable ? "stable" : "FAILED", ref.seconds);
+    std::printf(
+        "| scheme | dt | steps | mean speed | err | mean height | err | mean p | err | max err | wall s (1 "
+        "run, scalar) |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const Row& r : rows) {
       if (quick && r.scheme == "odeint peer" && r.dt < 5e-4) continue;
@@ -206,8 +212,8 @@ int main(int argc, char** argv) {
       const double es = rel(s.speed, ref.speed), eh = rel(s.height, ref.height), ep = rel(s.p, ref.p);
       const double emax = std::max(es, std::max(eh, ep));
       std::printf("| %s | %g | %ld | %.6f | %.2f%% | %.6f | %.2f%% | %.4f | %.2f%% | %s%.2f%% | %.3f |\n",
-                  r.scheme.c_str(), r.dt, std::lround(100 / r.dt), s.speed, 100 * es, s.height, 100 * eh, s.p, 100 * ep,
-                  s.stable ? "" : "FAILED ", 100 * emax, s.seconds);
+                  r.scheme.c_str(), r.dt, std::lround(100 / r.dt), s.speed, 100 * es, s.height, 100 * eh, s.p,
+                  100 * ep, s.stable ? "" : "FAILED ", 100 * emax, s.seconds);
       std::fflush(stdout);
     }
   }

@@ -36,7 +36,8 @@ bool advance_scalar(const RunConfig& c, Instance& s, double t_end) {
   const double t0 = s.t;
   const long steps = std::lround((t_end - t0) / kDt);
   for (long i = 0; i < steps && b.lanes.alive > 0.5; ++i)
-    step(p, b.feet, f, ter, step_config(c, analysis::Rule{}), b.lanes, ev, kDt, t0 + double(i + 1) * kDt, obs);
+    step(p, b.feet, f, ter, step_config(c, analysis::Rule{}), b.lanes, ev, kDt, t0 + double(i + 1) * kDt,
+         obs);
   unpack(b, 0, s);
   return b.lanes.alive > 0.5;
 }
@@ -55,8 +56,10 @@ const std::vector<Instance>& warm_states(int feet) {
     Instance s = initial_state(c, initial_angles(c, run));
     if (!advance_scalar(c, s, kWarmFrom)) continue;
     Instance probe = s;
-    if (advance_scalar(c, probe, kWarmTo)) good.push_back(s);
-    else if (any.size() < std::size_t(kMaxLanes)) any.push_back(s);
+    if (advance_scalar(c, probe, kWarmTo))
+      good.push_back(s);
+    else if (any.size() < std::size_t(kMaxLanes))
+      any.push_back(s);
   }
   // Too few stable starts (large N): fill with starts that live to kWarmFrom at least;
   // the timed loop restarts a batch whenever one of its lanes fails.

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-
 #include <xsimd/xsimd.hpp>
 
 #include "bench/bench_common.hpp"
@@ -71,17 +70,19 @@ void BM_SweepEndToEnd(benchmark::State& st) {
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
   for (auto _ : st) {
     stable = 0;
-    run_ensemble(cfg, opt, 0, spec.runs(), [&](std::int64_t r) { return spec.make(r); },
-                 [&](std::int64_t, std::span<const analysis::RunMeasures> m) {
-                   for (const auto& x : m) stable += x.failure == analysis::Failure::none;
-                 });
+    run_ensemble(
+        cfg, opt, 0, spec.runs(), [&](std::int64_t r) { return spec.make(r); },
+        [&](std::int64_t, std::span<const analysis::RunMeasures> m) {
+          for (const auto& x : m) stable += x.failure == analysis::Failure::none;
+        });
   }
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
   const double cpu = double(c1.tv_sec - c0.tv_sec) + 1e-9 * double(c1.tv_nsec - c0.tv_nsec);
   // runs per CPU second of all threads: equal at 1 and 2 threads means perfect scaling on idle cores
   st.counters["runs/cpu_s"] = double(st.iterations()) * double(spec.runs()) / cpu;
   st.SetLabel(to_string(opt.isa) + (st.range(1) ? " f32" : " f64"));
-  st.counters["runs/s"] = benchmark::Counter(double(st.iterations()) * double(spec.runs()), benchmark::Counter::kIsRate);
+  st.counters["runs/s"] =
+      benchmark::Counter(double(st.iterations()) * double(spec.runs()), benchmark::Counter::kIsRate);
   st.counters["runs"] = double(spec.runs());
   st.counters["stable"] = double(stable);
 }
@@ -119,8 +120,8 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   validate_peer();
   const auto have = xsimd::available_architectures();
-  std::printf("CPU: sse2 %d  avx2 %d  fma3 %d  avx512bw %d\n", int(have.sse2), int(have.avx2), int(have.fma3_avx2),
-              int(have.avx512bw));
+  std::printf("CPU: sse2 %d  avx2 %d  fma3 %d  avx512bw %d\n", int(have.sse2), int(have.avx2),
+              int(have.fma3_avx2), int(have.avx512bw));
   for (int N : {2, 10, 100, 1000}) warm_states(N);  // once, before any timing
   register_kernel_scalar();
   register_kernel_sse2();
@@ -136,10 +137,21 @@ int main(int argc, char** argv) {
     std::printf("AVX-512 benchmarks skipped: this CPU has no avx512bw\n");
   }
 #endif
-  benchmark::RegisterBenchmark("BM_Odeint", BM_Odeint)->Arg(2)->Arg(10)->Arg(100)->UseRealTime()->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_Odeint", BM_Odeint)
+      ->Arg(2)
+      ->Arg(10)
+      ->Arg(100)
+      ->UseRealTime()
+      ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_SweepEndToEnd", BM_SweepEndToEnd)
-      ->Args({1, 0})->Args({2, 0})->Args({1, 1})->Args({2, 1})
-      ->ArgNames({"threads", "f32"})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1);
+      ->Args({1, 0})
+      ->Args({2, 0})
+      ->Args({1, 1})
+      ->Args({2, 1})
+      ->ArgNames({"threads", "f32"})
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(1);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

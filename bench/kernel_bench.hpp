@@ -48,9 +48,9 @@
 
 namespace podia::bench {
 
-inline constexpr int kSteps = 20;        ///< BM_Kernel: steps per benchmark iteration
-inline constexpr int kRunSteps = 500;    ///< BM_Lanes: steps per run (t = 5 -> 10 of the warm-up)
-inline constexpr int kPoolPerLane = 4;   ///< BM_Lanes: runs per lane per iteration
+inline constexpr int kSteps = 20;       ///< BM_Kernel: steps per benchmark iteration
+inline constexpr int kRunSteps = 500;   ///< BM_Lanes: steps per run (t = 5 -> 10 of the warm-up)
+inline constexpr int kPoolPerLane = 4;  ///< BM_Lanes: runs per lane per iteration
 
 /// Flops per lane (adds + muls as written; see the header comment and BENCHMARKS.md).
 namespace flops {
@@ -85,7 +85,9 @@ struct CalObserver {
   long event_rounds = 0, fired_feet = 0, lane_rounds = 0;
   std::vector<char> seen;
   S last[W];
-  CalObserver(const long* c, int feet) : calls(c), seen(std::size_t(feet), 0) { std::fill(last, last + W, S(-1)); }
+  CalObserver(const long* c, int feet) : calls(c), seen(std::size_t(feet), 0) {
+    std::fill(last, last + W, S(-1));
+  }
   template <class M>
   void on_event(const M& m, int n, EventKind, const T& t) {
     if (!lane::any(m)) return;
@@ -100,8 +102,10 @@ struct CalObserver {
     }
     for (std::size_t k = 0; k < W; ++k) {
       bool fired;
-      if constexpr (W == 1) fired = m;
-      else fired = lane::get(lane::select(m, T(1), T(0)), k) != S(0);
+      if constexpr (W == 1)
+        fired = m;
+      else
+        fired = lane::get(lane::select(m, T(1), T(0)), k) != S(0);
       const S tk = lane::get(t, k);
       if (fired && tk != last[k]) {
         last[k] = tk;
@@ -116,7 +120,8 @@ struct Work {
   double rounds = 0, event_rounds = 0, rates = 0, values = 0, fired_feet = 0, lane_rounds = 0;
   double flops(int N) const {
     using namespace flops;
-    return N * (rates_foot * rates + fused_foot * rounds + values_foot * values + crossing_foot * fired_feet / N) +
+    return N * (rates_foot * rates + fused_foot * rounds + values_foot * values +
+                crossing_foot * fired_feet / N) +
            rates_body * rates + (rk4_body + fused_body) * rounds + event_round_body * event_rounds +
            values_body * (values - event_rounds);
   }
@@ -247,14 +252,15 @@ struct LanesBatch {
     const std::size_t total = kPoolPerLane * W;
     long steps = 0;
     LaneParams<T> lp = p;
-    run_lanes(lp, b, ter, step_config(cfg, analysis::Rule{}), clock, sched, obs, [](const double*, const bool*) {},
-              [&](std::size_t k) {
-                steps += long(sched.done[k]);
-                if (next >= total) return false;
-                pack(b, k, pool[next++ % pool.size()]);
-                on_refill();
-                return true;
-              });
+    run_lanes(
+        lp, b, ter, step_config(cfg, analysis::Rule{}), clock, sched, obs, [](const double*, const bool*) {},
+        [&](std::size_t k) {
+          steps += long(sched.done[k]);
+          if (next >= total) return false;
+          pack(b, k, pool[next++ % pool.size()]);
+          on_refill();
+          return true;
+        });
     return steps;
   }
 };
@@ -331,7 +337,8 @@ void BM_Stage(benchmark::State& st) {
       if constexpr (Locate) {
         // the end values are written back as the next start values: re-prime to keep them fixed
         Body<T> rates1;  // the stage also gives the body's rates at the trial's end
-        T e = locate_events(kb.p, N, f, FlatTerrain{}, s1, cos_sin(s1.beta), b.lanes.t + h, h, step_config(kb.cfg, analysis::Rule{}).hermite, ev, rates1);
+        T e = locate_events(kb.p, N, f, FlatTerrain{}, s1, cos_sin(s1.beta), b.lanes.t + h, h,
+                            step_config(kb.cfg, analysis::Rule{}).hermite, ev, rates1);
         benchmark::DoNotOptimize(e);
         benchmark::DoNotOptimize(rates1);
         event_values(kb.p, N, f, FlatTerrain{}, s0, b.lanes.t, ev);
@@ -350,24 +357,32 @@ void BM_Stage(benchmark::State& st) {
 template <class T>
 void register_kernel(const std::string& lane) {
   auto* k = benchmark::RegisterBenchmark(("BM_Kernel<" + lane + ">").c_str(), BM_Kernel<T>);
-  k->Arg(2)->Arg(10)->Arg(100)->Arg(1000)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
+  k->Arg(2)->Arg(10)->Arg(100)->Arg(1000)->Threads(1)->Threads(2)->UseRealTime()->Unit(
+      benchmark::kMicrosecond);
   auto* l = benchmark::RegisterBenchmark(("BM_Lanes<" + lane + ">").c_str(), BM_Lanes<T>);
   l->Arg(2)->Arg(10)->Arg(100)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark(("BM_LanesStepEnd<" + lane + ">").c_str(), BM_LanesStepEnd<T>)
-      ->Arg(2)->Arg(10)->UseRealTime()->Unit(benchmark::kMicrosecond);
+      ->Arg(2)
+      ->Arg(10)
+      ->UseRealTime()
+      ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark(("BM_Stage<" + lane + ">/rk4").c_str(), BM_Stage<T, false>)
-      ->Arg(10)->UseRealTime()->Unit(benchmark::kMicrosecond);
+      ->Arg(10)
+      ->UseRealTime()
+      ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark(("BM_Stage<" + lane + ">/locate+values").c_str(), BM_Stage<T, true>)
-      ->Arg(10)->UseRealTime()->Unit(benchmark::kMicrosecond);
+      ->Arg(10)
+      ->UseRealTime()
+      ->Unit(benchmark::kMicrosecond);
 }
 
 }  // namespace podia::bench
 
 /// Defines register_kernel_<NAME>() for the double and float lanes of one instruction set.
-#define PODIA_BENCH_KERNELS(NAME, DOUBLE_LANE, FLOAT_LANE)                 \
-  namespace podia::bench {                                                 \
-  void register_kernel_##NAME() {                                          \
-    register_kernel<DOUBLE_LANE>("double," #NAME);                         \
-    register_kernel<FLOAT_LANE>("float," #NAME);                           \
-  }                                                                        \
+#define PODIA_BENCH_KERNELS(NAME, DOUBLE_LANE, FLOAT_LANE) \
+  namespace podia::bench {                                 \
+  void register_kernel_##NAME() {                          \
+    register_kernel<DOUBLE_LANE>("double," #NAME);         \
+    register_kernel<FLOAT_LANE>("float," #NAME);           \
+  }                                                        \
   }

@@ -17,10 +17,9 @@
 /// foot in the wrong mode switches (pull when e sin theta > 0); a detached foot whose
 /// recovery is over replants when its ray lands within l_max.
 #include <array>
+#include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <vector>
-
-#include <boost/numeric/odeint.hpp>
 
 #include "kernels/event_kind.hpp"
 #include "kernels/instance.hpp"
@@ -33,8 +32,16 @@ class OdeintPeer {
   using state_type = std::array<double, 7>;
 
   OdeintPeer(const Model& m, const Instance& init, double beta_max = 0.5)
-      : m_(m), beta_max_(beta_max), gx_(init.gx), gy_(init.gy), mode_(init.mode), att_(init.att),
-        ready_(init.ready), fmax_(init.fmax), t_(init.t), alive_(init.alive > 0.5) {
+      : m_(m),
+        beta_max_(beta_max),
+        gx_(init.gx),
+        gy_(init.gy),
+        mode_(init.mode),
+        att_(init.att),
+        ready_(init.ready),
+        fmax_(init.fmax),
+        t_(init.t),
+        alive_(init.alive > 0.5) {
     s_ = {init.body.x, init.body.y, init.body.beta, init.body.vx, init.body.vy, init.body.w, init.body.W};
     for (int n = 0; n < m.feet; ++n) dn_.push_back(m.offset(n));
     inv_I_ = m.inertia() > 0 ? 1.0 / m.inertia() : 0.0;
@@ -58,8 +65,13 @@ class OdeintPeer {
       power += fa * (vx * dpx + vy * dpy) / l;
     }
     const double mu = m_.mu();
-    ds = {s[3], s[4], s[5], (fx - m_.cx * s[3]) / mu, (fy - m_.cy * s[4] - m_.mg) / mu,
-          (torque - m_.cb * s[5]) * inv_I_, power};
+    ds = {s[3],
+          s[4],
+          s[5],
+          (fx - m_.cx * s[3]) / mu,
+          (fy - m_.cy * s[4] - m_.mg) / mu,
+          (torque - m_.cb * s[5]) * inv_I_,
+          power};
   }
 
   /// One RK4 step of length dt, then the step-end events; `on_event(t, foot, kind)`.

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "config/boundary_keys.hpp"
 #include "config/run_config.hpp"
 #include "config/sweep_keys.hpp"
 
@@ -20,10 +21,7 @@ std::string_view type_name(const PerFoot&) { return "number or list"; }
 std::string_view type_name(const FootAngles&) { return "list"; }
 std::string_view type_name(const std::string&) { return "path"; }
 template <class E>
-  requires std::is_enum_v<E>
-std::string_view type_name(E) {
-  return "word";
-}
+requires std::is_enum_v<E> std::string_view type_name(E) { return "word"; }
 
 std::string shown(double v, const Check&) { return number_text(v); }
 std::string shown(int v, const Check&) { return std::to_string(v); }
@@ -36,25 +34,25 @@ std::string shown(const std::vector<double>& v, const Check&) {
 std::string shown(const FootAngles&, const Check&) { return ""; }
 std::string shown(const std::string& v, const Check&) { return v; }
 template <class E>
-  requires std::is_enum_v<E>
-std::string shown(E v, const Check& c) {
+requires std::is_enum_v<E> std::string shown(E v, const Check& c) {
   return std::string(c.choice_name(int(v)));
 }
 
 template <class T>
 Key row(std::string_view table, std::string_view name, const T& def, const Check& check, Sweep sweep,
         std::string_view unit, std::string_view show, std::string_view meaning) {
-  return Key{table, name, type_name(def), check, sweep, unit, show.empty() ? shown(def, check) : std::string(show),
-             meaning};
+  return Key{
+      table,  name, type_name(def), check, sweep, unit, show.empty() ? shown(def, check) : std::string(show),
+      meaning};
 }
 
 std::vector<Key> build() {
   std::vector<Key> t;
   using enum Sweep;
 #define PODIA_ROW(table, key, type, def, check, sweep, unit, show, meaning) \
-  {                                                                          \
-    const type d_ = def;                                                     \
-    t.push_back(row(table, #key, d_, check, sweep, unit, show, meaning));    \
+  {                                                                         \
+    const type d_ = def;                                                    \
+    t.push_back(row(table, #key, d_, check, sweep, unit, show, meaning));   \
   }
 #define PODIA_MODEL_ROW(key, type, def, check, sweep, unit, show, meaning) \
   PODIA_ROW("model", key, type, def, check, sweep, unit, show, meaning)
@@ -66,18 +64,22 @@ std::vector<Key> build() {
   PODIA_ROW("sweep", key, type, def, check, sweep, unit, show, meaning)
 #define PODIA_PERTURB_ROW(key, type, def, check, sweep, unit, show, meaning) \
   PODIA_ROW("perturb", key, type, def, check, sweep, unit, show, meaning)
+#define PODIA_BOUNDARY_ROW(key, type, def, check, sweep, unit, show, meaning) \
+  PODIA_ROW("boundary", key, type, def, check, sweep, unit, show, meaning)
   PODIA_MODEL_KEYS(PODIA_MODEL_ROW)
   PODIA_RUN_KEYS(PODIA_MODEL_ROW)
   PODIA_WINDOW_KEYS(PODIA_MEASURE_ROW)
   PODIA_RULE_KEYS(PODIA_RULE_ROW)
   PODIA_SWEEP_KEYS(PODIA_SWEEP_ROW)
   PODIA_PERTURB_KEYS(PODIA_PERTURB_ROW)
+  PODIA_BOUNDARY_KEYS(PODIA_BOUNDARY_ROW)
 #undef PODIA_ROW
 #undef PODIA_MODEL_ROW
 #undef PODIA_MEASURE_ROW
 #undef PODIA_RULE_ROW
 #undef PODIA_SWEEP_ROW
 #undef PODIA_PERTURB_ROW
+#undef PODIA_BOUNDARY_ROW
   return t;
 }
 
@@ -87,7 +89,8 @@ std::string range_text(const Key& k) {
   if (k.type == "path") return "a file";
   if (k.type == "word") {
     std::string s;
-    for (int i = 0; !k.check.choice_name(i).empty(); ++i) s += (i ? " | " : "") + std::string(k.check.choice_name(i));
+    for (int i = 0; !k.check.choice_name(i).empty(); ++i)
+      s += (i ? " | " : "") + std::string(k.check.choice_name(i));
     return s;
   }
   return k.check.describe();
@@ -119,7 +122,8 @@ std::string Check::describe() const {
   }
   const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
   if (has_lo && has_hi)
-    return std::string(lo_open ? "> " : ">= ") + number_text(lo) + (hi_open ? " and < " : " and <= ") + number_text(hi);
+    return std::string(lo_open ? "> " : ">= ") + number_text(lo) + (hi_open ? " and < " : " and <= ") +
+           number_text(hi);
   if (has_lo) return std::string(lo_open ? "> " : ">= ") + number_text(lo);
   if (has_hi) return std::string(hi_open ? "< " : "<= ") + number_text(hi);
   return "finite";
@@ -147,10 +151,11 @@ std::string_view Check::choice_name(int i) const {
 
 void require_value(std::string_view dotted, const Check& check, double v) {
   if (!std::isfinite(v))
-    throw ConfigError("key '" + std::string(dotted) + "': must be a finite number (got " + number_text(v) + ")");
-  if (!check.admits(v))
-    throw ConfigError("key '" + std::string(dotted) + "': must be " + check.describe() + " (got " + number_text(v) +
+    throw ConfigError("key '" + std::string(dotted) + "': must be a finite number (got " + number_text(v) +
                       ")");
+  if (!check.admits(v))
+    throw ConfigError("key '" + std::string(dotted) + "': must be " + check.describe() + " (got " +
+                      number_text(v) + ")");
 }
 
 const std::vector<Key>& table() {
@@ -180,15 +185,19 @@ std::string format_text() {
     w_range = std::max(w_range, range_text(k).size());
     w_unit = std::max(w_unit, k.unit.size());
   }
-  auto pad = [](std::string s, std::size_t w) { return s + std::string(w > s.size() ? w - s.size() : 0, ' '); };
+  auto pad = [](std::string s, std::size_t w) {
+    return s + std::string(w > s.size() ? w - s.size() : 0, ' ');
+  };
   std::string out = pad("key", w_key) + "  " + pad("type", w_type) + "  " + pad("default", w_def) + "  " +
                     pad("range", w_range) + "  " + pad("unit", w_unit) + "  sweep          meaning\n";
   for (const Key& k : table())
-    out += pad(k.dotted(), w_key) + "  " + pad(std::string(k.type), w_type) + "  " + pad(k.defaults, w_def) + "  " +
-           pad(range_text(k), w_range) + "  " + pad(std::string(k.unit), w_unit) + "  " +
+    out += pad(k.dotted(), w_key) + "  " + pad(std::string(k.type), w_type) + "  " + pad(k.defaults, w_def) +
+           "  " + pad(range_text(k), w_range) + "  " + pad(std::string(k.unit), w_unit) + "  " +
            pad(std::string(to_string(k.sweep)), 13) + "  " + std::string(k.meaning) + "\n";
-  out += "\nAny key whose sweep column says yes can be a grid axis: [sweep] KEY = {from = a, to = b, steps = n}\n"
-         "or a list (a [measure] or [rule] key as \"measure.KEY\" or \"rule.KEY\").\n";
+  out +=
+      "\nAny key whose sweep column says yes can be a grid axis: [sweep] KEY = {from = a, to = b, steps = "
+      "n}\n"
+      "or a list (a [measure] or [rule] key as \"measure.KEY\" or \"rule.KEY\").\n";
   return out;
 }
 
@@ -200,8 +209,8 @@ std::string format_markdown() {
     for (std::string* s : {&range, &meaning}) {  // a bar inside a cell would end it
       for (std::size_t p = 0; (p = s->find('|', p)) != std::string::npos; p += 2) s->replace(p, 1, "\\|");
     }
-    out += "| `" + k.dotted() + "` | " + meaning + " | " + k.defaults + " | " + range + " | " + std::string(k.unit) +
-           " | " + std::string(to_string(k.sweep)) + " |\n";
+    out += "| `" + k.dotted() + "` | " + meaning + " | " + k.defaults + " | " + range + " | " +
+           std::string(k.unit) + " | " + std::string(to_string(k.sweep)) + " |\n";
   }
   return out;
 }

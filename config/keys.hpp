@@ -9,8 +9,8 @@
 /// `choice("a|b|c")` (a word), `finite()`. Every number must be finite unless its check says so.
 #include <cstdint>
 #include <limits>
-#include <stdexcept>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,8 +29,8 @@ struct Check {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   bool lo_open = true, hi_open = true;
-  bool pm1 = false;              ///< exactly 1 or -1
-  std::string_view choices = {}; ///< a word out of "a|b|c"
+  bool pm1 = false;               ///< exactly 1 or -1
+  std::string_view choices = {};  ///< a word out of "a|b|c"
 
   /// Whether a finite number v is allowed.
   constexpr bool admits(double v) const {
@@ -68,19 +68,19 @@ constexpr std::string_view to_string(Sweep s) {
 
 /// One key of the table.
 struct Key {
-  std::string_view table;    ///< "model", "measure", "rule", "sweep" or "perturb"
-  std::string_view name;     ///< as written in TOML and --set (inside its table)
-  std::string_view type;     ///< "number", "whole number", "word", "list", "number or list"
+  std::string_view table;  ///< "model", "measure", "rule", "sweep", "perturb" or "boundary"
+  std::string_view name;   ///< as written in TOML and --set (inside its table)
+  std::string_view type;   ///< "number", "whole number", "word", "list", "number or list"
   Check check;
   Sweep sweep;
   std::string_view unit;
-  std::string defaults;      ///< the default as printed
+  std::string defaults;  ///< the default as printed
   std::string_view meaning;
   /// "model.mg", ...
   std::string dotted() const { return std::string(table) + "." + std::string(name); }
 };
 
-/// Every key, table by table: model, measure, rule, sweep, perturb.
+/// Every key, table by table: model, measure, rule, sweep, perturb, boundary.
 const std::vector<Key>& table();
 /// The row of `table.name`, or nothing.
 const Key* find(std::string_view table, std::string_view name);

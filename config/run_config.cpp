@@ -81,7 +81,7 @@ class Reader {
     read(key, check, *v);
   }
   template <class E>
-    requires std::is_enum_v<E>
+  requires std::is_enum_v<E>
   void read(std::string_view key, const keys::Check& check, E& v) {
     const toml::node* n = t_.get(key);
     if (!n) return;
@@ -116,7 +116,8 @@ class Reader {
       const std::int64_t i = *n->value<std::int64_t>();
       // compared in long double, exact for every int64 on x86-64 (a double would round 2^53 + 1)
       const long double li = i;
-      const bool ok = (check.lo_open ? li > check.lo : li >= check.lo) && (check.hi_open ? li < check.hi : li <= check.hi);
+      const bool ok = (check.lo_open ? li > check.lo : li >= check.lo) &&
+                      (check.hi_open ? li < check.hi : li <= check.hi);
       if (!ok) fail(where_, key, "must be " + check.describe() + " (got " + std::to_string(i) + ")");
       v = i;
       return;
@@ -141,8 +142,7 @@ nlohmann::json json_of(int v, const keys::Check&) { return v; }
 nlohmann::json json_of(std::uint64_t v, const keys::Check&) { return v; }
 nlohmann::json json_of(const std::vector<double>& v, const keys::Check&) { return v; }
 template <class E>
-  requires std::is_enum_v<E>
-nlohmann::json json_of(E v, const keys::Check& check) {
+requires std::is_enum_v<E> nlohmann::json json_of(E v, const keys::Check& check) {
   return std::string(check.choice_name(int(v)));
 }
 /// Sets j[key] (an unset optional, such as drawn initial angles, is left out).
@@ -150,7 +150,8 @@ template <class V>
 void json_into(nlohmann::json& j, const char* key, const V& v, const keys::Check& check) {
   j[key] = json_of(v, check);
 }
-void json_into(nlohmann::json& j, const char* key, const std::optional<std::vector<double>>& v, const keys::Check&) {
+void json_into(nlohmann::json& j, const char* key, const std::optional<std::vector<double>>& v,
+               const keys::Check&) {
   if (v) j[key] = *v;
 }
 
@@ -179,8 +180,8 @@ toml::table preset_table(std::string_view name, std::optional<std::string_view> 
   if (!text) {
     std::string names;
     for (auto n : known) names += (names.empty() ? "" : ", ") + std::string(n);
-    throw ConfigError("--preset '" + std::string(name) + "': unknown " + std::string(kind) + " preset (known: " +
-                      names + ")");
+    throw ConfigError("--preset '" + std::string(name) + "': unknown " + std::string(kind) +
+                      " preset (known: " + names + ")");
   }
   return parse_toml(*text, "preset " + std::string(name));
 }
@@ -199,7 +200,8 @@ void merge_into(toml::table& into, const toml::table& from) {
 
 void apply_set(toml::table& into, std::string_view assignment) {
   const auto eq = assignment.find('=');
-  if (eq == std::string_view::npos) throw ConfigError("--set '" + std::string(assignment) + "': expected key=value");
+  if (eq == std::string_view::npos)
+    throw ConfigError("--set '" + std::string(assignment) + "': expected key=value");
   auto trim = [](std::string_view s) {
     while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
     while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
@@ -223,9 +225,12 @@ void apply_set(toml::table& into, std::string_view assignment) {
   std::string part;
   bool quoted = false;
   for (char ch : key) {
-    if (ch == '"') quoted = !quoted;
-    else if (ch == '.' && !quoted) parts.push_back(std::exchange(part, {}));
-    else part += ch;
+    if (ch == '"')
+      quoted = !quoted;
+    else if (ch == '.' && !quoted)
+      parts.push_back(std::exchange(part, {}));
+    else
+      part += ch;
   }
   if (quoted) throw ConfigError("--set '" + std::string(assignment) + "': unbalanced quote in the key");
   parts.push_back(part);
@@ -260,29 +265,34 @@ int stiffness_refinement(const Model& m, double dt, StiffnessPolicy policy, doub
   int j = 0;
   while (std::ldexp(dt, -j) > bound && j < max_refinement) ++j;
   if (std::ldexp(dt, -j) > bound)
-    throw ConfigError("key 'dt': " + fmt_num(dt) + " would need more than 2^" + std::to_string(max_refinement) +
-                      " sub-steps to meet the stiffness bound " + fmt_num(bound) + " (mu = mg/gamma = " +
-                      fmt_num(m.mu()) + "); use stiffness = \"off\" to run anyway");
+    throw ConfigError("key 'dt': " + fmt_num(dt) + " would need more than 2^" +
+                      std::to_string(max_refinement) + " sub-steps to meet the stiffness bound " +
+                      fmt_num(bound) + " (mu = mg/gamma = " + fmt_num(m.mu()) +
+                      "); use stiffness = \"off\" to run anyway");
   return j;
 }
 
 std::int64_t whole_steps(double a, double dt, std::string_view key) {
   const double r = a / dt;
   if (!(r <= max_run_steps))
-    throw ConfigError("key '" + std::string(key) + "': " + fmt_num(a) + " is " + fmt_num(r) + " steps of dt = " +
-                      fmt_num(dt) + ", more than a run may take (" + fmt_num(max_run_steps) + ")");
+    throw ConfigError("key '" + std::string(key) + "': " + fmt_num(a) + " is " + fmt_num(r) +
+                      " steps of dt = " + fmt_num(dt) + ", more than a run may take (" +
+                      fmt_num(max_run_steps) + ")");
   const double n = std::round(r);
   if (n < 1 || std::abs(r - n) > 1e-9 * std::max(1.0, n))
-    throw ConfigError("key '" + std::string(key) + "': " + fmt_num(a) + " must be a whole multiple of dt = " +
-                      fmt_num(dt));
+    throw ConfigError("key '" + std::string(key) + "': " + fmt_num(a) +
+                      " must be a whole multiple of dt = " + fmt_num(dt));
   return std::int64_t(n);
 }
 
 Terrain make_terrain(const RunConfig& c) {
   switch (c.terrain) {
-    case TerrainKind::flat: return FlatTerrain{};
-    case TerrainKind::wavy: return WavyTerrain{c.wave_amplitude, c.wave_length};
-    case TerrainKind::stairs: return StairsTerrain{c.stair_width, c.stair_height, 2 * c.model.l_max};
+    case TerrainKind::flat:
+      return FlatTerrain{};
+    case TerrainKind::wavy:
+      return WavyTerrain{c.wave_amplitude, c.wave_length};
+    case TerrainKind::stairs:
+      return StairsTerrain{c.stair_width, c.stair_height, 2 * c.model.l_max};
   }
   return FlatTerrain{};
 }
@@ -310,12 +320,14 @@ RunConfig resolve_run(const toml::table& table, std::string_view where) {
 
   // defaults that follow from other keys
   if (!r.has("body_length")) m.body_length = m.feet * m.spacing;
-  if (!r.has("beta0") && c.terrain == TerrainKind::stairs) c.beta0 = std::atan(c.stair_height / c.stair_width);
+  if (!r.has("beta0") && c.terrain == TerrainKind::stairs)
+    c.beta0 = std::atan(c.stair_height / c.stair_width);
   if (!r.has("sample_dt")) c.sample_dt = std::max(c.sample_dt, c.dt);
   if (c.fmax.size() == 1) c.fmax.assign(std::size_t(m.feet), c.fmax.front());
 
   // what one key's range cannot say
-  require(m.l_min < m.l_max, where, "l_min", "must be < l_max (got " + fmt_num(m.l_min) + " >= " + fmt_num(m.l_max) + ")");
+  require(m.l_min < m.l_max, where, "l_min",
+          "must be < l_max (got " + fmt_num(m.l_min) + " >= " + fmt_num(m.l_max) + ")");
   require(m.l_c > m.l_min && m.l_c < m.l_max, where, "l_c", "must lie strictly between l_min and l_max");
   require(int(c.fmax.size()) == m.feet, where, "fmax",
           "needs 1 or " + std::to_string(m.feet) + " values (got " + std::to_string(c.fmax.size()) + ")");
@@ -352,7 +364,8 @@ analysis::Windows resolve_windows(const toml::table* table, double t_end, double
   auto window = [&](const char* name, double from, double to) {
     if (!(from >= 0 && from < to && to <= t_end + 1e-9))
       fail("measure.", name,
-           "window [" + fmt_num(from) + ", " + fmt_num(to) + "] must lie inside [0, t_end = " + fmt_num(t_end) + "]");
+           "window [" + fmt_num(from) + ", " + fmt_num(to) +
+               "] must lie inside [0, t_end = " + fmt_num(t_end) + "]");
   };
   window("metric_from", w.metric_from, w.metric_to);
   window("spectrum_from", w.spectrum_from, w.spectrum_to);

@@ -5,15 +5,15 @@
 /// (kernels/model_keys.hpp) and the run's (PODIA_RUN_KEYS below), one declaration each;
 /// `podia keys` prints them all. Every bad value raises ConfigError with a one-line message
 /// that names the key and the range it broke.
+#include <toml++/toml.h>
+
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
-#include <toml++/toml.h>
 
 #include "analysis/rule.hpp"
 #include "config/keys.hpp"
@@ -30,33 +30,38 @@ enum class EventsMode { located, step_end };
 /// What to do with a run whose dt breaks the stiffness bound (MODEL.md §6).
 enum class StiffnessPolicy { refine, refuse, off };
 
-using PerFoot = std::vector<double>;                 ///< (feet); one value is every foot's
+using PerFoot = std::vector<double>;                    ///< (feet); one value is every foot's
 using FootAngles = std::optional<std::vector<double>>;  ///< (feet); unset: drawn from the seed
 
 /// The keys of one run beyond the model's constants, declared once (columns as in
 /// kernels/model_keys.hpp: key, type, default, check, sweep, unit, shown, meaning).
-#define PODIA_RUN_KEYS(X)                                                                                        \
-  X(fmax, PerFoot, {1.0}, ge(0), lane, "F", "1", "peak active force F_max: one number, or one per foot")         \
-  X(theta0, FootAngles, std::nullopt, open(-std::numbers::pi / 2, std::numbers::pi / 2), fixed, "rad",           \
-    "drawn from seed", "initial foot angles, a list of N (default: uniform in [-pi/3, pi/3] from seed)")         \
-  X(y0, double, 1.0, gt(0), lane, "L", "", "initial height above the terrain at x = 0")                          \
-  X(beta0, double, 0.0, open(-std::numbers::pi / 2, std::numbers::pi / 2), lane, "rad", "0 (atan(h/w) on stairs)", \
-    "initial tilt")                                                                                               \
-  X(seed, std::uint64_t, 0, between(0, 9007199254740992.0), lane, "-", "", "seed of the initial-angle draw")     \
-  X(t_end, double, 100.0, gt(0), group, "T", "", "end time")                                                     \
-  X(dt, double, 0.01, gt(0), group, "T", "", "base time step")                                                   \
-  X(sample_dt, double, 0.05, gt(0), group, "T", "", "sampling interval of the outputs and the measures (a multiple of dt)") \
-  X(terrain, TerrainKind, TerrainKind::flat, choice("flat|wavy|stairs"), fixed, "-", "", "the ground's shape")  \
-  X(wave_amplitude, double, 0.2, ge(0), group, "L", "", "wavy: a in y = a sin(2 pi x / lambda)")                 \
-  X(wave_length, double, 1.0, gt(0), group, "L", "", "wavy: lambda")                                             \
-  X(stair_width, double, 5.0, gt(0), group, "L", "", "stairs: tread width w")                                    \
-  X(stair_height, double, 0.5, ge(0), group, "L", "", "stairs: riser height h")                                  \
-  X(events, EventsMode, EventsMode::located, choice("located|step-end"), fixed, "-", "",                         \
-    "located: events found inside each step (second order); step-end: at step ends (first order, for comparison)") \
-  X(max_events, int, 16, between(1, 1000), group, "-", "", "located events per lane per step before step-end handling") \
-  X(stiffness, StiffnessPolicy, StiffnessPolicy::refine, choice("refine|refuse|off"), fixed, "-", "",             \
-    "when dt breaks the stiffness bound: refine (dt / 2^j), refuse, or off")                                     \
-  X(stiffness_factor, double, 1.0, gt(0), lane, "-", "", "the stiffness bound: dt <= factor * min(mu/c_x, mu/c_y, I/c_b)")
+#define PODIA_RUN_KEYS(X)                                                                                    \
+  X(fmax, PerFoot, {1.0}, ge(0), lane, "F", "1", "peak active force F_max: one number, or one per foot")     \
+  X(theta0, FootAngles, std::nullopt, open(-std::numbers::pi / 2, std::numbers::pi / 2), fixed, "rad",       \
+    "drawn from seed", "initial foot angles, a list of N (default: uniform in [-pi/3, pi/3] from seed)")     \
+  X(y0, double, 1.0, gt(0), lane, "L", "", "initial height above the terrain at x = 0")                      \
+  X(beta0, double, 0.0, open(-std::numbers::pi / 2, std::numbers::pi / 2), lane, "rad",                      \
+    "0 (atan(h/w) on stairs)", "initial tilt")                                                               \
+  X(seed, std::uint64_t, 0, between(0, 9007199254740992.0), lane, "-", "", "seed of the initial-angle draw") \
+  X(t_end, double, 100.0, gt(0), group, "T", "", "end time")                                                 \
+  X(dt, double, 0.01, gt(0), group, "T", "", "base time step")                                               \
+  X(sample_dt, double, 0.05, gt(0), group, "T", "",                                                          \
+    "sampling interval of the outputs and the measures (a multiple of dt)")                                  \
+  X(terrain, TerrainKind, TerrainKind::flat, choice("flat|wavy|stairs"), fixed, "-", "",                     \
+    "the ground's shape")                                                                                    \
+  X(wave_amplitude, double, 0.2, ge(0), group, "L", "", "wavy: a in y = a sin(2 pi x / lambda)")             \
+  X(wave_length, double, 1.0, gt(0), group, "L", "", "wavy: lambda")                                         \
+  X(stair_width, double, 5.0, gt(0), group, "L", "", "stairs: tread width w")                                \
+  X(stair_height, double, 0.5, ge(0), group, "L", "", "stairs: riser height h")                              \
+  X(events, EventsMode, EventsMode::located, choice("located|step-end"), fixed, "-", "",                     \
+    "located: events found inside each step (second order); step-end: at step ends (first order, for "       \
+    "comparison)")                                                                                           \
+  X(max_events, int, 16, between(1, 1000), group, "-", "",                                                   \
+    "located events per lane per step before step-end handling")                                             \
+  X(stiffness, StiffnessPolicy, StiffnessPolicy::refine, choice("refine|refuse|off"), fixed, "-", "",        \
+    "when dt breaks the stiffness bound: refine (dt / 2^j), refuse, or off")                                 \
+  X(stiffness_factor, double, 1.0, gt(0), lane, "-", "",                                                     \
+    "the stiffness bound: dt <= factor * min(mu/c_x, mu/c_y, I/c_b)")
 
 /// Everything that fixes one run (its initial angles may still be drawn from the seed): the
 /// model, then one member per run key.

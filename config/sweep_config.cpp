@@ -31,7 +31,8 @@ std::int64_t whole(const toml::node& n, const std::string& key, std::int64_t lo,
   if (!n.is_integer()) fail(key, "must be a whole number");
   const std::int64_t v = *n.value<std::int64_t>();
   if (v < lo || v > hi)
-    fail(key, "must be >= " + std::to_string(lo) + " and <= " + std::to_string(hi) + " (got " + std::to_string(v) + ")");
+    fail(key, "must be >= " + std::to_string(lo) + " and <= " + std::to_string(hi) + " (got " +
+                  std::to_string(v) + ")");
   return v;
 }
 
@@ -40,8 +41,10 @@ std::vector<double> axis_values(const toml::node& n, const std::string& key) {
   std::vector<double> v;
   if (const toml::table* t = n.as_table()) {
     for (auto&& [k, x] : *t)
-      if (k.str() != "from" && k.str() != "to" && k.str() != "steps") fail(key + "." + std::string(k.str()), "unknown key");
-    if (!t->contains("from") || !t->contains("to") || !t->contains("steps")) fail(key, "needs from, to and steps");
+      if (k.str() != "from" && k.str() != "to" && k.str() != "steps")
+        fail(key + "." + std::string(k.str()), "unknown key");
+    if (!t->contains("from") || !t->contains("to") || !t->contains("steps"))
+      fail(key, "needs from, to and steps");
     const double from = number(*t->get("from"), key + ".from"), to = number(*t->get("to"), key + ".to");
     if (!std::isfinite(from)) fail(key + ".from", "must be a finite number (got " + num(from) + ")");
     if (!std::isfinite(to)) fail(key + ".to", "must be a finite number (got " + num(to) + ")");
@@ -91,7 +94,8 @@ std::atomic<std::uint64_t> next_sweep_id{1};
 
 }  // namespace
 
-std::vector<std::vector<double>> read_initial_states(const std::string& path, int feet, std::vector<double>& y0) {
+std::vector<std::vector<double>> read_initial_states(const std::string& path, int feet,
+                                                     std::vector<double>& y0) {
   const std::string key = "sweep.initial_states_file";
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(key, "cannot read '" + path + "'");
@@ -119,8 +123,8 @@ std::vector<std::vector<double>> read_initial_states(const std::string& path, in
       ok = ec == std::errc() && end == head[i].data() + head[i].size();
     }
     if (!ok || n < 0 || n >= feet)
-      fail(key, path + ":1: unexpected column '" + head[i] + "' (want theta_0..theta_" + std::to_string(feet - 1) +
-                    " and optional y0)");
+      fail(key, path + ":1: unexpected column '" + head[i] + "' (want theta_0..theta_" +
+                    std::to_string(feet - 1) + " and optional y0)");
     if (theta_col[std::size_t(n)] >= 0) fail(key, path + ":1: column '" + head[i] + "' appears twice");
     theta_col[std::size_t(n)] = int(i);
   }
@@ -134,14 +138,17 @@ std::vector<std::vector<double>> read_initial_states(const std::string& path, in
     const std::vector<std::string> cells_text = split_csv(line);
     const std::string at = path + ":" + std::to_string(lineno) + ": ";
     if (cells_text.size() != head.size())
-      fail(key, at + std::to_string(cells_text.size()) + " columns, the header has " + std::to_string(head.size()));
+      fail(key, at + std::to_string(cells_text.size()) + " columns, the header has " +
+                    std::to_string(head.size()));
     std::vector<double> cells(cells_text.size());
     for (std::size_t i = 0; i < cells.size(); ++i)
-      if (!parse_cell(cells_text[i], cells[i])) fail(key, at + "'" + cells_text[i] + "' is not a finite number");
+      if (!parse_cell(cells_text[i], cells[i]))
+        fail(key, at + "'" + cells_text[i] + "' is not a finite number");
     std::vector<double> th(static_cast<std::size_t>(feet));
     for (int n = 0; n < feet; ++n) {
       th[std::size_t(n)] = cells[std::size_t(theta_col[std::size_t(n)])];
-      if (std::abs(th[std::size_t(n)]) >= std::numbers::pi / 2) fail(key, at + "angles must lie in (-pi/2, pi/2)");
+      if (std::abs(th[std::size_t(n)]) >= std::numbers::pi / 2)
+        fail(key, at + "angles must lie in (-pi/2, pi/2)");
     }
     rows.push_back(th);
     if (y0_col >= 0) {
@@ -154,9 +161,11 @@ std::vector<std::vector<double>> read_initial_states(const std::string& path, in
   return rows;
 }
 
-toml::table run_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets) {
+toml::table run_table(const std::string& preset, const std::string& file,
+                      const std::vector<std::string>& sets) {
   toml::table t;
-  if (!preset.empty()) t = preset_table(preset, presets::run_preset(preset), presets::run_preset_names(), "run");
+  if (!preset.empty())
+    t = preset_table(preset, presets::run_preset(preset), presets::run_preset_names(), "run");
   if (!file.empty()) merge_into(t, parse_toml_file(file));
   for (const auto& s : sets) apply_set(t, s);
   return t;
@@ -167,17 +176,16 @@ namespace {
 /// The sweep preset `preset` (none if empty), with `config` (may be null) merged over it.
 toml::table preset_and_config(const std::string& preset, const toml::table* config) {
   toml::table t;
-  if (!preset.empty()) t = preset_table(preset, presets::sweep_preset(preset), presets::sweep_preset_names(), "sweep");
+  if (!preset.empty())
+    t = preset_table(preset, presets::sweep_preset(preset), presets::sweep_preset_names(), "sweep");
   if (config) merge_into(t, *config);
   return t;
 }
 
-/// The last layers of a sweep table: the axis order, then the `--set`s.
-toml::table finish_sweep_table(toml::table t, const std::vector<std::string>& sets);
-
 }  // namespace
 
-toml::table sweep_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets) {
+toml::table sweep_table(const std::string& preset, const std::string& file,
+                        const std::vector<std::string>& sets) {
   if (file.empty()) return finish_sweep_table(preset_and_config(preset, nullptr), sets);
   const toml::table config = parse_toml_file(file);
   return finish_sweep_table(preset_and_config(preset, &config), sets);
@@ -188,8 +196,6 @@ toml::table sweep_table_text(const std::string& preset, std::string_view text, s
   const toml::table config = parse_toml(text, origin);
   return finish_sweep_table(preset_and_config(preset, &config), sets);
 }
-
-namespace {
 
 toml::table finish_sweep_table(toml::table t, const std::vector<std::string>& sets) {
   // Remember the order the axes were written in (toml++ keeps keys sorted) before --set
@@ -215,8 +221,6 @@ toml::table finish_sweep_table(toml::table t, const std::vector<std::string>& se
   }
   return t;
 }
-
-}  // namespace
 
 SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_dir) {
   for (auto&& [k, v] : doc) {
@@ -287,12 +291,14 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
         table = key.substr(0, dot);
         name = key.substr(dot + 1);
         if (table == "model") fail("sweep." + key, "write a model key as '" + name + "'");
-        if (table != "measure" && table != "rule") fail("sweep." + key, "unknown axis (a [measure] or [rule] key is 'measure.KEY' or 'rule.KEY')");
+        if (table != "measure" && table != "rule")
+          fail("sweep." + key, "unknown axis (a [measure] or [rule] key is 'measure.KEY' or 'rule.KEY')");
       }
       const keys::Key* row = keys::find(table, name);
       if (!row) fail("sweep." + key, "unknown axis (`podia keys` lists the keys that may be swept)");
       if (row->sweep == keys::Sweep::fixed)
-        fail("sweep." + key, "cannot be swept (a " + std::string(row->type) + " shared by every run of a sweep)");
+        fail("sweep." + key,
+             "cannot be swept (a " + std::string(row->type) + " shared by every run of a sweep)");
       Axis a{key, axis_values(v, "sweep." + key), row->sweep};
       // Every value must make a valid cell: check each one alone as its table would.
       for (double x : a.values) {
@@ -332,7 +338,8 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
       if (key == "runs") {
         runs = int(whole(v, "perturb.runs", 1, 1000000));
       } else if (key == "theta0_std" || key == "fmax_std") {
-        if (s.perturb != Perturb::none) fail("perturb." + key, "only one of theta0_std and fmax_std at a time");
+        if (s.perturb != Perturb::none)
+          fail("perturb." + key, "only one of theta0_std and fmax_std at a time");
         s.perturb = key == "theta0_std" ? Perturb::theta0 : Perturb::fmax;
         Axis a{key, axis_values(v, "perturb." + key), keys::Sweep::lane};
         for (double x : a.values)
@@ -343,7 +350,8 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
       }
     }
     if (s.perturb == Perturb::none) fail("perturb", "needs theta0_std or fmax_std levels");
-    if (states_given || !s.states_file.empty()) fail("perturb.runs", "a Monte Carlo sweep takes perturb.runs, not initial states");
+    if (states_given || !s.states_file.empty())
+      fail("perturb.runs", "a Monte Carlo sweep takes perturb.runs, not initial states");
     s.states = runs > 0 ? runs : 20;
   }
 
@@ -355,8 +363,8 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
     cells *= std::int64_t(a.values.size());
   }
   if (cells > max_sweep_runs / s.states)
-    fail("sweep.initial_states", "makes more than " + std::to_string(max_sweep_runs) + " runs (" + std::to_string(cells) +
-                                     " cells x " + std::to_string(s.states) + ")");
+    fail("sweep.initial_states", "makes more than " + std::to_string(max_sweep_runs) + " runs (" +
+                                     std::to_string(cells) + " cells x " + std::to_string(s.states) + ")");
 
   // Every cell must resolve: a value that is fine alone may not be with another axis's
   // (l_min and l_max, a refused stiffness). Checked now, naming the cell, before anything
@@ -407,11 +415,14 @@ CellConfig SweepConfig::cell(std::int64_t c) const {
   }
   try {
     out.run = model_changed ? resolve_run(model, "model.") : base;
-    out.windows = model_changed || measure_changed ? resolve_windows(&measure, out.run.t_end, out.run.sample_dt) : windows;
+    out.windows = model_changed || measure_changed
+                      ? resolve_windows(&measure, out.run.t_end, out.run.sample_dt)
+                      : windows;
     out.rule = rule_changed ? resolve_rule(&rule_t) : rule;
   } catch (const ConfigError& e) {
     std::string where;
-    for (std::size_t i = 0; i < axes.size(); ++i) where += (i ? ", " : "") + axes[i].name + " = " + num(xs[i]);
+    for (std::size_t i = 0; i < axes.size(); ++i)
+      where += (i ? ", " : "") + axes[i].name + " = " + num(xs[i]);
     throw ConfigError(std::string(e.what()) + " [cell " + where + "]");
   }
   return out;

@@ -14,12 +14,12 @@
 /// (the perturbation level, if any, is the last axis). Each cell's configuration is the
 /// [model], [measure] and [rule] tables with the cell's axis values written in, resolved and
 /// checked as one run's would be (so derived defaults such as D = N d follow a swept d).
+#include <toml++/toml.h>
+
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
-#include <toml++/toml.h>
 
 #include "analysis/rule.hpp"
 #include "config/keys.hpp"
@@ -29,8 +29,8 @@ namespace podia {
 
 /// One grid axis (or the Monte Carlo level axis).
 struct Axis {
-  std::string name;             ///< a model key ("mg"), "measure.KEY" or "rule.KEY"; or the level's key
-  std::vector<double> values;   ///< strictly increasing
+  std::string name;            ///< a model key ("mg"), "measure.KEY" or "rule.KEY"; or the level's key
+  std::vector<double> values;  ///< strictly increasing
   keys::Sweep kind = keys::Sweep::lane;  ///< lane or group; the level axis is lane
 };
 
@@ -46,19 +46,19 @@ struct CellConfig {
 
 /// A sweep as data: what every run is, before anything is integrated.
 struct SweepConfig {
-  toml::table model_table;        ///< [model] with its preset merged in
+  toml::table model_table;  ///< [model] with its preset merged in
   toml::table measure_table, rule_table;
-  RunConfig base;                 ///< the [model] table resolved
-  nlohmann::json model_json;      ///< for the record
-  std::vector<Axis> axes;         ///< grid axes, then the perturbation level axis if any
+  RunConfig base;             ///< the [model] table resolved
+  nlohmann::json model_json;  ///< for the record
+  std::vector<Axis> axes;     ///< grid axes, then the perturbation level axis if any
   Perturb perturb = Perturb::none;
-  int states = 1;                 ///< K runs per cell
+  int states = 1;                                ///< K runs per cell
   std::vector<std::vector<double>> state_theta;  ///< from initial_states_file (K x N), else empty
   std::vector<double> state_y0;                  ///< optional y0 per state
   std::string states_file;
-  analysis::Windows windows;      ///< the base's (every cell's unless an axis changes them)
+  analysis::Windows windows;  ///< the base's (every cell's unless an axis changes them)
   analysis::Rule rule;
-  std::uint64_t id = 0;           ///< names this resolved sweep (its copies share it)
+  std::uint64_t id = 0;  ///< names this resolved sweep (its copies share it)
 
   std::int64_t cells() const;
   std::int64_t runs() const { return cells() * states; }
@@ -80,12 +80,17 @@ inline constexpr std::int64_t max_sweep_runs = std::int64_t(1) << 40;
 
 /// Builds the layered sweep table: preset text, then a file, then `--set`s (a bare key
 /// means model.KEY).
-toml::table sweep_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets);
+toml::table sweep_table(const std::string& preset, const std::string& file,
+                        const std::vector<std::string>& sets);
 /// The same, with the config given as TOML text (`origin` names it in messages) instead of a file.
 toml::table sweep_table_text(const std::string& preset, std::string_view text, std::string_view origin,
                              const std::vector<std::string>& sets);
+/// The rest of sweep_table, for a document layered elsewhere (a boundary's): records the axes'
+/// written order, then applies the `--set`s.
+toml::table finish_sweep_table(toml::table t, const std::vector<std::string>& sets);
 /// Builds the layered run table of `podia simulate`: preset, then file, then `--set`s.
-toml::table run_table(const std::string& preset, const std::string& file, const std::vector<std::string>& sets);
+toml::table run_table(const std::string& preset, const std::string& file,
+                      const std::vector<std::string>& sets);
 
 /// Resolves and checks a sweep document (ConfigError names the field on anything wrong).
 /// `base_dir` resolves a relative initial_states_file.
@@ -93,6 +98,7 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
 
 /// Reads an initial-states CSV for `feet` feet: columns theta_0..theta_{N-1} in any order and
 /// an optional y0; every cell a finite number (a UTF-8 BOM and CRLF line ends are accepted).
-std::vector<std::vector<double>> read_initial_states(const std::string& path, int feet, std::vector<double>& y0);
+std::vector<std::vector<double>> read_initial_states(const std::string& path, int feet,
+                                                     std::vector<double>& y0);
 
 }  // namespace podia

@@ -7,15 +7,15 @@
 // failure / gait rule (cuda/finish.cpp).
 #include "cuda/backend.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <variant>
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include "cuda/device.hpp"
 #include "cuda/finish.hpp"
@@ -91,7 +91,8 @@ void pack_block(const EngineConfig& cfg, const std::vector<RunInput>& runs, int 
   b.job.traj_cap = traj_cap;
   b.order.resize(std::size_t(n));
   std::iota(b.order.begin(), b.order.end(), 0);
-  std::stable_sort(b.order.begin(), b.order.end(), [&](int a, int c) { return runs[a].refine < runs[c].refine; });
+  std::stable_sort(b.order.begin(), b.order.end(),
+                   [&](int a, int c) { return runs[a].refine < runs[c].refine; });
   b.consts.resize(std::size_t(n));
   b.lanes.resize(std::size_t(n));
   b.red.resize(std::size_t(n));
@@ -154,9 +155,11 @@ void finish_block(const EngineConfig& cfg, const std::vector<RunInput>& runs, co
       const Lanes<double>& L = b.lanes[std::size_t(s)];
       const int ns = std::min(red.spec_n, cap);
       y.resize(std::size_t(ns));
-      for (int k = 0; k < ns; ++k) y[std::size_t(k)] = b.spectrum_y[std::size_t(k) * std::size_t(n) + std::size_t(s)];
+      for (int k = 0; k < ns; ++k)
+        y[std::size_t(k)] = b.spectrum_y[std::size_t(k) * std::size_t(n) + std::size_t(s)];
       const int run = b.order[std::size_t(s)];
-      out[run] = finish(red, y, L.fail, L.fail_time, runs[std::size_t(run)].model.direction, cfg.windows, cfg.rule);
+      out[run] =
+          finish(red, y, L.fail, L.fail_time, runs[std::size_t(run)].model.direction, cfg.windows, cfg.rule);
     }
   });
 }
@@ -216,9 +219,10 @@ void run_ensemble_on(Executor ex, const EngineConfig& cfg, std::int64_t first, s
   }
 }
 
-void run_ensemble_cuda(const EngineConfig& cfg, std::int64_t first, std::int64_t count,
-                       const std::function<RunInput(std::int64_t)>& make,
-                       const std::function<void(std::int64_t, std::span<const analysis::RunMeasures>)>& done) {
+void run_ensemble_cuda(
+    const EngineConfig& cfg, std::int64_t first, std::int64_t count,
+    const std::function<RunInput(std::int64_t)>& make,
+    const std::function<void(std::int64_t, std::span<const analysis::RunMeasures>)>& done) {
   run_ensemble_on(Executor::device, cfg, first, count, make, done, 0);
 }
 
@@ -236,7 +240,8 @@ Trajectories simulate_cuda(const EngineConfig& cfg, std::span<const RunInput> ru
   Trajectories out;
   out.capacity = cap;
   out.samples.assign(std::size_t(n), 0);
-  for (auto* v : {&out.x, &out.y, &out.beta, &out.W}) v->assign(std::size_t(n) * std::size_t(cap), std::nan(""));
+  for (auto* v : {&out.x, &out.y, &out.beta, &out.W})
+    v->assign(std::size_t(n) * std::size_t(cap), std::nan(""));
   out.final.resize(std::size_t(n));
   out.measures.resize(std::size_t(n));
   finish_block(cfg, runs, b, out.measures.data());

@@ -43,15 +43,16 @@ enum class Executor { device, host };
 
 /// Per-run samples x, y, beta, W every sample_dt from t = 0, as the GPU integrated them.
 struct Trajectories {
-  int capacity = 0;                      ///< samples per run
-  std::vector<int> samples;              ///< (runs) samples recorded (a failed run's record ends)
-  std::vector<double> x, y, beta, W;     ///< (runs x capacity), run-major
-  std::vector<Instance> final;           ///< (runs) state at the end
+  int capacity = 0;                             ///< samples per run
+  std::vector<int> samples;                     ///< (runs) samples recorded (a failed run's record ends)
+  std::vector<double> x, y, beta, W;            ///< (runs x capacity), run-major
+  std::vector<Instance> final;                  ///< (runs) state at the end
   std::vector<analysis::RunMeasures> measures;  ///< (runs)
 };
 
 /// Integrates `runs` as one block and keeps their sampled trajectories (tests, debugging).
-Trajectories simulate_cuda(const EngineConfig& cfg, std::span<const RunInput> runs, Executor ex = Executor::device);
+Trajectories simulate_cuda(const EngineConfig& cfg, std::span<const RunInput> runs,
+                           Executor ex = Executor::device);
 
 /// run_ensemble_cuda with a chosen executor (Executor::host works without a GPU).
 /// `max_block`: most runs integrated at once (0: as many as the device memory allows).

@@ -36,7 +36,9 @@ struct Buffer {
   Buffer(const Buffer&) = delete;
   Buffer& operator=(const Buffer&) = delete;
   template <class T>
-  T* as() const { return static_cast<T*>(p); }
+  T* as() const {
+    return static_cast<T*>(p);
+  }
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -51,7 +53,9 @@ bool available(std::string* why) {
   int count = 0;
   const cudaError_t e = cudaGetDeviceCount(&count);
   if (e != cudaSuccess) {
-    if (why) *why = std::string("no usable CUDA device: ") + cudaGetErrorName(e) + " (" + cudaGetErrorString(e) + ")";
+    if (why)
+      *why =
+          std::string("no usable CUDA device: ") + cudaGetErrorName(e) + " (" + cudaGetErrorString(e) + ")";
     cudaGetLastError();  // clear the sticky error
     return false;
   }
@@ -98,7 +102,8 @@ Timing run(const DeviceJob& h, const TerrainDesc& ter) {
   check(cudaMemcpy(consts.p, h.consts, n * sizeof(InstanceConst), cudaMemcpyHostToDevice), "copy constants");
   check(cudaMemcpy(lanes.p, h.lanes, n * sizeof(Lanes<double>), cudaMemcpyHostToDevice), "copy state");
   // Only the six state arrays (gx gy mode att ready fmax) carry input; the rest is scratch.
-  check(cudaMemcpy(feet.p, h.feet_data, 6 * foot_cells * sizeof(double), cudaMemcpyHostToDevice), "copy feet");
+  check(cudaMemcpy(feet.p, h.feet_data, 6 * foot_cells * sizeof(double), cudaMemcpyHostToDevice),
+        "copy feet");
   timing.upload = seconds_since(t0);
 
   DeviceJob d = h;
@@ -113,9 +118,15 @@ Timing run(const DeviceJob& h, const TerrainDesc& ter) {
   const int blocks = int((n + threads - 1) / threads);
   t0 = std::chrono::steady_clock::now();
   switch (ter.kind) {
-    case 0: integrate_kernel<<<blocks, threads>>>(d, ter.flat); break;
-    case 1: integrate_kernel<<<blocks, threads>>>(d, ter.wavy); break;
-    default: integrate_kernel<<<blocks, threads>>>(d, ter.stairs); break;
+    case 0:
+      integrate_kernel<<<blocks, threads>>>(d, ter.flat);
+      break;
+    case 1:
+      integrate_kernel<<<blocks, threads>>>(d, ter.wavy);
+      break;
+    default:
+      integrate_kernel<<<blocks, threads>>>(d, ter.stairs);
+      break;
   }
   check(cudaGetLastError(), "kernel launch");
   check(cudaDeviceSynchronize(), "kernel");
@@ -123,14 +134,19 @@ Timing run(const DeviceJob& h, const TerrainDesc& ter) {
 
   t0 = std::chrono::steady_clock::now();
   check(cudaMemcpy(h.lanes, lanes.p, n * sizeof(Lanes<double>), cudaMemcpyDeviceToHost), "copy state back");
-  check(cudaMemcpy(h.red, red.p, n * sizeof(analysis::RunTotals), cudaMemcpyDeviceToHost), "copy reductions back");
-  check(cudaMemcpy(h.traj_n, traj_n.p, n * sizeof(int), cudaMemcpyDeviceToHost), "copy trajectory counts back");
+  check(cudaMemcpy(h.red, red.p, n * sizeof(analysis::RunTotals), cudaMemcpyDeviceToHost),
+        "copy reductions back");
+  check(cudaMemcpy(h.traj_n, traj_n.p, n * sizeof(int), cudaMemcpyDeviceToHost),
+        "copy trajectory counts back");
   if (spec_cells)
-    check(cudaMemcpy(h.spectrum_y, spec.p, spec_cells * sizeof(double), cudaMemcpyDeviceToHost), "copy spectrum back");
+    check(cudaMemcpy(h.spectrum_y, spec.p, spec_cells * sizeof(double), cudaMemcpyDeviceToHost),
+          "copy spectrum back");
   if (traj_cells)
-    check(cudaMemcpy(h.traj, traj.p, traj_cells * sizeof(double), cudaMemcpyDeviceToHost), "copy trajectories back");
+    check(cudaMemcpy(h.traj, traj.p, traj_cells * sizeof(double), cudaMemcpyDeviceToHost),
+          "copy trajectories back");
   // The final foot state, for tests and trajectories (small next to the spectrum).
-  check(cudaMemcpy(h.feet_data, feet.p, 6 * foot_cells * sizeof(double), cudaMemcpyDeviceToHost), "copy feet back");
+  check(cudaMemcpy(h.feet_data, feet.p, 6 * foot_cells * sizeof(double), cudaMemcpyDeviceToHost),
+        "copy feet back");
   timing.download = seconds_since(t0);
   return timing;
 }

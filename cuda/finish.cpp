@@ -5,8 +5,8 @@
 
 namespace podia::cuda {
 
-analysis::RunMeasures finish(const analysis::RunTotals& r, std::span<const double> spectrum_y, double fail_bits,
-                             double fail_time, double direction, const analysis::Windows& w,
+analysis::RunMeasures finish(const analysis::RunTotals& r, std::span<const double> spectrum_y,
+                             double fail_bits, double fail_time, double direction, const analysis::Windows& w,
                              const analysis::Rule& rule) {
   const analysis::Failure kf = kernel_failure(fail_bits);
   return analysis::finish_run(r, spectrum_y, direction, w, rule, kf,

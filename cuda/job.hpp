@@ -53,7 +53,7 @@ struct DeviceJob {
   int n = 0;     ///< instances in this block
   int feet = 0;  ///< N
   StepConfig step;
-  Clock clock;                  ///< base step and step counts (engine_clock)
+  Clock clock;  ///< base step and step counts (engine_clock)
   analysis::ReduceConfig reduce;
   int traj_cap = 0;  ///< samples recorded per instance in traj (0: none)
 
@@ -76,7 +76,7 @@ PODIA_HD inline Strided<double> column(const DeviceJob& job, int k, int i) {
 
 /// Instance i's foot state (arrays 0-5, and the derived amp, akp: 16, 17).
 PODIA_HD inline Feet<double> feet_of(const DeviceJob& job, int i) {
-  return {column(job, 0, i), column(job, 1, i), column(job, 2, i), column(job, 3, i),
+  return {column(job, 0, i), column(job, 1, i), column(job, 2, i),  column(job, 3, i),
           column(job, 4, i), column(job, 5, i), column(job, 16, i), column(job, 17, i)};
 }
 

@@ -19,6 +19,8 @@ std::string describe() { return kWhy; }
 
 std::size_t free_memory() { return 0; }
 
-Timing run(const DeviceJob&, const TerrainDesc&) { throw std::runtime_error(std::string("CUDA backend: ") + kWhy); }
+Timing run(const DeviceJob&, const TerrainDesc&) {
+  throw std::runtime_error(std::string("CUDA backend: ") + kWhy);
+}
 
 }  // namespace podia::cuda::device

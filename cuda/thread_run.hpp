@@ -20,8 +20,9 @@ PODIA_HD inline void run_instance(const DeviceJob& job, const Ter& terrain, int 
   const InstanceConst ic = job.consts[i];
   LaneParams<double> p = ic.p;
   const Feet<double> f = feet_of(job, i);
-  const EventScratch<double> ev{column(job, 6, i),  column(job, 7, i),  column(job, 8, i),  column(job, 9, i),
-                                column(job, 10, i), column(job, 11, i), column(job, 12, i), column(job, 13, i)};
+  const EventScratch<double> ev{column(job, 6, i),  column(job, 7, i),  column(job, 8, i),
+                                column(job, 9, i),  column(job, 10, i), column(job, 11, i),
+                                column(job, 12, i), column(job, 13, i)};
   const Strided<double> attach_t = column(job, 14, i);
   const Strided<double> spectrum_y{job.spectrum_y + i, std::ptrdiff_t(job.n)};
   double local_theta[local_feet];
@@ -39,8 +40,8 @@ PODIA_HD inline void run_instance(const DeviceJob& job, const Ter& terrain, int 
   LaneEvents<double, decltype(forward)> obs{forward};
   auto sample = [&](const double* t, const bool* which) {
     sample_lanes(p, N, terrain, lanes, f, w.metric_from, w.metric_to, t, which, &ic.swing_theta, &theta,
-                 [&](std::size_t, double tk, double x, double y, double beta, double Wk, Strided<const double> th,
-                     double clr) {
+                 [&](std::size_t, double tk, double x, double y, double beta, double Wk,
+                     Strided<const double> th, double clr) {
                    // the angles sort where they lie
                    analysis::reduce_sample(r, w, tk, x, y, beta, Wk, th, theta, N, clr, spectrum_y);
                    if (traj_n < job.traj_cap) {
@@ -61,7 +62,8 @@ PODIA_HD inline void run_instance(const DeviceJob& job, const Ter& terrain, int 
   LaneSchedule<1> sched;
   sched.active[0] = true;
   sched.refine[0] = ic.refine;
-  run_lanes(p, lanes, N, f, ev, terrain, job.step, job.clock, sched, obs, sample, [](std::size_t) { return false; });
+  run_lanes(p, lanes, N, f, ev, terrain, job.step, job.clock, sched, obs, sample,
+            [](std::size_t) { return false; });
   job.lanes[i] = lanes;
   job.red[i] = r;
   job.traj_n[i] = traj_n;

@@ -58,12 +58,13 @@ void run_chunk(const ChunkJob& job) {
       [&](const auto& ter) {
         // Feeds the accumulators of the lanes that reached a sample time (each at its own time).
         auto sample = [&](const double* t, const bool* which) {
-          sample_lanes(p, N, ter, b.lanes, f, cfg.windows.metric_from, cfg.windows.metric_to, t, which, swing, theta,
+          sample_lanes(p, N, ter, b.lanes, f, cfg.windows.metric_from, cfg.windows.metric_to, t, which, swing,
+                       theta,
                        [&](std::size_t k, double tk, double x, double y, double beta, double Wk,
                            Strided<const double> th, double clr) {
                          if (lane_run[k] < 0) return;
-                         job.acc[lane_run[k]].sample(tk, x, y, beta, Wk, std::span<const double>(th.p, std::size_t(N)),
-                                                     clr);
+                         job.acc[lane_run[k]].sample(tk, x, y, beta, Wk,
+                                                     std::span<const double>(th.p, std::size_t(N)), clr);
                        });
         };
         // A lane's run is over: keep its failure, then refill the lane (and take the new
@@ -94,8 +95,8 @@ void run_chunk(const ChunkJob& job) {
 }  // namespace podia::detail
 
 /// Defines the chunk functions of one instruction set.
-#define PODIA_DEFINE_CHUNKS(NAME, ARCH)                                                                   \
-  namespace podia::detail {                                                                              \
-  void NAME##_f64(const ChunkJob& job) { run_chunk<xsimd::batch<double, ARCH>>(job); }                   \
-  void NAME##_f32(const ChunkJob& job) { run_chunk<xsimd::batch<float, ARCH>>(job); }                    \
+#define PODIA_DEFINE_CHUNKS(NAME, ARCH)                                                \
+  namespace podia::detail {                                                            \
+  void NAME##_f64(const ChunkJob& job) { run_chunk<xsimd::batch<double, ARCH>>(job); } \
+  void NAME##_f32(const ChunkJob& job) { run_chunk<xsimd::batch<float, ARCH>>(job); }  \
   }

@@ -8,6 +8,9 @@
 #include <vector>
 
 #if PODIA_HAVE_MPI
+#include <mpi.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -17,9 +20,6 @@
 #include <mutex>
 #include <thread>
 #include <type_traits>
-
-#include <mpi.h>
-#include <unistd.h>
 #endif
 
 namespace podia {
@@ -79,8 +79,8 @@ bool mpi_init(int*, char***) {
 
 int mpi_finalize(int rc) { return rc; }
 
-void run_distributed(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t first, std::int64_t count,
-                     const std::function<RunInput(std::int64_t)>& make,
+void run_distributed(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t first,
+                     std::int64_t count, const std::function<RunInput(std::int64_t)>& make,
                      const std::function<void(std::int64_t, std::span<const analysis::RunMeasures>)>& done) {
   run_ensemble(cfg, opt, first, count, make, done);
 }
@@ -104,9 +104,9 @@ bool launched_by_mpi() {
   return false;
 }
 
-
-constexpr int kTagResult = 1;  // worker -> 0: WireHeader + count runs of kWireRun bytes (count 0: "give me work")
-constexpr int kTagWork = 2;    // 0 -> worker: WireHeader (count 0: "stop")
+constexpr int kTagResult =
+    1;  // worker -> 0: WireHeader + count runs of kWireRun bytes (count 0: "give me work")
+constexpr int kTagWork = 2;  // 0 -> worker: WireHeader (count 0: "stop")
 
 struct WireHeader {
   std::int64_t begin, count;
@@ -178,8 +178,9 @@ std::vector<std::byte> result_message(std::int64_t begin, std::span<const analys
 }
 
 /// Integrates [begin, begin + n) with this rank's threads into one vector.
-std::vector<analysis::RunMeasures> integrate(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t begin,
-                                             std::int64_t n, const std::function<RunInput(std::int64_t)>& make) {
+std::vector<analysis::RunMeasures> integrate(const EngineConfig& cfg, const EngineOptions& opt,
+                                             std::int64_t begin, std::int64_t n,
+                                             const std::function<RunInput(std::int64_t)>& make) {
   std::vector<analysis::RunMeasures> out(static_cast<std::size_t>(n));
   run_ensemble(cfg, opt, begin, n, make, [&](std::int64_t b, std::span<const analysis::RunMeasures> blk) {
     std::copy(blk.begin(), blk.end(), out.begin() + (b - begin));
@@ -213,7 +214,8 @@ extern "C" void on_stop_signal(int sig) {
 /// Rank 0: hands out blocks, integrates blocks on a helper thread, calls `done` in run order.
 void run_master(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t first, std::int64_t count,
                 const std::function<RunInput(std::int64_t)>& make,
-                const std::function<void(std::int64_t, std::span<const analysis::RunMeasures>)>& done, int size) {
+                const std::function<void(std::int64_t, std::span<const analysis::RunMeasures>)>& done,
+                int size) {
   // Blocks: a multiple of (chunk x threads), so every thread of a rank has a chunk, and at
   // most 4 of them (run_ensemble's own block) -- smaller when that leaves fewer than ~8
   // blocks a rank, since dynamic balance needs several blocks per rank.
@@ -230,7 +232,7 @@ void run_master(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t 
 
   // blocks that arrived ahead of the prefix, by first run (rank 0 keeps them until it is whole)
   std::mutex mu;  // guards `arrived`
-  std::map<std::int64_t, std::vector<analysis::RunMeasures>> arrived;
+  std::map<std::int64_t, std::vector<analysis::RunMeasures> > arrived;
   auto arrive = [&](std::int64_t begin, std::vector<analysis::RunMeasures> runs) {
     std::lock_guard lock(mu);
     arrived.emplace(begin, std::move(runs));
@@ -260,7 +262,8 @@ void run_master(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t 
   } join{stop, helper};
 
   g_saved.store(first);
-  struct sigaction sa {}, old_term{}, old_int{};
+  struct sigaction sa {
+  }, old_term{}, old_int{};
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGTERM, &sa, &old_term);
@@ -294,8 +297,8 @@ void run_master(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t 
       std::memcpy(&h, buf.data(), sizeof h);
       if (h.count > 0) {
         if (std::size_t(bytes) != sizeof h + std::size_t(h.count) * kWireRun)
-          throw std::runtime_error("MPI: a result message of " + std::to_string(bytes) + " bytes does not hold " +
-                                   std::to_string(h.count) + " runs");
+          throw std::runtime_error("MPI: a result message of " + std::to_string(bytes) +
+                                   " bytes does not hold " + std::to_string(h.count) + " runs");
         std::vector<analysis::RunMeasures> runs(std::size_t(h.count));
         const std::byte* at = buf.data() + sizeof h;
         for (analysis::RunMeasures& m : runs) at = unpack(at, m);
@@ -324,7 +327,8 @@ void run_master(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t 
     if (helper_done.load() && helper_error) std::rethrow_exception(helper_error);
     if (working == 0 && helper_done.load() && prefix == first + count) break;
     // Open MPI's blocking receive spins a core; rank 0's cores belong to its helper's threads
-    if (busy) idle = std::chrono::microseconds(50);
+    if (busy)
+      idle = std::chrono::microseconds(50);
     else {
       std::this_thread::sleep_for(idle);
       idle = std::min<std::chrono::microseconds>(2 * idle, std::chrono::milliseconds(2));
@@ -333,7 +337,8 @@ void run_master(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t 
 }
 
 /// Any rank but 0: asks for a block, integrates it, returns it (the return asks for the next).
-void run_worker(const EngineConfig& cfg, const EngineOptions& opt, const std::function<RunInput(std::int64_t)>& make) {
+void run_worker(const EngineConfig& cfg, const EngineOptions& opt,
+                const std::function<RunInput(std::int64_t)>& make) {
   std::vector<std::byte> msg = result_message(0, {});
   while (true) {
     MPI_Send(msg.data(), int(msg.size()), MPI_BYTE, 0, kTagResult, MPI_COMM_WORLD);
@@ -365,7 +370,8 @@ bool mpi_init(int* argc, char*** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &g_world.rank);
   MPI_Comm_size(MPI_COMM_WORLD, &g_world.size);
   if (provided < MPI_THREAD_FUNNELED) {
-    if (g_world.root()) std::fprintf(stderr, "podia: error: this MPI cannot run threads (MPI_THREAD_FUNNELED)\n");
+    if (g_world.root())
+      std::fprintf(stderr, "podia: error: this MPI cannot run threads (MPI_THREAD_FUNNELED)\n");
     MPI_Abort(MPI_COMM_WORLD, 1);
   }
   if (g_world.size == 1 && launched_tasks() > 1)
@@ -386,8 +392,8 @@ int mpi_finalize(int rc) {
   return rc;
 }
 
-void run_distributed(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t first, std::int64_t count,
-                     const std::function<RunInput(std::int64_t)>& make,
+void run_distributed(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t first,
+                     std::int64_t count, const std::function<RunInput(std::int64_t)>& make,
                      const std::function<void(std::int64_t, std::span<const analysis::RunMeasures>)>& done) {
   const Distributed w = g_world;
   if (w.size == 1) return run_ensemble(cfg, opt, first, count, make, done);
@@ -412,9 +418,10 @@ void check_same_everywhere(std::uint64_t key) {
   if (!w.root()) return;  // a mismatch aborts the job from rank 0
   for (int r = 1; r < w.size; ++r)
     if (keys[std::size_t(r)] != key)
-      throw std::runtime_error("rank " + std::to_string(r) +
-                               " resolved a different sweep than rank 0 (another config file, preset or --set "
-                               "on that node?)");
+      throw std::runtime_error(
+          "rank " + std::to_string(r) +
+          " resolved a different sweep than rank 0 (another config file, preset or --set "
+          "on that node?)");
 }
 
 #endif

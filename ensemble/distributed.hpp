@@ -51,9 +51,10 @@ int mpi_finalize(int rc);
 /// `done(first, block)` is called on rank 0 only, from the calling thread, for consecutive
 /// blocks in run order, so whatever it writes is always a prefix of the runs. Call it from
 /// the thread that called `mpi_init` (MPI_THREAD_FUNNELED). With one rank this is `run_ensemble`.
-void run_distributed(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t first, std::int64_t count,
-                     const std::function<RunInput(std::int64_t)>& make,
-                     const std::function<void(std::int64_t first, std::span<const analysis::RunMeasures>)>& done);
+void run_distributed(
+    const EngineConfig& cfg, const EngineOptions& opt, std::int64_t first, std::int64_t count,
+    const std::function<RunInput(std::int64_t)>& make,
+    const std::function<void(std::int64_t first, std::span<const analysis::RunMeasures>)>& done);
 
 /// Every rank parses the sweep itself; this checks they parsed the same one before anything
 /// is written. Collective (call it on all ranks); rank 0 throws std::runtime_error naming a

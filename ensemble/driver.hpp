@@ -34,9 +34,9 @@ struct Clock {
 /// Per-lane bookkeeping of `run_lanes` (plain scalars: it runs once per lane per round).
 template <std::size_t W>
 struct LaneSchedule {
-  bool active[W] = {};             ///< holds a run that is not finished
-  int refine[W] = {};              ///< j: the lane steps with dt / 2^j
-  std::int64_t done[W] = {};       ///< steps completed
+  bool active[W] = {};        ///< holds a run that is not finished
+  int refine[W] = {};         ///< j: the lane steps with dt / 2^j
+  std::int64_t done[W] = {};  ///< steps completed
 };
 
 /// Integrates the runs in the lanes of `L` (those marked active in `sched`) to t_end: `feet`
@@ -47,12 +47,15 @@ struct LaneSchedule {
 template <class T, class Ter, class Obs, class Sample, class Finish>
 PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& f, const EventScratch<T>& ev,
                         const Ter& terrain, const StepConfig& cfg, const Clock& clock,
-                        LaneSchedule<lane::width<T>>& sched, Obs& obs, Sample&& on_sample, Finish&& on_finish) {
+                        LaneSchedule<lane::width<T>>& sched, Obs& obs, Sample&& on_sample,
+                        Finish&& on_finish) {
   using S = lane::scalar_t<T>;
   constexpr std::size_t W = lane::width<T>;
   auto load = [](const S* a) {
-    if constexpr (W == 1) return T(a[0]);
-    else return T::load_aligned(a);
+    if constexpr (W == 1)
+      return T(a[0]);
+    else
+      return T::load_aligned(a);
   };
   // dt_step: each lane's step length as a lane value, written only when a run enters the lane:
   // a step's length then reaches the round from a vector load of settled memory. (Scalar
@@ -62,7 +65,7 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
   bool which[W];
   double when[W];
   StepProgress<T> prog;
-  double dt_lane[W];  // dt / 2^j of each lane's run (set when a run enters the lane)
+  double dt_lane[W];                         // dt / 2^j of each lane's run (set when a run enters the lane)
   std::int64_t to_sample[W], steps_lane[W];  // steps to the next sample; steps to t_end
   // Lane sets as bits (lane k is bit k), visited in increasing k: a round's bookkeeping costs
   // one pass over the lanes whose step ended, not over all W.
@@ -76,7 +79,7 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
   };
   Bits active = 0;
   for (std::size_t k = 0; k < W; ++k) active |= Bits(sched.active[k]) << k;
-  auto enter = [&](std::size_t k) {  // a run enters lane k
+  auto enter = [&](std::size_t k) {                    // a run enters lane k
     dt_lane[k] = ::ldexp(clock.dt, -sched.refine[k]);  // exact: the same as std::ldexp
     dt_step[k] = S(dt_lane[k]);
     to_sample[k] = clock.sample_every << sched.refine[k];
@@ -153,8 +156,9 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
 
 /// run_lanes over a CPU batch's own storage.
 template <class T, class Ter, class Obs, class Sample, class Finish>
-void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const StepConfig& cfg, const Clock& clock,
-               LaneSchedule<lane::width<T>>& sched, Obs& obs, Sample&& on_sample, Finish&& on_finish) {
+void run_lanes(LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, const StepConfig& cfg,
+               const Clock& clock, LaneSchedule<lane::width<T>>& sched, Obs& obs, Sample&& on_sample,
+               Finish&& on_finish) {
   run_lanes(p, b.lanes, b.feet, b.view(), b.scratch(), terrain, cfg, clock, sched, obs, on_sample, on_finish);
 }
 
@@ -174,7 +178,8 @@ void run_batch(const LaneParams<T>& p, BatchStorage<T>& b, const Ter& terrain, c
     if constexpr (std::is_invocable_v<Sample, const double*, const bool*>) {
       on_sample(t, which);
     } else {
-      static_assert(W == 1, "lane vectors sample lanes at their own times: take (const double*, const bool*)");
+      static_assert(W == 1,
+                    "lane vectors sample lanes at their own times: take (const double*, const bool*)");
       if (which[0]) on_sample(t[0]);
     }
   };

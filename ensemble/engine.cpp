@@ -1,12 +1,12 @@
 #include "ensemble/engine.hpp"
 
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <memory>
 #include <numeric>
 #include <stdexcept>
-
-#include <tbb/parallel_pipeline.h>
-#include <tbb/task_arena.h>
 #include <xsimd/xsimd.hpp>
 
 #include "ensemble/chunk_impl.hpp"
@@ -38,10 +38,14 @@ analysis::Failure kernel_failure(double fail_bits) {
 
 std::string to_string(Isa isa) {
   switch (isa) {
-    case Isa::scalar: return "scalar";
-    case Isa::sse2: return "sse2";
-    case Isa::avx2: return "avx2";
-    case Isa::avx512: return "avx512";
+    case Isa::scalar:
+      return "scalar";
+    case Isa::sse2:
+      return "sse2";
+    case Isa::avx2:
+      return "avx2";
+    case Isa::avx512:
+      return "avx512";
   }
   return "?";
 }
@@ -81,15 +85,20 @@ int lane_width(Isa isa, Precision p) {
 ChunkFn chunk_function(Isa isa, Precision p) {
   const bool d = p == Precision::f64;
   switch (isa) {
-    case Isa::scalar: return d ? detail::chunk_scalar_f64 : detail::chunk_scalar_f32;
-    case Isa::sse2: return d ? detail::chunk_sse2_f64 : detail::chunk_sse2_f32;
+    case Isa::scalar:
+      return d ? detail::chunk_scalar_f64 : detail::chunk_scalar_f32;
+    case Isa::sse2:
+      return d ? detail::chunk_sse2_f64 : detail::chunk_sse2_f32;
 #if PODIA_HAVE_AVX2
-    case Isa::avx2: return d ? detail::chunk_avx2_f64 : detail::chunk_avx2_f32;
+    case Isa::avx2:
+      return d ? detail::chunk_avx2_f64 : detail::chunk_avx2_f32;
 #endif
 #if PODIA_HAVE_AVX512
-    case Isa::avx512: return d ? detail::chunk_avx512_f64 : detail::chunk_avx512_f32;
+    case Isa::avx512:
+      return d ? detail::chunk_avx512_f64 : detail::chunk_avx512_f32;
 #endif
-    default: break;
+    default:
+      break;
   }
   throw std::invalid_argument("instruction set " + to_string(isa) + " is not compiled into this build");
 }
@@ -127,8 +136,16 @@ void integrate_group(const EngineConfig& cfg, ChunkFn fn, std::vector<RunInput>&
   w.fail.assign(std::size_t(n), 0.0);
   w.fail_time.assign(std::size_t(n), 0.0);
   w.theta.assign(16 * std::size_t(cfg.feet), 0.0);
-  ChunkJob job{&cfg, n, w.models.data(), w.initial.data(), w.refine.data(), w.order.data(), w.acc.data(),
-               w.fail.data(), w.fail_time.data(), w.theta.data()};
+  ChunkJob job{&cfg,
+               n,
+               w.models.data(),
+               w.initial.data(),
+               w.refine.data(),
+               w.order.data(),
+               w.acc.data(),
+               w.fail.data(),
+               w.fail_time.data(),
+               w.theta.data()};
   fn(job);
   for (int i = 0; i < n; ++i) {
     const analysis::Failure f = kernel_failure(w.fail[std::size_t(i)]);
@@ -185,29 +202,30 @@ void run_ensemble(const EngineConfig& cfg, const EngineOptions& opt, std::int64_
   const std::int64_t end = first + count;
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    tbb::parallel_pipeline(
-        std::size_t(threads) * 16,
-        tbb::make_filter<void, std::shared_ptr<Piece>>(tbb::filter_mode::serial_in_order,
-                                                       [&](tbb::flow_control& fc) -> std::shared_ptr<Piece> {
-                                                         if (next >= end) {
-                                                           fc.stop();
-                                                           return nullptr;
-                                                         }
-                                                         auto p = std::make_shared<Piece>();
-                                                         p->first = next;
-                                                         p->n = int(std::min<std::int64_t>(chunk, end - next));
-                                                         next += p->n;
-                                                         return p;
-                                                       }) &
-            tbb::make_filter<std::shared_ptr<Piece>, std::shared_ptr<Piece>>(
-                tbb::filter_mode::parallel,
-                [&](std::shared_ptr<Piece> p) {
-                  p->out.resize(std::size_t(p->n));
-                  integrate_chunk(cfg, fn, p->first, p->n, make, p->out.data());
-                  return p;
-                }) &
-            tbb::make_filter<std::shared_ptr<Piece>, void>(tbb::filter_mode::serial_in_order,
-                                                           [&](std::shared_ptr<Piece> p) { done(p->first, p->out); }));
+    tbb::parallel_pipeline(std::size_t(threads) * 16,
+                           tbb::make_filter<void, std::shared_ptr<Piece>>(
+                               tbb::filter_mode::serial_in_order,
+                               [&](tbb::flow_control& fc) -> std::shared_ptr<Piece> {
+                                 if (next >= end) {
+                                   fc.stop();
+                                   return nullptr;
+                                 }
+                                 auto p = std::make_shared<Piece>();
+                                 p->first = next;
+                                 p->n = int(std::min<std::int64_t>(chunk, end - next));
+                                 next += p->n;
+                                 return p;
+                               }) &
+                               tbb::make_filter<std::shared_ptr<Piece>, std::shared_ptr<Piece>>(
+                                   tbb::filter_mode::parallel,
+                                   [&](std::shared_ptr<Piece> p) {
+                                     p->out.resize(std::size_t(p->n));
+                                     integrate_chunk(cfg, fn, p->first, p->n, make, p->out.data());
+                                     return p;
+                                   }) &
+                               tbb::make_filter<std::shared_ptr<Piece>, void>(
+                                   tbb::filter_mode::serial_in_order,
+                                   [&](std::shared_ptr<Piece> p) { done(p->first, p->out); }));
   });
 }
 

@@ -4,8 +4,8 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace podia {
@@ -41,7 +41,8 @@ void parse(const std::string& c, std::int64_t& v, const Where& at, const char* n
   char* end = nullptr;
   errno = 0;
   v = c.empty() ? 0 : std::strtoll(c.c_str(), &end, 10);
-  if (c.empty() || end != c.c_str() + c.size() || errno == ERANGE || std::isspace(static_cast<unsigned char>(c[0])))
+  if (c.empty() || end != c.c_str() + c.size() || errno == ERANGE ||
+      std::isspace(static_cast<unsigned char>(c[0])))
     at.fail(std::string(name) + " '" + c + "' is not a whole number");
 }
 void parse(const std::string& c, int& v, const Where& at, const char* name) {
@@ -62,7 +63,8 @@ void parse_enum(const std::string& c, E& v, std::initializer_list<E> all, const 
 }
 void parse(const std::string& c, analysis::Failure& v, const Where& at, const char* name) {
   using analysis::Failure;
-  parse_enum(c, v, {Failure::none, Failure::nonfinite, Failure::touch, Failure::stall, Failure::tilt}, at, name);
+  parse_enum(c, v, {Failure::none, Failure::nonfinite, Failure::touch, Failure::stall, Failure::tilt}, at,
+             name);
 }
 void parse(const std::string& c, analysis::Gait& v, const Where& at, const char* name) {
   using analysis::Gait;
@@ -112,7 +114,8 @@ std::vector<analysis::RunMeasures> read_results(const std::string& path, const S
   std::stringstream ss(text);
   std::string line;
   std::getline(ss, line);
-  if (line + "\n" != results_header(s)) throw ConfigError("--resume: " + path + " belongs to a different sweep (header differs)");
+  if (line + "\n" != results_header(s))
+    throw ConfigError("--resume: " + path + " belongs to a different sweep (header differs)");
   const std::size_t lead = 2 + s.axes.size() + 2;  // run, cell, axes, state, status
   const std::size_t columns = lead + std::size_t(analysis::run_measure_fields);
   while (std::getline(ss, line)) {
@@ -143,7 +146,8 @@ std::vector<analysis::RunMeasures> read_results(const std::string& path, const S
 std::string cells_header(const SweepSpec& s) {
   std::string h = "cell";
   for (const Axis& a : s.axes) h += "," + a.name;
-  h += ",runs,fail_fraction,crawl_fraction,bounce_fraction,p_mean,p_std,speed_mean,speed_std,cost_mean,cot_mean\n";
+  h += ",runs,fail_fraction,crawl_fraction,bounce_fraction,p_mean,p_std,speed_mean,speed_std,cost_mean,cot_"
+       "mean\n";
   return h;
 }
 

@@ -25,12 +25,15 @@ namespace podia {
 template <class T, class Ter, class Take>
 PODIA_HD inline void sample_lanes(const LaneParams<T>& p, int feet, const Ter& terrain, const Lanes<T>& L,
                                   const Feet<T>& f, double metric_from, double metric_to, const double* t,
-                                  const bool* which, const double* swing, const Strided<double>* theta, Take&& take) {
+                                  const bool* which, const double* swing, const Strided<double>* theta,
+                                  Take&& take) {
   using S = lane::scalar_t<T>;
   constexpr std::size_t W = lane::width<T>;
   auto put = [](const T& v, S* a) {
-    if constexpr (W == 1) a[0] = v;
-    else v.store_aligned(a);
+    if constexpr (W == 1)
+      a[0] = v;
+    else
+      v.store_aligned(a);
   };
   const Body<T>& s = L.body;
   alignas(64) S bx[W], by[W], bb[W], bw[W], clr[W], th[W], att[W];
@@ -40,7 +43,8 @@ PODIA_HD inline void sample_lanes(const LaneParams<T>& p, int feet, const Ter& t
   put(s.W, bw);
   put(clearance(p, feet, terrain, s), clr);
   bool angles = false;
-  for (std::size_t k = 0; k < W; ++k) angles = angles || (which[k] && analysis::inside(t[k], metric_from, metric_to));
+  for (std::size_t k = 0; k < W; ++k)
+    angles = angles || (which[k] && analysis::inside(t[k], metric_from, metric_to));
   if (angles) {  // foot angles feed only the order parameter, over the metric window
     T cbeta, sbeta;
     sincos(s.beta, sbeta, cbeta);

@@ -17,7 +17,7 @@ struct EventRecord {
 
 struct SimulateResult {
   int feet = 0;
-  int refine = 0;            ///< stiffness refinement j: the run stepped with dt / 2^j
+  int refine = 0;  ///< stiffness refinement j: the run stepped with dt / 2^j
   double dt_used = 0;
   std::vector<double> theta0;  ///< the initial angles used
   /// Samples every sample_dt from t = 0: t, x, y, beta, W, theta_0.., l_0.., fa_0..  (1 + 4 + 3N each)

@@ -48,10 +48,12 @@ RunInput SweepSpec::make(std::int64_t run) const {
   if (perturb == Perturb::theta0) {
     const double theta_max = std::numbers::pi / 3, lim = std::numbers::pi / 2 - 0.05;
     for (std::size_t n = 0; n < theta.size(); ++n)
-      theta[n] = std::clamp(theta[n] + level * theta_max * random::normal(c.seed, key, random::theta_noise, n), -lim, lim);
+      theta[n] = std::clamp(
+          theta[n] + level * theta_max * random::normal(c.seed, key, random::theta_noise, n), -lim, lim);
   } else if (perturb == Perturb::fmax) {
     for (std::size_t n = 0; n < c.fmax.size(); ++n)
-      c.fmax[n] = std::max(0.0, c.fmax[n] * (1.0 + level * random::normal(c.seed, key, random::fmax_noise, n)));
+      c.fmax[n] =
+          std::max(0.0, c.fmax[n] * (1.0 + level * random::normal(c.seed, key, random::fmax_noise, n)));
   }
   RunInput in;
   in.model = c.model;
@@ -61,7 +63,9 @@ RunInput SweepSpec::make(std::int64_t run) const {
   return in;
 }
 
-analysis::Windows default_windows(double t_end) { return resolve_windows(nullptr, t_end, analysis::Windows{}.sample_dt); }
+analysis::Windows default_windows(double t_end) {
+  return resolve_windows(nullptr, t_end, analysis::Windows{}.sample_dt);
+}
 
 EngineConfig engine_config(const RunConfig& c, const analysis::Windows& w, const analysis::Rule& r) {
   EngineConfig e;

@@ -16,11 +16,16 @@ enum class EventKind : int {
 
 constexpr std::string_view to_string(EventKind k) {
   switch (k) {
-    case EventKind::detach: return "detach";
-    case EventKind::attach: return "attach";
-    case EventKind::push: return "push";
-    case EventKind::pull: return "pull";
-    case EventKind::touch: return "touch";
+    case EventKind::detach:
+      return "detach";
+    case EventKind::attach:
+      return "attach";
+    case EventKind::push:
+      return "push";
+    case EventKind::pull:
+      return "pull";
+    case EventKind::touch:
+      return "touch";
   }
   return "?";
 }

@@ -120,7 +120,8 @@ PODIA_HD inline void event_values_where(const LaneParams<T>& p, int feet, const 
 /// with rates (m0, m1 = h g') it solves the cubic Hermite interpolant in the lanes of
 /// `newton` (the others keep the secant root).
 template <class T, class M>
-PODIA_HD inline T crossing(const T& g0, const T& g1, const T& m0, const T& m1, bool hermite, const M& newton) {
+PODIA_HD inline T crossing(const T& g0, const T& g1, const T& m0, const T& m1, bool hermite,
+                           const M& newton) {
   T s = g0 / (g0 - g1);
   if (hermite && lane::any(newton)) {
     for (int it = 0; it < 2; ++it) {
@@ -140,10 +141,12 @@ PODIA_HD inline T crossing(const T& g0, const T& g1, const T& m0, const T& m1, b
 /// Hermite root in the lanes of `newton`, the secant root elsewhere.
 /// Most functions fire in no lane in a given step: they cost one compare.
 template <class T, class M>
-PODIA_HD inline T fire_fraction(const T& g0, const T& g1, const T& m0, const T& m1, bool hermite, const M& newton) {
+PODIA_HD inline T fire_fraction(const T& g0, const T& g1, const T& m0, const T& m1, bool hermite,
+                                const M& newton) {
   const auto fires = g1 > T(0);
   if (!lane::any(fires)) return T(no_event);
-  const T s = lane::select(g0 >= T(0), T(0), crossing(lane::min(g0, T(0)), g1, m0, m1, hermite, newton && fires));
+  const T s =
+      lane::select(g0 >= T(0), T(0), crossing(lane::min(g0, T(0)), g1, m0, m1, hermite, newton && fires));
   return lane::select(fires, s, T(no_event));
 }
 

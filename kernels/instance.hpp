@@ -106,8 +106,9 @@ inline void pack(Lanes<T>& L, const Feet<T>& f, int feet, std::size_t i, const I
 /// Copies lane i of a run's SoA state out into `s` (whose foot arrays are resized as needed).
 template <class T>
 inline void unpack(const Lanes<T>& L, const Feet<T>& f, int feet, std::size_t i, Instance& s) {
-  s.body = {double(lane::get(L.body.x, i)), double(lane::get(L.body.y, i)), double(lane::get(L.body.beta, i)),
-            double(lane::get(L.body.vx, i)), double(lane::get(L.body.vy, i)), double(lane::get(L.body.w, i)),
+  s.body = {double(lane::get(L.body.x, i)),    double(lane::get(L.body.y, i)),
+            double(lane::get(L.body.beta, i)), double(lane::get(L.body.vx, i)),
+            double(lane::get(L.body.vy, i)),   double(lane::get(L.body.w, i)),
             double(lane::get(L.body.W, i))};
   s.t = lane::get(L.t, i);
   s.alive = lane::get(L.alive, i);

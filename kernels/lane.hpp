@@ -274,11 +274,13 @@ PODIA_HD inline T max(const T& a, const T& b) {
 /// instruction instead of a compare and a blend; xsimd 8.1 emits them as min(a, b), max(a, b)
 /// on SSE2, AVX and AVX-512 (elsewhere its argument order is not promised: the select stays).
 template <class T, class A>
-[[gnu::always_inline]] inline xsimd::batch<T, A> min(const xsimd::batch<T, A>& a, const xsimd::batch<T, A>& b) {
+[[gnu::always_inline]] inline xsimd::batch<T, A> min(const xsimd::batch<T, A>& a,
+                                                     const xsimd::batch<T, A>& b) {
   return xsimd::min(a, b);
 }
 template <class T, class A>
-[[gnu::always_inline]] inline xsimd::batch<T, A> max(const xsimd::batch<T, A>& a, const xsimd::batch<T, A>& b) {
+[[gnu::always_inline]] inline xsimd::batch<T, A> max(const xsimd::batch<T, A>& a,
+                                                     const xsimd::batch<T, A>& b) {
   return xsimd::max(a, b);
 }
 #endif

@@ -35,9 +35,9 @@ template <class T>
 struct LaneParams {
   T mg, inv_mu, inv_I, cx, cy, cb;
   T l_min, l_max, l_o, kp;
-  T L, l_mid, half_L;          ///< L = l_max - l_min, its midpoint and half
-  T inv_rise, inv_fall;        ///< 1 / (L - Delta), 1 / Delta: slopes of Phi
-  T sin_dtheta, cos_dtheta;    ///< of the step angle
+  T L, l_mid, half_L;        ///< L = l_max - l_min, its midpoint and half
+  T inv_rise, inv_fall;      ///< 1 / (L - Delta), 1 / Delta: slopes of Phi
+  T sin_dtheta, cos_dtheta;  ///< of the step angle
   T e, tau, spacing;
 };
 

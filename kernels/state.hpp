@@ -33,7 +33,7 @@ struct Strided {
   T* p = nullptr;
   std::ptrdiff_t stride = 1;
   PODIA_HD T& operator[](int n) const {
-    if constexpr (lane::width<T> > 1) {
+    if constexpr (lane::width < T >> 1) {
       assert(stride == 1);
       return p[n];
     } else {
@@ -80,13 +80,17 @@ struct BatchStorage {
   explicit BatchStorage(int n = 0) { resize(n); }
   void resize(int n) {
     feet = n;
-    for (auto* v : {&gx, &gy, &mode, &att, &ready, &fmax, &amp, &akp, &gA, &gB, &gC, &dA, &dB, &fracA, &fracB, &fracC})
+    for (auto* v :
+         {&gx, &gy, &mode, &att, &ready, &fmax, &amp, &akp, &gA, &gB, &gC, &dA, &dB, &fracA, &fracB, &fracC})
       v->assign(std::size_t(n), T(0));
   }
-  Feet<T> view() { return {{gx.data()}, {gy.data()}, {mode.data()}, {att.data()}, {ready.data()}, {fmax.data()}, {amp.data()}, {akp.data()}}; }
+  Feet<T> view() {
+    return {{gx.data()},    {gy.data()},   {mode.data()}, {att.data()},
+            {ready.data()}, {fmax.data()}, {amp.data()},  {akp.data()}};
+  }
   EventScratch<T> scratch() {
-    return {{gA.data()}, {gB.data()}, {gC.data()}, {dA.data()}, {dB.data()},
-            {fracA.data()}, {fracB.data()}, {fracC.data()}};
+    return {{gA.data()}, {gB.data()},    {gC.data()},    {dA.data()},
+            {dB.data()}, {fracA.data()}, {fracB.data()}, {fracC.data()}};
   }
 };
 

@@ -56,7 +56,8 @@ PODIA_HD inline void apply_located(const LaneParams<T>& p, int feet, const Feet<
 /// Applies every event whose function is positive at the current state (step-end handling).
 template <class T, class M, class Ter, class Obs>
 PODIA_HD inline bool apply_pending(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
-                                   Lanes<T>& lanes, const EventScratch<T>& ev, const M& lanes_mask, Obs& obs) {
+                                   Lanes<T>& lanes, const EventScratch<T>& ev, const M& lanes_mask,
+                                   Obs& obs) {
   T cb, sb;
   sincos(lanes.body.beta, sb, cb);
   bool any_fired = false;
@@ -80,9 +81,9 @@ struct StepProgress {
   T rounds;
   T t_next;
   Body<T> start;
-  Body<T> rates{};            ///< the body's rates at the current state, when `rates_known`
-  bool rates_known = false;   ///< set whenever a round ends with the rates at its state in hand;
-                              ///< cleared by a change of state outside the round (refill, revert)
+  Body<T> rates{};           ///< the body's rates at the current state, when `rates_known`
+  bool rates_known = false;  ///< set whenever a round ends with the rates at its state in hand;
+                             ///< cleared by a change of state outside the round (refill, revert)
 };
 
 /// One round for every lane still inside a step (rest > 0): trial RK4 over what is left,
@@ -116,8 +117,8 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
   } else {
     // events
     Body<T> rates1;
-    const T earliest =
-        locate_events(p, feet, f, terrain, trial, trial_tilt, lanes.t + prog.rest, prog.rest, cfg.hermite, ev, rates1);
+    const T earliest = locate_events(p, feet, f, terrain, trial, trial_tilt, lanes.t + prog.rest, prog.rest,
+                                     cfg.hermite, ev, rates1);
     const auto has = moving && !exhausted && (earliest <= T(1));
     if (!lane::any(has)) {  // fast path: nobody has an event in what is left
       lanes.body = select_body(moving, trial, lanes.body);
@@ -173,7 +174,8 @@ PODIA_HD inline void step(const LaneParams<T>& p, int feet, const Feet<T>& f, co
   const auto stepping = (lanes.alive > T(0.5)) && (h > T(0));
   if (!lane::any(stepping)) return;
   StepProgress<T> prog{lane::select(stepping, h, T(0)), T(0), t_next, lanes.body};
-  while (lane::any((lanes.alive > T(0.5)) && (prog.rest > T(0)))) step_round(p, feet, f, terrain, cfg, lanes, ev, prog, obs);
+  while (lane::any((lanes.alive > T(0.5)) && (prog.rest > T(0))))
+    step_round(p, feet, f, terrain, cfg, lanes, ev, prog, obs);
 }
 
 }  // namespace podia

@@ -23,7 +23,9 @@ namespace podia {
 
 struct FlatTerrain {
   template <class T>
-  PODIA_HD T height(const T&) const { return T(0); }
+  PODIA_HD T height(const T&) const {
+    return T(0);
+  }
 
   template <class T>
   PODIA_HD T ray(const T&, const T& py, const T&, const T& uy, const T& reach) const {
@@ -75,8 +77,8 @@ struct WavyTerrain {
 };
 
 struct StairsTerrain {
-  double width = 5.0;   ///< w, tread width
-  double height_ = 0.5; ///< h, riser height
+  double width = 5.0;        ///< w, tread width
+  double height_ = 0.5;      ///< h, riser height
   double reach_bound = 4.0;  ///< longest ray of interest; bounds the cells a ray visits
 
   template <class T>
@@ -125,9 +127,12 @@ using Terrain = std::variant<FlatTerrain, WavyTerrain, StairsTerrain>;
 
 inline std::string terrain_name(const Terrain& t) {
   switch (t.index()) {
-    case 0: return "flat";
-    case 1: return "wavy";
-    default: return "stairs";
+    case 0:
+      return "flat";
+    case 1:
+      return "wavy";
+    default:
+      return "stairs";
   }
 }
 

@@ -2,9 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 #include "render/plot.hpp"
 
@@ -17,7 +16,8 @@ constexpr int kBarWidth = 20;
 
 int max_width(const std::vector<double>& v, int step) {
   int w = 0;
-  for (std::size_t i = 0; i < v.size(); i += std::size_t(step)) w = std::max(w, text_box(fmt_num(v[i]), kTickScale).width);
+  for (std::size_t i = 0; i < v.size(); i += std::size_t(step))
+    w = std::max(w, text_box(fmt_num(v[i]), kTickScale).width);
   return w;
 }
 
@@ -30,8 +30,10 @@ Legend legend_of(const GridMapSpec& s) {
   Legend L;
   int failed = 0, nodata = 0;
   for (std::size_t i = 0; i < s.value.value.size(); ++i) {
-    if (i < s.failed.size() && s.failed[i]) ++failed;
-    else if (!std::isfinite(s.value.value[i])) ++nodata;
+    if (i < s.failed.size() && s.failed[i])
+      ++failed;
+    else if (!std::isfinite(s.value.value[i]))
+      ++nodata;
   }
   if (failed) L.labels.push_back("fail fraction >= 0.5"), L.kinds.push_back(0);
   if (s.contour.nx > 0) L.labels.push_back(s.contour_label), L.kinds.push_back(1);
@@ -152,7 +154,8 @@ cv::Mat draw_grid_map(const GridMapSpec& s) {
     draw_text(img, fmt_num(s.yv[std::size_t(iy)]), {L.plot.x - kTick - 3, y}, kTickScale, 1, 0);
   }
   const int label_h = text_box("Ag", kLabelScale).height;
-  draw_text(img, s.xname, {L.plot.x + L.plot.width / 2, L.xticks.y + L.xticks.height + 8}, kLabelScale, 0, -1);
+  draw_text(img, s.xname, {L.plot.x + L.plot.width / 2, L.xticks.y + L.xticks.height + 8}, kLabelScale, 0,
+            -1);
   draw_text_up(img, s.yname, {L.yticks.x - 8 - label_h / 2, L.plot.y + L.plot.height / 2}, kLabelScale);
 
   // colour bar: row k from the bottom shows index round(255 k / (h - 1))
@@ -170,7 +173,8 @@ cv::Mat draw_grid_map(const GridMapSpec& s) {
     draw_text(img, lab, {L.bar.x + L.bar.width + kTick + 3, y}, kTickScale, -1, 0);
     bar_w = std::max(bar_w, text_box(lab, kTickScale).width);
   }
-  draw_text_up(img, s.bar_label, {L.bar.x + L.bar.width + kTick + 3 + bar_w + 10 + label_h / 2, L.bar.y + L.bar.height / 2},
+  draw_text_up(img, s.bar_label,
+               {L.bar.x + L.bar.width + kTick + 3 + bar_w + 10 + label_h / 2, L.bar.y + L.bar.height / 2},
                kLabelScale);
 
   // legend
@@ -207,10 +211,14 @@ cv::Mat draw_grid_map(const GridMapSpec& s) {
 
 const char* grid_map_file(GridQuantity q) {
   switch (q) {
-    case GridQuantity::p: return "phase_p.png";
-    case GridQuantity::bounce: return "phase_bounce.png";
-    case GridQuantity::cost_locomotion: return "cost_locomotion.png";
-    case GridQuantity::cost_transport: return "cost_transport.png";
+    case GridQuantity::p:
+      return "phase_p.png";
+    case GridQuantity::bounce:
+      return "phase_bounce.png";
+    case GridQuantity::cost_locomotion:
+      return "cost_locomotion.png";
+    case GridQuantity::cost_transport:
+      return "cost_transport.png";
   }
   return "map.png";
 }
@@ -232,7 +240,8 @@ GridMapSpec grid_map_spec(const Sweep& sw, GridQuantity q) {
     double lo = INFINITY, hi = -INFINITY;
     for (double v : r)
       if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-    if (std::isfinite(lo)) runs = "runs per cell = " + (lo == hi ? fmt_num(lo) : fmt_num(lo) + "-" + fmt_num(hi));
+    if (std::isfinite(lo))
+      runs = "runs per cell = " + (lo == hi ? fmt_num(lo) : fmt_num(lo) + "-" + fmt_num(hi));
   }
   const std::string fixed = fixed_parameters(sw);
   s.subtitle = fixed.empty() ? runs : runs.empty() ? fixed : fixed + ", " + runs;
@@ -261,7 +270,8 @@ GridMapSpec grid_map_spec(const Sweep& sw, GridQuantity q) {
   if (q == GridQuantity::cost_locomotion || q == GridQuantity::cost_transport) {
     double lo = INFINITY, hi = -INFINITY;
     for (std::size_t i = 0; i < s.value.value.size(); ++i)
-      if (!s.failed[i] && std::isfinite(s.value.value[i])) lo = std::min(lo, s.value.value[i]), hi = std::max(hi, s.value.value[i]);
+      if (!s.failed[i] && std::isfinite(s.value.value[i]))
+        lo = std::min(lo, s.value.value[i]), hi = std::max(hi, s.value.value[i]);
     if (!std::isfinite(lo)) lo = 0, hi = 1;
     if (hi <= lo) hi = lo + 1;
     s.lo = lo;

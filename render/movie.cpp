@@ -1,16 +1,14 @@
 #include "render/movie.hpp"
 
-#include "io/io.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
-#include <stdexcept>
-
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <stdexcept>
 
+#include "io/io.hpp"
 #include "render/plot.hpp"
 
 namespace podia::render {
@@ -29,10 +27,13 @@ constexpr double kOne = 1 << kShift;
 struct Camera {
   double cx, cy, scale;  // world centre and px per unit
   cv::Size size;
-  cv::Point2d px(double x, double y) const { return {size.width / 2.0 + (x - cx) * scale, size.height / 2.0 - (y - cy) * scale}; }
+  cv::Point2d px(double x, double y) const {
+    return {size.width / 2.0 + (x - cx) * scale, size.height / 2.0 - (y - cy) * scale};
+  }
   cv::Point sub(double x, double y) const {
     const cv::Point2d p = px(x, y);
-    return {int(std::lround(std::clamp(p.x, -1e5, 1e5) * kOne)), int(std::lround(std::clamp(p.y, -1e5, 1e5) * kOne))};
+    return {int(std::lround(std::clamp(p.x, -1e5, 1e5) * kOne)),
+            int(std::lround(std::clamp(p.y, -1e5, 1e5) * kOne))};
   }
 };
 
@@ -84,7 +85,8 @@ cv::Mat movie_frame(const RunData& r, std::size_t i, const MovieOptions& o) {
   // faint depth gradient in the water
   for (int y = 0; y < S.height; y += 4) {
     const double u = double(y) / S.height;
-    cv::rectangle(img, cv::Rect(0, y, S.width, 4), cv::Scalar(242 - 25 * (1 - u), 232 - 20 * (1 - u), 214 - 30 * (1 - u)), cv::FILLED);
+    cv::rectangle(img, cv::Rect(0, y, S.width, 4),
+                  cv::Scalar(242 - 25 * (1 - u), 232 - 20 * (1 - u), 214 - 30 * (1 - u)), cv::FILLED);
   }
   // terrain
   std::vector<double> tx, ty;
@@ -110,10 +112,12 @@ cv::Mat movie_frame(const RunData& r, std::size_t i, const MovieOptions& o) {
       const bool pull = r.direction * std::sin(th) > 0;  // the control law: a foot ahead pulls
       const cv::Scalar col = pull ? kPull : kPush;
       cv::line(img, cam.sub(px, py), cam.sub(gx, gy), col, foot_w, cv::LINE_AA, kShift);
-      cv::circle(img, cam.sub(gx, gy), int(std::lround((foot_w + 1.5) * kOne)), col, cv::FILLED, cv::LINE_AA, kShift);
+      cv::circle(img, cam.sub(gx, gy), int(std::lround((foot_w + 1.5) * kOne)), col, cv::FILLED, cv::LINE_AA,
+                 kShift);
     } else {
       const double a = std::isfinite(th) ? th : 0.0, stub = 0.35;
-      cv::line(img, cam.sub(px, py), cam.sub(px + stub * std::sin(a), py - stub * std::cos(a)), kDetached, foot_w, cv::LINE_AA, kShift);
+      cv::line(img, cam.sub(px, py), cam.sub(px + stub * std::sin(a), py - stub * std::cos(a)), kDetached,
+               foot_w, cv::LINE_AA, kShift);
     }
   }
 
@@ -139,13 +143,14 @@ cv::Mat movie_frame(const RunData& r, std::size_t i, const MovieOptions& o) {
     for (int k = 1; k < bumps; ++k) {
       const double u = -1.0 + 2.0 * k / bumps, e = std::sqrt(std::max(0.0, 1 - u * u));
       const double bxl = 0.5 * D * u, byl = 0.72 * H * std::pow(e, 1.3) * (1 - 0.08 * u);
-      cv::circle(img, cam.sub(bx + bxl * c - byl * s, by + bxl * s + byl * c), int(0.05 * cam.scale * kOne) + 8, kBump,
-                 cv::FILLED, cv::LINE_AA, kShift);
+      cv::circle(img, cam.sub(bx + bxl * c - byl * s, by + bxl * s + byl * c),
+                 int(0.05 * cam.scale * kOne) + 8, kBump, cv::FILLED, cv::LINE_AA, kShift);
     }
     // body points on the axis
     for (int n = 0; n < r.feet; ++n) {
       const double d = r.offset(n);
-      cv::circle(img, cam.sub(bx + d * c, by + d * s), 2 * int(kOne), kBodyEdge, cv::FILLED, cv::LINE_AA, kShift);
+      cv::circle(img, cam.sub(bx + d * c, by + d * s), 2 * int(kOne), kBodyEdge, cv::FILLED, cv::LINE_AA,
+                 kShift);
     }
   }
 
@@ -167,13 +172,15 @@ cv::Mat movie_frame(const RunData& r, std::size_t i, const MovieOptions& o) {
   cv::Mat white(roi.size(), roi.type(), kWhite);
   cv::addWeighted(white, 0.75, roi, 0.25, 0, roi);
   draw_text(img, "t = " + fmt_num(r.t[i], 5), {20, 18}, kLabelScale, -1, -1);
-  draw_text(img, "speed = " + fmt_num(speed_at(r, i), 3) + "   x = " + fmt_num(bx, 5), {20, 40}, kTickScale, -1, -1);
+  draw_text(img, "speed = " + fmt_num(speed_at(r, i), 3) + "   x = " + fmt_num(bx, 5), {20, 40}, kTickScale,
+            -1, -1);
   draw_text(img, "beta = " + fmt_num(beta, 3) + " rad", {20, 60}, kTickScale, -1, -1);
   const int kx = S.width - 150;
   cv::Mat roi2 = img(cv::Rect(kx - 10, 10, 150, 72));
   cv::Mat white2(roi2.size(), roi2.type(), kWhite);
   cv::addWeighted(white2, 0.75, roi2, 0.25, 0, roi2);
-  const std::pair<const char*, cv::Scalar> key[] = {{"push", kPush}, {"pull", kPull}, {"detached", kDetached}};
+  const std::pair<const char*, cv::Scalar> key[] = {
+      {"push", kPush}, {"pull", kPull}, {"detached", kDetached}};
   for (int k = 0; k < 3; ++k) {
     const int y = 24 + 20 * k;
     cv::line(img, {kx, y}, {kx + 24, y}, key[k].second, 4, cv::LINE_AA);
@@ -186,8 +193,8 @@ cv::Mat movie_frame(const RunData& r, std::size_t i, const MovieOptions& o) {
 namespace {
 
 /// Writes the frames to `tmp` with `fourcc`; true when it opened and reads back with every frame.
-bool try_write(const RunData& r, const MovieOptions& o, const std::vector<std::size_t>& idx, const std::string& tmp,
-               int fourcc, int api) {
+bool try_write(const RunData& r, const MovieOptions& o, const std::vector<std::size_t>& idx,
+               const std::string& tmp, int fourcc, int api) {
   cv::VideoWriter w;
   if (!w.open(tmp, api, fourcc, o.fps, o.size, true) || !w.isOpened()) return false;
   for (std::size_t k : idx) w.write(movie_frame(r, k, o));
@@ -209,7 +216,9 @@ std::string write_movie(const RunData& r, const MovieOptions& o) {
   if (o.size.width % 2 || o.size.height % 2) throw std::runtime_error("movie: frame size must be even");
   const auto times = movie_times(r, o);
   std::vector<std::size_t> idx;  // nearest sample at or after each frame time
-  for (double t : times) idx.push_back(std::min(r.samples() - 1, std::size_t(std::lower_bound(r.t.begin(), r.t.end(), t - 1e-9) - r.t.begin())));
+  for (double t : times)
+    idx.push_back(std::min(r.samples() - 1,
+                           std::size_t(std::lower_bound(r.t.begin(), r.t.end(), t - 1e-9) - r.t.begin())));
   const fs::path dir(r.dir);
   struct Try {
     const char* name;
@@ -229,7 +238,8 @@ std::string write_movie(const RunData& r, const MovieOptions& o) {
       return (dir / t.name).string();
     }
   }
-  throw std::runtime_error((dir / "run.mp4").string() + ": no video writer could be opened (avc1 .mp4 nor MJPG .avi)");
+  throw std::runtime_error((dir / "run.mp4").string() +
+                           ": no video writer could be opened (avc1 .mp4 nor MJPG .avi)");
 }
 
 }  // namespace podia::render

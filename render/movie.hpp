@@ -2,18 +2,17 @@
 /// A side-view movie of one run: terrain, the body as a sea-star silhouette tilted by beta, each
 /// foot a line from its body point P_n to its ground point G_n (blue pushing, red pulling, a grey
 /// stub when detached), time and speed stamped, the camera following the body.
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "render/run_data.hpp"
 
 namespace podia::render {
 
 struct MovieOptions {
-  double fps = 25;             // video frames per second
-  double speedup = 2;          // simulated time units per second of video
-  int max_frames = 2000;       // the frame step is stretched so the whole run fits
+  double fps = 25;        // video frames per second
+  double speedup = 2;     // simulated time units per second of video
+  int max_frames = 2000;  // the frame step is stretched so the whole run fits
   cv::Size size{960, 540};
 };
 

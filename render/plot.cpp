@@ -1,16 +1,15 @@
 #include "render/plot.hpp"
 
-#include "io/io.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <stdexcept>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "io/io.hpp"
 
 namespace podia::render {
 
@@ -36,7 +35,8 @@ void draw_text(cv::Mat& img, const std::string& s, cv::Point at, double scale, i
   cv::putText(img, s, {x, top + sz.height}, kFont, scale, color, 1, cv::LINE_AA);
 }
 
-void draw_text_up(cv::Mat& img, const std::string& s, cv::Point centre, double scale, const cv::Scalar& color) {
+void draw_text_up(cv::Mat& img, const std::string& s, cv::Point centre, double scale,
+                  const cv::Scalar& color) {
   const cv::Size box = text_box(s, scale);
   cv::Mat tile(box.height + 4, box.width + 4, img.type(), kWhite);
   draw_text(tile, s, {2, 2}, scale, -1, -1, color);
@@ -187,7 +187,8 @@ void draw_axes(cv::Mat& img, const Axes& ax, const std::string& xlabel, const st
     draw_text(img, s, {r.x - tick - 3, y}, kTickScale, 1, 0);
     lab_w = std::max(lab_w, text_box(s, kTickScale).width);
   }
-  if (!xlabel.empty()) draw_text(img, xlabel, {r.x + r.width / 2, r.y + r.height + tick + 3 + lab_h + 5}, kLabelScale, 0, -1);
+  if (!xlabel.empty())
+    draw_text(img, xlabel, {r.x + r.width / 2, r.y + r.height + tick + 3 + lab_h + 5}, kLabelScale, 0, -1);
   if (!ylabel.empty()) {
     const int h = text_box(ylabel, kLabelScale).height;
     draw_text_up(img, ylabel, {r.x - tick - 3 - lab_w - 6 - h / 2, r.y + r.height / 2}, kLabelScale);
@@ -210,7 +211,8 @@ void plot_line(cv::Mat& img, const Axes& ax, const std::vector<double>& x, const
       continue;
     }
     // keep far-off points bounded so the fixed-point coordinates cannot overflow
-    const double px = std::clamp(ax.px(x[i]) - ax.r.x, -1e5, 1e5), py = std::clamp(ax.py(y[i]) - ax.r.y, -1e5, 1e5);
+    const double px = std::clamp(ax.px(x[i]) - ax.r.x, -1e5, 1e5),
+                 py = std::clamp(ax.py(y[i]) - ax.r.y, -1e5, 1e5);
     run.push_back(sub(px, py));
   }
   flush();

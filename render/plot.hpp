@@ -2,10 +2,9 @@
 /// A small plotting kit over OpenCV: text placement (Hershey fonts, incl. rotated labels),
 /// "nice" ticks, data-to-pixel axes, lines / dots / bands clipped to the plot, viridis.
 /// Sizes are in pixels at 100%; fonts are fixed so they stay legible however big a figure is.
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace podia::render {
 

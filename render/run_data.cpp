@@ -75,20 +75,24 @@ RunData read_run(const std::string& dir) {
   r.fa = t.numbered("fa_");
   r.feet = int(r.theta.size());
   if (r.feet == 0) throw std::runtime_error(t.source() + ": no column 'theta_0'");
-  if (int(r.l.size()) != r.feet) throw std::runtime_error(t.source() + ": " + std::to_string(r.feet) + " theta columns but " + std::to_string(r.l.size()) + " l columns");
+  if (int(r.l.size()) != r.feet)
+    throw std::runtime_error(t.source() + ": " + std::to_string(r.feet) + " theta columns but " +
+                             std::to_string(r.l.size()) + " l columns");
   if (r.fa.empty()) r.fa.assign(std::size_t(r.feet), std::vector<double>(r.t.size(), 0.0));
   if (r.t.empty()) throw std::runtime_error(t.source() + ": no samples");
 
   const nlohmann::json p = r.run.value("parameters", nlohmann::json::object());
-  auto num = [&](const char* k, double d) { return p.contains(k) && p[k].is_number() ? p[k].get<double>() : d; };
+  auto num = [&](const char* k, double d) {
+    return p.contains(k) && p[k].is_number() ? p[k].get<double>() : d;
+  };
   r.spacing = num("spacing", 1.0);
   r.body_length = num("body_length", r.feet * r.spacing);
   r.l_min = num("l_min", 1.0);
   r.l_max = num("l_max", 2.0);
   r.direction = num("direction", 1.0) < 0 ? -1.0 : 1.0;
   if (p.contains("feet") && p["feet"].is_number() && p["feet"].get<int>() != r.feet)
-    throw std::runtime_error(jpath.string() + ": feet = " + std::to_string(p["feet"].get<int>()) + " but trajectory.csv has " +
-                             std::to_string(r.feet) + " theta columns");
+    throw std::runtime_error(jpath.string() + ": feet = " + std::to_string(p["feet"].get<int>()) +
+                             " but trajectory.csv has " + std::to_string(r.feet) + " theta columns");
   r.terrain.kind = p.value("terrain", std::string("flat"));
   r.terrain.amplitude = num("wave_amplitude", 0.0);
   r.terrain.wavelength = num("wave_length", 1.0);
@@ -107,14 +111,17 @@ RunData read_run(const std::string& dir) {
     ps += ", fmax = " + (same ? fmt_num(f[0].get<double>()) : std::string("per-foot"));
   }
   ps += ", terrain " + r.terrain.kind;
-  if (r.terrain.kind == "wavy") ps += " (a = " + fmt_num(r.terrain.amplitude) + ", lambda = " + fmt_num(r.terrain.wavelength) + ")";
-  if (r.terrain.kind == "stairs") ps += " (w = " + fmt_num(r.terrain.width) + ", h = " + fmt_num(r.terrain.height) + ")";
+  if (r.terrain.kind == "wavy")
+    ps += " (a = " + fmt_num(r.terrain.amplitude) + ", lambda = " + fmt_num(r.terrain.wavelength) + ")";
+  if (r.terrain.kind == "stairs")
+    ps += " (w = " + fmt_num(r.terrain.width) + ", h = " + fmt_num(r.terrain.height) + ")";
   r.params = ps;
   if (r.run.contains("status") && r.run["status"].is_object()) {
     const auto& s = r.run["status"];
     if (s.value("failed", false)) {
       r.status = "failed: " + s.value("failure", std::string("?"));
-      if (s.contains("failure_time") && s["failure_time"].is_number()) r.status += " at t = " + fmt_num(s["failure_time"].get<double>());
+      if (s.contains("failure_time") && s["failure_time"].is_number())
+        r.status += " at t = " + fmt_num(s["failure_time"].get<double>());
     } else {
       r.status = "ok";
     }

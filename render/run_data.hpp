@@ -1,10 +1,9 @@
 #pragma once
 /// One `podia simulate` folder: trajectory.csv, events.csv (optional), run.json (optional),
 /// plus the geometry a picture needs (MODEL.md §1): body points, ground points, terrain.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "render/table.hpp"
 
@@ -22,8 +21,8 @@ struct Terrain {
 struct RunData {
   std::string dir;
   int feet = 0;
-  std::vector<double> t, x, y, beta, W;              // per sample
-  std::vector<std::vector<double>> theta, l, fa;     // [foot][sample]
+  std::vector<double> t, x, y, beta, W;           // per sample
+  std::vector<std::vector<double>> theta, l, fa;  // [foot][sample]
   double spacing = 1, body_length = 0, l_min = 1, l_max = 2, direction = 1;
   Terrain terrain;
   std::string label;   // preset name or "run"

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-
 #include <opencv2/imgproc.hpp>
 
 #include "render/plot.hpp"
@@ -38,8 +37,10 @@ std::vector<double> slice(const std::vector<double>& v, std::size_t a, std::size
 Spectrum y_spectrum(const RunData& r) {
   Spectrum s;
   const double tb = r.t.front(), te = r.t.back();
-  if (te >= 100.0 && tb <= 50.0) s.t0 = 50.0, s.t1 = 100.0;
-  else s.t0 = 0.5 * (tb + te), s.t1 = te;
+  if (te >= 100.0 && tb <= 50.0)
+    s.t0 = 50.0, s.t1 = 100.0;
+  else
+    s.t0 = 0.5 * (tb + te), s.t1 = te;
   const std::size_t a = first_at(r.t, s.t0), b = std::min(r.t.size(), first_at(r.t, s.t1 + 1e-9));
   if (b < a + 8) return s;
   std::vector<double> d;
@@ -154,8 +155,9 @@ cv::Mat run_figure(const RunData& r) {
     for (std::size_t i = first_at(r.t, m0); i < ns; ++i)
       if (std::isfinite(p[i])) sum += p[i], ++cnt;
     const Axes ax = make_axes(L.plots[5], {tb, te}, {0.0, 1.05});
-    draw_axes(img, ax, "t", "p", "order parameter p(t); mean over [" + fmt_num(m0, 3) + ", " + fmt_num(te, 3) +
-                                  "] = " + (cnt ? fmt_num(sum / cnt, 3) : std::string("nan")));
+    draw_axes(img, ax, "t", "p",
+              "order parameter p(t); mean over [" + fmt_num(m0, 3) + ", " + fmt_num(te, 3) +
+                  "] = " + (cnt ? fmt_num(sum / cnt, 3) : std::string("nan")));
     plot_line(img, ax, r.t, p, kBlue, 1);
   }
   // 6: spectrum of y
@@ -180,9 +182,12 @@ cv::Mat run_figure(const RunData& r) {
           break;
         }
       }
-      const double fmax = std::min(s.freq.back(), std::max({1.4 * s.freq[kmax], 1.5 * s.freq[kp], s.freq[std::min<std::size_t>(s.freq.size() - 1, 9)]}));
+      const double fmax =
+          std::min(s.freq.back(), std::max({1.4 * s.freq[kmax], 1.5 * s.freq[kp],
+                                            s.freq[std::min<std::size_t>(s.freq.size() - 1, 9)]}));
       const Axes ax = make_axes(L.plots[6], {0.0, fmax}, {0.0, std::max(peak, 1e-12) * 1.12});
-      draw_axes(img, ax, "frequency (1 / time)", "amplitude of y", ttl + ", peak at f = " + fmt_num(s.freq[kp], 3));
+      draw_axes(img, ax, "frequency (1 / time)", "amplitude of y",
+                ttl + ", peak at f = " + fmt_num(s.freq[kp], 3));
       std::vector<double> f{0.0}, m{0.0};
       f.insert(f.end(), s.freq.begin(), s.freq.end());
       m.insert(m.end(), s.amp.begin(), s.amp.end());
@@ -213,17 +218,20 @@ cv::Mat run_figure(const RunData& r) {
       ang.push_back(th);
       if (!std::isfinite(th)) continue;
       const double phi = kPi * th / tmax;
-      const cv::Point q(int(std::lround(c.x + rad * std::cos(phi))), int(std::lround(c.y - rad * std::sin(phi))));
+      const cv::Point q(int(std::lround(c.x + rad * std::cos(phi))),
+                        int(std::lround(c.y - rad * std::sin(phi))));
       cv::circle(img, q, 6, foot_color(n), cv::FILLED, cv::LINE_AA);
       cv::circle(img, q, 6, kBlack, 1, cv::LINE_AA);
     }
-    draw_text(img, "foot angles on the unit circle at t = " + fmt_num(r.t[i], 4) + ", p = " +
-                       fmt_num(order_parameter(ang, kPi / 50), 3),
+    draw_text(img,
+              "foot angles on the unit circle at t = " + fmt_num(r.t[i], 4) +
+                  ", p = " + fmt_num(order_parameter(ang, kPi / 50), 3),
               {pr.x + pr.width / 2, pr.y - 6}, kLabelScale, 0, 1);
     // foot colour key in the free space to the right
     const int kx = c.x + rad + 40;
     draw_text(img, "phi_n = pi theta_n / theta_max", {kx, pr.y + 8}, kTickScale, -1, -1);
-    draw_text(img, "theta_max = " + fmt_num(tmax, 3) + " rad (whole run)", {kx, pr.y + 26}, kTickScale, -1, -1);
+    draw_text(img, "theta_max = " + fmt_num(tmax, 3) + " rad (whole run)", {kx, pr.y + 26}, kTickScale, -1,
+              -1);
     draw_text(img, "foot colours (all panels):", {kx, pr.y + 48}, kTickScale, -1, -1);
     const int rows = std::max(1, (pr.height - 76) / 16);
     const int shown = std::min(N, 2 * rows);
@@ -237,7 +245,8 @@ cv::Mat run_figure(const RunData& r) {
     } else {  // many feet: a hue ramp from foot 0 to foot N-1
       const int w = pr.x + pr.width - kx - 20;
       for (int k = 0; k < w; ++k)
-        cv::line(img, {kx + k, pr.y + 72}, {kx + k, pr.y + 86}, foot_color(int(std::lround(double(k) / (w - 1) * (N - 1)))), 1);
+        cv::line(img, {kx + k, pr.y + 72}, {kx + k, pr.y + 86},
+                 foot_color(int(std::lround(double(k) / (w - 1) * (N - 1)))), 1);
       draw_text(img, "foot 0", {kx, pr.y + 92}, kTickScale, -1, -1);
       draw_text(img, "foot " + std::to_string(N - 1), {kx + w, pr.y + 92}, kTickScale, 1, -1);
     }

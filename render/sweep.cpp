@@ -30,7 +30,8 @@ Sweep read_sweep(const std::string& dir) {
   if (!j.contains("axes") || !j["axes"].is_array()) throw std::runtime_error(jpath + ": no 'axes' list");
   for (const auto& a : j["axes"]) {
     SweepAxis ax;
-    if (!a.contains("name") || !a["name"].is_string()) throw std::runtime_error(jpath + ": an axis has no 'name'");
+    if (!a.contains("name") || !a["name"].is_string())
+      throw std::runtime_error(jpath + ": an axis has no 'name'");
     ax.name = a["name"].get<std::string>();
     if (a.contains("values") && a["values"].is_array())
       for (const auto& v : a["values"])
@@ -90,7 +91,8 @@ std::string fixed_parameters(const Sweep& s) {
   std::string out;
   for (const char* k : keys) {
     if (!s.model.contains(k) || std::find(swept.begin(), swept.end(), k) != swept.end()) continue;
-    if (std::string(k) == "fmax" && (std::find(swept.begin(), swept.end(), "fmax_std") != swept.end())) continue;
+    if (std::string(k) == "fmax" && (std::find(swept.begin(), swept.end(), "fmax_std") != swept.end()))
+      continue;
     const auto& v = s.model[k];
     std::string text;
     if (v.is_number()) {

@@ -1,11 +1,10 @@
 #pragma once
 /// A sweep folder as `podia sweep` writes it: sweep.json (kind, axes, fixed model),
 /// cells.csv (one row per cell) and results.csv (one row per run).
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "render/table.hpp"
 
@@ -20,9 +19,9 @@ struct Sweep {
   std::string dir;
   std::string kind;  // "grid" or "montecarlo"
   std::vector<SweepAxis> axes;
-  nlohmann::json model;            // fixed parameter values (may be empty)
-  std::optional<Table> cells;      // cells.csv, when present
-  std::optional<Table> results;    // results.csv, when present
+  nlohmann::json model;          // fixed parameter values (may be empty)
+  std::optional<Table> cells;    // cells.csv, when present
+  std::optional<Table> results;  // results.csv, when present
 };
 
 /// Reads DIR/sweep.json and whichever CSVs exist; throws on a malformed file.

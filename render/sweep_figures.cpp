@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
-
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 #include "render/plot.hpp"
 
@@ -71,7 +70,8 @@ cv::Mat robustness_figure(const Sweep& s) {
   if (levels.empty()) throw std::runtime_error(s.dir + ": the noise axis has no values");
 
   double spacing = INFINITY;
-  for (std::size_t i = 1; i < levels.size(); ++i) spacing = std::min(spacing, std::abs(levels[i] - levels[i - 1]));
+  for (std::size_t i = 1; i < levels.size(); ++i)
+    spacing = std::min(spacing, std::abs(levels[i] - levels[i - 1]));
   if (!std::isfinite(spacing) || spacing == 0) spacing = std::max(0.05, std::abs(levels[0]) * 0.2);
   const double jw = 0.35 * spacing;
   auto level_of = [&](double v) {
@@ -91,7 +91,8 @@ cv::Mat robustness_figure(const Sweep& s) {
                             {"x_displacement", "x-displacement", "x displacement"},
                             {"mean_height", "mean height", "mean height y"}};
   const PanelLayout probe = panel_layout(4, 2, {460, 260}, 1);
-  const auto title = figure_title("Robustness: " + axis + " (" + std::to_string(t.rows()) + " runs)", s, probe.image.width);
+  const auto title =
+      figure_title("Robustness: " + axis + " (" + std::to_string(t.rows()) + " runs)", s, probe.image.width);
   const PanelLayout L = panel_layout(4, 2, {460, 260}, int(title.size()) + 1);  // + the key
   cv::Mat img(L.image, CV_8UC3, kWhite);
   draw_title(img, title);
@@ -105,7 +106,8 @@ cv::Mat robustness_figure(const Sweep& s) {
   const cv::Vec2d xr(*lmin - 0.7 * spacing, *lmax + 0.7 * spacing);
 
   for (int m = 0; m < 4; ++m) {
-    std::vector<double> mx(levels.size()), mean(levels.size(), kNaN), lo(levels.size(), kNaN), hi(levels.size(), kNaN);
+    std::vector<double> mx(levels.size()), mean(levels.size(), kNaN), lo(levels.size(), kNaN),
+        hi(levels.size(), kNaN);
     for (std::size_t k = 0; k < levels.size(); ++k) mx[k] = levels[k];
     std::vector<double> ok_x, ok_y, bad_x, bad_y;
     if (m == 0) {
@@ -141,13 +143,15 @@ cv::Mat robustness_figure(const Sweep& s) {
       }
     }
     cv::Vec2d yr = m == 0 ? cv::Vec2d(-0.03, 1.03)
-                          : auto_range([&] {
-                              std::vector<double> all(ok_y);
-                              all.insert(all.end(), bad_y.begin(), bad_y.end());
-                              all.insert(all.end(), lo.begin(), lo.end());
-                              all.insert(all.end(), hi.begin(), hi.end());
-                              return all;
-                            }(), 0.08);
+                          : auto_range(
+                                [&] {
+                                  std::vector<double> all(ok_y);
+                                  all.insert(all.end(), bad_y.begin(), bad_y.end());
+                                  all.insert(all.end(), lo.begin(), lo.end());
+                                  all.insert(all.end(), hi.begin(), hi.end());
+                                  return all;
+                                }(),
+                                0.08);
     const Axes ax = make_axes(L.plots[std::size_t(m)], xr, yr);
     draw_axes(img, ax, axis_label(axis), metrics[m].ylabel, metrics[m].title);
     fill_band(img, ax, mx, lo, hi, kBlue, 0.22);
@@ -177,7 +181,8 @@ cv::Mat line_sweep_figure(const Sweep& s) {
   };
   const auto xs = col(axis);
   const PanelLayout probe = panel_layout(5, 3, {400, 240}, 1);
-  const auto title = figure_title("Sweep over " + axis + " (" + std::to_string(t.rows()) + " cells)", s, probe.image.width);
+  const auto title =
+      figure_title("Sweep over " + axis + " (" + std::to_string(t.rows()) + " cells)", s, probe.image.width);
   const PanelLayout L = panel_layout(5, 3, {400, 240}, int(title.size()) + 1);  // + the key
   cv::Mat img(L.image, CV_8UC3, kWhite);
   draw_title(img, title);
@@ -196,7 +201,8 @@ cv::Mat line_sweep_figure(const Sweep& s) {
       plot_dots(img, ax, xs, v, c, 3);
     }
   }
-  auto band_panel = [&](int k, const char* mean, const char* sd, const char* ylabel, const char* ttl, cv::Scalar c) {
+  auto band_panel = [&](int k, const char* mean, const char* sd, const char* ylabel, const char* ttl,
+                        cv::Scalar c) {
     const auto m = col(mean);
     std::vector<double> lo(m.size(), kNaN), hi(m.size(), kNaN);
     if (sd && t.has(sd)) {

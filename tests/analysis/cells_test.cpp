@@ -1,11 +1,11 @@
 // Cell statistics and stability limits on hand-built runs and grids.
 #include "analysis/cells.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace podia::analysis {
 namespace {
@@ -80,8 +80,7 @@ struct Grid {
   Grid() {
     for (int ib = 0; ib <= 40; ++ib) b.push_back(0.1 * ib);
     for (int ia = 0; ia < 4; ++ia)
-      for (int ib = 0; ib <= 40; ++ib)
-        cells.push_back(cell(ib >= 5 && ib <= 10 + 5 * ia, ib >= 8 + 5 * ia));
+      for (int ib = 0; ib <= 40; ++ib) cells.push_back(cell(ib >= 5 && ib <= 10 + 5 * ia, ib >= 8 + 5 * ia));
   }
   CellStats& at(int ia, int ib) { return cells[static_cast<std::size_t>(ia * 41 + ib)]; }
 };
@@ -107,16 +106,16 @@ TEST(StabilityLimits, LinearUpperLimitIsRecovered) {
 
 TEST(StabilityLimits, OnlyTheLowestBandCountsAndOpenEndsAreNaN) {
   Grid g;
-  for (int ib = 35; ib <= 38; ++ib) g.at(0, ib) = cell(true, true);  // a second, higher band
+  for (int ib = 35; ib <= 38; ++ib) g.at(0, ib) = cell(true, true);     // a second, higher band
   for (int ib = 0; ib <= 40; ++ib) g.at(3, ib) = cell(ib >= 5, false);  // stable to the end
   for (int ib = 0; ib < 5; ++ib) g.at(1, ib) = cell(true, false);       // stable from the start
   const Limits L = stability_limits(g.a, g.b, g.cells);
-  EXPECT_NEAR(L.upper.value[0], 1.05, 1e-12);  // the first band's top, not the second's
-  EXPECT_TRUE(std::isnan(L.upper.value[3]));   // band touches the end: no limit seen
+  EXPECT_NEAR(L.upper.value[0], 1.05, 1e-12);    // the first band's top, not the second's
+  EXPECT_TRUE(std::isnan(L.upper.value[3]));     // band touches the end: no limit seen
   EXPECT_TRUE(std::isnan(L.boundary.value[3]));  // no bounce in that band
-  EXPECT_TRUE(std::isnan(L.lower.value[1]));   // band touches the start
+  EXPECT_TRUE(std::isnan(L.lower.value[1]));     // band touches the start
   EXPECT_EQ(L.upper.points, 3);
-  EXPECT_NEAR(L.upper.slope, 0.5, 1e-12);      // still exact on the three finite points
+  EXPECT_NEAR(L.upper.slope, 0.5, 1e-12);  // still exact on the three finite points
   EXPECT_EQ(L.lower.points, 3);
   EXPECT_EQ(L.boundary.points, 3);
 }
@@ -125,10 +124,10 @@ TEST(StabilityLimits, FineGridsBridgeSingleCellFlipsAndSkipNoise) {
   // 41 cells along b: gap = 41 / 20 = 2. Holes of 1 and 2 unstable cells inside the band are
   // bridged; a lone stable cell below the band (noise) does not start it; a hole of 3 ends it.
   Grid g;
-  g.at(0, 7) = cell(false, false);                                    // 1-cell hole
-  g.at(1, 9) = cell(false, false), g.at(1, 10) = cell(false, false);  // 2-cell hole
-  g.at(2, 1) = cell(true, false);                                     // lone stable cell
-  for (int ib = 12; ib <= 14; ++ib) g.at(3, ib) = cell(false, false); // 3-cell hole: the band ends
+  g.at(0, 7) = cell(false, false);                                     // 1-cell hole
+  g.at(1, 9) = cell(false, false), g.at(1, 10) = cell(false, false);   // 2-cell hole
+  g.at(2, 1) = cell(true, false);                                      // lone stable cell
+  for (int ib = 12; ib <= 14; ++ib) g.at(3, ib) = cell(false, false);  // 3-cell hole: the band ends
   const Limits L = stability_limits(g.a, g.b, g.cells);
   EXPECT_NEAR(L.upper.value[0], 1.05, 1e-12);
   EXPECT_NEAR(L.upper.value[1], 1.55, 1e-12);

@@ -1,14 +1,14 @@
 // Order parameter p = min(1, 2 / N_c) on angle sets whose cluster count is known by hand.
 #include "analysis/order.hpp"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace podia::analysis {
 namespace {
@@ -86,15 +86,20 @@ TEST(OrderParameter, StridedInPlaceFormMatchesTheDefinition) {
       std::vector<double> th(static_cast<std::size_t>(N));
       for (double& v : th) {
         const int kind = int(rng() % 10);
-        v = kind == 0 ? std::nan("") : kind == 1 ? 0.25 : kind == 2 ? 0.25 + eps : u(rng);  // NaNs, ties, gaps of eps
+        v = kind == 0   ? std::nan("")
+            : kind == 1 ? 0.25
+            : kind == 2 ? 0.25 + eps
+                        : u(rng);  // NaNs, ties, gaps of eps
       }
       const double expect = reference_p(th, eps);
       std::vector<double> col(2 * std::size_t(N), 9.0);  // stride 2, as a column of a block of 2
       for (int n = 0; n < N; ++n) col[2 * std::size_t(n)] = th[std::size_t(n)];
       const Strided<double> v{col.data(), 2};
       const double got = order_parameter(Strided<const double>{col.data(), 2}, N, v, eps);
-      if (std::isnan(expect)) EXPECT_TRUE(std::isnan(got)) << "N " << N;
-      else EXPECT_EQ(got, expect) << "N " << N << " trial " << trial;
+      if (std::isnan(expect))
+        EXPECT_TRUE(std::isnan(got)) << "N " << N;
+      else
+        EXPECT_EQ(got, expect) << "N " << N << " trial " << trial;
       if (!std::isnan(expect)) EXPECT_EQ(order_parameter(th, eps), expect) << "the span form";
       for (int n = 0; n < N; ++n) EXPECT_EQ(col[2 * std::size_t(n) + 1], 9.0) << "wrote outside its column";
     }

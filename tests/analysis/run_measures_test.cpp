@@ -1,12 +1,12 @@
 // Per-run measures on synthetic runs whose answers are worked out by hand.
 #include "analysis/run_measures.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <functional>
 #include <numbers>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace podia::analysis {
 namespace {
@@ -31,8 +31,8 @@ struct State {
 };
 
 /// Feed samples t = i * 0.05 for t in [0, t_end] from `state(t)`.
-void run(RunAccumulator& acc, const std::function<State(double)>& state,
-         const std::vector<double>& theta, double t_end = 100) {
+void run(RunAccumulator& acc, const std::function<State(double)>& state, const std::vector<double>& theta,
+         double t_end = 100) {
   const int n = static_cast<int>(std::lround(t_end / 0.05));
   for (int i = 0; i <= n; ++i) {
     const double t = i * 0.05;
@@ -55,9 +55,9 @@ TEST(RunMeasures, SteadyCrawlCostsAndSpectrum) {
   EXPECT_EQ(m.gait, Gait::crawl);
   EXPECT_NEAR(m.x_displacement, 10.0, 1e-9);  // 0.5 * (100 - 80)
   EXPECT_NEAR(m.mean_speed, 0.5, 1e-9);
-  EXPECT_NEAR(m.cost_of_transport, 4.0, 1e-9);            // dW / dx = 40 / 10
-  EXPECT_NEAR(m.cost_of_locomotion, 2.0 / 10.0, 1e-9);    // (40 / 20) / 10
-  EXPECT_NEAR(m.mean_height, 1.0, 1e-3);  // 8 whole periods in the window
+  EXPECT_NEAR(m.cost_of_transport, 4.0, 1e-9);          // dW / dx = 40 / 10
+  EXPECT_NEAR(m.cost_of_locomotion, 2.0 / 10.0, 1e-9);  // (40 / 20) / 10
+  EXPECT_NEAR(m.mean_height, 1.0, 1e-3);                // 8 whole periods in the window
   EXPECT_NEAR(m.mean_p, 0.2, 1e-12);
   EXPECT_NEAR(m.frequency, 0.4, 0.004);
   EXPECT_GT(m.peak_share, 0.9);
@@ -82,7 +82,12 @@ TEST(RunMeasures, ShorterWindowChangesLocomotionCostButNotTransportCost) {
 
 TEST(RunMeasures, DirectionMinusOneMeasuresSpeedAlongE) {
   RunAccumulator acc(feet, -1, Windows{});
-  run(acc, [](double t) { return State{-0.5 * t, 1.0, 0.0, 2 * t, 0.5}; }, crawl_feet());
+  run(
+      acc,
+      [](double t) {
+        return State{-0.5 * t, 1.0, 0.0, 2 * t, 0.5};
+      },
+      crawl_feet());
   const RunMeasures m = acc.finish(Failure::none, nan, Rule{});
   EXPECT_NEAR(m.x_displacement, -10.0, 1e-9);
   EXPECT_NEAR(m.mean_speed, 0.5, 1e-9);
@@ -113,7 +118,12 @@ TEST(RunMeasures, DetachedFeetAreLeftOutOfP) {
 
 TEST(RunMeasures, SlowRunStalls) {
   RunAccumulator acc(feet, +1, Windows{});
-  run(acc, [](double t) { return State{0.01 * t, 1.0, 0.0, t, 0.5}; }, crawl_feet());
+  run(
+      acc,
+      [](double t) {
+        return State{0.01 * t, 1.0, 0.0, t, 0.5};
+      },
+      crawl_feet());
   const RunMeasures m = acc.finish(Failure::none, nan, Rule{});
   EXPECT_EQ(m.failure, Failure::stall);
   EXPECT_DOUBLE_EQ(m.failure_time, 100.0);
@@ -125,14 +135,24 @@ TEST(RunMeasures, SlowRunStalls) {
 
 TEST(RunMeasures, BackwardsRunStalls) {
   RunAccumulator acc(feet, +1, Windows{});
-  run(acc, [](double t) { return State{-0.5 * t, 1.0, 0.0, t, 0.5}; }, crawl_feet());
+  run(
+      acc,
+      [](double t) {
+        return State{-0.5 * t, 1.0, 0.0, t, 0.5};
+      },
+      crawl_feet());
   EXPECT_EQ(acc.finish(Failure::none, nan, Rule{}).failure, Failure::stall);
 }
 
 TEST(RunMeasures, TiltFromSamplesAtFirstSampleAboveBetaMax) {
   RunAccumulator acc(feet, +1, Windows{});
   // |beta| = 0.0101 t passes 0.5 at t = 49.505: first sample above is t = 49.55.
-  run(acc, [](double t) { return State{0.5 * t, 1.0, -0.0101 * t, 2 * t, 0.5}; }, crawl_feet());
+  run(
+      acc,
+      [](double t) {
+        return State{0.5 * t, 1.0, -0.0101 * t, 2 * t, 0.5};
+      },
+      crawl_feet());
   const RunMeasures m = acc.finish(Failure::none, nan, Rule{});
   EXPECT_EQ(m.failure, Failure::tilt);
   EXPECT_NEAR(m.failure_time, 49.55, 1e-9);
@@ -144,7 +164,12 @@ TEST(RunMeasures, TiltFromSamplesAtFirstSampleAboveBetaMax) {
   // reducer takes beta_max up front: a GPU thread keeps no record to judge it later.)
   RunAccumulator acc75(feet, +1, Windows{}, 0.75), acc2(feet, +1, Windows{}, 2.0);
   for (RunAccumulator* a : {&acc75, &acc2})
-    run(*a, [](double t) { return State{0.5 * t, 1.0, -0.0101 * t, 2 * t, 0.5}; }, crawl_feet());
+    run(
+        *a,
+        [](double t) {
+          return State{0.5 * t, 1.0, -0.0101 * t, 2 * t, 0.5};
+        },
+        crawl_feet());
   const RunMeasures later = acc75.finish(Failure::none, nan, Rule{.beta_max = 0.75});
   EXPECT_EQ(later.failure, Failure::tilt);
   EXPECT_NEAR(later.failure_time, 74.3, 1e-9);  // 0.75 / 0.0101 = 74.257
@@ -188,7 +213,11 @@ TEST(RunMeasures, RunShorterThanWindowHasNoVerdict) {
 TEST(RunMeasures, SampleBackstopsAndEarliestFailureWins) {
   {  // clearance reaching 0 at t = 60 is clause (b)
     RunAccumulator acc(feet, +1, Windows{});
-    run(acc, [](double t) { return State{0.5 * t, 1.0, 0.0, t, t < 60 ? 0.5 : 0.0}; },
+    run(
+        acc,
+        [](double t) {
+          return State{0.5 * t, 1.0, 0.0, t, t < 60 ? 0.5 : 0.0};
+        },
         crawl_feet());
     const RunMeasures m = acc.finish(Failure::none, nan, Rule{});
     EXPECT_EQ(m.failure, Failure::touch);
@@ -197,7 +226,11 @@ TEST(RunMeasures, SampleBackstopsAndEarliestFailureWins) {
   }
   {  // a NaN y at t = 70 is clause (a), earlier than the kernel's tilt at 95
     RunAccumulator acc(feet, +1, Windows{});
-    run(acc, [](double t) { return State{0.5 * t, t < 70 ? 1.0 : nan, 0.0, t, 0.5}; },
+    run(
+        acc,
+        [](double t) {
+          return State{0.5 * t, t < 70 ? 1.0 : nan, 0.0, t, 0.5};
+        },
         crawl_feet());
     const RunMeasures m = acc.finish(Failure::tilt, 95.0, Rule{});
     EXPECT_EQ(m.failure, Failure::nonfinite);
@@ -214,8 +247,7 @@ TEST(RunMeasures, SampleBackstopsAndEarliestFailureWins) {
 }
 
 /// Two feet; samples to t = 100 with the events given, in time order, interleaved.
-RunMeasures strokes_run(RunAccumulator& acc,
-                        const std::vector<std::tuple<double, int, EventKind>>& events) {
+RunMeasures strokes_run(RunAccumulator& acc, const std::vector<std::tuple<double, int, EventKind>>& events) {
   const std::vector<double> theta{0.1, -0.1};
   std::size_t e = 0;
   for (int i = 0; i <= 2000; ++i) {
@@ -233,13 +265,13 @@ TEST(RunMeasures, PowerStrokesInsideTheWindowOnly) {
   using K = EventKind;
   const std::vector<std::tuple<double, int, EventKind>> events{
       {10, 0, K::detach},  // partial first stroke (attached since t = 0): never counts
-      {12, 0, K::attach},  {13, 0, K::push}, {20, 0, K::detach},  // before the window
-      {48, 0, K::attach},  {50, 1, K::attach},                      // foot 1's first event
+      {12, 0, K::attach}, {13, 0, K::push},   {20, 0, K::detach},   // before the window
+      {48, 0, K::attach}, {50, 1, K::attach},                       // foot 1's first event
       {52, 1, K::detach},                                           // 2: starts on the edge
       {53, 0, K::detach},                                           // crosses the start
-      {55, 0, K::attach},  {56, 0, K::pull}, {58, 0, K::detach},    // 3
-      {60, 0, K::attach},  {64, 0, K::detach},                      // 4
-      {95, 1, K::attach},  {97, 0, K::attach}, {100, 1, K::detach}, // 5: ends on the edge
+      {55, 0, K::attach}, {56, 0, K::pull},   {58, 0, K::detach},   // 3
+      {60, 0, K::attach}, {64, 0, K::detach},                       // 4
+      {95, 1, K::attach}, {97, 0, K::attach}, {100, 1, K::detach},  // 5: ends on the edge
   };  // foot 0's stroke from 97 never ends: not counted
   RunAccumulator acc(2, +1, Windows{});
   const RunMeasures m = strokes_run(acc, events);
@@ -261,7 +293,12 @@ TEST(RunMeasures, PartialFirstStrokeNeverCounts) {
 
 TEST(RunMeasures, ResetReusesTheAccumulator) {
   RunAccumulator acc(feet, +1, Windows{});
-  run(acc, [](double t) { return State{0.01 * t, 1.0, 0.9, t, 0.5}; }, bounce_feet());
+  run(
+      acc,
+      [](double t) {
+        return State{0.01 * t, 1.0, 0.9, t, 0.5};
+      },
+      bounce_feet());
   acc.event(3.0, 0, EventKind::detach);
   acc.reset();
   run(acc, steady, crawl_feet());

@@ -3,10 +3,10 @@
 // spectrum's room.
 #include "analysis/run_totals.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace podia::analysis {
 namespace {
@@ -17,13 +17,16 @@ struct Reducer {
   RunTotals r;
   std::vector<double> theta, sort, spectrum, attach;
   Reducer(int feet, ReduceConfig cfg)
-      : w(cfg), theta(std::size_t(feet), 0.0), sort(std::size_t(feet)), spectrum(std::size_t(cfg.spectrum_cap)),
+      : w(cfg),
+        theta(std::size_t(feet), 0.0),
+        sort(std::size_t(feet)),
+        spectrum(std::size_t(cfg.spectrum_cap)),
         attach(std::size_t(feet), nan_value()) {
     reset(r);
   }
   void sample(double t, double x, double y, double beta, double clearance) {
-    reduce_sample(r, w, t, x, y, beta, 2 * t, {theta.data(), 1}, {sort.data(), 1}, int(theta.size()), clearance,
-                  {spectrum.data(), 1});
+    reduce_sample(r, w, t, x, y, beta, 2 * t, {theta.data(), 1}, {sort.data(), 1}, int(theta.size()),
+                  clearance, {spectrum.data(), 1});
   }
   void event(double t, int foot, EventKind k) { reduce_event(r, w, {attach.data(), 1}, t, foot, k); }
 };

@@ -1,12 +1,12 @@
 // Vertical spectrum of sampled sines (known frequency and amplitude) and of white noise.
 #include "analysis/spectrum.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace podia::analysis {
 namespace {

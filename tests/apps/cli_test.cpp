@@ -1,6 +1,7 @@
 // apps/podia.cpp: `podia simulate` end to end, run as a child process. Good input writes
 // trajectory.csv, events.csv and run.json; bad input exits with code 2, one stderr line naming
 // the key, and writes nothing.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -8,13 +9,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -84,8 +83,8 @@ TEST(Cli, BinaryExists) { ASSERT_TRUE(fs::exists(podia_bin)) << podia_bin << " (
 TEST(Cli, SimulateWalkerWritesTheThreeFiles) {
   Scratch s("ok");
   const fs::path dir = s.root / "out";
-  ASSERT_EQ(run_podia("simulate --preset walker2 --set t_end=5 --out '" + dir.string() + "'", s.root / "stdout",
-                      s.root / "stderr"),
+  ASSERT_EQ(run_podia("simulate --preset walker2 --set t_end=5 --out '" + dir.string() + "'",
+                      s.root / "stdout", s.root / "stderr"),
             0)
       << lines(s.root / "stderr").size();
   // trajectory.csv: header, then t_end / sample_dt + 1 = 5 / 0.05 + 1 = 101 rows from t = 0 to 5
@@ -122,7 +121,8 @@ TEST(Cli, SimulateWalkerWritesTheThreeFiles) {
   // run.json
   std::ifstream jin(dir / "run.json");
   const nlohmann::json j = nlohmann::json::parse(jin);
-  for (const char* key : {"parameters", "seed", "podia_version", "final_state"}) EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"parameters", "seed", "podia_version", "final_state"})
+    EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["parameters"]["t_end"], 5.0);
   EXPECT_EQ(j["parameters"]["feet"], 2);
   EXPECT_EQ(j["final_state"]["t"], 5.0);
@@ -132,7 +132,7 @@ TEST(Cli, SimulateWalkerWritesTheThreeFiles) {
   // nothing else (no leftover temporaries)
   std::set<std::string> files;
   for (const auto& e : fs::directory_iterator(dir)) files.insert(e.path().filename().string());
-  // the three tables, and the run figure (drawn by default; --no-images skips it)
+    // the three tables, and the run figure (drawn by default; --no-images skips it)
 #if PODIA_HAVE_RENDER
   EXPECT_EQ(files, (std::set<std::string>{"trajectory.csv", "events.csv", "run.json", "run.png"}));
 #else
@@ -150,9 +150,9 @@ TEST(Cli, LayeringPresetThenFileThenSet) {
             0);
   std::ifstream jin(dir / "run.json");
   const nlohmann::json j = nlohmann::json::parse(jin);
-  EXPECT_EQ(j["parameters"]["t_end"], 2.0);  // --set beats the file
-  EXPECT_EQ(j["parameters"]["mg"], 1.2);     // the file beats the preset (1.0)
-  EXPECT_EQ(j["parameters"]["fmax"][0], 2.0);  // the preset beats the default (1.0)
+  EXPECT_EQ(j["parameters"]["t_end"], 2.0);                   // --set beats the file
+  EXPECT_EQ(j["parameters"]["mg"], 1.2);                      // the file beats the preset (1.0)
+  EXPECT_EQ(j["parameters"]["fmax"][0], 2.0);                 // the preset beats the default (1.0)
   EXPECT_EQ(lines(dir / "trajectory.csv").size(), 1u + 41u);  // 2 / 0.05 + 1
 }
 
@@ -166,8 +166,9 @@ class CliBadInput : public ::testing::TestWithParam<BadInput> {};
 TEST_P(CliBadInput, ExitsTwoNamesTheKeyAndWritesNothing) {
   Scratch s("bad");
   const fs::path dir = s.root / "out";
-  const int rc = run_podia("simulate --preset walker2 " + std::string(GetParam().args) + " --out '" + dir.string() + "'",
-                           s.root / "stdout", s.root / "stderr");
+  const int rc =
+      run_podia("simulate --preset walker2 " + std::string(GetParam().args) + " --out '" + dir.string() + "'",
+                s.root / "stdout", s.root / "stderr");
   EXPECT_EQ(rc, 2);
   const auto err = lines(s.root / "stderr");
   ASSERT_EQ(err.size(), 1u) << "stderr must be one line";
@@ -175,18 +176,19 @@ TEST_P(CliBadInput, ExitsTwoNamesTheKeyAndWritesNothing) {
   EXPECT_TRUE(!fs::exists(dir) || fs::is_empty(dir)) << dir;
 }
 
-INSTANTIATE_TEST_SUITE_P(Cli, CliBadInput,
-                         ::testing::Values(BadInput{"--set foo=1", "foo"}, BadInput{"--set dt=-1", "dt"},
-                                           BadInput{"--set 'theta0=[0.1]'", "theta0"},
-                                           BadInput{"--set t_end=5 --set fmax=[1,2,3]", "fmax"},
-                                           BadInput{"--set feet=0", "feet"},
-                                           BadInput{"--set mg=0.5 --set 'stiffness=\"refuse\"' --set gamma=500",
-                                                    "dt"}));
+INSTANTIATE_TEST_SUITE_P(
+    Cli, CliBadInput,
+    ::testing::Values(BadInput{"--set foo=1", "foo"}, BadInput{"--set dt=-1", "dt"},
+                      BadInput{"--set 'theta0=[0.1]'", "theta0"},
+                      BadInput{"--set t_end=5 --set fmax=[1,2,3]", "fmax"}, BadInput{"--set feet=0", "feet"},
+                      BadInput{"--set mg=0.5 --set 'stiffness=\"refuse\"' --set gamma=500", "dt"}));
 
 TEST(Cli, UnknownPresetExitsTwo) {
   Scratch s("preset");
   const fs::path dir = s.root / "out";
-  EXPECT_EQ(run_podia("simulate --preset nosuch --out '" + dir.string() + "'", s.root / "stdout", s.root / "stderr"), 2);
+  EXPECT_EQ(run_podia("simulate --preset nosuch --out '" + dir.string() + "'", s.root / "stdout",
+                      s.root / "stderr"),
+            2);
   const auto err = lines(s.root / "stderr");
   ASSERT_EQ(err.size(), 1u);
   EXPECT_NE(err[0].find("nosuch"), std::string::npos);

@@ -1,6 +1,7 @@
 // apps/reproduce_cmd.cpp: `podia reproduce --quick` runs every case of MODEL.md §3 and writes
 // REPORT.md with one verdict per claim, beside the figures it names; run again into its own
 // folder, it replaces its outputs and keeps a user's files.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,8 +11,6 @@
 #include <regex>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace {
 
@@ -32,7 +31,8 @@ TEST(ReproduceCli, QuickWritesAReportWhoseFiguresExist) {
   int rows = 0, verdicts = 0;
   std::istringstream lines(report);
   for (std::string l; std::getline(lines, l);) {
-    if (l.rfind("| ", 0) == 0 && l.find("---") == std::string::npos && l.find("| figure |") == std::string::npos) {
+    if (l.rfind("| ", 0) == 0 && l.find("---") == std::string::npos &&
+        l.find("| figure |") == std::string::npos) {
       ++rows;
       verdicts += l.find("| agrees |") != std::string::npos || l.find("| **differs** |") != std::string::npos;
     }
@@ -45,7 +45,8 @@ TEST(ReproduceCli, QuickWritesAReportWhoseFiguresExist) {
   // every image the report links to was written
   const std::regex link(R"(\]\(([^)]+\.png)\))");
   int images = 0;
-  for (auto it = std::sregex_iterator(report.begin(), report.end(), link); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(report.begin(), report.end(), link); it != std::sregex_iterator();
+       ++it) {
     EXPECT_TRUE(fs::exists(dir / (*it)[1].str())) << (*it)[1].str();
     ++images;
   }
@@ -53,10 +54,12 @@ TEST(ReproduceCli, QuickWritesAReportWhoseFiguresExist) {
 #endif
   // run again into its own folder: its outputs are replaced, a user's files inside are kept
   // (podia never deletes a folder)
-  for (const char* sub : {"phase-mg-fmax", "runs/crawl"}) std::ofstream(dir / sub / "mine.txt") << "my notes\n";
+  for (const char* sub : {"phase-mg-fmax", "runs/crawl"})
+    std::ofstream(dir / sub / "mine.txt") << "my notes\n";
   const int again = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(again) && WEXITSTATUS(again) == 0);
-  for (const char* sub : {"phase-mg-fmax", "runs/crawl"}) EXPECT_TRUE(fs::exists(dir / sub / "mine.txt")) << sub;
+  for (const char* sub : {"phase-mg-fmax", "runs/crawl"})
+    EXPECT_TRUE(fs::exists(dir / sub / "mine.txt")) << sub;
   EXPECT_TRUE(fs::exists(dir / "phase-mg-fmax" / "results.csv"));
   EXPECT_TRUE(fs::exists(dir / "REPORT.md"));
   fs::remove_all(dir);

@@ -1,18 +1,17 @@
 // apps/sweep_cmd.cpp: `podia sweep` end to end, run as a child process: the three tables,
 // resume after a cut checkpoint, determinism across --threads and --chunk, and bad sweep files
 // (exit 2, one line naming the field, nothing written).
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -21,8 +20,10 @@ namespace fs = std::filesystem;
 const std::string podia_bin = std::string(PODIA_BINARY_DIR) + "/apps/podia";
 // A small (mg, F_max) plane: 3 x 4 cells x 3 starts, t = 40 with windows inside it.
 const std::string small =
-    "--preset phase-mg-fmax --set 'sweep.mg={from=0.75,to=2.25,steps=3}' --set 'sweep.fmax=[0.3,1.0,1.35,3.0]' "
-    "--set sweep.initial_states=3 --set model.t_end=40 --set measure.metric_from=30 --set measure.metric_to=40 "
+    "--preset phase-mg-fmax --set 'sweep.mg={from=0.75,to=2.25,steps=3}' --set "
+    "'sweep.fmax=[0.3,1.0,1.35,3.0]' "
+    "--set sweep.initial_states=3 --set model.t_end=40 --set measure.metric_from=30 --set "
+    "measure.metric_to=40 "
     "--set measure.spectrum_from=20 --set measure.spectrum_to=40 --set measure.stroke_from=20 "
     "--set measure.stroke_to=40 --no-images --quiet";
 
@@ -51,9 +52,12 @@ std::string slurp(const fs::path& p) {
 
 TEST(SweepCli, WritesTablesAndIsIdenticalForAnyThreadsAndChunk) {
   Scratch s("tables");
-  ASSERT_EQ(run_podia("sweep " + small + " --threads 1 --out '" + (s.root / "a").string() + "'", s.root / "err"), 0)
+  ASSERT_EQ(
+      run_podia("sweep " + small + " --threads 1 --out '" + (s.root / "a").string() + "'", s.root / "err"), 0)
       << slurp(s.root / "err");
-  ASSERT_EQ(run_podia("sweep " + small + " --threads 2 --chunk 5 --out '" + (s.root / "b").string() + "'", s.root / "err"), 0);
+  ASSERT_EQ(run_podia("sweep " + small + " --threads 2 --chunk 5 --out '" + (s.root / "b").string() + "'",
+                      s.root / "err"),
+            0);
   const std::string a = slurp(s.root / "a" / "results.csv");
   EXPECT_EQ(a, slurp(s.root / "b" / "results.csv"));
   EXPECT_EQ(slurp(s.root / "a" / "cells.csv"), slurp(s.root / "b" / "cells.csv"));
@@ -68,7 +72,8 @@ TEST(SweepCli, WritesTablesAndIsIdenticalForAnyThreadsAndChunk) {
   const auto j = nlohmann::json::parse(slurp(s.root / "a" / "sweep.json"));
   EXPECT_EQ(j["runs"], 36);
   EXPECT_EQ(j["axes"][0]["name"], "mg");
-  EXPECT_TRUE(j.contains("rule") && j.contains("measure") && j.contains("podia_version") && j.contains("seed"));
+  EXPECT_TRUE(j.contains("rule") && j.contains("measure") && j.contains("podia_version") &&
+              j.contains("seed"));
   EXPECT_TRUE(j.contains("limits"));
   EXPECT_FALSE(fs::exists(s.root / "a" / ".results.csv.partial"));
   // the folder holds the tables and the sweep's identity, and no lock or temporary
@@ -127,7 +132,8 @@ TEST_P(SweepCliBad, ExitsTwoNamesTheFieldWritesNothing) {
     if (at != std::string::npos)
       args.replace(at, key.size(), (s.root / (key == "STATES" ? "states.csv" : "bad.toml")).string());
   }
-  const int rc = run_podia("sweep " + args + " --quiet --no-images --out '" + dir.string() + "'", s.root / "err");
+  const int rc =
+      run_podia("sweep " + args + " --quiet --no-images --out '" + dir.string() + "'", s.root / "err");
   EXPECT_EQ(rc, 2);
   const std::string err = slurp(s.root / "err");
   EXPECT_NE(err.find(GetParam().names), std::string::npos) << err;
@@ -140,7 +146,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadSweep{"unknown_axis", "--preset phase-mg-fmax --set sweep.bogus=[1,2]", "sweep.bogus"},
         BadSweep{"empty_axis", "--preset phase-mg-fmax --set sweep.mg=[]", "sweep.mg"},
-        BadSweep{"steps_zero", "--preset phase-mg-fmax --set 'sweep.fmax={from=1,to=2,steps=0}'", "sweep.fmax.steps"},
+        BadSweep{"steps_zero", "--preset phase-mg-fmax --set 'sweep.fmax={from=1,to=2,steps=0}'",
+                 "sweep.fmax.steps"},
         BadSweep{"window", "--preset phase-mg-fmax --set measure.metric_to=150", "measure.metric"},
         BadSweep{"negative_dt", "--preset phase-mg-fmax --set model.dt=-0.01", "model.dt"},
         BadSweep{"unknown_rule", "--preset robust-ic --set rule.speed=1", "rule.speed"},

@@ -2,13 +2,13 @@
 // test here walks the table, so a new key is tested without writing anything here.
 #include "config/keys.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "config/run_config.hpp"
 #include "config/sweep_config.hpp"
@@ -20,17 +20,23 @@ namespace {
 std::string error_of(const keys::Key& k, const std::string& value) {
   try {
     const toml::table t = parse_toml(std::string(k.name) + " = " + value, "test");
-    if (k.table == "model") (void)resolve_run(t, "model.");
-    else if (k.table == "measure") (void)resolve_windows(&t, 100.0, 0.05);
-    else if (k.table == "rule") (void)resolve_rule(&t);
-    else ADD_FAILURE() << "not a run table: " << k.dotted();
+    if (k.table == "model")
+      (void)resolve_run(t, "model.");
+    else if (k.table == "measure")
+      (void)resolve_windows(&t, 100.0, 0.05);
+    else if (k.table == "rule")
+      (void)resolve_rule(&t);
+    else
+      ADD_FAILURE() << "not a run table: " << k.dotted();
   } catch (const ConfigError& e) {
     return e.what();
   }
   return "";
 }
 
-bool numeric(const keys::Key& k) { return k.type == "number" || k.type == "whole number" || k.type == "number or list"; }
+bool numeric(const keys::Key& k) {
+  return k.type == "number" || k.type == "whole number" || k.type == "number or list";
+}
 bool run_table(const keys::Key& k) { return k.table == "model" || k.table == "measure" || k.table == "rule"; }
 
 std::string toml_number(double v) {
@@ -95,7 +101,8 @@ TEST(Keys, SignAndWordKeysRefuseOtherValues) {
     if (k.type == "word") {
       const std::string msg = error_of(k, "\"bogus\"");
       EXPECT_NE(msg.find(k.dotted()), std::string::npos) << msg;
-      EXPECT_NE(msg.find(std::string(k.check.choice_name(0))), std::string::npos) << msg;  // says what is allowed
+      EXPECT_NE(msg.find(std::string(k.check.choice_name(0))), std::string::npos)
+          << msg;  // says what is allowed
       for (int i = 0; !k.check.choice_name(i).empty(); ++i)
         EXPECT_EQ(error_of(k, "\"" + std::string(k.check.choice_name(i)) + "\""), "") << k.dotted();
     }
@@ -175,7 +182,8 @@ TEST(Keys, EverySweepableKeyIsAnAxisAndEveryOtherIsRefusedByName) {
       }
     }
     ASSERT_TRUE(std::isfinite(other)) << "no second value found for " << k.dotted();
-    doc.get_as<toml::table>("sweep")->insert_or_assign(axis, toml::array{std::min(d, other), std::max(d, other)});
+    doc.get_as<toml::table>("sweep")->insert_or_assign(axis,
+                                                       toml::array{std::min(d, other), std::max(d, other)});
     const SweepConfig s = parse_sweep_config(doc);
     ASSERT_EQ(s.cells(), 2) << k.dotted();
     EXPECT_EQ(s.groups(), k.sweep == keys::Sweep::group ? 2 : 1) << k.dotted();

@@ -2,11 +2,11 @@
 // `--set` assignments; the layering preset < file < set; every preset resolves.
 #include "config/run_config.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "presets/presets.hpp"
 
@@ -23,11 +23,11 @@ std::string error_of(const std::string& text) {
   return "";
 }
 
-#define EXPECT_ERROR_NAMES(text, key)                                          \
-  do {                                                                         \
-    const std::string msg_ = error_of(text);                                   \
+#define EXPECT_ERROR_NAMES(text, key)                                           \
+  do {                                                                          \
+    const std::string msg_ = error_of(text);                                    \
     EXPECT_NE(msg_.find("'" key "'"), std::string::npos) << "[" << msg_ << "]"; \
-    EXPECT_EQ(msg_.find('\n'), std::string::npos) << msg_;                     \
+    EXPECT_EQ(msg_.find('\n'), std::string::npos) << msg_;                      \
   } while (0)
 
 TEST(RunConfig, DefaultsAreTheCrawlModel) {
@@ -86,7 +86,7 @@ TEST(RunConfig, BadValuesAreNamed) {
   EXPECT_ERROR_NAMES("mg = \"heavy\"\n", "mg");
   EXPECT_ERROR_NAMES("events = \"sometimes\"\n", "events");
   EXPECT_ERROR_NAMES("stiffness = \"maybe\"\n", "stiffness");
-  EXPECT_ERROR_NAMES("t_end = 1.005\n", "t_end");      // not a whole number of steps
+  EXPECT_ERROR_NAMES("t_end = 1.005\n", "t_end");  // not a whole number of steps
   EXPECT_ERROR_NAMES("sample_dt = 0.015\n", "sample_dt");
   EXPECT_ERROR_NAMES("y0 = 0\n", "y0");
 }
@@ -107,11 +107,13 @@ TEST(RunConfig, StiffnessRefuseNamesDtAndTheBound) {
 }
 
 TEST(RunConfig, TerrainsAndTheStairsTilt) {
-  const RunConfig w = resolve_run(parse_toml("terrain = \"wavy\"\nwave_amplitude = 0.3\nwave_length = 5", "t"));
+  const RunConfig w =
+      resolve_run(parse_toml("terrain = \"wavy\"\nwave_amplitude = 0.3\nwave_length = 5", "t"));
   ASSERT_TRUE(std::holds_alternative<WavyTerrain>(make_terrain(w)));
   EXPECT_EQ(std::get<WavyTerrain>(make_terrain(w)).amplitude, 0.3);
   EXPECT_EQ(std::get<WavyTerrain>(make_terrain(w)).wavelength, 5.0);
-  const RunConfig s = resolve_run(parse_toml("terrain = \"stairs\"\nstair_width = 1\nstair_height = 0.25", "t"));
+  const RunConfig s =
+      resolve_run(parse_toml("terrain = \"stairs\"\nstair_width = 1\nstair_height = 0.25", "t"));
   ASSERT_TRUE(std::holds_alternative<StairsTerrain>(make_terrain(s)));
   EXPECT_NEAR(s.beta0, std::atan(0.25), 1e-15);  // starts tilted to the slope (MODEL.md §2)
 }
@@ -161,8 +163,8 @@ TEST(Layering, PresetThenFileThenSet) {
   merge_into(t, parse_toml("t_end = 20.0\nmg = 2.0\ngamma = 20.0\n", "file.toml"));
   apply_set(t, "t_end=5");
   const RunConfig c = resolve_run(t);
-  EXPECT_EQ(c.t_end, 5.0);        // set beats file beats preset (50)
-  EXPECT_EQ(c.model.mg, 2.0);     // file beats preset (1)
+  EXPECT_EQ(c.t_end, 5.0);     // set beats file beats preset (50)
+  EXPECT_EQ(c.model.mg, 2.0);  // file beats preset (1)
   EXPECT_EQ(c.model.gamma, 20.0);
   EXPECT_EQ(c.fmax, (std::vector<double>{2.0, 2.0}));  // preset beats the default (1)
   EXPECT_EQ(c.model.feet, 2);
@@ -207,7 +209,8 @@ TEST(Presets, EveryPresetResolvesToItsCase) {
 }
 
 TEST(Json, RecordsTheResolvedParameters) {
-  const RunConfig c = resolve_run(parse_toml("feet = 2\ntheta0 = [0.1, -0.1]\nterrain = \"wavy\"\ntau = 0.5", "t"));
+  const RunConfig c =
+      resolve_run(parse_toml("feet = 2\ntheta0 = [0.1, -0.1]\nterrain = \"wavy\"\ntau = 0.5", "t"));
   const nlohmann::json j = to_json(c);
   EXPECT_EQ(j["feet"], 2);
   EXPECT_EQ(j["tau"], 0.5);

@@ -19,8 +19,9 @@ TEST(CudaBackend, ThrowsOneLineWithoutGpu) {
   EXPECT_EQ(why.find('\n'), std::string::npos);
   const RunConfig c = test::run_preset("crawl", "t_end = 1.0");
   try {
-    run_ensemble_cuda(test::engine_of(c), 0, 1, [&](std::int64_t r) { return test::input_of(c, std::uint64_t(r)); },
-                      [](std::int64_t, std::span<const analysis::RunMeasures>) {});
+    run_ensemble_cuda(
+        test::engine_of(c), 0, 1, [&](std::int64_t r) { return test::input_of(c, std::uint64_t(r)); },
+        [](std::int64_t, std::span<const analysis::RunMeasures>) {});
     ADD_FAILURE() << "expected std::runtime_error";
   } catch (const std::runtime_error& e) {
     const std::string msg = e.what();
@@ -41,7 +42,8 @@ TEST(CudaBackend, WithoutNvccSaysSoAndTheEmulatorStillRuns) {
   const RunInput in = test::input_of(c, 0);
   EXPECT_THROW(simulate_cuda(test::engine_of(c), std::span<const RunInput>(&in, 1), Executor::device),
                std::runtime_error);
-  const Trajectories tr = simulate_cuda(test::engine_of(c), std::span<const RunInput>(&in, 1), Executor::host);
+  const Trajectories tr =
+      simulate_cuda(test::engine_of(c), std::span<const RunInput>(&in, 1), Executor::host);
   EXPECT_EQ(tr.samples[0], tr.capacity);  // t = 0, 0.05, ..., 2: every sample of a stable run
   EXPECT_GT(tr.x[std::size_t(tr.capacity - 1)], tr.x[0]);  // it crawled forward
 #endif
@@ -49,7 +51,8 @@ TEST(CudaBackend, WithoutNvccSaysSoAndTheEmulatorStillRuns) {
 
 TEST(CudaBackend, TrajectoriesMatchCpuToT20) {
   PODIA_REQUIRE_GPU();
-  for (const char* name : {"crawl", "bounce", "walker2", "wavy-fine", "wavy-long", "stairs-wide", "stairs-narrow"}) {
+  for (const char* name :
+       {"crawl", "bounce", "walker2", "wavy-fine", "wavy-long", "stairs-wide", "stairs-narrow"}) {
     const RunConfig c = test::run_preset(name, "t_end = 20.0");
     std::vector<RunInput> runs;
     std::vector<SimulateResult> ref;
@@ -79,8 +82,9 @@ TEST(CudaBackend, TrajectoriesMatchCpuToT20) {
 
 TEST(CudaBackend, SweepOf200RunsMatchesCpu) {
   PODIA_REQUIRE_GPU();
-  const SweepSpec s = test::sweep("phase-mg-fmax", {"sweep.mg={from=0.5,to=3.0,steps=5}",
-                                                    "sweep.fmax={from=0.2,to=3.2,steps=5}", "sweep.initial_states=8"});
+  const SweepSpec s =
+      test::sweep("phase-mg-fmax", {"sweep.mg={from=0.5,to=3.0,steps=5}",
+                                    "sweep.fmax={from=0.2,to=3.2,steps=5}", "sweep.initial_states=8"});
   ASSERT_EQ(s.runs(), 200);
   const auto cpu = test::cpu_measures(s);
   const auto gpu = test::cuda_measures(s, Executor::device);
@@ -101,18 +105,18 @@ TEST(CudaBackend, SweepOf200RunsMatchesCpu) {
 
 TEST(CudaBackend, BlocksArriveInRunOrder) {
   PODIA_REQUIRE_GPU();
-  const SweepSpec s = test::sweep("phase-mg-fmax", {"sweep.mg={from=1.0,to=2.0,steps=3}",
-                                                    "sweep.fmax={from=0.8,to=1.6,steps=3}", "sweep.initial_states=3",
-                                                    "model.t_end=20.0", "measure.metric_from=10.0",
-                                                    "measure.metric_to=20.0", "measure.spectrum_from=10.0",
-                                                    "measure.spectrum_to=20.0", "measure.stroke_from=10.0",
-                                                    "measure.stroke_to=20.0"});
+  const SweepSpec s = test::sweep(
+      "phase-mg-fmax",
+      {"sweep.mg={from=1.0,to=2.0,steps=3}", "sweep.fmax={from=0.8,to=1.6,steps=3}", "sweep.initial_states=3",
+       "model.t_end=20.0", "measure.metric_from=10.0", "measure.metric_to=20.0", "measure.spectrum_from=10.0",
+       "measure.spectrum_to=20.0", "measure.stroke_from=10.0", "measure.stroke_to=20.0"});
   const auto whole = test::cuda_measures(s, Executor::device);
   const auto pieces = test::cuda_measures(s, Executor::device, 5);
   const auto host = test::cuda_measures(s, Executor::host);
   ASSERT_EQ(whole.size(), pieces.size());
   for (std::size_t i = 0; i < whole.size(); ++i) {
-    EXPECT_TRUE(same_measures(pieces[i], whole[i], 0)) << "run " << i << ": a run's result depends on its block";
+    EXPECT_TRUE(same_measures(pieces[i], whole[i], 0))
+        << "run " << i << ": a run's result depends on its block";
     EXPECT_TRUE(same_measures(host[i], whole[i], 1e-9)) << "run " << i << ": device vs host emulator";
   }
 }

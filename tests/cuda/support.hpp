@@ -20,9 +20,9 @@
 namespace podia::cuda::test {
 
 /// Skips the calling test with the reason when no GPU is usable.
-#define PODIA_REQUIRE_GPU()                                                       \
-  do {                                                                            \
-    std::string why_;                                                             \
+#define PODIA_REQUIRE_GPU()                                                        \
+  do {                                                                             \
+    std::string why_;                                                              \
     if (!::podia::cuda::cuda_available(&why_)) GTEST_SKIP() << "no GPU: " << why_; \
   } while (0)
 
@@ -62,20 +62,25 @@ inline std::vector<analysis::RunMeasures> cpu_measures(const SweepSpec& s, Isa i
   opt.isa = isa;
   opt.threads = int(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<analysis::RunMeasures> out;
-  run_ensemble(s.engine(), opt, 0, s.runs(), [&](std::int64_t r) { return s.make(r); },
-               [&](std::int64_t, std::span<const analysis::RunMeasures> b) { out.insert(out.end(), b.begin(), b.end()); });
+  run_ensemble(
+      s.engine(), opt, 0, s.runs(), [&](std::int64_t r) { return s.make(r); },
+      [&](std::int64_t, std::span<const analysis::RunMeasures> b) {
+        out.insert(out.end(), b.begin(), b.end());
+      });
   return out;
 }
 
 /// Measures of every run of a sweep on the CUDA backend's executor.
-inline std::vector<analysis::RunMeasures> cuda_measures(const SweepSpec& s, Executor ex, std::int64_t max_block = 0) {
+inline std::vector<analysis::RunMeasures> cuda_measures(const SweepSpec& s, Executor ex,
+                                                        std::int64_t max_block = 0) {
   std::vector<analysis::RunMeasures> out;
-  run_ensemble_on(ex, s.engine(), 0, s.runs(), [&](std::int64_t r) { return s.make(r); },
-                  [&](std::int64_t first, std::span<const analysis::RunMeasures> b) {
-                    EXPECT_EQ(first, std::int64_t(out.size())) << "blocks arrive in run order";
-                    out.insert(out.end(), b.begin(), b.end());
-                  },
-                  max_block);
+  run_ensemble_on(
+      ex, s.engine(), 0, s.runs(), [&](std::int64_t r) { return s.make(r); },
+      [&](std::int64_t first, std::span<const analysis::RunMeasures> b) {
+        EXPECT_EQ(first, std::int64_t(out.size())) << "blocks arrive in run order";
+        out.insert(out.end(), b.begin(), b.end());
+      },
+      max_block);
   return out;
 }
 
@@ -83,7 +88,8 @@ inline std::vector<analysis::RunMeasures> cuda_measures(const SweepSpec& s, Exec
 inline bool close(double a, double b, double rel) {
   if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
   if (rel == 0) return a == b;
-  return std::fabs(a - b) <= rel * std::max({std::fabs(a), std::fabs(b), 1e-300}) || std::fabs(a - b) <= 1e-15;
+  return std::fabs(a - b) <= rel * std::max({std::fabs(a), std::fabs(b), 1e-300}) ||
+         std::fabs(a - b) <= 1e-15;
 }
 
 inline bool close(int a, int b, double) { return a == b; }
@@ -100,10 +106,10 @@ inline std::string shown(analysis::Gait g) { return std::string(to_string(g)); }
 
 /// Every field of two run measures agrees (names the first that does not). Driven by
 /// PODIA_RUN_MEASURES: a measure added there is compared here too.
-inline ::testing::AssertionResult same_measures(const analysis::RunMeasures& a, const analysis::RunMeasures& b,
-                                                double rel) {
-#define PODIA_X(type, name, init, meaning)                                                        \
-  if (!close(a.name, b.name, rel))                                                                \
+inline ::testing::AssertionResult same_measures(const analysis::RunMeasures& a,
+                                                const analysis::RunMeasures& b, double rel) {
+#define PODIA_X(type, name, init, meaning) \
+  if (!close(a.name, b.name, rel))         \
     return ::testing::AssertionFailure() << #name " " << shown(a.name) << " vs " << shown(b.name);
   PODIA_RUN_MEASURES(PODIA_X)
 #undef PODIA_X

@@ -16,21 +16,27 @@ namespace {
 using test::same_measures;
 
 /// The CPU engine's measures of `runs` (one thread, chunks of `chunk`) and the emulator's.
-void expect_emulator_matches_cpu(const EngineConfig& cfg, const std::vector<RunInput>& runs, Isa isa, int chunk,
-                                 const char* what) {
+void expect_emulator_matches_cpu(const EngineConfig& cfg, const std::vector<RunInput>& runs, Isa isa,
+                                 int chunk, const char* what) {
   EngineOptions opt;
   opt.isa = isa;
   opt.chunk = chunk;
   std::vector<analysis::RunMeasures> cpu, emu;
   const auto make = [&](std::int64_t r) { return runs[std::size_t(r)]; };
   run_ensemble(cfg, opt, 0, std::int64_t(runs.size()), make,
-               [&](std::int64_t, std::span<const analysis::RunMeasures> b) { cpu.insert(cpu.end(), b.begin(), b.end()); });
-  run_ensemble_on(Executor::host, cfg, 0, std::int64_t(runs.size()), make,
-                  [&](std::int64_t, std::span<const analysis::RunMeasures> b) { emu.insert(emu.end(), b.begin(), b.end()); },
-                  3);
+               [&](std::int64_t, std::span<const analysis::RunMeasures> b) {
+                 cpu.insert(cpu.end(), b.begin(), b.end());
+               });
+  run_ensemble_on(
+      Executor::host, cfg, 0, std::int64_t(runs.size()), make,
+      [&](std::int64_t, std::span<const analysis::RunMeasures> b) {
+        emu.insert(emu.end(), b.begin(), b.end());
+      },
+      3);
   ASSERT_EQ(cpu.size(), runs.size()) << what;
   ASSERT_EQ(emu.size(), runs.size()) << what;
-  for (std::size_t i = 0; i < runs.size(); ++i) EXPECT_TRUE(same_measures(emu[i], cpu[i], 0)) << what << " run " << i;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    EXPECT_TRUE(same_measures(emu[i], cpu[i], 0)) << what << " run " << i;
 }
 
 TEST(CudaEmulator, MatchesCpuEngineOnEveryTerrainAndIsa) {
@@ -39,7 +45,8 @@ TEST(CudaEmulator, MatchesCpuEngineOnEveryTerrainAndIsa) {
     const RunConfig c = test::run_preset(name, "t_end = 12.0");
     std::vector<RunInput> runs;
     for (std::uint64_t r = 0; r < 5; ++r) runs.push_back(test::input_of(c, r));
-    for (Isa isa : {Isa::scalar, best_isa()}) expect_emulator_matches_cpu(test::engine_of(c), runs, isa, 2, name);
+    for (Isa isa : {Isa::scalar, best_isa()})
+      expect_emulator_matches_cpu(test::engine_of(c), runs, isa, 2, name);
   }
 }
 
@@ -52,16 +59,22 @@ TEST(CudaEmulator, HonoursTheRulesTiltBackstop) {
   for (std::uint64_t r = 0; r < 4; ++r) runs.push_back(test::input_of(c, r));
   EngineOptions opt;
   std::vector<analysis::RunMeasures> loose;
-  run_ensemble(cfg, opt, 0, 4, [&](std::int64_t r) { return runs[std::size_t(r)]; },
-               [&](std::int64_t, std::span<const analysis::RunMeasures> b) { loose.insert(loose.end(), b.begin(), b.end()); });
+  run_ensemble(
+      cfg, opt, 0, 4, [&](std::int64_t r) { return runs[std::size_t(r)]; },
+      [&](std::int64_t, std::span<const analysis::RunMeasures> b) {
+        loose.insert(loose.end(), b.begin(), b.end());
+      });
   double beta = 0;
   for (const auto& m : loose) beta = std::max(beta, m.max_abs_beta);
   ASSERT_GT(beta, 0.0);
   cfg.rule.beta_max = 0.5 * beta;  // some run now tilts by the samples' clause (d)
   expect_emulator_matches_cpu(cfg, runs, Isa::scalar, 4, "beta_max / 2");
   std::vector<analysis::RunMeasures> strict;
-  run_ensemble(cfg, opt, 0, 4, [&](std::int64_t r) { return runs[std::size_t(r)]; },
-               [&](std::int64_t, std::span<const analysis::RunMeasures> b) { strict.insert(strict.end(), b.begin(), b.end()); });
+  run_ensemble(
+      cfg, opt, 0, 4, [&](std::int64_t r) { return runs[std::size_t(r)]; },
+      [&](std::int64_t, std::span<const analysis::RunMeasures> b) {
+        strict.insert(strict.end(), b.begin(), b.end());
+      });
   int tilted = 0;
   for (const auto& m : strict) tilted += m.failure == analysis::Failure::tilt;
   EXPECT_GT(tilted, 0) << "the stricter backstop should fail a run by tilt";
@@ -85,7 +98,8 @@ TEST(CudaEmulator, MatchesCpuEngineBitForBit) {
   int stable = 0;
   for (std::size_t i = 0; i < cpu.size(); ++i) {
     EXPECT_TRUE(same_measures(emu[i], cpu[i], 0)) << "run " << i;
-    stable += cpu[i].failure == analysis::Failure::none && std::isfinite(cpu[i].mean_p) && std::isfinite(cpu[i].frequency);
+    stable += cpu[i].failure == analysis::Failure::none && std::isfinite(cpu[i].mean_p) &&
+              std::isfinite(cpu[i].frequency);
   }
   EXPECT_GT(stable, 0) << "the grid should hold stable runs with every measure";
   EXPECT_LT(stable, int(cpu.size())) << "the grid should hold failures too";
@@ -96,7 +110,8 @@ TEST(CudaEmulator, TrajectoryMatchesSimulate) {
     const RunConfig c = test::run_preset(name, "t_end = 20.0");
     const SimulateResult ref = simulate(c, 0);
     const RunInput in = test::input_of(c, 0);
-    const Trajectories tr = simulate_cuda(test::engine_of(c), std::span<const RunInput>(&in, 1), Executor::host);
+    const Trajectories tr =
+        simulate_cuda(test::engine_of(c), std::span<const RunInput>(&in, 1), Executor::host);
     ASSERT_EQ(std::size_t(tr.samples[0]), ref.rows()) << name;
     for (std::size_t k = 0; k < ref.rows(); ++k) {
       const double* row = ref.samples.data() + k * ref.columns();

@@ -3,14 +3,14 @@
 // lane position and of neighbours' stiffness refinement.
 #include "ensemble/driver.hpp"
 
+#include <gtest/gtest.h>
+
 #include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "ensemble/simulate.hpp"
 #include "support.hpp"
@@ -24,8 +24,8 @@ using test::preset_config;
 
 /// x and y of the walker at t = 0.5, 1, ..., 20.
 std::vector<double> walker_xy(double dt, const std::string& events) {
-  const RunConfig c = preset_config("walker2", {"t_end=20", "sample_dt=0.5", "dt=" + std::to_string(dt),
-                                                "events=\"" + events + "\""});
+  const RunConfig c = preset_config(
+      "walker2", {"t_end=20", "sample_dt=0.5", "dt=" + std::to_string(dt), "events=\"" + events + "\""});
   EXPECT_EQ(c.dt, dt);
   const SimulateResult r = simulate(c);
   EXPECT_EQ(r.final.fail, 0.0);
@@ -97,7 +97,8 @@ struct LaneRecorder {
   void on_event(const M& m, int n, EventKind k, const T& t) {
     for (std::size_t i = 0; i < lane::width<T>; ++i) {
       const bool on = lane::get(lane::select(m, T(1), T(0)), i) > 0.5;
-      if (on && (*slot)[i] >= 0) (*out)[std::size_t((*slot)[i])].events.push_back({double(lane::get(t, i)), n, k});
+      if (on && (*slot)[i] >= 0)
+        (*out)[std::size_t((*slot)[i])].events.push_back({double(lane::get(t, i)), n, k});
     }
   }
 };
@@ -116,22 +117,26 @@ Case make_case(const std::string& preset, int count, double t_end, bool light_fi
   Case c;
   for (int i = 0; i < count; ++i) {
     const bool light = light_first && i == 0;
-    const RunConfig rc = preset_config(
-        preset, {"t_end=" + std::to_string(t_end), "sample_dt=0.5", "seed=" + std::to_string(3 + 5 * i),
-                 "fmax=" + std::to_string(0.85 + 0.04 * i), "mg=" + std::to_string(light ? 0.5 : 1.5 + 0.1 * i)});
+    const RunConfig rc =
+        preset_config(preset, {"t_end=" + std::to_string(t_end), "sample_dt=0.5",
+                               "seed=" + std::to_string(3 + 5 * i), "fmax=" + std::to_string(0.85 + 0.04 * i),
+                               "mg=" + std::to_string(light ? 0.5 : 1.5 + 0.1 * i)});
     c.models.push_back(rc.model);
     c.inits.push_back(initial_state(rc, initial_angles(rc, 0)));
     c.refine.push_back(stiffness_refinement(rc.model, rc.dt, rc.stiffness, rc.stiffness_factor));
     c.terrain = make_terrain(rc);
     c.step = step_config(rc, analysis::Rule{});
-    c.clock = Clock{rc.dt, whole_steps(rc.t_end, rc.dt, "t_end"), whole_steps(rc.sample_dt, rc.dt, "sample_dt")};
+    c.clock =
+        Clock{rc.dt, whole_steps(rc.t_end, rc.dt, "t_end"), whole_steps(rc.sample_dt, rc.dt, "sample_dt")};
   }
   return c;
 }
 
 void record_sample(LaneRecord& r, const Instance& s, double t) {
-  r.samples.insert(r.samples.end(), {t, s.body.x, s.body.y, s.body.beta, s.body.vx, s.body.vy, s.body.w, s.body.W});
-  for (std::size_t n = 0; n < s.gx.size(); ++n) r.samples.insert(r.samples.end(), {s.gx[n], s.gy[n], s.mode[n], s.att[n]});
+  r.samples.insert(r.samples.end(),
+                   {t, s.body.x, s.body.y, s.body.beta, s.body.vx, s.body.vy, s.body.w, s.body.W});
+  for (std::size_t n = 0; n < s.gx.size(); ++n)
+    r.samples.insert(r.samples.end(), {s.gx[n], s.gy[n], s.mode[n], s.att[n]});
 }
 
 /// Runs instances `order[0..]` through run_batch on lane type T, W at a time; the last batch
@@ -183,7 +188,9 @@ std::vector<int> identity(std::size_t n) {
   return o;
 }
 
-bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 /// Counts values that differ in any bit between two records; also the largest relative difference.
 std::size_t differences(const LaneRecord& a, const LaneRecord& b, double& worst_rel) {
@@ -196,9 +203,17 @@ std::size_t differences(const LaneRecord& a, const LaneRecord& b, double& worst_
   if (a.samples.size() != b.samples.size()) return 1000000;
   for (std::size_t i = 0; i < a.samples.size(); ++i) cmp(a.samples[i], b.samples[i]);
   const Instance &s = a.final, &q = b.final;
-  for (auto [x, y] : {std::pair{s.body.x, q.body.x}, {s.body.y, q.body.y}, {s.body.beta, q.body.beta},
-                      {s.body.vx, q.body.vx}, {s.body.vy, q.body.vy}, {s.body.w, q.body.w}, {s.body.W, q.body.W},
-                      {s.t, q.t}, {s.alive, q.alive}, {s.fail, q.fail}, {s.fail_time, q.fail_time}})
+  for (auto [x, y] : {std::pair{s.body.x, q.body.x},
+                      {s.body.y, q.body.y},
+                      {s.body.beta, q.body.beta},
+                      {s.body.vx, q.body.vx},
+                      {s.body.vy, q.body.vy},
+                      {s.body.w, q.body.w},
+                      {s.body.W, q.body.W},
+                      {s.t, q.t},
+                      {s.alive, q.alive},
+                      {s.fail, q.fail},
+                      {s.fail_time, q.fail_time}})
     cmp(x, y);
   for (std::size_t n = 0; n < s.gx.size(); ++n) {
     cmp(s.gx[n], q.gx[n]);
@@ -216,12 +231,14 @@ std::size_t differences(const LaneRecord& a, const LaneRecord& b, double& worst_
 }
 
 /// Every instance of `lanes` against the same instance alone on `scalar`.
-void expect_identical(const std::vector<LaneRecord>& lanes, const std::vector<LaneRecord>& scalar, const char* what) {
+void expect_identical(const std::vector<LaneRecord>& lanes, const std::vector<LaneRecord>& scalar,
+                      const char* what) {
   ASSERT_EQ(lanes.size(), scalar.size());
   for (std::size_t i = 0; i < lanes.size(); ++i) {
     double worst = 0;
     const std::size_t d = differences(lanes[i], scalar[i], worst);
-    EXPECT_EQ(d, 0u) << what << ": instance " << i << " differs in " << d << " values, worst relative " << worst;
+    EXPECT_EQ(d, 0u) << what << ": instance " << i << " differs in " << d << " values, worst relative "
+                     << worst;
     EXPECT_LT(worst, 1e-12) << what << ": instance " << i;
   }
 }
@@ -242,8 +259,8 @@ TEST(Simd, CrawlLanesAreBitIdenticalToScalar) {
     events += int(r.events.size());
     failed += r.final.fail != 0;
   }
-  std::printf("13 crawl instances to t = 20: %d events, %d failed; lanes: double %zu/%zu, float %zu/%zu\n", events,
-              failed, DoubleDefault::size, DoubleSse2::size, FloatDefault::size, FloatSse2::size);
+  std::printf("13 crawl instances to t = 20: %d events, %d failed; lanes: double %zu/%zu, float %zu/%zu\n",
+              events, failed, DoubleDefault::size, DoubleSse2::size, FloatDefault::size, FloatSse2::size);
   ASSERT_GT(events, 13 * 20);
   expect_identical(run_lanes<DoubleDefault>(c, order), scalar, "batch<double>");
   expect_identical(run_lanes<DoubleSse2>(c, order), scalar, "batch<double, sse2>");
@@ -270,7 +287,8 @@ TEST(Simd, ResultsDoNotDependOnLanePosition) {
   const std::vector<int> reversed = {6, 5, 4, 3, 2, 1, 0}, shuffled = {3, 0, 6, 2, 5, 1, 4};
   expect_identical(run_lanes<DoubleDefault>(c, reversed), base, "reversed");
   expect_identical(run_lanes<DoubleDefault>(c, shuffled), base, "shuffled");
-  expect_identical(run_lanes<FloatDefault>(c, shuffled), run_lanes<FloatDefault>(c, identity(7)), "float shuffled");
+  expect_identical(run_lanes<FloatDefault>(c, shuffled), run_lanes<FloatDefault>(c, identity(7)),
+                   "float shuffled");
 }
 
 TEST(Simd, MixedStiffnessRefinementMatchesEachInstanceAlone) {
@@ -278,18 +296,21 @@ TEST(Simd, MixedStiffnessRefinementMatchesEachInstanceAlone) {
   const Case c = make_case("crawl", 5, 10.0, true);
   ASSERT_EQ(c.refine[0], 2);
   for (std::size_t i = 1; i < c.refine.size(); ++i) ASSERT_EQ(c.refine[i], 0);
-  for (const std::vector<int>& order : {identity(5), std::vector<int>{1, 0, 2, 3, 4}, std::vector<int>{4, 3, 2, 1, 0}}) {
+  for (const std::vector<int>& order :
+       {identity(5), std::vector<int>{1, 0, 2, 3, 4}, std::vector<int>{4, 3, 2, 1, 0}}) {
     const std::vector<LaneRecord> scalar = run_lanes<double>(c, order);
     expect_identical(run_lanes<DoubleDefault>(c, order), scalar, "mixed refinement, double");
-    expect_identical(run_lanes<FloatDefault>(c, order), run_lanes<float>(c, order), "mixed refinement, float");
+    expect_identical(run_lanes<FloatDefault>(c, order), run_lanes<float>(c, order),
+                     "mixed refinement, float");
   }
   // The scalar driver alone is simulate(): the light star's lane equals its own simulate() run.
-  const RunConfig rc = preset_config("crawl", {"t_end=10", "sample_dt=0.5", "seed=3", "fmax=" + std::to_string(0.85),
-                                               "mg=0.5"});
+  const RunConfig rc = preset_config(
+      "crawl", {"t_end=10", "sample_dt=0.5", "seed=3", "fmax=" + std::to_string(0.85), "mg=0.5"});
   const SimulateResult r = simulate(rc);
   const std::vector<LaneRecord> lanes = run_lanes<DoubleDefault>(c, identity(5));
   EXPECT_EQ(r.refine, 2);
-  EXPECT_TRUE(same_bits(r.final.body.x, lanes[0].final.body.x)) << r.final.body.x << " vs " << lanes[0].final.body.x;
+  EXPECT_TRUE(same_bits(r.final.body.x, lanes[0].final.body.x))
+      << r.final.body.x << " vs " << lanes[0].final.body.x;
   EXPECT_TRUE(same_bits(r.final.body.y, lanes[0].final.body.y));
 }
 

@@ -18,8 +18,8 @@ namespace fs = std::filesystem;
 using analysis::RunMeasures;
 
 SweepSpec two_by_two() {
-  return parse_sweep(sweep_table("phase-mg-fmax", "", {"sweep.mg=[1.0,2.0]", "sweep.fmax=[0.4,1.0]",
-                                                        "sweep.initial_states=2"}));
+  return parse_sweep(sweep_table("phase-mg-fmax", "",
+                                 {"sweep.mg=[1.0,2.0]", "sweep.fmax=[0.4,1.0]", "sweep.initial_states=2"}));
 }
 
 RunMeasures sample_measures(int k) {
@@ -122,7 +122,8 @@ TEST(ResultsIo, RejectsABadRowNamingFileAndLine) {
   for (const auto& b : bad) {
     const std::string msg = error_of(b.name, b.text);
     EXPECT_NE(msg.find(b.says), std::string::npos) << b.name << ": " << msg;
-    EXPECT_NE(msg.find(std::string("podia_results_io_") + b.name + ".csv:4:"), std::string::npos) << b.name << ": " << msg;
+    EXPECT_NE(msg.find(std::string("podia_results_io_") + b.name + ".csv:4:"), std::string::npos)
+        << b.name << ": " << msg;
   }
   EXPECT_EQ(error_of("good", head + row), "");
 }

@@ -3,15 +3,14 @@
 // the run, and the stiffness policy (MODEL.md §6).
 #include "ensemble/simulate.hpp"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <vector>
-
-#include <gtest/gtest.h>
-
-#include <cstring>
 
 #include "ensemble/driver.hpp"
 #include "ensemble/sampler.hpp"
@@ -22,26 +21,31 @@ namespace {
 
 using test::preset_config;
 
-double column(const SimulateResult& r, std::size_t row, std::size_t col) { return r.samples[row * r.columns() + col]; }
+double column(const SimulateResult& r, std::size_t row, std::size_t col) {
+  return r.samples[row * r.columns() + col];
+}
 constexpr std::size_t col_t = 0, col_x = 1, col_y = 2;
 
 TEST(Simulate, WalkerWalksForwardWithAntiPhaseFeet) {
   const RunConfig c = preset_config("walker2");
   const SimulateResult r = simulate(c);
-  std::printf("walker2: x(50) = %.6f, y(50) = %.6f, %zu events\n", r.final.body.x, r.final.body.y, r.events.size());
+  std::printf("walker2: x(50) = %.6f, y(50) = %.6f, %zu events\n", r.final.body.x, r.final.body.y,
+              r.events.size());
   EXPECT_EQ(r.final.fail, 0.0);
   EXPECT_EQ(r.final.t, 50.0);
   EXPECT_GE(r.final.body.x, 32.0);  // about 0.68 per time unit (MODEL.md §5)
   EXPECT_LE(r.final.body.x, 36.0);
   EXPECT_EQ(r.rows(), std::size_t(50 / 0.05) + 1);
   // x is nondecreasing over each stride on average: it moves forward in every 5-unit window
-  for (std::size_t i = 100; i < r.rows(); i += 100) EXPECT_GT(column(r, i, col_x), column(r, i - 100, col_x) + 1.0);
+  for (std::size_t i = 100; i < r.rows(); i += 100)
+    EXPECT_GT(column(r, i, col_x), column(r, i - 100, col_x) + 1.0);
   // The feet's detachments alternate 0, 1, 0, 1, ...: anti-phase stepping.
   std::vector<const EventRecord*> det;
   for (const EventRecord& e : r.events)
     if (e.kind == EventKind::detach) det.push_back(&e);
   ASSERT_GE(det.size(), 20u);
-  for (std::size_t i = 1; i < det.size(); ++i) EXPECT_NE(det[i]->foot, det[i - 1]->foot) << "detach " << i << " at t = " << det[i]->t;
+  for (std::size_t i = 1; i < det.size(); ++i)
+    EXPECT_NE(det[i]->foot, det[i - 1]->foot) << "detach " << i << " at t = " << det[i]->t;
   // ... and each foot's detach lies near the middle of the other foot's stride (anti-phase).
   for (std::size_t i = 2; i + 2 < det.size(); ++i) {
     const double a = det[i - 1]->t, b = det[i + 1]->t;
@@ -54,8 +58,8 @@ TEST(Simulate, WalkerWalksForwardWithAntiPhaseFeet) {
 
 TEST(Simulate, DirectionMinusOneMirrorsTheWalkerExactly) {
   const SimulateResult a = simulate(preset_config("walker2", {"t_end=20"}));
-  const SimulateResult b =
-      simulate(preset_config("walker2", {"t_end=20", "direction=-1", "theta0=[-0.5235987755982988, 0.5235987755982988]"}));
+  const SimulateResult b = simulate(preset_config(
+      "walker2", {"t_end=20", "direction=-1", "theta0=[-0.5235987755982988, 0.5235987755982988]"}));
   ASSERT_EQ(a.rows(), b.rows());
   const int N = a.feet;
   std::size_t mismatches = 0;
@@ -84,7 +88,8 @@ TEST(Simulate, DirectionMinusOneMirrorsTheWalkerExactly) {
 
 TEST(Simulate, CrawlMovesForwardWithoutTouching) {
   const SimulateResult r = simulate(preset_config("crawl"));
-  std::printf("crawl: x(100) = %.4f, y(100) = %.4f, %zu events\n", r.final.body.x, r.final.body.y, r.events.size());
+  std::printf("crawl: x(100) = %.4f, y(100) = %.4f, %zu events\n", r.final.body.x, r.final.body.y,
+              r.events.size());
   EXPECT_EQ(r.final.fail, 0.0);
   EXPECT_EQ(r.final.t, 100.0);
   EXPECT_GT(r.final.body.x, 100.0);
@@ -196,7 +201,8 @@ TEST(Stiffness, LightStarIsRefinedOrRefused) {
     EXPECT_NE(msg.find("0.004"), std::string::npos) << msg;
   }
   // dt within the bound is accepted even under refuse
-  EXPECT_NO_THROW((void)preset_config("crawl", {"mg=0.5", "stiffness=\"refuse\"", "dt=0.004", "t_end=1", "sample_dt=0.04"}));
+  EXPECT_NO_THROW((void)preset_config(
+      "crawl", {"mg=0.5", "stiffness=\"refuse\"", "dt=0.004", "t_end=1", "sample_dt=0.04"}));
 }
 
 TEST(Stiffness, RefinedRunMatchesAFineReferenceAndTheUnrefinedDoesNot) {
@@ -215,8 +221,9 @@ TEST(Stiffness, RefinedRunMatchesAFineReferenceAndTheUnrefinedDoesNot) {
   ASSERT_EQ(refined.refine, 2);
   ASSERT_EQ(off.refine, 0);
   const double e_ref = state_error(refined, ref), e_off = state_error(off, ref);
-  std::printf("light star t = 20: refined (dt 0.0025) error %.3g, unrefined (dt 0.01) error %.3g, x_ref = %.4f\n",
-              e_ref, e_off, ref.final.body.x);
+  std::printf(
+      "light star t = 20: refined (dt 0.0025) error %.3g, unrefined (dt 0.01) error %.3g, x_ref = %.4f\n",
+      e_ref, e_off, ref.final.body.x);
   EXPECT_LT(e_ref, 1e-3);
   EXPECT_LT(5 * e_ref, e_off);
 }
@@ -250,7 +257,8 @@ TEST(Simulate, ItsFootAnglesAreTheSweepSamplersBitForBit) {
                  [](std::size_t, double, double, double, double, double, Strided<const double>, double) {});
     for (int n = 0; n < N; ++n) {
       EXPECT_EQ(std::memcmp(&row[std::size_t(5 + n)], &theta[std::size_t(n)], sizeof(double)), 0)
-          << "seed " << seed << ", foot " << n << ": " << row[std::size_t(5 + n)] << " vs " << theta[std::size_t(n)];
+          << "seed " << seed << ", foot " << n << ": " << row[std::size_t(5 + n)] << " vs "
+          << theta[std::size_t(n)];
       ++compared;
     }
   }

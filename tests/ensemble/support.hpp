@@ -1,10 +1,10 @@
 #pragma once
 // Test support for the ensemble tests: runs from presets and `--set`-style overrides.
+#include <gtest/gtest.h>
+
 #include <initializer_list>
 #include <string>
 #include <string_view>
-
-#include <gtest/gtest.h>
 
 #include "config/run_config.hpp"
 #include "presets/presets.hpp"

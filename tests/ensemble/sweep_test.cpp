@@ -20,21 +20,28 @@ namespace {
 using analysis::RunMeasures;
 
 SweepSpec small_grid(const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> sets = {"sweep.mg={from=1.0,to=2.0,steps=2}", "sweep.fmax=[0.4,1.0,1.35]",
-                                   "sweep.initial_states=3", "model.t_end=30", "measure.metric_from=20",
-                                   "measure.metric_to=30", "measure.spectrum_from=10", "measure.spectrum_to=30",
-                                   "measure.stroke_from=10", "measure.stroke_to=30"};
+  std::vector<std::string> sets = {"sweep.mg={from=1.0,to=2.0,steps=2}",
+                                   "sweep.fmax=[0.4,1.0,1.35]",
+                                   "sweep.initial_states=3",
+                                   "model.t_end=30",
+                                   "measure.metric_from=20",
+                                   "measure.metric_to=30",
+                                   "measure.spectrum_from=10",
+                                   "measure.spectrum_to=30",
+                                   "measure.stroke_from=10",
+                                   "measure.stroke_to=30"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   return parse_sweep(sweep_table("phase-mg-fmax", "", sets));
 }
 
 std::vector<RunMeasures> run_all(const SweepSpec& s, const EngineOptions& opt) {
   std::vector<RunMeasures> out;
-  run_ensemble(s.engine(), opt, 0, s.runs(), [&](std::int64_t r) { return s.make(r); },
-               [&](std::int64_t first, std::span<const RunMeasures> block) {
-                 EXPECT_EQ(first, std::int64_t(out.size()));  // blocks arrive in run order
-                 out.insert(out.end(), block.begin(), block.end());
-               });
+  run_ensemble(
+      s.engine(), opt, 0, s.runs(), [&](std::int64_t r) { return s.make(r); },
+      [&](std::int64_t first, std::span<const RunMeasures> block) {
+        EXPECT_EQ(first, std::int64_t(out.size()));  // blocks arrive in run order
+        out.insert(out.end(), block.begin(), block.end());
+      });
   return out;
 }
 
@@ -42,11 +49,12 @@ std::vector<RunMeasures> run_all(const SweepSpec& s, const EngineOptions& opt) {
 bool same(const RunMeasures& a, const RunMeasures& b) {
   auto eq = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; };
   return a.failure == b.failure && a.gait == b.gait && eq(a.failure_time, b.failure_time) &&
-         eq(a.x_displacement, b.x_displacement) && eq(a.mean_speed, b.mean_speed) && eq(a.mean_height, b.mean_height) &&
-         eq(a.max_abs_beta, b.max_abs_beta) && eq(a.min_clearance, b.min_clearance) && eq(a.mean_p, b.mean_p) &&
-         eq(a.frequency, b.frequency) && eq(a.y_std, b.y_std) && eq(a.cost_of_locomotion, b.cost_of_locomotion) &&
-         eq(a.cost_of_transport, b.cost_of_transport) && eq(a.mean_stroke, b.mean_stroke) && a.steps == b.steps &&
-         a.strokes == b.strokes;
+         eq(a.x_displacement, b.x_displacement) && eq(a.mean_speed, b.mean_speed) &&
+         eq(a.mean_height, b.mean_height) && eq(a.max_abs_beta, b.max_abs_beta) &&
+         eq(a.min_clearance, b.min_clearance) && eq(a.mean_p, b.mean_p) && eq(a.frequency, b.frequency) &&
+         eq(a.y_std, b.y_std) && eq(a.cost_of_locomotion, b.cost_of_locomotion) &&
+         eq(a.cost_of_transport, b.cost_of_transport) && eq(a.mean_stroke, b.mean_stroke) &&
+         a.steps == b.steps && a.strokes == b.strokes;
 }
 
 TEST(Sweep, ExpandsGridCellMajorWithAxesInWrittenOrder) {
@@ -86,8 +94,8 @@ TEST(Sweep, BitIdenticalForAnyThreadsChunkAndInstructionSet) {
         const auto got = run_all(s, o);
         ASSERT_EQ(got.size(), base.size());
         for (std::size_t i = 0; i < got.size(); ++i)
-          EXPECT_TRUE(same(got[i], base[i])) << "run " << i << " isa " << to_string(isa) << " threads " << threads
-                                             << " chunk " << chunk;
+          EXPECT_TRUE(same(got[i], base[i]))
+              << "run " << i << " isa " << to_string(isa) << " threads " << threads << " chunk " << chunk;
       }
 }
 
@@ -132,8 +140,9 @@ TEST(Sweep, PaperCasesGetTheirVerdicts) {
     const SweepSpec s = parse_sweep(sweep_table("", "", {"model.preset=\"crawl\"", "model.fmax=" + fmax}));
     EXPECT_EQ(s.runs(), 1);
     std::vector<RunMeasures> out;
-    run_ensemble(s.engine(), {best_isa(), Precision::f64, 1, 8}, 0, 1, [&](std::int64_t r) { return s.make(r); },
-                 [&](std::int64_t, std::span<const RunMeasures> b) { out.assign(b.begin(), b.end()); });
+    run_ensemble(
+        s.engine(), {best_isa(), Precision::f64, 1, 8}, 0, 1, [&](std::int64_t r) { return s.make(r); },
+        [&](std::int64_t, std::span<const RunMeasures> b) { out.assign(b.begin(), b.end()); });
     return out.at(0);
   };
   const RunMeasures crawl = one("1.0"), bounce = one("1.35"), stall = one("0.3");
@@ -143,8 +152,8 @@ TEST(Sweep, PaperCasesGetTheirVerdicts) {
   EXPECT_GT(crawl.mean_speed, 0.5);
   EXPECT_EQ(bounce.gait, analysis::Gait::bounce);
   EXPECT_GT(bounce.mean_p, 0.95);
-  EXPECT_GT(bounce.y_std, 1.5 * crawl.y_std);  // large vertical oscillation
-  EXPECT_GT(bounce.peak_share, crawl.peak_share);  // a dominant frequency
+  EXPECT_GT(bounce.y_std, 1.5 * crawl.y_std);        // large vertical oscillation
+  EXPECT_GT(bounce.peak_share, crawl.peak_share);    // a dominant frequency
   EXPECT_LT(bounce.mean_stroke, crawl.mean_stroke);  // shorter power stroke (paper: ~35%)
   EXPECT_EQ(stall.failure, analysis::Failure::stall);
   EXPECT_EQ(stall.gait, analysis::Gait::unstable);
@@ -197,8 +206,9 @@ TEST(Sweep, InitialStatesFileGivesOneStateARow) {
     std::ofstream f(path);
     f << "y0,theta_1,theta_0\n1.2,0.25,-0.5\n0.9,0.0,0.5\n";  // any column order
   }
-  const SweepSpec s = parse_sweep(sweep_table("", "", {"model.preset=\"walker2\"", "sweep.fmax=[1.5,2.0]",
-                                                       "sweep.initial_states_file=\"" + path.string() + "\""}));
+  const SweepSpec s = parse_sweep(sweep_table("", "",
+                                              {"model.preset=\"walker2\"", "sweep.fmax=[1.5,2.0]",
+                                               "sweep.initial_states_file=\"" + path.string() + "\""}));
   std::filesystem::remove(path);
   EXPECT_EQ(s.states, 2);
   EXPECT_EQ(s.runs(), 4);
@@ -241,7 +251,8 @@ TEST(SweepAxes, AGroupedAxisGivesTheRunsOfSeparateSweeps) {
     // the grouped axis is the last one: cells alternate between its two values
     for (int v = 0; v < 2; ++v) {
       std::vector<std::string> fixed = base;
-      const std::string key = c.axis.rfind("model.", 0) == 0 ? c.axis : std::string(c.axis.substr(1, c.axis.size() - 2));
+      const std::string key =
+          c.axis.rfind("model.", 0) == 0 ? c.axis : std::string(c.axis.substr(1, c.axis.size() - 2));
       fixed.push_back(key + "=" + c.values[std::size_t(v)]);
       const SweepSpec one = parse_sweep(sweep_table("phase-mg-fmax", "", fixed));
       const std::vector<RunMeasures> alone = run_scalar(one);
@@ -255,9 +266,9 @@ TEST(SweepAxes, AGroupedAxisGivesTheRunsOfSeparateSweeps) {
 }
 
 TEST(SweepAxes, GroupedRunsAreTheSameForAnyChunkAndThreads) {
-  const SweepSpec s = parse_sweep(sweep_table(
-      "phase-mg-fmax", "", {"model.t_end=8", "sweep.mg=[1.0,1.5]", "sweep.fmax=[1.0]", "sweep.dt=[0.005,0.01]",
-                            "sweep.initial_states=5"}));
+  const SweepSpec s = parse_sweep(sweep_table("phase-mg-fmax", "",
+                                              {"model.t_end=8", "sweep.mg=[1.0,1.5]", "sweep.fmax=[1.0]",
+                                               "sweep.dt=[0.005,0.01]", "sweep.initial_states=5"}));
   const std::vector<RunMeasures> ref = run_scalar(s);
   for (int chunk : {1, 3, 7, 64}) {
     EngineOptions opt;
@@ -266,14 +277,15 @@ TEST(SweepAxes, GroupedRunsAreTheSameForAnyChunkAndThreads) {
     opt.isa = best_isa();
     const std::vector<RunMeasures> got = run_all(s, opt);
     ASSERT_EQ(got.size(), ref.size());
-    for (std::size_t i = 0; i < got.size(); ++i) EXPECT_TRUE(same(got[i], ref[i])) << "chunk " << chunk << ", run " << i;
+    for (std::size_t i = 0; i < got.size(); ++i)
+      EXPECT_TRUE(same(got[i], ref[i])) << "chunk " << chunk << ", run " << i;
   }
 }
 
 TEST(SweepAxes, SweptSpacingCarriesTheBodyLengthWithIt) {
   // D = N d unless given: a swept d changes the inertia as a fixed d would
-  const SweepSpec s = parse_sweep(sweep_table("phase-mg-fmax", "", {"sweep.spacing=[0.5,1.0]", "sweep.mg=[1.5]",
-                                                                   "sweep.fmax=[1.0]"}));
+  const SweepSpec s = parse_sweep(
+      sweep_table("phase-mg-fmax", "", {"sweep.spacing=[0.5,1.0]", "sweep.mg=[1.5]", "sweep.fmax=[1.0]"}));
   EXPECT_DOUBLE_EQ(s.make(0).model.body_length, 5.0);
   EXPECT_DOUBLE_EQ(s.make(8).model.body_length, 10.0);
 }
@@ -283,8 +295,9 @@ TEST(SweepAxes, EachValueHasOneHome) {
   // beta_max is the rule's: a model.beta_max is refused, naming its home
   EXPECT_NE(message({"model.beta_max=0.001"}).find("rule.beta_max"), std::string::npos);
   // and the rule's value reaches the integrator's tilt backstop
-  const SweepSpec s = parse_sweep(sweep_table("phase-mg-fmax", "", {"rule.beta_max=0.001", "sweep.mg=[1.5]",
-                                                                   "sweep.fmax=[1.0]", "sweep.initial_states=1"}));
+  const SweepSpec s = parse_sweep(
+      sweep_table("phase-mg-fmax", "",
+                  {"rule.beta_max=0.001", "sweep.mg=[1.5]", "sweep.fmax=[1.0]", "sweep.initial_states=1"}));
   EXPECT_EQ(s.engine().step.beta_max, 0.001);
   const std::vector<RunMeasures> r = run_scalar(s);
   EXPECT_EQ(r[0].failure, analysis::Failure::tilt);
@@ -297,14 +310,15 @@ TEST(SweepAxes, EachValueHasOneHome) {
 
 TEST(SweepAxes, NonsenseIsRefusedBeforeAnyWork) {
   const auto message = sweep_error;
-  EXPECT_NE(message({"model.dt=1e-300"}).find("model.t_end"), std::string::npos);   // too many steps
+  EXPECT_NE(message({"model.dt=1e-300"}).find("model.t_end"), std::string::npos);  // too many steps
   EXPECT_NE(message({"sweep.initial_states=4294967297"}).find("sweep.initial_states"), std::string::npos);
   EXPECT_NE(message({"sweep.mg={from=0.5,to=3,steps=65536}", "sweep.fmax={from=0.2,to=3,steps=65536}",
                      "sweep.gamma={from=10,to=100,steps=65536}", "sweep.kp={from=0.5,to=2,steps=65536}"})
                 .find("more than"),
             std::string::npos);
   EXPECT_NE(message({"model.mg=inf"}).find("model.mg"), std::string::npos);
-  EXPECT_NE(message({"model.gamma=1e-320"}).find("model.gamma"), std::string::npos);  // mu = mg / gamma overflows
+  EXPECT_NE(message({"model.gamma=1e-320"}).find("model.gamma"),
+            std::string::npos);  // mu = mg / gamma overflows
   EXPECT_NE(message({"model.l_o=nan"}).find("model.l_o"), std::string::npos);
   EXPECT_NE(message({"model.sample_dt=inf"}).find("model.sample_dt"), std::string::npos);
   EXPECT_NE(message({"rule.beta_max=-1"}).find("rule.beta_max"), std::string::npos);

@@ -3,10 +3,10 @@
 // linear free fall.
 #include "kernels/body.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "support.hpp"
 

@@ -2,11 +2,11 @@
 // event applied to one foot (detach with and without a recovery duration, switch, touch).
 #include "kernels/control.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "support.hpp"
 
@@ -153,7 +153,7 @@ TEST(Control, TouchFailsAndFreezesTheLane) {
   EXPECT_EQ(c.b.lanes.fail, double(fail_touch));
   EXPECT_EQ(c.b.lanes.fail_time, 3.0);
   EXPECT_EQ(c.b.lanes.alive, 0.0);
-  EXPECT_EQ(c.b.att[0], 1.0);  // no detach applied
+  EXPECT_EQ(c.b.att[0], 1.0);   // no detach applied
   EXPECT_EQ(c.b.mode[0], 1.0);  // no switch applied
   ASSERT_EQ(c.rec.events.size(), 1u);
   EXPECT_EQ(c.rec.events[0].kind, EventKind::touch);

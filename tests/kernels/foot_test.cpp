@@ -3,9 +3,9 @@
 // l_min = 1, l_max = 2, l_o = 1.5, l_c = 1.9 (L = 1, Delta = 0.1, L - Delta = 0.9).
 #include "kernels/foot.hpp"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "kernels/body.hpp"
 
@@ -41,14 +41,14 @@ TEST(Foot, PushForcePeaksAtLcAndRampsLinearly) {
   const LaneParams<double> p = params_of(Model{});
   const double fmax = 2.0, push = +1.0;
   // F_a = F_max Phi(l - l_min)
-  EXPECT_NEAR(active_force(1.9, push, fmax, p), fmax, tol);              // l = l_c: the peak
+  EXPECT_NEAR(active_force(1.9, push, fmax, p), fmax, tol);                // l = l_c: the peak
   EXPECT_NEAR(active_force(1.45, push, fmax, p), fmax * 0.45 / 0.9, tol);  // rising: 0.45 / 0.9
   EXPECT_NEAR(active_force(1.18, push, fmax, p), fmax * 0.18 / 0.9, tol);
   EXPECT_NEAR(active_force(1.95, push, fmax, p), fmax * 0.05 / 0.1, tol);  // falling: (1 - 0.95) / 0.1
-  EXPECT_NEAR(active_force(1.0, push, fmax, p), 0.0, tol);               // l_min
-  EXPECT_NEAR(active_force(2.0, push, fmax, p), 0.0, tol);               // l_max
-  EXPECT_EQ(active_force(0.8, push, fmax, p), 0.0);                      // shorter than l_min
-  EXPECT_EQ(active_force(2.3, push, fmax, p), 0.0);                      // longer than l_max
+  EXPECT_NEAR(active_force(1.0, push, fmax, p), 0.0, tol);                 // l_min
+  EXPECT_NEAR(active_force(2.0, push, fmax, p), 0.0, tol);                 // l_max
+  EXPECT_EQ(active_force(0.8, push, fmax, p), 0.0);                        // shorter than l_min
+  EXPECT_EQ(active_force(2.3, push, fmax, p), 0.0);                        // longer than l_max
   // linear in F_max
   EXPECT_NEAR(active_force(1.45, push, 0.7, p), 0.7 * 0.5, tol);
 }

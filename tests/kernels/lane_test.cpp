@@ -1,4 +1,6 @@
 // kernels/lane.hpp and kernels/trig.hpp: the primitives every lane type must compute alike.
+#include "kernels/lane.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,7 +9,6 @@
 #include <type_traits>
 #include <vector>
 
-#include "kernels/lane.hpp"
 #include "kernels/trig.hpp"
 
 namespace podia {
@@ -61,8 +62,10 @@ void expect_signed_fused() {
   const S u = std::is_same_v<S, double> ? std::ldexp(1.0, -30) : std::ldexp(1.0f, -13);
   for (S v : lanes_of(lane::fnma(T(S(1) + u), T(S(1) - u), T(S(1))))) EXPECT_EQ(v, u * u);
   for (S v : lanes_of(lane::fms(T(S(1) + u), T(S(1) - u), T(S(1))))) EXPECT_EQ(v, -u * u);
-  for (S v : lanes_of(lane::fnma(T(S(0)), T(S(1)), T(-S(0))))) EXPECT_TRUE(std::signbit(v)) << "fnma(+0, 1, -0)";
-  for (S v : lanes_of(lane::fms(T(-S(0)), T(S(1)), T(S(0))))) EXPECT_TRUE(std::signbit(v)) << "fms(-0, 1, +0)";
+  for (S v : lanes_of(lane::fnma(T(S(0)), T(S(1)), T(-S(0)))))
+    EXPECT_TRUE(std::signbit(v)) << "fnma(+0, 1, -0)";
+  for (S v : lanes_of(lane::fms(T(-S(0)), T(S(1)), T(S(0)))))
+    EXPECT_TRUE(std::signbit(v)) << "fms(-0, 1, +0)";
 }
 
 TEST(LaneFma, NegatedFormsRoundOnceAndKeepTheSignOfZero) {

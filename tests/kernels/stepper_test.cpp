@@ -3,12 +3,12 @@
 // the non-finite and tilt clauses, idle lanes and the exact clock.
 #include "kernels/stepper.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "support.hpp"
 
@@ -120,7 +120,7 @@ TEST(Stepper, TouchFailsTheRunWhenTheBodyReachesTheGround) {
   const double t_touch = fall_time(0.5, 0.0);
   EXPECT_NEAR(r.state.fail_time, t_touch, 1e-3);
   EXPECT_NEAR(r.state.fail_time, t_touch, 1e-6);  // located by the secant on a near-linear fall
-  EXPECT_NEAR(r.state.body.y, 0.0, 1e-6);          // frozen where it touched
+  EXPECT_NEAR(r.state.body.y, 0.0, 1e-6);         // frozen where it touched
   ASSERT_FALSE(r.rec.events.empty());
   EXPECT_EQ(r.rec.events.back().kind, EventKind::touch);
 }
@@ -165,7 +165,8 @@ TEST(Stepper, ZeroLengthStepLeavesTheLaneAloneAndTheClockIsExact) {
   EXPECT_EQ(b.lanes.body.y, before.y);
   EXPECT_EQ(b.lanes.t, 0.0);
   // 1000 steps of 0.01 end at exactly t = 10 (t_next is given, not accumulated)
-  for (int i = 0; i < 1000; ++i) step(p, 2, b.view(), FlatTerrain{}, StepConfig{}, b.lanes, ev, 0.01, (i + 1) * 0.01, r.rec);
+  for (int i = 0; i < 1000; ++i)
+    step(p, 2, b.view(), FlatTerrain{}, StepConfig{}, b.lanes, ev, 0.01, (i + 1) * 0.01, r.rec);
   EXPECT_EQ(b.lanes.t, 10.0);
 }
 

@@ -3,11 +3,11 @@
 // stairs (treads and risers), plus the SIMD ray agreeing with the scalar one lane by lane.
 #include "kernels/terrain.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "kernels/events.hpp"
 #include "support.hpp"
@@ -64,7 +64,8 @@ double wavy_gap(const WavyTerrain& w, double px, double py, double ux, double uy
 }
 
 /// Every sign change of f along [0, reach], by dense sampling (roots of the surface equation).
-std::vector<double> crossings(const WavyTerrain& w, double px, double py, double ux, double uy, double reach) {
+std::vector<double> crossings(const WavyTerrain& w, double px, double py, double ux, double uy,
+                              double reach) {
   std::vector<double> out;
   const int n = 200000;
   double prev = wavy_gap(w, px, py, ux, uy, 0.0);

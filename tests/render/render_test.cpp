@@ -1,19 +1,20 @@
 // Tests for podia::render: the figures are decoded again and checked pixel by pixel against
 // the data they were drawn from (cell colours, colour bar order, failure colour, labels,
 // sizes that follow the grid), the movie is read back, and bad input throws naming the file.
+#include "render/render.hpp"
+
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <string>
-
-#include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <string>
 
 #include "render/grid_map.hpp"
 #include "render/plot.hpp"
-#include "render/render.hpp"
 #include "render/run_data.hpp"
 #include "render/run_figure.hpp"
 #include "render/table.hpp"
@@ -40,10 +41,13 @@ fs::path grid_sweep(const std::string& name, int nx, int ny) {
   std::string axes_mg, axes_f;
   for (int i = 0; i < nx; ++i) axes_mg += (i ? ", " : "") + fmt_num(1.0 + 0.1 * i);
   for (int j = 0; j < ny; ++j) axes_f += (j ? ", " : "") + fmt_num(0.8 + 0.05 * j);
-  write(d / "sweep.json", R"({"kind": "grid", "axes": [{"name": "mg", "values": [)" + axes_mg +
-                              R"(]}, {"name": "fmax", "values": [)" + axes_f +
-                              R"(]}], "model": {"gamma": 50, "feet": 10, "spacing": 1, "terrain": "flat", "t_end": 100}})");
-  std::string cells = "cell,mg,fmax,runs,fail_fraction,crawl_fraction,bounce_fraction,p_mean,p_std,speed_mean,speed_std,cost_mean,cot_mean\n";
+  write(d / "sweep.json",
+        R"({"kind": "grid", "axes": [{"name": "mg", "values": [)" + axes_mg +
+            R"(]}, {"name": "fmax", "values": [)" + axes_f +
+            R"(]}], "model": {"gamma": 50, "feet": 10, "spacing": 1, "terrain": "flat", "t_end": 100}})");
+  std::string cells =
+      "cell,mg,fmax,runs,fail_fraction,crawl_fraction,bounce_fraction,p_mean,p_std,speed_mean,speed_std,cost_"
+      "mean,cot_mean\n";
   int k = 0;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i, ++k) {
@@ -51,10 +55,10 @@ fs::path grid_sweep(const std::string& name, int nx, int ny) {
       const bool fail = i == 0 || (u < 0.3 && v > 0.7);
       const double bounce = v > 0.5 + 0.3 * u ? 1.0 : v > 0.4 + 0.3 * u ? 0.5 : 0.0;
       const double p = 0.2 + 0.8 * v * (0.5 + 0.5 * u);
-      cells += std::to_string(k) + "," + fmt_num(1.0 + 0.1 * i, 8) + "," + fmt_num(0.8 + 0.05 * j, 8) + ",20," +
-               (fail ? "0.9" : "0.1") + "," + fmt_num(1 - bounce) + "," + fmt_num(bounce) + "," +
-               (fail ? std::string("nan") : fmt_num(p, 8)) + ",0.05,1.2,0.1," + fmt_num(2 + 3 * u + v, 8) + "," +
-               fmt_num(0.5 + u * v, 8) + "\n";
+      cells += std::to_string(k) + "," + fmt_num(1.0 + 0.1 * i, 8) + "," + fmt_num(0.8 + 0.05 * j, 8) +
+               ",20," + (fail ? "0.9" : "0.1") + "," + fmt_num(1 - bounce) + "," + fmt_num(bounce) + "," +
+               (fail ? std::string("nan") : fmt_num(p, 8)) + ",0.05,1.2,0.1," + fmt_num(2 + 3 * u + v, 8) +
+               "," + fmt_num(0.5 + u * v, 8) + "\n";
     }
   write(d / "cells.csv", cells);
   write(d / "results.csv", "run,cell,mg,fmax,status\n0,0,1,0.8,ok\n");
@@ -102,14 +106,17 @@ GridLayout check_grid_map(const fs::path& dir, GridQuantity q) {
         ++failed;
       } else {
         const cv::Vec3b want = viridis((spec.value.value[i] - spec.lo) / (spec.hi - spec.lo));
-        EXPECT_EQ(px, want) << grid_map_file(q) << " cell " << ix << "," << iy << " value " << spec.value.value[i];
+        EXPECT_EQ(px, want) << grid_map_file(q) << " cell " << ix << "," << iy << " value "
+                            << spec.value.value[i];
         ++coloured;
       }
     }
   EXPECT_GT(failed, 0);
   EXPECT_GT(coloured, 0);
   // the failure grey is not a colour the map uses
-  EXPECT_GT(cv::norm(cv::Vec3d(viridis_table()[std::size_t(viridis_index(kFailFill))]) - cv::Vec3d(kFailFill)), 60.0);
+  EXPECT_GT(
+      cv::norm(cv::Vec3d(viridis_table()[std::size_t(viridis_index(kFailFill))]) - cv::Vec3d(kFailFill)),
+      60.0);
 
   // the colour bar runs monotonically from the bottom of the map to the top
   int prev = -1;
@@ -140,8 +147,9 @@ fs::path synthetic_run(const std::string& name, double t_end) {
   csv += "\n";
   for (int i = 0; i * 0.05 <= t_end + 1e-9; ++i) {
     const double t = i * 0.05;
-    csv += fmt_num(t, 10) + "," + fmt_num(0.8 * t, 10) + "," + fmt_num(1.2 + 0.1 * std::sin(2 * std::numbers::pi * 0.5 * t), 10) +
-           "," + fmt_num(0.02 * std::sin(t), 10) + "," + fmt_num(0.3 * t, 10);
+    csv += fmt_num(t, 10) + "," + fmt_num(0.8 * t, 10) + "," +
+           fmt_num(1.2 + 0.1 * std::sin(2 * std::numbers::pi * 0.5 * t), 10) + "," +
+           fmt_num(0.02 * std::sin(t), 10) + "," + fmt_num(0.3 * t, 10);
     std::string th, l, fa;
     for (int n = 0; n < N; ++n) {
       const double ph = 2 * std::numbers::pi * (0.5 * t + 0.37 * n);
@@ -155,7 +163,8 @@ fs::path synthetic_run(const std::string& name, double t_end) {
   }
   write(d / "trajectory.csv", csv);
   write(d / "events.csv", "t,foot,kind\n0,0,attach\n0,0,push\n");
-  write(d / "run.json", R"({"preset": "synthetic", "parameters": {"feet": 10, "spacing": 1, "fmax": [1,1,1,1,1,1,1,1,1,1],
+  write(d / "run.json",
+        R"({"preset": "synthetic", "parameters": {"feet": 10, "spacing": 1, "fmax": [1,1,1,1,1,1,1,1,1,1],
     "mg": 1.5, "gamma": 50, "l_min": 1, "l_max": 2, "dtheta": 0.5236, "direction": 1, "terrain": "wavy",
     "wave_amplitude": 0.2, "wave_length": 1, "body_length": 10}, "status": {"failed": false, "failure": "none"}})");
   return d;
@@ -184,9 +193,9 @@ TEST(Table, WrongCellCountNamesFileAndLine) {
 
 TEST(Table, OrderParameterByHand) {
   const double eps = std::numbers::pi / 50;
-  EXPECT_EQ(order_parameter({0.1, 0.1, 0.1}, eps), 1.0);                        // one cluster: 2 / 1, capped
-  EXPECT_EQ(order_parameter({-0.5, -0.49, 0.5, 0.51}, eps), 1.0);               // two clusters
-  EXPECT_EQ(order_parameter({-0.9, -0.3, 0.3, 0.9}, eps), 0.5);                 // four
+  EXPECT_EQ(order_parameter({0.1, 0.1, 0.1}, eps), 1.0);           // one cluster: 2 / 1, capped
+  EXPECT_EQ(order_parameter({-0.5, -0.49, 0.5, 0.51}, eps), 1.0);  // two clusters
+  EXPECT_EQ(order_parameter({-0.9, -0.3, 0.3, 0.9}, eps), 0.5);    // four
   EXPECT_NEAR(order_parameter({-1.0, -0.5, 0.0, 0.5, 1.0, 1.5}, eps), 1.0 / 3, 1e-12);
 }
 
@@ -195,7 +204,8 @@ TEST(GridMap, ThreeByThree) {
   const auto files = render_sweep_dir(d.string());
   ASSERT_EQ(files.size(), 4u);
   for (const auto& f : files) EXPECT_TRUE(fs::exists(f)) << f;
-  for (GridQuantity q : {GridQuantity::p, GridQuantity::bounce, GridQuantity::cost_locomotion, GridQuantity::cost_transport})
+  for (GridQuantity q :
+       {GridQuantity::p, GridQuantity::bounce, GridQuantity::cost_locomotion, GridQuantity::cost_transport})
     check_grid_map(d, q);
 }
 
@@ -206,9 +216,9 @@ TEST(GridMap, SizesFollowTheGrid) {
   const GridLayout a = check_grid_map(small, GridQuantity::p), b = check_grid_map(big, GridQuantity::p);
   check_grid_map(big, GridQuantity::bounce);
   check_grid_map(big, GridQuantity::cost_transport);
-  EXPECT_GT(a.cw, b.cw);                    // cells shrink as the grid grows ...
-  EXPECT_GE(b.plot.width, a.plot.width);    // ... while the plot does not
-  EXPECT_GT(b.xstep, 1);                    // 40 columns: not every column labelled
+  EXPECT_GT(a.cw, b.cw);                  // cells shrink as the grid grows ...
+  EXPECT_GE(b.plot.width, a.plot.width);  // ... while the plot does not
+  EXPECT_GT(b.xstep, 1);                  // 40 columns: not every column labelled
   EXPECT_LT(b.image.width, 1400);
   const cv::Mat img = read_png((big / "phase_p.png").string());
   EXPECT_EQ(img.cols, b.image.width);
@@ -253,17 +263,21 @@ TEST(GridMap, MalformedCellsThrowNamingTheFile) {
 
 TEST(SweepFigures, MonteCarloRobustness) {
   const fs::path d = out_dir("montecarlo");
-  write(d / "sweep.json", R"({"kind": "montecarlo", "axes": [{"name": "theta0_std", "values": [0, 0.1, 0.2, 0.3, 0.4, 0.5]}],
+  write(d / "sweep.json",
+        R"({"kind": "montecarlo", "axes": [{"name": "theta0_std", "values": [0, 0.1, 0.2, 0.3, 0.4, 0.5]}],
     "model": {"feet": 10, "mg": 1.5, "gamma": 50, "fmax": [1,1,1,1,1,1,1,1,1,1]}})");
-  std::string csv = "run,cell,theta0_std,state,status,failure,failure_time,gait,x_displacement,mean_speed,mean_height,mean_p\n";
+  std::string csv =
+      "run,cell,theta0_std,state,status,failure,failure_time,gait,x_displacement,mean_speed,mean_height,mean_"
+      "p\n";
   int run = 0;
   for (int k = 0; k < 6; ++k)
     for (int i = 0; i < 20; ++i, ++run) {
       const bool fail = (i * 7 + k * 3) % 20 < 3 * k;
       const double wob = std::sin(run * 1.7);
-      csv += std::to_string(run) + "," + std::to_string(k) + "," + fmt_num(0.1 * k) + "," + std::to_string(i) + "," +
-             (fail ? "failed,touch,42.5,unstable," : "ok,none,nan,crawl,") + fmt_num(215 + 3 * wob * (1 + k)) + ",2.1," +
-             fmt_num(1.17 + 0.01 * wob) + "," + fmt_num(0.3 + 0.03 * wob) + "\n";
+      csv += std::to_string(run) + "," + std::to_string(k) + "," + fmt_num(0.1 * k) + "," +
+             std::to_string(i) + "," + (fail ? "failed,touch,42.5,unstable," : "ok,none,nan,crawl,") +
+             fmt_num(215 + 3 * wob * (1 + k)) + ",2.1," + fmt_num(1.17 + 0.01 * wob) + "," +
+             fmt_num(0.3 + 0.03 * wob) + "\n";
     }
   write(d / "results.csv", csv);
   const auto files = render_sweep_dir(d.string());
@@ -275,9 +289,12 @@ TEST(SweepFigures, MonteCarloRobustness) {
 
 TEST(SweepFigures, OneAxisGrid) {
   const fs::path d = out_dir("grid1d");
-  write(d / "sweep.json", R"({"kind": "grid", "axes": [{"name": "fmax", "values": [0.8, 1.0, 1.2, 1.4]}], "model": {"mg": 1.5, "gamma": 50}})");
+  write(
+      d / "sweep.json",
+      R"({"kind": "grid", "axes": [{"name": "fmax", "values": [0.8, 1.0, 1.2, 1.4]}], "model": {"mg": 1.5, "gamma": 50}})");
   write(d / "cells.csv",
-        "cell,fmax,runs,fail_fraction,crawl_fraction,bounce_fraction,p_mean,p_std,speed_mean,speed_std,cost_mean,cot_mean\n"
+        "cell,fmax,runs,fail_fraction,crawl_fraction,bounce_fraction,p_mean,p_std,speed_mean,speed_std,cost_"
+        "mean,cot_mean\n"
         "0,0.8,10,1,0,0,nan,nan,nan,nan,nan,nan\n1,1.0,10,0,1,0,0.3,0.05,2.1,0.1,3,0.6\n"
         "2,1.2,10,0,0.5,0.5,0.6,0.3,2.6,0.2,4,0.8\n3,1.4,10,0.2,0,0.8,0.97,0.02,2.9,0.1,5,1.1\n");
   const auto files = render_sweep_dir(d.string());
@@ -315,7 +332,8 @@ TEST(RunFigure, PngAndMovieReadBack) {
     ++frames;
   }
   EXPECT_EQ(frames, 40);
-  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos);
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos);
 }
 
 TEST(RunFigure, MissingColumnThrows) {
