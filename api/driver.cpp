@@ -8,7 +8,7 @@
 
 #include "config/sweep_config.hpp"
 #include "ensemble/distributed.hpp"
-#include "ensemble/results_io.hpp"
+#include "io/results_io.hpp"
 #include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 
 namespace podia::driver {

@@ -16,8 +16,8 @@
 #include "config/boundary_config.hpp"
 #include "ensemble/boundary.hpp"
 #include "ensemble/distributed.hpp"
-#include "ensemble/results_io.hpp"
 #include "io/io.hpp"
+#include "io/results_io.hpp"
 #include "podia_version.hpp"
 #if PODIA_HAVE_RENDER
 #include "render/boundary.hpp"

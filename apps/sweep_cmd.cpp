@@ -16,9 +16,9 @@
 #include "apps/progress.hpp"
 #include "backend/backend.hpp"
 #include "ensemble/distributed.hpp"
-#include "ensemble/results_io.hpp"
 #include "ensemble/sweep.hpp"
 #include "io/io.hpp"
+#include "io/results_io.hpp"
 #include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 #if PODIA_HAVE_RENDER
 #include "render/render.hpp"

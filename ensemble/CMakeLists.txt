@@ -2,7 +2,7 @@
 #
 # Each SIMD width is compiled in its own file with its own flags, and chosen at run time
 # (engine.cpp), so one binary runs on AVX2 and AVX-512 machines alike (the x86-64-v3 baseline, top level).
-add_library(podia_ensemble simulate.cpp engine.cpp runner_sse2.cpp sweep.cpp results_io.cpp distributed.cpp boundary.cpp)
+add_library(podia_ensemble simulate.cpp engine.cpp runner_sse2.cpp sweep.cpp distributed.cpp boundary.cpp)
 add_library(podia::ensemble ALIAS podia_ensemble)
 target_include_directories(podia_ensemble PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(podia_ensemble PUBLIC podia::kernels podia::config podia::analysis podia::presets TBB::tbb

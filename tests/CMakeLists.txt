@@ -20,7 +20,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")  # the AVX-512 lane checks, ru
                               "-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-mavx512vl;-Wno-uninitialized")
   target_compile_definitions(podia_kernels_test PRIVATE PODIA_TEST_AVX512=1)
 endif()
-podia_test_folder(io podia::io)
+podia_test_folder(io podia::io podia::tables podia::ensemble podia::presets)
 podia_test_folder(backend podia::backend podia::presets)
 podia_test_folder(analysis podia::analysis)
 podia_test_folder(ensemble podia::ensemble podia::presets podia::analysis)

@@ -1,6 +1,6 @@
-// results.csv (ensemble/results_io.hpp): every field of PODIA_RUN_MEASURES written and read back
+// results.csv (io/results_io.hpp): every field of PODIA_RUN_MEASURES written and read back
 // bit for bit, a cut last line dropped, and a strict reader for everything else.
-#include "ensemble/results_io.hpp"
+#include "io/results_io.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +10,8 @@
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include "ensemble/sweep.hpp"
 
 namespace podia {
 namespace {

@@ -1,4 +1,4 @@
-#include "ensemble/results_io.hpp"
+#include "io/results_io.hpp"
 
 #include <cctype>
 #include <cerrno>
@@ -73,7 +73,7 @@ void parse(const std::string& c, analysis::Gait& v, const Where& at, const char*
 
 }  // namespace
 
-std::string results_header(const SweepSpec& s) {
+std::string results_header(const SweepConfig& s) {
   std::string h = "run,cell";
   for (const Axis& a : s.axes) h += "," + a.name;
   h += ",state,status";
@@ -84,7 +84,7 @@ std::string results_header(const SweepSpec& s) {
   return h;
 }
 
-void append_result(std::string& out, const SweepSpec& s, std::int64_t run, const analysis::RunMeasures& m) {
+void append_result(std::string& out, const SweepConfig& s, std::int64_t run, const analysis::RunMeasures& m) {
   const std::int64_t cell = run / s.states;
   out += std::to_string(run) + "," + std::to_string(cell);
   for (double x : s.coords(cell)) {
@@ -103,7 +103,7 @@ void append_result(std::string& out, const SweepSpec& s, std::int64_t run, const
   out += '\n';
 }
 
-std::vector<analysis::RunMeasures> read_results(const std::string& path, const SweepSpec& s) {
+std::vector<analysis::RunMeasures> read_results(const std::string& path, const SweepConfig& s) {
   std::vector<analysis::RunMeasures> rows;
   std::ifstream in(path);
   if (!in) return rows;
@@ -143,7 +143,7 @@ std::vector<analysis::RunMeasures> read_results(const std::string& path, const S
   return rows;
 }
 
-std::string cells_header(const SweepSpec& s) {
+std::string cells_header(const SweepConfig& s) {
   std::string h = "cell";
   for (const Axis& a : s.axes) h += "," + a.name;
   h += ",runs,fail_fraction,crawl_fraction,bounce_fraction,p_mean,p_std,speed_mean,speed_std,cost_mean,cot_"
@@ -151,7 +151,7 @@ std::string cells_header(const SweepSpec& s) {
   return h;
 }
 
-void append_cell(std::string& out, const SweepSpec& s, std::int64_t cell, const analysis::CellStats& c) {
+void append_cell(std::string& out, const SweepConfig& s, std::int64_t cell, const analysis::CellStats& c) {
   out += std::to_string(cell);
   for (double x : s.coords(cell)) {
     out += ',';
