@@ -13,11 +13,15 @@
 #include <sstream>
 #include <string>
 
+#include "tests/apps/support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string podia_bin = std::string(PODIA_BINARY_DIR) + "/apps/podia";
+using podia::test::podia_bin;
+using podia::test::run_podia;
+using podia::test::slurp;
 // the crawl case at t = 8 (windows inside it), F_max 0.2..3.2 scanned in 4, to 0.1, 4 starts
 const std::string windows =
     "--set model.t_end=8 --set measure.metric_from=6 --set measure.metric_to=8 "
@@ -28,28 +32,10 @@ const std::string small =
     "--set boundary.resolution=0.1 " +
     windows;
 
-struct Scratch {
-  fs::path root;
-  explicit Scratch(const std::string& name) {
-    root = fs::temp_directory_path() / ("podia_boundary_cli_" + std::to_string(::getpid()) + "_" + name);
-    fs::remove_all(root);
-    fs::create_directories(root);
-  }
-  ~Scratch() { fs::remove_all(root); }
+/// A fresh scratch folder for one test of this file (tests/apps/support.hpp).
+struct Scratch : podia::test::Scratch {
+  explicit Scratch(const std::string& name) : podia::test::Scratch("boundary_cli", name) {}
 };
-
-int run_podia(const std::string& args, const fs::path& err) {
-  const std::string cmd = "'" + podia_bin + "' " + args + " >/dev/null 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::vector<std::string> lines(const std::string& s) {
   std::vector<std::string> v;

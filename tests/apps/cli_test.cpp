@@ -15,29 +15,20 @@
 #include <string>
 #include <vector>
 
+#include "tests/apps/support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string podia_bin = std::string(PODIA_BINARY_DIR) + "/apps/podia";
+using podia::test::podia_bin;
+using podia::test::run_podia;
+using podia::test::slurp;
 
-/// A fresh scratch folder for one test (removed at the end).
-struct Scratch {
-  fs::path root;
-  explicit Scratch(const std::string& name) {
-    root = fs::temp_directory_path() / ("podia_cli_test_" + std::to_string(::getpid()) + "_" + name);
-    fs::remove_all(root);
-    fs::create_directories(root);
-  }
-  ~Scratch() { fs::remove_all(root); }
+/// A fresh scratch folder for one test of this file (tests/apps/support.hpp).
+struct Scratch : podia::test::Scratch {
+  explicit Scratch(const std::string& name) : podia::test::Scratch("cli_test", name) {}
 };
-
-/// Runs `podia ARGS`, stdout and stderr to files; returns the exit code.
-int run_podia(const std::string& args, const fs::path& out, const fs::path& err) {
-  const std::string cmd = "'" + podia_bin + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 std::vector<std::string> lines(const fs::path& p) {
   std::ifstream in(p);

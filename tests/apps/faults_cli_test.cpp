@@ -26,13 +26,16 @@
 #include <string>
 #include <vector>
 
+#include "tests/apps/support.hpp"
 #include "tests/fuzz_mutate.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string podia_bin = std::string(PODIA_BINARY_DIR) + "/apps/podia";
+using podia::test::podia_bin;
+using podia::test::run_podia;
+using podia::test::slurp;
 
 // A 2 x 2 (mg, F_max) plane, 3 starts a cell: 12 runs, t = 4, in blocks of 2 runs, so the
 // checkpoint takes 6 appends. Writes of a fresh sweep, in order: .podia-sweep.json (1), the
@@ -49,13 +52,6 @@ std::string q(const fs::path& p) {
   s += p.string();
   s += '\'';
   return s;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 void spit(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
@@ -102,14 +98,9 @@ std::string strace(const std::string& inject) {
 
 int lines_of(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
-struct Scratch {
-  fs::path root;
-  explicit Scratch(const std::string& name) {
-    root = fs::temp_directory_path() / ("podia_faults_" + std::to_string(::getpid()) + "_" + name);
-    fs::remove_all(root);
-    fs::create_directories(root);
-  }
-  ~Scratch() { fs::remove_all(root); }
+/// A fresh scratch folder for one test of this file (tests/apps/support.hpp).
+struct Scratch : podia::test::Scratch {
+  explicit Scratch(const std::string& name) : podia::test::Scratch("faults", name) {}
 };
 
 class Faults : public ::testing::Test {

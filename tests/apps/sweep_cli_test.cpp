@@ -13,11 +13,15 @@
 #include <sstream>
 #include <string>
 
+#include "tests/apps/support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string podia_bin = std::string(PODIA_BINARY_DIR) + "/apps/podia";
+using podia::test::podia_bin;
+using podia::test::run_podia;
+using podia::test::slurp;
 // A small (mg, F_max) plane: 3 x 4 cells x 3 starts, t = 40 with windows inside it.
 const std::string small =
     "--preset phase-mg-fmax --set 'sweep.mg={from=0.75,to=2.25,steps=3}' --set "
@@ -27,28 +31,10 @@ const std::string small =
     "--set measure.spectrum_from=20 --set measure.spectrum_to=40 --set measure.stroke_from=20 "
     "--set measure.stroke_to=40 --no-images --quiet";
 
-struct Scratch {
-  fs::path root;
-  explicit Scratch(const std::string& name) {
-    root = fs::temp_directory_path() / ("podia_sweep_cli_" + std::to_string(::getpid()) + "_" + name);
-    fs::remove_all(root);
-    fs::create_directories(root);
-  }
-  ~Scratch() { fs::remove_all(root); }
+/// A fresh scratch folder for one test of this file (tests/apps/support.hpp).
+struct Scratch : podia::test::Scratch {
+  explicit Scratch(const std::string& name) : podia::test::Scratch("sweep_cli", name) {}
 };
-
-int run_podia(const std::string& args, const fs::path& err) {
-  const std::string cmd = "'" + podia_bin + "' " + args + " >/dev/null 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 TEST(SweepCli, WritesTablesAndIsIdenticalForAnyThreadsAndChunk) {
   Scratch s("tables");
