@@ -54,6 +54,8 @@ if(TARGET podia_python)
   set_tests_properties(examples.crawl_bounce PROPERTIES PASS_REGULAR_EXPRESSION "crawl: .*bounce: .*crawl_bounce.pdf")
   set_tests_properties(examples.phase_map PROPERTIES PASS_REGULAR_EXPRESSION "12 runs.*phase_gait.png.*phase_bounce.svg")
 endif()
+# (not in a sanitizer build: the installed libpodia would need the sanitizers' runtime in every consumer)
+if(NOT PODIA_SANITIZE)
 add_test(NAME install.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh ${PROJECT_BINARY_DIR}
                                        ${PROJECT_SOURCE_DIR} ${Python_EXECUTABLE})
 find_program(PODIA_DPKG_DEB dpkg-deb)
@@ -62,6 +64,7 @@ if(PODIA_DPKG_DEB)
                                         ${Python_EXECUTABLE})
   # both install the whole tree; one at a time
   set_tests_properties(install.consumer install.package PROPERTIES RESOURCE_LOCK podia_install)
+endif()
 endif()
 
 # The whole tree follows .clang-format (scripts/check_format.sh --fix rewrites what does not).

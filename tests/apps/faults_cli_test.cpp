@@ -92,8 +92,12 @@ Result run(const std::string& args, const fs::path& scratch, const std::string& 
 }
 
 /// strace that fails or signals one system call: `inject` is strace's `-e inject=` value.
+/// (LeakSanitizer cannot run under ptrace: a sanitizer build's podia is traced with leak checks
+/// off, and every other sanitizer check on.)
 std::string strace(const std::string& inject) {
-  return "strace -f -qq -o /dev/null -e trace=" + inject.substr(0, inject.find(':')) + " -e inject=" + inject;
+  return "env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 strace -f -qq -o /dev/null -e "
+         "trace=" +
+         inject.substr(0, inject.find(':')) + " -e inject=" + inject;
 }
 
 int lines_of(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
@@ -336,7 +340,9 @@ TEST_F(Faults, TwoSweepsIntoOneFolderOneRunsTheOtherIsRefused) {
   const fs::path dir = s.root / "out";
   // the first is slowed (every write waits 0.3 s) so the second starts while it runs
   const std::string first =
-      "timeout 120 strace -f -qq -o /dev/null -e trace=write -e inject=write:delay_enter=300000 " +
+      "env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 timeout 120 strace -f -qq -o /dev/null "
+      "-e "
+      "trace=write -e inject=write:delay_enter=300000 " +
       q(podia_bin) + " sweep " + tiny + " --out " + q(dir) + " 2>" + q(s.root / "err1");
   const std::string script = "(" + first + "; echo $? >" + q(s.root / "rc1") + ") & " +
                              "for i in $(seq 400); do [ -f " + q(dir / ".results.csv.partial") +
