@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 #include <thread>
 
+#include "config/boundary_config.hpp"
 #include "config/sweep_config.hpp"
 #include "ensemble/distributed.hpp"
 #include "io/results_io.hpp"
@@ -15,15 +18,98 @@ namespace podia::driver {
 
 namespace fs = std::filesystem;
 
-PreparedSweep prepare_sweep(const SweepRequest& r) {
-  const std::vector<std::string>& sets = r.sets;
-  const toml::table doc = !r.config.empty() || r.config_text.empty()
-                              ? sweep_table(r.preset, r.config, sets)
-                              : sweep_table_text(r.preset, r.config_text, "config", sets);
-  // a relative initial_states_file is found beside the config file (or here)
-  const std::string base_dir = r.config.empty() ? "." : fs::path(r.config).parent_path().string();
-  PreparedSweep p{parse_sweep(doc, base_dir.empty() ? "." : base_dir), {}};
-  EngineOptions& opt = p.opt;
+namespace {
+std::string human_bytes(double b) {
+  const char* unit[] = {"B", "KB", "MB", "GB", "TB", "PB"};
+  int u = 0;
+  while (b >= 1000 && u < 5) {
+    b /= 1000;
+    ++u;
+  }
+  char s[32];
+  std::snprintf(s, sizeof s, "%.3g %s", b, unit[u]);
+  return s;
+}
+std::string sci(double v) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.3g", v);
+  return s;
+}
+std::string human_time(double seconds) {
+  char s[48];
+  if (seconds < 120)
+    std::snprintf(s, sizeof s, "%.3g s", seconds);
+  else if (seconds < 7200)
+    std::snprintf(s, sizeof s, "%.3g min", seconds / 60);
+  else if (seconds < 2 * 86400)
+    std::snprintf(s, sizeof s, "%.3g h", seconds / 3600);
+  else
+    std::snprintf(s, sizeof s, "%.3g days", seconds / 86400);
+  return s;
+}
+/// Every digit of v, or nothing for NaN (boundary.csv's cells).
+std::string num(double v) {
+  if (!std::isfinite(v)) return "";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+}  // namespace
+
+std::string describe(const Estimate& e) {
+  return sci(e.run_steps) + " integrator steps (about " + human_time(e.run_steps / kRunStepsPerCoreSecond) +
+         " on one core) and " + human_bytes(e.bytes) + " of memory";
+}
+
+void check_estimate(const std::string& what, const Estimate& e, double max_steps, double max_bytes,
+                    bool allow_large) {
+  if (allow_large) return;
+  const bool steps_over = !(e.run_steps <= max_steps), bytes_over = !(e.bytes <= max_bytes);  // NaN is over
+  if (!steps_over && !bytes_over) return;
+  throw ConfigError(what + ": estimated " + describe(e) + ", over the cap of " + sci(max_steps) +
+                    " steps and " + human_bytes(max_bytes) + "; pass --allow-large to run it anyway");
+}
+
+Estimate sweep_estimate(const SweepSpec& spec) {
+  const double runs = double(spec.runs());
+  const double steps = std::ldexp(spec.base.t_end / spec.base.dt, spec.runs() > 0 ? spec.make(0).refine : 0);
+  return {runs * steps, runs * double(sizeof(analysis::RunMeasures))};
+}
+
+void check_sweep_caps(const SweepSpec& spec, bool allow_large) {
+  check_estimate("sweep of " + std::to_string(spec.runs()) + " runs", sweep_estimate(spec), 1e11, 8e9,
+                 allow_large);
+}
+
+void check_run_caps(const RunConfig& cfg, bool allow_large) {
+  // samples kept in memory until written: (t_end / sample_dt + 1) rows of 5 + 3N doubles
+  const double rows = std::floor(cfg.t_end / cfg.sample_dt) + 1;
+  const double steps = std::ldexp(
+      cfg.t_end / cfg.dt, stiffness_refinement(cfg.model, cfg.dt, cfg.stiffness, cfg.stiffness_factor));
+  const double bytes = rows * double(5 + 3 * cfg.model.feet) * 8.0;
+  char t_end[32];
+  std::snprintf(t_end, sizeof t_end, "%.17g", cfg.t_end);
+  check_estimate(std::string("simulate of t_end = ") + t_end, {2 * steps, bytes}, 2e9, 4e9, allow_large);
+}
+
+void check_boundary_caps(const BoundarySpec& spec, bool allow_large) {
+  // the scan's probes, and bisection's: a few crossings a column, log2(grid points) probes each
+  const double per_probe = double(spec.grid.states);
+  const double probes =
+      double(spec.columns()) *
+      (double(spec.scan.size()) + 4.0 * std::ceil(std::log2(double(spec.inner_points()) + 1)));
+  const double runs = probes * per_probe;
+  const double steps = std::ldexp(spec.grid.base.t_end / spec.grid.base.dt,
+                                  spec.grid.runs() > 0 ? spec.grid.make(0).refine : 0);
+  check_estimate("boundary search of about " + sci(runs) + " runs",
+                 {runs * steps, runs * 2.0 * double(sizeof(analysis::RunMeasures))}, 1e11, 8e9, allow_large);
+}
+
+namespace {
+
+/// The flags that say where to run (none changes a result), checked.
+EngineOptions engine_options(const SweepRequest& r) {
+  EngineOptions opt;
   try {
     opt.isa = parse_isa(r.isa);
   } catch (const std::invalid_argument& e) {
@@ -39,7 +125,130 @@ PreparedSweep prepare_sweep(const SweepRequest& r) {
   opt.threads = r.threads > 0 ? r.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   if (r.chunk < 1) throw ConfigError("--chunk: must be >= 1");
   opt.chunk = r.chunk;
+  return opt;
+}
+
+/// Where a relative initial_states_file is found: beside the config file (or here).
+std::string base_dir_of(const SweepRequest& r) {
+  const std::string d = r.config.empty() ? "." : fs::path(r.config).parent_path().string();
+  return d.empty() ? "." : d;
+}
+
+}  // namespace
+
+PreparedSweep prepare_sweep(const SweepRequest& r) {
+  const std::vector<std::string>& sets = r.sets;
+  const toml::table doc = !r.config.empty() || r.config_text.empty()
+                              ? sweep_table(r.preset, r.config, sets)
+                              : sweep_table_text(r.preset, r.config_text, "config", sets);
+  PreparedSweep p{parse_sweep(doc, base_dir_of(r)), {}};
+  p.opt = engine_options(r);
   return p;
+}
+
+PreparedBoundary prepare_boundary(const BoundaryRequest& r) {
+  const toml::table doc = !r.config.empty() || r.config_text.empty()
+                              ? boundary_table(r.preset, r.config, r.sets)
+                              : boundary_table_text(r.preset, r.config_text, "config", r.sets);
+  PreparedBoundary p{parse_boundary(doc, base_dir_of(r)), {}};
+  p.opt = engine_options(r);
+  return p;
+}
+
+BoundaryTables boundary_tables(const BoundarySpec& spec, const BoundaryResult& R) {
+  const SweepSpec& g = spec.grid;
+  const int K = g.states;
+  BoundaryTables t;
+  t.results_csv = results_header(g);
+  t.probes_csv = cells_header(g);
+  for (const auto& [cell, runs] : R.probes) {
+    for (int k = 0; k < K; ++k) append_result(t.results_csv, g, cell * K + k, runs[std::size_t(k)]);
+    append_cell(t.probes_csv, g, cell, analysis::cell_stats(runs));
+  }
+  const std::string outer = spec.has_outer() ? g.axes.front().name : "";
+  t.boundary_csv = (outer.empty() ? "" : outer + ",") +
+                   "kind,estimate,interval_lo,interval_hi,bracket_lo,bracket_hi,probes,runs,note\n";
+  t.crossings = nlohmann::json::array();
+  auto jnum = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  for (const Crossing& x : R.crossings) {
+    const double ov = spec.has_outer() ? g.axes.front().values[std::size_t(x.column)] : 0.0;
+    if (!outer.empty()) t.boundary_csv += num(ov) + ",";
+    t.boundary_csv += x.kind + "," + num(x.estimate) + "," + num(x.lo) + "," + num(x.hi) + "," +
+                      num(x.bracket_lo) + "," + num(x.bracket_hi) + "," + std::to_string(x.probes) + "," +
+                      std::to_string(std::int64_t(x.probes) * K) + "," + x.note + "\n";
+    nlohmann::json c = {{"kind", x.kind},
+                        {"estimate", jnum(x.estimate)},
+                        {"interval", {jnum(x.lo), jnum(x.hi)}},
+                        {"bracket", {jnum(x.bracket_lo), jnum(x.bracket_hi)}},
+                        {"probes", x.probes}};
+    if (!outer.empty()) c[outer] = ov;
+    if (!x.note.empty()) c["note"] = x.note;
+    t.crossings.push_back(c);
+  }
+  t.fits = nlohmann::json::array();
+  for (const BoundaryFit& f : R.fits) t.fits.push_back(to_json(f));
+  return t;
+}
+
+nlohmann::json boundary_metadata(const BoundaryRequest& r, const BoundarySpec& spec, const Backend& backend,
+                                 const BoundaryResult& R, const BoundaryTables& tables,
+                                 std::int64_t resumed_runs, double wall_seconds, double integrate_seconds,
+                                 std::int64_t integrated) {
+  nlohmann::json j = spec.to_json();
+  j["podia_version"] = PODIA_VERSION;
+  j["seed"] = spec.grid.base.seed;
+  j["config_file"] = r.config;
+  j["preset"] = r.preset;
+  j["set"] = r.sets;
+  j.update(backend.describe());
+  j["precision"] = r.precision;
+  j["rounds"] = R.rounds;
+  j["probe_runs"] = R.runs;
+  j["probes"] = R.probes.size();
+  j["grid_runs"] = spec.grid_runs();
+  j["run_ratio"] = R.runs > 0 ? double(spec.grid_runs()) / double(R.runs) : 0.0;
+  j["resumed_runs"] = resumed_runs;
+  j["wall_seconds"] = wall_seconds;
+  j["runs_per_second"] = integrate_seconds > 0 ? double(integrated) / integrate_seconds : 0.0;
+  j["column_runs"] = R.column_runs;
+  j["crossings"] = tables.crossings;
+  j["fits"] = tables.fits;
+  return j;
+}
+
+BoundaryOutput run_boundary(const BoundaryRequest& r, const std::function<void(int, std::int64_t)>& progress,
+                            bool allow_large) {
+  BoundaryOutput out{prepare_boundary(r), {}, {}, {}};
+  const BoundarySpec& spec = out.prepared.spec;
+  check_boundary_caps(spec, allow_large);
+  const std::unique_ptr<Backend> backend =
+      make_backend(r.backend, spec.grid.engine(), out.prepared.opt, Distributed{}, spec.grid.groups());
+  const auto t0 = std::chrono::steady_clock::now();
+  double integrate_seconds = 0;
+  std::int64_t integrated = 0;
+  int round = 0;
+  const RoundRunner runner = [&](const std::vector<std::int64_t>& runs) {
+    std::vector<analysis::RunMeasures> measures(runs.size());
+    const auto r0 = std::chrono::steady_clock::now();
+    std::int64_t done = 0;
+    backend->run(
+        0, std::int64_t(runs.size()), [&](std::int64_t i) { return spec.grid.make(runs[std::size_t(i)]); },
+        [&](std::int64_t first, std::span<const analysis::RunMeasures> block) {
+          std::copy(block.begin(), block.end(), measures.begin() + first);
+          done += std::int64_t(block.size());
+          if (progress) progress(round, integrated + done);
+        });
+    integrate_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+    integrated += std::int64_t(runs.size());
+    ++round;
+    return measures;
+  };
+  out.result = find_boundaries(spec, runner);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.tables = boundary_tables(spec, out.result);
+  out.metadata =
+      boundary_metadata(r, spec, *backend, out.result, out.tables, 0, wall, integrate_seconds, integrated);
+  return out;
 }
 
 SweepFindings analyse_sweep(const SweepSpec& spec, std::span<const analysis::RunMeasures> runs) {
@@ -97,13 +306,14 @@ std::string cells_csv(const SweepSpec& spec, std::span<const analysis::CellStats
   return text;
 }
 
-SweepOutput run_sweep(const SweepRequest& r,
-                      const std::function<void(std::int64_t, std::int64_t)>& progress) {
+SweepOutput run_sweep(const SweepRequest& r, const std::function<void(std::int64_t, std::int64_t)>& progress,
+                      bool allow_large) {
   SweepOutput out{prepare_sweep(r), {}, {}, {}};
   const SweepSpec& spec = out.prepared.spec;
+  check_sweep_caps(spec, allow_large);
   const std::int64_t total = spec.runs();
   const std::unique_ptr<Backend> backend =
-      make_backend(r.backend, spec.engine(), out.prepared.opt, Distributed{});
+      make_backend(r.backend, spec.engine(), out.prepared.opt, Distributed{}, spec.groups());
   out.runs.reserve(std::size_t(total));
   const auto t0 = std::chrono::steady_clock::now();
   backend->run(

@@ -17,11 +17,35 @@
 #include "analysis/run_measures.hpp"
 #include "backend/backend.hpp"
 #include "config/run_config.hpp"
+#include "ensemble/boundary.hpp"
 #include "ensemble/engine.hpp"
 #include "ensemble/simulate.hpp"
 #include "ensemble/sweep.hpp"
 
 namespace podia::driver {
+
+/// The work a command or a library call is about to do, estimated before it starts; refused
+/// over a cap unless the caller allows large work (`--allow-large`, `allow_large`).
+struct Estimate {
+  double run_steps = 0;  ///< integrator steps over every run
+  double bytes = 0;      ///< memory kept (samples, results)
+};
+/// "5.6e+07 integrator steps (about 5.6 s on one core) and 191 KB of memory".
+std::string describe(const Estimate& e);
+/// Throws ConfigError naming the estimate and `--allow-large` when it is over the caps:
+/// `max_steps` steps or `max_bytes` bytes. `what` says what is estimated ("sweep of 36 runs").
+void check_estimate(const std::string& what, const Estimate& e, double max_steps, double max_bytes,
+                    bool allow_large);
+/// Integrator steps a core does in a second, for the time estimate (AVX-512 double on this
+/// project's 2-core machine, BENCHMARKS.md: about 1e7; a slower machine takes longer).
+inline constexpr double kRunStepsPerCoreSecond = 1e7;
+
+/// The caps of a sweep (1e11 steps is hours on a workstation; 8 GB of results is rank 0's whole
+/// memory) and of a run (2e9 steps is minutes on one core; 4 GB of samples): ConfigError over them.
+void check_sweep_caps(const SweepSpec& spec, bool allow_large);
+void check_run_caps(const RunConfig& cfg, bool allow_large);
+/// A sweep's estimate: every run's steps, and rank 0's results in memory.
+Estimate sweep_estimate(const SweepSpec& spec);
 
 /// What a sweep is made of, as `podia sweep` takes it: the layers (preset < config < sets) and
 /// where to run it. None of threads, chunk, isa and backend changes a result.
@@ -74,9 +98,60 @@ struct SweepOutput {
 
 /// Runs every run of a sweep in this process (no MPI ranks), without writing anything.
 /// `progress(done, total)` is called after every block of runs, on one thread at a time; an
-/// exception it throws stops the sweep and comes out of run_sweep.
+/// exception it throws stops the sweep and comes out of run_sweep. The sweep caps apply
+/// (ConfigError over them) unless `allow_large`.
 SweepOutput run_sweep(const SweepRequest& r,
-                      const std::function<void(std::int64_t, std::int64_t)>& progress = {});
+                      const std::function<void(std::int64_t, std::int64_t)>& progress = {},
+                      bool allow_large = false);
+
+/// What a boundary search is made of, as `podia boundary` takes it (the same layers and flags
+/// as a sweep: SweepRequest's members mean the same).
+using BoundaryRequest = SweepRequest;
+
+/// A boundary search resolved and checked, ready to run.
+struct PreparedBoundary {
+  BoundarySpec spec;
+  EngineOptions opt;
+};
+
+/// Layers and checks a boundary request (ConfigError names the key on anything wrong).
+PreparedBoundary prepare_boundary(const BoundaryRequest& r);
+
+/// The tables of a finished search as text, exactly as `podia boundary` writes them, and its
+/// crossings and fits as JSON (boundary.json's "crossings" and "fits").
+struct BoundaryTables {
+  std::string boundary_csv;  ///< [outer,] kind, estimate, interval_lo, interval_hi, bracket_lo, bracket_hi,
+                             ///< probes, runs, note
+  std::string probes_csv;    ///< the probes' cell statistics (cells.csv's columns)
+  std::string results_csv;   ///< the probes' runs (results.csv's columns)
+  nlohmann::json crossings, fits;
+};
+BoundaryTables boundary_tables(const BoundarySpec& spec, const BoundaryResult& result);
+
+/// boundary.json: the resolved search, the request, where it ran, the counts, the crossings and
+/// fits, and the timing (`integrate_seconds` over `integrated` runs gives the runs/s).
+nlohmann::json boundary_metadata(const BoundaryRequest& r, const BoundarySpec& spec, const Backend& backend,
+                                 const BoundaryResult& result, const BoundaryTables& tables,
+                                 std::int64_t resumed_runs, double wall_seconds, double integrate_seconds,
+                                 std::int64_t integrated);
+
+/// A finished boundary search, in memory.
+struct BoundaryOutput {
+  PreparedBoundary prepared;
+  BoundaryResult result;
+  BoundaryTables tables;
+  nlohmann::json metadata;  ///< boundary.json's content
+};
+
+/// Runs a whole boundary search in this process (no MPI ranks), without writing anything.
+/// `progress(round, runs done)` is called after every block of runs (an exception it throws
+/// stops the search). The grid's caps apply to the scan (ConfigError over them) unless `allow_large`.
+BoundaryOutput run_boundary(const BoundaryRequest& r,
+                            const std::function<void(int, std::int64_t)>& progress = {},
+                            bool allow_large = false);
+
+/// The caps of a boundary search: its coarse scan's runs (the bisection adds a few per column).
+void check_boundary_caps(const BoundarySpec& spec, bool allow_large);
 
 /// What a run is made of, as `podia simulate` takes it.
 struct RunRequest {

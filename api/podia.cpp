@@ -38,6 +38,7 @@ std::string version() { return PODIA_VERSION; }
 Run simulate(const SimulateOptions& o) {
   return checked([&] {
     const SimulateConfig sc = driver::resolve_run_request({o.preset, o.config, o.set});
+    driver::check_run_caps(sc.run, o.allow_large);
     const driver::RunOutput run = driver::simulate_run(sc);
     const SimulateResult& r = run.result;
     Run out;
@@ -82,7 +83,7 @@ SweepResult sweep(const SweepOptions& o) {
   return checked([&] {
     const driver::SweepRequest request{o.preset,    o.config,  o.config_text, o.set,  o.isa,
                                        o.precision, o.backend, o.threads,     o.chunk};
-    const driver::SweepOutput s = driver::run_sweep(request, o.progress);
+    const driver::SweepOutput s = driver::run_sweep(request, o.progress, o.allow_large);
     SweepResult out;
     out.results_csv = driver::results_csv(s.prepared.spec, s.runs);
     out.cells_csv = driver::cells_csv(s.prepared.spec, s.findings.cells);
@@ -92,6 +93,35 @@ SweepResult sweep(const SweepOptions& o) {
     out.failed = s.findings.summary["failed"];
     out.bounce = s.findings.summary["bounce"];
     out.crawl = s.findings.summary["crawl"];
+    return out;
+  });
+}
+
+BoundaryResult boundary(const BoundaryOptions& o) {
+  return checked([&] {
+    const driver::BoundaryRequest request{o.preset,    o.config,  o.config_text, o.set,  o.isa,
+                                          o.precision, o.backend, o.threads,     o.chunk};
+    std::function<void(int, std::int64_t)> progress;
+    if (o.progress) progress = [&](int, std::int64_t done) { o.progress(done, 0); };
+    const driver::BoundaryOutput b = driver::run_boundary(request, progress, o.allow_large);
+    const BoundarySpec& spec = b.prepared.spec;
+    BoundaryResult out;
+    out.outer = spec.has_outer() ? spec.grid.axes.front().name : "";
+    out.inner = spec.inner().name;
+    for (const podia::Crossing& x : b.result.crossings)
+      out.crossings.push_back({spec.has_outer() ? spec.grid.axes.front().values[std::size_t(x.column)] : 0.0,
+                               x.kind, x.estimate, x.lo, x.hi, x.probes, x.note});
+    for (const podia::BoundaryFit& f : b.result.fits)
+      out.fits.push_back({f.kind, f.curve.slope, f.curve.slope - 1.96 * f.slope_se,
+                          f.curve.slope + 1.96 * f.slope_se, f.curve.intercept,
+                          f.curve.intercept - 1.96 * f.intercept_se,
+                          f.curve.intercept + 1.96 * f.intercept_se, f.curve.points});
+    out.boundary_csv = b.tables.boundary_csv;
+    out.probes_csv = b.tables.probes_csv;
+    out.results_csv = b.tables.results_csv;
+    out.metadata_json = b.metadata.dump(2);
+    out.runs = b.result.runs;
+    out.grid_runs = spec.grid_runs();
     return out;
   });
 }

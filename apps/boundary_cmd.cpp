@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "analysis/cells.hpp"
+#include "api/driver.hpp"
 #include "apps/files.hpp"
 #include "apps/out_folder.hpp"
 #include "backend/backend.hpp"
@@ -50,13 +51,6 @@ SweepSpec sequence_spec(const SweepSpec& grid) {
   return s;
 }
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-
 std::string shown(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.4g", v);
@@ -68,27 +62,16 @@ std::string shown(double v) {
 int run_boundary(const BoundaryArgs& a) {
   const Distributed world = Distributed::world();
   if (world.root()) check_out(a.out);
-  const toml::table doc = boundary_table(a.preset, a.config, a.sets);
-  const std::string base_dir = a.config.empty() ? "." : fs::path(a.config).parent_path().string();
-  const BoundarySpec spec = parse_boundary(doc, base_dir.empty() ? "." : base_dir);
-  EngineOptions opt;
-  try {
-    opt.isa = parse_isa(a.isa);
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(e.what());
-  }
-  if (a.precision == "double")
-    opt.precision = Precision::f64;
-  else if (a.precision == "float")
-    opt.precision = Precision::f32;
-  else
-    throw ConfigError("--precision '" + a.precision + "': must be double or float");
-  opt.threads = a.threads > 0 ? a.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-  if (a.chunk < 1) throw ConfigError("--chunk: must be >= 1");
-  opt.chunk = a.chunk;
+  const driver::BoundaryRequest request{a.preset,    a.config,  "",        a.sets, a.isa,
+                                        a.precision, a.backend, a.threads, a.chunk};
+  const driver::PreparedBoundary prepared = driver::prepare_boundary(request);  // preset < file < --set
+  const BoundarySpec& spec = prepared.spec;
+  const EngineOptions& opt = prepared.opt;
+  driver::check_boundary_caps(spec, a.allow_large);
   if (!a.over.empty() && !fs::exists(fs::path(a.over) / "cells.csv"))
     throw ConfigError("--over '" + a.over + "': not a podia sweep folder (no cells.csv)");
-  const std::unique_ptr<Backend> backend = make_backend(a.backend, spec.grid.engine(), opt, world);
+  const std::unique_ptr<Backend> backend =
+      make_backend(a.backend, spec.grid.engine(), opt, world, spec.grid.groups());
   check_same_everywhere(sweep_key(spec.grid, opt.precision) ^ fingerprint(to_json(spec.settings).dump()));
   std::vector<std::int64_t> current;  // this round's grid runs
   const auto make = [&](std::int64_t r) { return spec.grid.make(current[std::size_t(r)]); };
@@ -221,61 +204,17 @@ int run_boundary(const BoundaryArgs& a) {
   checkpoint.close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  // tables
+  const driver::BoundaryTables tables = driver::boundary_tables(spec, R);
+  const nlohmann::json j = driver::boundary_metadata(
+      request, spec, *backend, R, tables, std::int64_t(kept.size()), wall, integrate_seconds, integrated);
   const SweepSpec& g = spec.grid;
-  const int K = g.states;
-  std::string results = results_header(g), probes = cells_header(g);
-  for (const auto& [cell, runs] : R.probes) {
-    for (int k = 0; k < K; ++k) append_result(results, g, cell * K + k, runs[std::size_t(k)]);
-    append_cell(probes, g, cell, analysis::cell_stats(runs));
-  }
   const std::string outer = spec.has_outer() ? g.axes.front().name : "";
-  std::string table = (outer.empty() ? "" : outer + ",") +
-                      "kind,estimate,interval_lo,interval_hi,bracket_lo,bracket_hi,probes,runs,note\n";
-  nlohmann::json crossings = nlohmann::json::array();
-  auto jnum = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-  for (const Crossing& x : R.crossings) {
-    const double ov = spec.has_outer() ? g.axes.front().values[std::size_t(x.column)] : 0.0;
-    if (!outer.empty()) table += num(ov) + ",";
-    table += x.kind + "," + num(x.estimate) + "," + num(x.lo) + "," + num(x.hi) + "," + num(x.bracket_lo) +
-             "," + num(x.bracket_hi) + "," + std::to_string(x.probes) + "," +
-             std::to_string(std::int64_t(x.probes) * K) + "," + x.note + "\n";
-    nlohmann::json c = {{"kind", x.kind},
-                        {"estimate", jnum(x.estimate)},
-                        {"interval", {jnum(x.lo), jnum(x.hi)}},
-                        {"bracket", {jnum(x.bracket_lo), jnum(x.bracket_hi)}},
-                        {"probes", x.probes}};
-    if (!outer.empty()) c[outer] = ov;
-    if (!x.note.empty()) c["note"] = x.note;
-    crossings.push_back(c);
-  }
-  nlohmann::json j = spec.to_json();
-  j["podia_version"] = PODIA_VERSION;
-  j["seed"] = g.base.seed;
-  j["config_file"] = a.config;
-  j["preset"] = a.preset;
-  j["set"] = a.sets;
-  j.update(backend->describe());
-  j["precision"] = a.precision;
-  j["rounds"] = R.rounds;
-  j["probe_runs"] = R.runs;
-  j["probes"] = R.probes.size();
-  j["grid_runs"] = spec.grid_runs();
-  j["run_ratio"] = R.runs > 0 ? double(spec.grid_runs()) / double(R.runs) : 0.0;
-  j["resumed_runs"] = std::int64_t(kept.size());
-  j["wall_seconds"] = wall;
-  j["runs_per_second"] = integrate_seconds > 0 ? double(integrated) / integrate_seconds : 0.0;
-  j["column_runs"] = R.column_runs;
-  j["crossings"] = crossings;
-  nlohmann::json fits = nlohmann::json::array();
-  for (const BoundaryFit& f : R.fits) fits.push_back(to_json(f));
-  j["fits"] = fits;
   for (const char* img : {"boundary.png"}) io::remove_file(dir / img);
   OutputSet files{dir};
-  files.open("boundary.csv") << table;
-  files.open("probes.csv") << probes;
+  files.open("boundary.csv") << tables.boundary_csv;
+  files.open("probes.csv") << tables.probes_csv;
   files.open("boundary.json") << j.dump(2) << '\n';
-  files.open("results.csv") << results;  // last: a folder with results.csv holds a finished search
+  files.open("results.csv") << tables.results_csv;  // last: a folder with results.csv holds a finished search
   files.commit();
   io::remove_file(partial);
 #if PODIA_HAVE_RENDER

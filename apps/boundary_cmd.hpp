@@ -12,6 +12,7 @@ struct BoundaryArgs {
   int threads = 0;  ///< 0: every core
   int chunk = 64;
   bool resume = false, quiet = false, images = true, dry_run = false;
+  bool allow_large = false;  ///< lift the caps on estimated work and memory
 };
 
 /// `podia boundary`: finds the boundaries (ensemble/boundary.hpp) and writes boundary.csv,

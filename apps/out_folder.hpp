@@ -32,20 +32,7 @@ inline constexpr const char* kSweepImages[] = {"phase_p.png",         "phase_bou
                                                "cost_locomotion.png", "cost_transport.png",
                                                "sweep_1d.png",        "robustness.png"};
 
-/// The work a command is about to do, estimated before it starts; refused over a cap.
-struct Estimate {
-  double run_steps = 0;  ///< integrator steps over every run
-  double bytes = 0;      ///< memory the command keeps (samples, results)
-};
-/// "5.6e+07 integrator steps (about 5.6 s on one core) and 191 KB of memory".
-std::string describe(const Estimate& e);
-/// Throws ConfigError naming the estimate and `--allow-large` when it is over the caps:
-/// `max_steps` steps or `max_bytes` bytes. `what` says what is estimated ("sweep of 36 runs").
-void check_estimate(const std::string& what, const Estimate& e, double max_steps, double max_bytes,
-                    bool allow_large);
-
-/// Integrator steps a core does in a second, for the time estimate (AVX-512 double on this
-/// project's 2-core machine, BENCHMARKS.md: about 1e7; a slower machine takes longer).
-inline constexpr double kRunStepsPerCoreSecond = 1e7;
+/// The work caps (Estimate, check_estimate) live with the driver (api/driver.hpp): the library
+/// applies them too.
 
 }  // namespace podia

@@ -122,6 +122,8 @@ static int podia_main(int argc, char** argv) {
   bnd->add_flag("--resume", bd.resume, "reuse the runs already in DIR's checkpoint");
   bnd->add_flag("--quiet", bd.quiet, "print nothing");
   bnd->add_flag("!--no-images", bd.images, "do not draw boundary.png");
+  bnd->add_flag("--allow-large", bd.allow_large,
+                "run even when the estimated steps or memory are over the caps");
   bnd->add_flag("--dry-run", bd.dry_run, "resolve and check the search, print its size; write nothing");
 
   try {

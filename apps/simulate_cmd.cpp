@@ -42,15 +42,7 @@ int run_simulate(const SimulateArgs& a, driver::RunOutput* outcome) {
   check_out(out);  // before any work: a file in the way is named now, not after the run
   const SimulateConfig sc = driver::resolve_run_request({preset, file, sets});  // preset < file < --set
   const RunConfig& cfg = sc.run;
-  {
-    // samples kept in memory until written: (t_end / sample_dt + 1) rows of 5 + 3N doubles
-    const double rows = std::floor(cfg.t_end / cfg.sample_dt) + 1;
-    const double steps = std::ldexp(
-        cfg.t_end / cfg.dt, stiffness_refinement(cfg.model, cfg.dt, cfg.stiffness, cfg.stiffness_factor));
-    const double bytes = rows * double(5 + 3 * cfg.model.feet) * 8.0;
-    // caps: 1e9 steps is minutes on one core; 4 GB of samples (and more as CSV text)
-    check_estimate("simulate of t_end = " + exact(cfg.t_end), {2 * steps, bytes}, 2e9, 4e9, a.allow_large);
-  }
+  driver::check_run_caps(cfg, a.allow_large);
   const auto lock = claim_out(out);  // one podia per folder
   if (holds_sweep(out))
     throw ConfigError("--out '" + out + "': holds a podia sweep; a run needs its own folder");

@@ -114,13 +114,6 @@ nlohmann::json read_identity(const fs::path& p) {
   }
 }
 
-/// The work of a sweep before it starts: every run's steps, and rank 0's results in memory.
-Estimate sweep_estimate(const SweepSpec& spec) {
-  const double runs = double(spec.runs());
-  const double steps = std::ldexp(spec.base.t_end / spec.base.dt, spec.runs() > 0 ? spec.make(0).refine : 0);
-  return {runs * steps, runs * double(sizeof(analysis::RunMeasures))};
-}
-
 }  // namespace
 
 int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
@@ -134,9 +127,7 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
   const EngineOptions& opt = prepared.opt;
   const EngineConfig ecfg = spec.engine();
   const std::int64_t total = spec.runs();
-  // caps: 1e11 steps is hours on a workstation; 8 GB of results is rank 0's whole memory
-  check_estimate("sweep of " + std::to_string(total) + " runs", sweep_estimate(spec), 1e11, 8e9,
-                 a.allow_large);
+  driver::check_sweep_caps(spec, a.allow_large);
   const Distributed world = Distributed::world();
   const std::unique_ptr<Backend> backend = make_backend(a.backend, ecfg, opt, world, spec.groups());
   check_same_everywhere(sweep_key(spec, opt.precision));  // before anything is written
@@ -148,12 +139,12 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
   }
   if (a.dry_run) {
     std::printf("podia sweep: %lld runs, %s: checked; nothing written\n", (long long)total,
-                describe(sweep_estimate(spec)).c_str());
+                driver::describe(driver::sweep_estimate(spec)).c_str());
     return 0;
   }
   if (!a.quiet)  // before the work: what it will take
     std::fprintf(stderr, "podia sweep: %lld runs, estimated %s\n", (long long)total,
-                 describe(sweep_estimate(spec)).c_str());
+                 driver::describe(driver::sweep_estimate(spec)).c_str());
 
   const fs::path dir(a.out);
   const fs::path partial = dir / ".results.csv.partial";

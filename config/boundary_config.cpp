@@ -60,6 +60,15 @@ toml::table boundary_table(const std::string& preset, const std::string& file,
   return finish_sweep_table(std::move(t), sets);
 }
 
+toml::table boundary_table_text(const std::string& preset, std::string_view text, std::string_view origin,
+                                const std::vector<std::string>& sets) {
+  toml::table t;
+  if (!preset.empty())
+    t = preset_table(preset, presets::boundary_preset(preset), presets::boundary_preset_names(), "boundary");
+  merge_into(t, parse_toml(text, origin));
+  return finish_sweep_table(std::move(t), sets);
+}
+
 toml::table sweep_part(const toml::table& doc) {
   toml::table t = doc;
   if (const toml::node* b = t.get("boundary"); b && !b->is_table())

@@ -33,6 +33,10 @@ nlohmann::json to_json(const BoundarySettings& s);
 /// bare key means model.KEY), with the axes' written order recorded as `podia sweep` does.
 toml::table boundary_table(const std::string& preset, const std::string& file,
                            const std::vector<std::string>& sets);
+/// The same with the file's part given as TOML text (`origin` names it in errors): the library's
+/// config given as a dict or a string.
+toml::table boundary_table_text(const std::string& preset, std::string_view text, std::string_view origin,
+                                const std::vector<std::string>& sets);
 
 /// The document without its [boundary] table: what parse_sweep reads.
 toml::table sweep_part(const toml::table& doc);

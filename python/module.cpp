@@ -84,6 +84,85 @@ py::dict sweep_dict(const podia::api::SweepResult& r) {
   return d;
 }
 
+py::dict boundary_dict(const podia::api::BoundaryResult& r) {
+  py::dict d;
+  d["boundary_csv"] = r.boundary_csv;
+  d["probes_csv"] = r.probes_csv;
+  d["results_csv"] = r.results_csv;
+  d["metadata_json"] = r.metadata_json;
+  d["runs"] = r.runs;
+  d["grid_runs"] = r.grid_runs;
+  d["outer"] = r.outer;
+  d["inner"] = r.inner;
+  py::list fits;
+  for (const auto& f : r.fits) {
+    py::dict x;
+    x["kind"] = f.kind;
+    x["slope"] = f.slope;
+    x["slope_lo"] = f.slope_lo;
+    x["slope_hi"] = f.slope_hi;
+    x["intercept"] = f.intercept;
+    x["intercept_lo"] = f.intercept_lo;
+    x["intercept_hi"] = f.intercept_hi;
+    x["points"] = f.points;
+    fits.append(x);
+  }
+  d["fits"] = fits;
+  return d;
+}
+
+/// Options of a sweep or a boundary search from the Python call's arguments.
+podia::api::SweepOptions options(const std::string& preset, const std::string& config,
+                                 const std::string& config_text, const std::vector<std::string>& sets,
+                                 int threads, int chunk, const std::string& precision, const std::string& isa,
+                                 const std::string& backend, bool allow_large) {
+  podia::api::SweepOptions o;
+  o.preset = preset;
+  o.config = config;
+  o.config_text = config_text;
+  o.set = sets;
+  o.threads = threads;
+  o.chunk = chunk;
+  o.precision = precision;
+  o.isa = isa;
+  o.backend = backend;
+  o.allow_large = allow_large;
+  return o;
+}
+
+/// Runs `work(o)` with the GIL released, calling `progress(done, total)` (with the GIL) after
+/// every block of runs; Ctrl-C, or an exception the callback raises, stops it.
+template <class Work>
+auto interruptible(podia::api::SweepOptions& o, const std::optional<py::function>& progress, Work&& work) {
+  std::exception_ptr raised;  // what the callback raised, rethrown with the GIL held
+  o.progress = [&](std::int64_t done, std::int64_t total) {
+    if (g_interrupted.load()) throw Stop{};
+    if (!progress) return;
+    py::gil_scoped_acquire gil;
+    try {
+      (*progress)(done, total);
+    } catch (py::error_already_set&) {
+      raised = std::current_exception();
+      throw Stop{};
+    }
+  };
+  SigintGuard guard;
+  decltype(work(o)) r;
+  try {
+    py::gil_scoped_release release;
+    r = work(o);
+  } catch (const Stop&) {
+    if (raised) std::rethrow_exception(raised);
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
+  }
+  if (g_interrupted.load()) {  // Ctrl-C during the last block: still an interruption
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
+  }
+  return r;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_podia, m) {
@@ -111,58 +190,42 @@ PYBIND11_MODULE(_podia, m) {
   });
   m.def(
       "simulate",
-      [](const std::string& preset, const std::string& config, const std::vector<std::string>& sets) {
+      [](const std::string& preset, const std::string& config, const std::vector<std::string>& sets,
+         bool allow_large) {
         podia::api::Run r;
         {
           py::gil_scoped_release release;
-          r = podia::api::simulate({preset, config, sets});
+          r = podia::api::simulate({preset, config, sets, allow_large});
         }
         return run_dict(r);
       },
-      py::arg("preset"), py::arg("config"), py::arg("sets"));
+      py::arg("preset"), py::arg("config"), py::arg("sets"), py::arg("allow_large") = false);
   m.def(
       "sweep",
       [](const std::string& preset, const std::string& config, const std::string& config_text,
          const std::vector<std::string>& sets, int threads, int chunk, const std::string& precision,
-         const std::string& isa, const std::string& backend, std::optional<py::function> progress) {
-        podia::api::SweepOptions o;
-        o.preset = preset;
-        o.config = config;
-        o.config_text = config_text;
-        o.set = sets;
-        o.threads = threads;
-        o.chunk = chunk;
-        o.precision = precision;
-        o.isa = isa;
-        o.backend = backend;
-        std::exception_ptr raised;  // what the callback raised, rethrown with the GIL held
-        o.progress = [&](std::int64_t done, std::int64_t total) {
-          if (g_interrupted.load()) throw Stop{};
-          if (!progress) return;
-          py::gil_scoped_acquire gil;
-          try {
-            (*progress)(done, total);
-          } catch (py::error_already_set&) {
-            raised = std::current_exception();
-            throw Stop{};
-          }
-        };
-        SigintGuard guard;
-        podia::api::SweepResult r;
-        try {
-          py::gil_scoped_release release;
-          r = podia::api::sweep(o);
-        } catch (const Stop&) {
-          if (raised) std::rethrow_exception(raised);
-          PyErr_SetNone(PyExc_KeyboardInterrupt);
-          throw py::error_already_set();
-        }
-        if (g_interrupted.load()) {  // Ctrl-C during the last block: still an interruption
-          PyErr_SetNone(PyExc_KeyboardInterrupt);
-          throw py::error_already_set();
-        }
-        return sweep_dict(r);
+         const std::string& isa, const std::string& backend, std::optional<py::function> progress,
+         bool allow_large) {
+        podia::api::SweepOptions o =
+            options(preset, config, config_text, sets, threads, chunk, precision, isa, backend, allow_large);
+        return sweep_dict(interruptible(
+            o, progress, [](const podia::api::SweepOptions& x) { return podia::api::sweep(x); }));
       },
       py::arg("preset"), py::arg("config"), py::arg("config_text"), py::arg("sets"), py::arg("threads"),
-      py::arg("chunk"), py::arg("precision"), py::arg("isa"), py::arg("backend"), py::arg("progress"));
+      py::arg("chunk"), py::arg("precision"), py::arg("isa"), py::arg("backend"), py::arg("progress"),
+      py::arg("allow_large") = false);
+  m.def(
+      "boundary",
+      [](const std::string& preset, const std::string& config, const std::string& config_text,
+         const std::vector<std::string>& sets, int threads, int chunk, const std::string& precision,
+         const std::string& isa, const std::string& backend, std::optional<py::function> progress,
+         bool allow_large) {
+        podia::api::SweepOptions o =
+            options(preset, config, config_text, sets, threads, chunk, precision, isa, backend, allow_large);
+        return boundary_dict(interruptible(
+            o, progress, [](const podia::api::SweepOptions& x) { return podia::api::boundary(x); }));
+      },
+      py::arg("preset"), py::arg("config"), py::arg("config_text"), py::arg("sets"), py::arg("threads"),
+      py::arg("chunk"), py::arg("precision"), py::arg("isa"), py::arg("backend"), py::arg("progress"),
+      py::arg("allow_large") = false);
 }

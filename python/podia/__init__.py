@@ -10,6 +10,9 @@ The same driver as the ``podia`` command runs underneath, so the numbers are the
 >>> s = podia.sweep(preset="phase-mg-fmax", set={"sweep.mg": [1.5], "sweep.initial_states": 2, "t_end": 10})
 >>> len(s.results) == s.metadata["runs"]
 True
+>>> b = podia.boundary(preset="boundary-fmax", set={"t_end": 20})
+>>> sorted(set(b.boundary["kind"]))  # doctest: +SKIP
+['lower', 'transition', 'upper']
 
 See docs/python.md for every call, and ``podia.plot`` for the figures.
 """
@@ -24,7 +27,7 @@ import pandas as _pd
 
 from . import _podia
 
-__all__ = ["simulate", "sweep", "keys", "version", "Run", "Sweep", "toml_value", "toml_document", "plot"]
+__all__ = ["simulate", "sweep", "boundary", "keys", "version", "Run", "Sweep", "toml_value", "toml_document", "plot"]
 __version__ = _podia.version()
 
 
@@ -166,7 +169,41 @@ class Sweep:
                 f"{s.get('crawl', 0)} crawl, {s.get('bounce', 0)} bounce, {s.get('failed', 0)} failed>")
 
 
-def simulate(preset="crawl", config=None, set=None, **keys):
+class Boundary:
+    """A finished boundary search, as ``podia boundary`` makes it (nothing is written).
+
+    Attributes: ``boundary`` (boundary.csv as a DataFrame: one row a crossing of a column:
+    ``[outer,] kind, estimate, interval_lo, interval_hi, bracket_lo, bracket_hi, probes, runs,
+    note``), ``probes`` (probes.csv: each probe's cell statistics), ``results`` (results.csv:
+    the probes' runs), ``fits`` (one row a boundary kind: the least-squares line against the
+    outer axis, ``slope, slope_lo, slope_hi, intercept, intercept_lo, intercept_hi, points``,
+    95% intervals; empty without an outer axis), ``metadata`` (boundary.json's content),
+    ``outer`` and ``inner`` (the axes' names), ``runs`` and ``grid_runs`` (runs integrated, and
+    what a grid at the same resolution would take), and the tables as the command's exact text
+    (``boundary_csv``, ``probes_csv``, ``results_csv``).
+    """
+
+    def __init__(self, d):
+        self.boundary_csv = d["boundary_csv"]
+        self.probes_csv = d["probes_csv"]
+        self.results_csv = d["results_csv"]
+        read = lambda text: _pd.read_csv(_io.StringIO(text), float_precision="round_trip")  # noqa: E731
+        self.boundary = read(self.boundary_csv)
+        self.probes = read(self.probes_csv)
+        self.results = read(self.results_csv)
+        self.fits = _pd.DataFrame(d["fits"], columns=["kind", "slope", "slope_lo", "slope_hi", "intercept",
+                                                      "intercept_lo", "intercept_hi", "points"])
+        self.metadata = _json.loads(d["metadata_json"])
+        self.outer, self.inner = d["outer"] or None, d["inner"]
+        self.runs, self.grid_runs = d["runs"], d["grid_runs"]
+
+    def __repr__(self):
+        kinds = ", ".join(sorted(set(self.boundary["kind"]))) if len(self.boundary) else "none"
+        return (f"<podia.Boundary {len(self.boundary)} crossings ({kinds}) along {self.inner}"
+                f"{' over ' + self.outer if self.outer else ''}; {self.runs} runs (a grid: {self.grid_runs})>")
+
+
+def simulate(preset="crawl", config=None, set=None, allow_large=False, **keys):
     """One run on the scalar reference path, as ``podia simulate --preset PRESET``.
 
     ``preset``: a run preset (walker2, crawl, bounce, wavy-fine, wavy-long, stairs-wide,
@@ -178,12 +215,16 @@ def simulate(preset="crawl", config=None, set=None, **keys):
     >>> run = podia.simulate(preset="bounce", t_end=20, fmax=1.35)
     >>> run.theta.shape
     (10, 401)
+
+    ``allow_large``: run even when the estimated steps or memory are over the command's caps
+    (``--allow-large``); otherwise such a run raises ValueError before any work.
     """
-    return Run(_podia.simulate(preset or "", _os.fspath(config) if config else "", _sets(set, keys)))
+    return Run(_podia.simulate(preset or "", _os.fspath(config) if config else "", _sets(set, keys),
+                               bool(allow_large)))
 
 
 def sweep(config=None, preset=None, set=None, threads=0, precision="double", isa="auto", chunk=64,
-          backend="cpu", progress=None):
+          backend="cpu", progress=None, allow_large=False):
     """A whole sweep in this process, as ``podia sweep``: preset < config < set.
 
     ``config``: a TOML file path, or a dict of its tables (``{"model": {...}, "sweep":
@@ -194,22 +235,48 @@ def sweep(config=None, preset=None, set=None, threads=0, precision="double", isa
     ``chunk``, ``backend`` (cpu, cuda, auto) as the command's flags; ``progress``: called as
     ``progress(done, total)`` after every block of runs (an exception it raises stops the
     sweep). The GIL is released while the runs integrate; Ctrl-C stops the sweep with
-    KeyboardInterrupt. Returns a :class:`Sweep`. Raises ValueError naming the key and its
-    range on a bad key or value, before any work.
+    KeyboardInterrupt. ``allow_large``: run even over the command's caps on estimated steps
+    and memory (``--allow-large``). Returns a :class:`Sweep`. Raises ValueError naming the key
+    and its range on a bad key or value (or a sweep over the caps), before any work.
 
     >>> s = podia.sweep(preset="phase-mg-fmax", set={"sweep.mg": [1.5], "sweep.initial_states": 2})
     >>> s.cells[["mg", "fmax"]].shape
     (16, 2)
     """
-    if config is None and preset is None:
-        raise ValueError("sweep: give a config or a preset (or both)")
-    path, text = "", ""
-    if isinstance(config, dict):
-        text = toml_document(config)
-    elif config is not None:
-        path = _os.fspath(config)
+    path, text = _config("sweep", config, preset)
     return Sweep(_podia.sweep(preset or "", path, text, _sets(set, {}), int(threads), int(chunk), precision, isa,
-                              backend, progress))
+                              backend, progress, bool(allow_large)))
+
+
+def boundary(config=None, preset=None, set=None, threads=0, precision="double", isa="auto", chunk=64,
+             backend="cpu", progress=None, allow_large=False):
+    """A whole boundary search in this process, as ``podia boundary``: preset < config < set.
+
+    Finds, for every value of the outer axis, where along the inner axis a cell statistic
+    crosses a level (the stability limits and the crawl/bounce transition by default), by a
+    coarse scan and bisection. ``config``: a TOML file path, or a dict of its tables (a sweep's
+    ``model``/``sweep`` tables plus ``boundary``: ``{"resolution": 0.01, "measure": "limits"}``);
+    ``preset``: boundary-fmax (one configuration: where does this star stop crawling?),
+    boundary-mg-fmax, boundary-gamma-fmax, boundary-gamma-mg; the other arguments as
+    :func:`sweep` (``progress(done, total)`` gets ``total = 0``: a search does not know its
+    runs in advance). Returns a :class:`Boundary`. Raises ValueError naming the key on a bad
+    key or value, and when no column has a crossing in range.
+
+    >>> b = podia.boundary(preset="boundary-fmax", set={"sweep.initial_states": 8})
+    >>> b.boundary[["kind", "estimate", "interval_lo", "interval_hi"]]  # doctest: +SKIP
+    """
+    path, text = _config("boundary", config, preset)
+    return Boundary(_podia.boundary(preset or "", path, text, _sets(set, {}), int(threads), int(chunk), precision,
+                                    isa, backend, progress, bool(allow_large)))
+
+
+def _config(what, config, preset):
+    """(path, text) of a config given as a path or as a dict of TOML tables."""
+    if config is None and preset is None:
+        raise ValueError(f"{what}: give a config or a preset (or both)")
+    if isinstance(config, dict):
+        return "", toml_document(config)
+    return (_os.fspath(config) if config is not None else ""), ""
 
 
 def __getattr__(name):

@@ -20,6 +20,10 @@ grep -q "^runs 4 cells 2" <<<"$out"  # 2 F_max values x 2 initial states
 # a bad value: podia::api::InvalidInput, naming the key and its range
 if "$tmp/consumer/ensemble" --states 0 2>"$tmp/err"; then echo "--states 0 was accepted"; exit 1; fi
 grep -q "initial_states.*>= 1" "$tmp/err" || { cat "$tmp/err"; exit 1; }
+# a boundary search through the library: the crawl case's limits, with intervals
+out=$("$tmp/consumer/limits" --states 4 --t-end 20 --resolution 0.05)
+echo "$out"
+grep -Eq "^  lower +fmax = [0-9.]+  \[" <<<"$out"
 if [ -d "$tmp/prefix/lib/python3/dist-packages/podia" ]; then
   PYTHONPATH="$tmp/prefix/lib/python3/dist-packages" "$py" -c \
     "import podia, os; assert podia.__file__.startswith('$tmp'); print('python', podia.simulate(preset='crawl', t_end=5).measures['mean_p'])"

@@ -11,5 +11,8 @@ add_test(NAME mpi.resume_1_to_2_ranks
          COMMAND ${podia_mpi_compare} resume ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:podia> ${podia_mpi_work}/resume)
 add_test(NAME mpi.rank_killed_then_resume_on_3
          COMMAND ${podia_mpi_compare} kill ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:podia> ${podia_mpi_work}/kill)
+add_test(NAME mpi.boundary_3_ranks
+         COMMAND ${podia_mpi_compare} boundary ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:podia> ${podia_mpi_work}/boundary3 3)
 set_tests_properties(mpi.sweep_2_ranks mpi.sweep_3_ranks mpi.resume_1_to_2_ranks mpi.rank_killed_then_resume_on_3
+                     mpi.boundary_3_ranks
                      PROPERTIES ENVIRONMENT "${podia_mpi_env}" LABELS mpi TIMEOUT 300 RUN_SERIAL TRUE)

@@ -5,6 +5,8 @@
 #   compare.sh resume MPIEXEC PODIA WORK     a cut checkpoint from one process, resumed on 2 ranks
 #   compare.sh kill   MPIEXEC PODIA WORK     rank 1 of 2 killed mid-sweep; the job fails, keeps a
 #                                            prefix of the runs, and 3 ranks resume it
+#   compare.sh boundary MPIEXEC PODIA WORK K a boundary search on K ranks vs one process: its
+#                                            tables byte for byte
 #
 # Each rank gets --threads 1 and a small --chunk, so a sweep is many blocks and rank 0 sees them
 # out of order (results never depend on thread count, chunk size or lane position).
@@ -75,6 +77,19 @@ case $mode in
     echo "killed rank 1 with $kept runs checkpointed; resuming on 3 ranks" >&2
     mpi 3 "${large[@]}" --chunk 4 --resume --out "$work/mpi"
     same "$work/one" "$work/mpi"
+    ;;
+  boundary)
+    k=$5
+    search=(boundary --preset boundary-mg-fmax --set 'sweep.mg={from=0.5,to=3.0,steps=5}'
+            --set 'sweep.fmax={from=0.2,to=3.2,steps=7}' --set sweep.initial_states=4
+            --set boundary.resolution=0.05 --set t_end=20 --no-images --quiet --threads 1)
+    "$podia" "${search[@]}" --out "$work/one"
+    mpi "$k" "${search[@]}" --chunk 2 --out "$work/mpi"
+    for f in boundary.csv probes.csv results.csv; do
+      cmp "$work/one/$f" "$work/mpi/$f" || fail "$work/mpi/$f differs from one process's"
+    done
+    grep -q "\"ranks\": $k" "$work/mpi/boundary.json" || fail "boundary.json does not record $k ranks"
+    [[ ! -e $work/mpi/.results.csv.partial ]] || fail "the checkpoint was left behind"
     ;;
   *) fail "unknown mode $mode" ;;
 esac

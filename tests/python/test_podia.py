@@ -195,3 +195,49 @@ def test_plots_write_png_pdf_svg(tmp_path):
         assert open(p, "rb").read(5).startswith(magic[os.path.splitext(p)[1]]), p
     with pytest.raises(ValueError, match="two axes"):
         podia.plot.phase_map(r)
+
+
+BOUNDARY = {"sweep.initial_states": 4, "sweep.fmax": {"from": 0.2, "to": 3.2, "steps": 7}, "boundary.resolution": 0.05,
+            "t_end": 20}
+
+
+def test_boundary_equals_the_command_byte_for_byte(tmp_path):
+    b = podia.boundary(preset="boundary-fmax", set=BOUNDARY, threads=2)
+    command("boundary", "--preset", "boundary-fmax", *sets(BOUNDARY), "--out", str(tmp_path), "--quiet")
+    for name in ("boundary", "probes", "results"):
+        assert getattr(b, name + "_csv") == (tmp_path / f"{name}.csv").read_text(), name
+    pd.testing.assert_frame_equal(b.boundary, read_csv(tmp_path / "boundary.csv"))
+    doc = json.loads((tmp_path / "boundary.json").read_text())
+    assert b.metadata["crossings"] == doc["crossings"]
+    assert b.metadata["probe_runs"] == doc["probe_runs"] == b.runs == len(b.results)
+    assert b.inner == "fmax" and b.outer is None and b.fits.empty
+    assert b.runs < b.grid_runs  # bisection, not the grid
+    # the crawl case has a lower stability limit: its estimate lies inside its interval
+    lower = b.boundary[b.boundary["kind"] == "lower"].iloc[0]
+    assert lower["interval_lo"] <= lower["estimate"] <= lower["interval_hi"]
+
+
+def test_boundary_over_an_outer_axis_has_line_fits():
+    b = podia.boundary(preset="boundary-mg-fmax", set=dict(BOUNDARY, **{"sweep.mg": [1.0, 1.5, 2.0]}))
+    assert b.outer == "mg" and set(b.boundary["mg"]) == {1.0, 1.5, 2.0}
+    fit = b.fits.set_index("kind")
+    assert "upper" in fit.index
+    assert fit.loc["upper", "slope_lo"] <= fit.loc["upper", "slope"] <= fit.loc["upper", "slope_hi"]
+
+
+def test_boundary_bad_input_raises_value_error(tmp_path):
+    with pytest.raises(ValueError, match="boundary.level"):
+        podia.boundary(preset="boundary-fmax", set={"boundary.level": 1.5})
+    with pytest.raises(ValueError, match="give a config or a preset"):
+        podia.boundary()
+    p = command("boundary", "--preset", "boundary-fmax", "--set", "boundary.level=1.5", "--out", str(tmp_path / "x"),
+                ok=False)
+    assert p.returncode == 2
+
+
+def test_the_commands_work_caps_apply_to_the_library():
+    huge = {"sweep.initial_states": 1000, "sweep.mg": {"from": 0.5, "to": 3.0, "steps": 1000}, "t_end": 100}
+    with pytest.raises(ValueError, match="allow-large"):
+        podia.sweep(preset="phase-mg-fmax", set=huge)  # refused before any work: this returns at once
+    with pytest.raises(ValueError, match="allow-large"):
+        podia.simulate(preset="crawl", t_end=1e6, dt=1e-4)

@@ -48,6 +48,7 @@ struct SimulateOptions {
   std::string preset = "crawl";  ///< a run preset, or empty
   std::string config;            ///< a TOML file, or empty
   std::vector<std::string> set;  ///< "key=value" as --set (TOML values): "mg=2", "rule.beta_max=0.3"
+  bool allow_large = false;      ///< run even over the command's caps on steps and memory
 };
 
 /// One event of a run.
@@ -89,6 +90,7 @@ struct SweepOptions {
   std::string precision = "double";  ///< double or float
   std::string isa = "auto";          ///< auto, scalar, sse2, avx2, avx512
   std::string backend = "cpu";       ///< cpu, cuda or auto
+  bool allow_large = false;          ///< run even over the command's caps on steps and memory
   /// Called after every block of finished runs with (runs done, runs in all), on one thread
   /// at a time (not always the caller's); an exception it throws stops the sweep and comes
   /// out of sweep().
@@ -105,7 +107,48 @@ struct SweepResult {
 };
 
 /// Runs a whole sweep in this process, without writing anything. Throws InvalidInput on a
-/// bad key or value, before any work.
+/// bad key or value, or when the estimated work is over the command's caps (unless
+/// `allow_large`), before any work.
 SweepResult sweep(const SweepOptions& o);
+
+/// What a boundary search is made of, as `podia boundary` takes it: preset < config < set (a
+/// sweep's tables plus [boundary]), and where to run it (SweepOptions' members mean the same;
+/// `progress` is called with (runs done, 0): a search does not know its total in advance).
+using BoundaryOptions = SweepOptions;
+
+/// One crossing of one column (a row of boundary.csv).
+struct Crossing {
+  double outer = 0;       ///< the outer axis' value (0 without an outer axis)
+  std::string kind;       ///< lower, upper, transition, transition_back, rise, fall; or no_*
+  double estimate = 0;    ///< NaN where the column has no crossing of this kind
+  double lo = 0, hi = 0;  ///< its 95% interval
+  int probes = 0;         ///< probes of its bracket
+  std::string note;       ///< why it is unresolved, if it is
+};
+
+/// One boundary kind against the outer axis: a least-squares line with 95% intervals.
+struct BoundaryFit {
+  std::string kind;
+  double slope = 0, slope_lo = 0, slope_hi = 0;
+  double intercept = 0, intercept_lo = 0, intercept_hi = 0;
+  int points = 0;  ///< columns it fits
+};
+
+/// A finished boundary search.
+struct BoundaryResult {
+  std::string outer, inner;         ///< the axes' names (outer empty for a 1-axis search)
+  std::vector<Crossing> crossings;  ///< column by column, inner ascending
+  std::vector<BoundaryFit> fits;    ///< empty without an outer axis
+  std::string boundary_csv;         ///< boundary.csv, byte for byte what `podia boundary` writes
+  std::string probes_csv;           ///< probes.csv
+  std::string results_csv;          ///< results.csv (the probes' runs)
+  std::string metadata_json;        ///< boundary.json
+  std::int64_t runs = 0;            ///< runs integrated
+  std::int64_t grid_runs = 0;       ///< what the grid at this resolution would take
+};
+
+/// Runs a whole boundary search in this process, without writing anything. Throws InvalidInput
+/// on a bad key or value (or no crossing in range, or over the caps), before any work where it can.
+BoundaryResult boundary(const BoundaryOptions& o);
 
 }  // namespace podia::api
