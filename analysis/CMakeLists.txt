@@ -21,7 +21,9 @@ add_library(podia_analysis
   spectrum.cpp
   rule.cpp
   run_measures.cpp
-  cells.cpp)
+  cells.cpp
+  stats.cpp
+  claims.cpp)
 add_library(podia::analysis ALIAS podia_analysis)
 
 # Users write #include "analysis/order.hpp" and "kernels/event_kind.hpp".
