@@ -12,6 +12,7 @@
 #include "apps/boundary_cmd.hpp"
 #include "apps/reproduce_cmd.hpp"
 #include "apps/simulate_cmd.hpp"
+#include "apps/stand_cmd.hpp"
 #include "apps/sweep_cmd.hpp"
 #if PODIA_HAVE_RENDER
 #include "render/boundary.hpp"
@@ -71,6 +72,16 @@ static int podia_main(int argc, char** argv) {
   repro->add_flag("--quick", ra.quick, "coarse grids and few runs (minutes)");
   repro->add_option("--threads", ra.threads, "worker threads (default: every core)")
       ->check(at_least_one(" (leave --threads out for every core)"));
+
+  podia::StandArgs st;
+  auto* stand = app.add_subcommand(
+      "stand", "the standing foot (MODEL.md §7): one vertical foot under weight; trace and cycle times");
+  stand->add_option("--out", st.out, "output folder")->required();
+  stand->add_option("--mg", st.mg, "weight (default 0.3; the foot rises from l_min only below 0.5)");
+  stand->add_option("--gamma", st.gamma, "mu = mg / gamma (default 2)");
+  stand->add_option("--fmax", st.fmax, "peak active force (default 2)");
+  stand->add_option("--t-end", st.t_end, "end time (default 40)");
+  stand->add_option("--dt", st.dt, "RK4 step, events located inside it (default 1e-3)");
 
   bool keys_markdown = false;
   auto* keys_cmd = app.add_subcommand(
@@ -139,6 +150,7 @@ static int podia_main(int argc, char** argv) {
     }
     if (*sim) return podia::run_simulate(sa);
     if (*repro) return podia::run_reproduce(ra);
+    if (*stand) return podia::run_stand(st);
     if (*render_cmd) {
 #if PODIA_HAVE_RENDER
       namespace fs = std::filesystem;

@@ -1,21 +1,30 @@
 #include "apps/reproduce_cmd.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "analysis/claims.hpp"
 #include "analysis/rule.hpp"
+#include "analysis/stats.hpp"
 #include "apps/files.hpp"
 #include "apps/out_folder.hpp"
 #include "apps/simulate_cmd.hpp"
+#include "apps/stand_cmd.hpp"
 #include "apps/sweep_cmd.hpp"
 #include "ensemble/engine.hpp"
 #include "ensemble/sweep.hpp"
@@ -26,53 +35,88 @@ namespace podia {
 namespace {
 
 namespace fs = std::filesystem;
+using Est = analysis::Estimate;
+using analysis::Failure;
 using analysis::Gait;
 using analysis::RunMeasures;
+using analysis::Verdict;
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 std::string num(double v, int digits = 3) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (!std::isfinite(v)) return "n/a";
   char b[48];
   std::snprintf(b, sizeof b, "%.*g", digits, v);
   return b;
 }
 
-/// One claim of the paper (or of MODEL.md §5) and what podia measured.
-struct Claim {
-  std::string figure, claim, measured;
-  bool agrees;
+/// What podia measured for one claim.
+struct Measured {
+  Est e;
+  std::string text;  ///< the numbers behind the estimate, in words
 };
 
-/// Least-squares slope of y against x.
-double slope(const std::vector<double>& x, const std::vector<double>& y) {
-  const double n = double(x.size());
-  const double mx = std::accumulate(x.begin(), x.end(), 0.0) / n,
-               my = std::accumulate(y.begin(), y.end(), 0.0) / n;
-  double sxy = 0, sxx = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    sxy += (x[i] - mx) * (y[i] - my);
-    sxx += (x[i] - mx) * (x[i] - mx);
-  }
-  return sxx > 0 ? sxy / sxx : NAN;
+/// A claim's bootstrap seed: its id hashed (FNV-1a), so each claim draws its own stream.
+std::uint64_t seed_of(const std::string& id) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (char c : id) h = (h ^ std::uint64_t(static_cast<unsigned char>(c))) * 1099511628211ULL;
+  return h;
 }
 
-double pearson(const std::vector<double>& x, const std::vector<double>& y) {
-  const double n = double(x.size());
-  if (n < 3) return NAN;
-  const double mx = std::accumulate(x.begin(), x.end(), 0.0) / n,
-               my = std::accumulate(y.begin(), y.end(), 0.0) / n;
-  double sxy = 0, sxx = 0, syy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    sxy += (x[i] - mx) * (y[i] - my);
-    sxx += (x[i] - mx) * (x[i] - mx);
-    syy += (y[i] - my) * (y[i] - my);
-  }
-  return sxy / std::sqrt(sxx * syy);
-}
+bool stable(const RunMeasures& m) { return m.failure == Failure::none; }
 
-std::string join(const std::vector<double>& v, int digits = 2) {
-  std::string s;
-  for (double x : v) s += (s.empty() ? "" : ", ") + num(x, digits);
-  return s;
+/// The runs of a sweep, with each run's cell coordinates.
+struct Runs {
+  const SweepOutcome& o;
+  std::size_t K() const { return o.cells.empty() ? 0 : o.runs.size() / o.cells.size(); }
+  std::size_t nb() const { return o.axes.size() > 1 ? o.axes[1].values.size() : 1; }
+  double a(std::size_t run) const { return o.axes[0].values[(run / K()) / nb()]; }
+  double b(std::size_t run) const { return o.axes.size() > 1 ? o.axes[1].values[(run / K()) % nb()] : kNan; }
+  /// The values of `f` over runs with `keep`.
+  std::vector<double> values(const std::function<bool(std::size_t, const RunMeasures&)>& keep,
+                             const std::function<double(const RunMeasures&)>& f) const {
+    std::vector<double> v;
+    for (std::size_t r = 0; r < o.runs.size(); ++r)
+      if (keep(r, o.runs[r]) && std::isfinite(f(o.runs[r]))) v.push_back(f(o.runs[r]));
+    return v;
+  }
+  /// {k, n}: runs with `keep` (n) of which `hit` (k).
+  std::pair<int, int> count(const std::function<bool(std::size_t, const RunMeasures&)>& keep,
+                            const std::function<bool(const RunMeasures&)>& hit) const {
+    int k = 0, n = 0;
+    for (std::size_t r = 0; r < o.runs.size(); ++r)
+      if (keep(r, o.runs[r])) {
+        ++n;
+        k += hit(o.runs[r]);
+      }
+    return {k, n};
+  }
+};
+
+double cv(std::span<const double> v) { return analysis::stddev(v) / std::abs(analysis::mean(v)); }
+
+std::string host_line(int threads) {
+  char host[256] = "?";
+  ::gethostname(host, sizeof host - 1);
+  std::string cpu = "?";
+  std::ifstream ci("/proc/cpuinfo");
+  for (std::string l; std::getline(ci, l);)
+    if (l.rfind("model name", 0) == 0) {
+      cpu = l.substr(l.find(':') + 2);
+      break;
+    }
+  std::string load = "?";
+  std::ifstream li("/proc/loadavg");
+  if (li) {
+    double l1 = 0;
+    li >> l1;
+    load = num(l1, 3);
+  }
+  const unsigned hw = std::thread::hardware_concurrency();
+  return std::string(host) + ", " + cpu + ", " + std::to_string(hw) + " hardware threads, " +
+         (threads > 0 ? std::to_string(threads) : std::string("all")) + " used, load average " + load +
+         " at the end";
 }
 
 }  // namespace
@@ -106,6 +150,21 @@ void clear_sweep_outputs(const fs::path& dir) {
   for (const char* f : kSweepImages) io::remove_file(dir / f);
 }
 
+ReproduceSizes reproduce_sizes(bool quick) {
+  ReproduceSizes s;
+  if (quick) {
+    s.level = 0.99;
+    s.starts = 64;
+    s.mc_runs = 20;
+    s.states = 8;
+    s.replicates = 400;
+    s.mg_steps = 6;     // 0.5 apart: a subset of the full grid's 0.125
+    s.fmax_steps = 7;   // 0.5 apart: a subset of the full grid's 0.1
+    s.gamma_steps = 4;  // 30 apart: a subset of the full grid's 5
+  }
+  return s;
+}
+
 int run_reproduce(const ReproduceArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path dir(a.out);
@@ -113,11 +172,24 @@ int run_reproduce(const ReproduceArgs& a) {
   if (a.threads < 0) throw ConfigError("--threads: must be >= 1");
   const auto lock = claim_out(dir);  // one podia per folder; the runs and sweeps lock their own
   claim_report_folder(dir);
-  std::vector<Claim> claims;
-  std::ostringstream md;
+  const ReproduceSizes Z = reproduce_sizes(a.quick);
+  const double L = Z.level;
+  std::map<std::string, Measured> got;
+  auto put = [&](const std::string& id, Est e, std::string text) {
+    if (!analysis::find_claim(id)) throw std::logic_error("reproduce: no claim '" + id + "' in the table");
+    got[id] = {e, std::move(text)};
+  };
+  auto exact = [](double v, int n = 1) { return Est{v, v, v, n, true}; };
+  auto boot = [&](const std::string& id, const std::vector<std::vector<double>>& groups,
+                  const std::function<double(const std::vector<std::vector<double>>&)>& stat) {
+    return analysis::bootstrap(groups, stat, L, Z.replicates, seed_of(id));
+  };
+  auto interval = [&](const Est& e) {
+    return num(e.value) + (e.exact ? "" : " [" + num(e.lo) + ", " + num(e.hi) + "]");
+  };
   auto say = [&](const std::string& what) { std::fprintf(stderr, "podia reproduce: %s\n", what.c_str()); };
 
-  // ---- single runs: figures (and movies in the full study) -----------------------------
+  // ---- single runs: the paper's start (figures, and movies in the full study) ------------------
   const std::vector<std::string> runs = {"walker2",   "crawl",       "bounce",       "wavy-fine",
                                          "wavy-long", "stairs-wide", "stairs-narrow"};
   std::map<std::string, driver::RunOutput> ran;  // each run's outcome, typed (never read back from its files)
@@ -131,64 +203,126 @@ int run_reproduce(const ReproduceArgs& a) {
     s.quiet = true;
     run_simulate(s, &ran[r]);  // replaces an earlier run's files in that folder, nothing else
   }
-  auto measure_run = [&](const std::string& r) { return ran.at(r).verdict; };
-  // walker: speed and stride period
+  // the standing foot (podia stand)
   {
-    const SimulateResult& w_run = ran.at("walker2").result;
-    const double x = w_run.final.body.x, t = w_run.final.t;
-    std::vector<double> detach0;
-    for (const EventRecord& e : w_run.events)
-      if (e.foot == 0 && e.kind == EventKind::detach && e.t > t / 2) detach0.push_back(e.t);
-    const double stride =
-        detach0.size() > 1 ? (detach0.back() - detach0.front()) / double(detach0.size() - 1) : NAN;
-    const RunMeasures w = measure_run("walker2");
-    claims.push_back({"two-foot walker",
-                      "walks forward in anti-phase, about 0.68 length units a time unit (MODEL §5)",
-                      "mean speed " + num(x / t) + " (x(" + num(t) + ") = " + num(x, 4) + ")",
-                      std::abs(x / t - 0.68) < 0.07 && w.failure == analysis::Failure::none});
-    claims.push_back({"two-foot walker", "stride period about 3.3 (MODEL §5)", "stride period " + num(stride),
-                      std::abs(stride - 3.3) < 0.35});
+    say("stand");
+    StandArgs s;
+    s.out = (dir / "runs" / "stand").string();
+    s.quiet = true;
+    StandOutcome so;
+    run_stand(s, &so);
+    const auto& c = so.cycles;
+    std::vector<double> ratio;
+    for (std::size_t i = 1; i < c.size(); ++i) ratio.push_back(c[i].extension / c[i].contraction - 1);
+    if (ratio.empty())
+      put("stand.extension_slower", exact(kNan, 0), "no complete cycle: " + so.note);
+    else
+      put("stand.extension_slower", exact(analysis::mean(ratio)),
+          "T_ext " + num(c.back().extension, 4) + ", T_con " + num(c.back().contraction, 4) + " (mg " +
+              num(so.mg) + ", gamma " + num(so.gamma) + ", F_max " + num(so.fmax) + "; " +
+              std::to_string(ratio.size()) + " cycles after the first)");
   }
-  const RunMeasures crawl = measure_run("crawl"), bounce = measure_run("bounce");
-  claims.push_back(
-      {"crawl (Fig. 4 left)", "order parameter about 0.3; forward motion, small oscillation",
-       "p = " + num(crawl.mean_p) + ", speed " + num(crawl.mean_speed) + ", std y " + num(crawl.y_std),
-       crawl.gait == Gait::crawl && crawl.mean_p > 0.2 && crawl.mean_p < 0.45});
-  claims.push_back({"bounce (Fig. 4 right)", "order parameter near 1, two anti-phase clusters",
-                    "p = " + num(bounce.mean_p) + ", gait " + std::string(analysis::to_string(bounce.gait)),
-                    bounce.gait == Gait::bounce && bounce.mean_p > 0.95});
-  claims.push_back({"crawl vs bounce (Fig. 5a)", "bounce: a dominant frequency in y, large amplitude",
-                    "peak share " + num(crawl.peak_share) + " -> " + num(bounce.peak_share) + " at f = " +
-                        num(bounce.frequency) + "; std y " + num(crawl.y_std) + " -> " + num(bounce.y_std),
-                    bounce.peak_share > crawl.peak_share && bounce.y_std > crawl.y_std});
-  const double shorter = 1 - bounce.mean_stroke / crawl.mean_stroke;
-  claims.push_back({"power stroke", "about 35% shorter in the bounce than in the crawl",
-                    num(100 * shorter, 2) + "% shorter (" + num(crawl.mean_stroke) + " -> " +
-                        num(bounce.mean_stroke) + ")",
-                    shorter > 0.2 && shorter < 0.5});
   {
-    std::string speeds;
-    bool all_crawl = true, slower = true;
+    const SimulateResult& w = ran.at("walker2").result;
+    const RunMeasures wm = ran.at("walker2").verdict;
+    const double x = w.final.body.x, t = w.final.t;
+    std::vector<double> d0;
+    std::vector<int> who;
+    for (const EventRecord& e : w.events)
+      if (e.kind == EventKind::detach && e.t > t / 2) {
+        who.push_back(e.foot);
+        if (e.foot == 0) d0.push_back(e.t);
+      }
+    int alt = 0;
+    for (std::size_t i = 1; i < who.size(); ++i) alt += who[i] != who[i - 1];
+    const double share = who.size() > 1 && stable(wm) && x > 0 ? double(alt) / double(who.size() - 1) : 0.0;
+    put("walker.antiphase", exact(share),
+        std::to_string(alt) + " of " + std::to_string(who.size() ? who.size() - 1 : 0) +
+            " consecutive detachments alternate; x(" + num(t) + ") = " + num(x, 4));
+    put("podia.walker_speed", exact(x / t), "x(" + num(t) + ") / " + num(t) + " = " + num(x / t));
+    const double stride = d0.size() > 1 ? (d0.back() - d0.front()) / double(d0.size() - 1) : kNan;
+    put("podia.walker_stride", exact(stride), "stride period " + num(stride));
+  }
+  const RunMeasures crawl = ran.at("crawl").verdict, bounce = ran.at("bounce").verdict;
+  put("fig4.crawl_start", exact(crawl.gait == Gait::crawl ? 1 : 0),
+      std::string(analysis::to_string(crawl.gait)) + ", p = " + num(crawl.mean_p) + ", speed " +
+          num(crawl.mean_speed) + ", std y " + num(crawl.y_std));
+  put("fig4.bounce_start", exact(bounce.gait == Gait::bounce ? 1 : 0),
+      std::string(analysis::to_string(bounce.gait)) + ", p = " + num(bounce.mean_p) + ", peak share " +
+          num(bounce.peak_share) + " at f = " + num(bounce.frequency));
+  {
+    // mean |F_a| per foot over [50, 100] from the samples (columns t, x, y, beta, W, theta, l, fa)
+    auto mean_force = [](const SimulateResult& r) {
+      double s = 0;
+      int n = 0;
+      for (std::size_t i = 0; i < r.rows(); ++i) {
+        const double* row = &r.samples[i * r.columns()];
+        if (row[0] < 50) continue;
+        for (int f = 0; f < r.feet; ++f) s += std::abs(row[5 + 2 * r.feet + f]), ++n;
+      }
+      return n ? s / n : kNan;
+    };
+    const double fc = mean_force(ran.at("crawl").result), fb = mean_force(ran.at("bounce").result);
+    put("fig4.crawl_forces_weaker", exact(fb / fc - 1),
+        "mean |F_a| per foot: crawl " + num(fc) + ", bounce " + num(fb) + "; per unit of F_max " + num(fc) +
+            " vs " + num(fb / 1.35) + " (the difference is F_max's)");
+    // clusters: angles sorted, a new cluster where the gap exceeds pi/50
+    auto non_block_share = [](const SimulateResult& r) {
+      int hit = 0, n = 0;
+      for (std::size_t i = 0; i < r.rows(); ++i) {
+        const double* row = &r.samples[i * r.columns()];
+        if (row[0] < 50) continue;
+        std::vector<std::pair<double, int>> th;
+        for (int f = 0; f < r.feet; ++f)
+          if (std::isfinite(row[5 + f])) th.push_back({row[5 + f], f});
+        std::sort(th.begin(), th.end());
+        bool any = false;
+        for (std::size_t s = 0; s < th.size();) {
+          std::size_t e = s;
+          while (e + 1 < th.size() && th[e + 1].first - th[e].first <= std::numbers::pi / 50) ++e;
+          int lo = th[s].second, hi = th[s].second;
+          for (std::size_t k = s; k <= e; ++k)
+            lo = std::min(lo, th[k].second), hi = std::max(hi, th[k].second);
+          any = any || (e > s && hi - lo != int(e - s));
+          s = e + 1;
+        }
+        hit += any;
+        ++n;
+      }
+      return std::pair{hit, n};
+    };
+    const auto [hb, nb] = non_block_share(ran.at("bounce").result);
+    const auto [hc, nc] = non_block_share(ran.at("crawl").result);
+    put("fig4.clusters_not_adjacent", exact(nb ? double(hb) / nb : kNan),
+        std::to_string(hb) + " of " + std::to_string(nb) + " samples (crawl: " + std::to_string(hc) + " of " +
+            std::to_string(nc) + ")");
+  }
+  {
+    double worst = -1e300, best = 1e300;
     for (const char* t : {"wavy-fine", "wavy-long", "stairs-wide", "stairs-narrow"}) {
-      const RunMeasures m = measure_run(t);
-      const double ratio = m.mean_speed / crawl.mean_speed;
-      speeds += std::string(speeds.empty() ? "" : "; ") + t + " " + std::string(analysis::to_string(m.gait)) +
-                ", " + num(100 * (1 - ratio), 2) + "% slower";
-      all_crawl = all_crawl && m.failure == analysis::Failure::none;
-      slower = slower && ratio < 1.0;
+      const RunMeasures m = ran.at(t).verdict;
+      const bool ok = stable(m) && m.mean_speed > 0;
+      std::string id = std::string("terrain.") + t;
+      std::replace(id.begin(), id.end(), '-', '_');
+      put(id, exact(ok ? 1 : 0),
+          std::string(analysis::to_string(m.gait)) + ", speed " + num(m.mean_speed) + " (flat " +
+              num(crawl.mean_speed) + ")");
+      const double slow = 1 - m.mean_speed / crawl.mean_speed;
+      worst = std::max(worst, slow);
+      best = std::min(best, slow);
     }
-    claims.push_back({"terrain (Fig. 6)",
-                      "crawls on wavy terrain and stairs without retuning (10-20% slower, MODEL §5)", speeds,
-                      all_crawl && slower});
+    put("podia.terrain_slowdown", Est{worst, best, worst, 4, false},
+        "slowdowns range " + num(100 * best, 2) + "-" + num(100 * worst, 2) +
+            "% (the interval is the range)");
   }
 
   // ---- sweeps -----------------------------------------------------------------------------
-  auto sweep = [&](const std::string& preset, std::vector<std::string> sets) {
-    say("sweep " + preset);
+  auto sweep = [&](const std::string& folder, const std::string& preset, std::vector<std::string> sets) {
+    say("sweep " + folder);
     SweepArgs s;
     s.preset = preset;
     s.sets = std::move(sets);
-    s.out = (dir / preset).string();
+    s.out = (dir / folder).string();
     s.quiet = true;
     s.threads = a.threads;
     clear_sweep_outputs(s.out);
@@ -196,138 +330,443 @@ int run_reproduce(const ReproduceArgs& a) {
     run_sweep(s, &o);
     return o;
   };
-  const std::vector<std::string> mc =
-      a.quick ? std::vector<std::string>{"perturb.runs=8"} : std::vector<std::string>{};
-  for (const char* which : {"robust-ic", "robust-fmax"}) {
-    const SweepOutcome o = sweep(which, mc);
-    std::vector<double> level, fail, speed_std;
-    for (std::size_t c = 0; c < o.cells.size(); ++c) {
-      level.push_back(o.axes[0].values[c]);
-      fail.push_back(o.cells[c].fail_fraction);
-      speed_std.push_back(o.cells[c].speed_std);
+  auto is = [](Gait g) { return [g](const RunMeasures& m) { return m.gait == g; }; };
+  auto all = [](std::size_t, const RunMeasures&) { return true; };
+  auto diff_means = [](const std::vector<std::vector<double>>& g) {
+    return analysis::mean(g[0]) - analysis::mean(g[1]);
+  };
+
+  // random starts at F_max = 1 and 1.35 (how typical the paper's start is; crawl and bounce at one F_max)
+  {
+    const SweepOutcome o = sweep(
+        "starts", "phase-mg-fmax",
+        {"sweep.mg=[1.5]", "sweep.fmax=[1.0, 1.35]", "sweep.initial_states=" + std::to_string(Z.starts)});
+    const Runs R{o};
+    auto at = [&](double f) {
+      return [&R, f](std::size_t r, const RunMeasures&) { return std::abs(R.b(r) - f) < 1e-9; };
+    };
+    auto at_gait = [&](double f, Gait g) {
+      return [&R, f, g](std::size_t r, const RunMeasures& m) {
+        return std::abs(R.b(r) - f) < 1e-9 && m.gait == g;
+      };
+    };
+    const auto [c1, n1] = R.count(at(1.0), is(Gait::crawl));
+    const auto [b1, m1] = R.count(at(1.0), is(Gait::bounce));
+    const auto [c2, n2] = R.count(at(1.35), is(Gait::crawl));
+    const auto [b2, m2] = R.count(at(1.35), is(Gait::bounce));
+    auto of = [](int k, int n) { return std::to_string(k) + " of " + std::to_string(n); };
+    put("fig4.crawl_typical", analysis::wilson(c1, n1, L),
+        of(c1, n1) + " crawl (" + of(b1, n1) + " bounce, " + of(n1 - c1 - b1, n1) + " fail)");
+    put("fig4.bounce_typical", analysis::wilson(b2, n2, L),
+        of(b2, n2) + " bounce (" + of(c2, n2) + " crawl, " + of(n2 - c2 - b2, n2) + " fail)");
+    put("podia.bounce_share_1", analysis::wilson(b1, m1, L), of(b1, m1) + " bounce at F_max = 1");
+    put("podia.bounce_share_135", analysis::wilson(b2, m2, L), of(b2, m2) + " bounce at F_max = 1.35");
+    auto field = [&](double f, Gait g, double RunMeasures::*p) {
+      return R.values(at_gait(f, g), [p](const RunMeasures& m) { return m.*p; });
+    };
+    auto mean_of = [](const std::vector<std::vector<double>>& g) { return analysis::mean(g[0]); };
+    {
+      const auto v = field(1.0, Gait::crawl, &RunMeasures::mean_p);
+      const Est e = boot("fig5b.crawl_p", {v}, mean_of);
+      put("fig5b.crawl_p", e, "mean p of " + std::to_string(v.size()) + " crawls " + interval(e));
     }
-    const double trend = slope(level, fail);
-    const bool rises = trend > 0.1 && fail.back() > fail.front();
-    const std::string what = std::string(which) == "robust-ic" ? "initial state" : "F_max";
-    claims.push_back(
-        {"robustness to " + what + " (Fig. " + (what == "F_max" ? "8" : "7") + ")",
-         "failure rate rises with noise",
-         "failure rate per level " + join(fail) + " (slope " + num(trend) + " per unit of noise)", rises});
+    {
+      const auto v = field(1.35, Gait::bounce, &RunMeasures::mean_p);
+      const Est e = boot("fig5b.bounce_p", {v}, mean_of);
+      put("fig5b.bounce_p", e, "mean p of " + std::to_string(v.size()) + " bounces " + interval(e));
+    }
+    auto compare = [&](const std::string& id, double fb, double fc, double RunMeasures::*p,
+                       const char* what) {
+      const auto vb = field(fb, Gait::bounce, p), vc = field(fc, Gait::crawl, p);
+      const Est e = boot(id, {vb, vc}, diff_means);
+      put(id, e,
+          std::string(what) + ": bounces " + num(analysis::mean(vb)) + " (" + std::to_string(vb.size()) +
+              ") vs crawls " + num(analysis::mean(vc)) + " (" + std::to_string(vc.size()) + ")");
+    };
+    compare("fig5a.bounce_frequency", 1.35, 1.35, &RunMeasures::peak_share, "peak share");
+    compare("fig5a.bounce_amplitude", 1.35, 1.35, &RunMeasures::y_std, "std y");
+    compare("speed.bounce_faster", 1.35, 1.35, &RunMeasures::mean_speed, "speed at F_max = 1.35");
+    compare("speed.bounce_faster_across", 1.35, 1.0, &RunMeasures::mean_speed,
+            "speed, bounce 1.35 vs crawl 1.0");
+    compare("fig10.bounce_costs_more", 1.35, 1.35, &RunMeasures::cost_of_locomotion, "cost at F_max = 1.35");
+    {
+      const auto vc = field(1.0, Gait::crawl, &RunMeasures::mean_stroke),
+                 vb = field(1.35, Gait::bounce, &RunMeasures::mean_stroke);
+      const Est e = boot("stroke.crawl_longer", {vc, vb}, [](const std::vector<std::vector<double>>& g) {
+        return analysis::mean(g[0]) / analysis::mean(g[1]) - 1;
+      });
+      put("stroke.crawl_longer", e,
+          "mean stroke: crawls at 1.0 " + num(analysis::mean(vc)) + ", bounces at 1.35 " +
+              num(analysis::mean(vb)) + "; the paper's start: " + num(crawl.mean_stroke) + " / " +
+              num(bounce.mean_stroke) + " - 1 = " + num(crawl.mean_stroke / bounce.mean_stroke - 1));
+    }
   }
-  std::vector<double> all_p, all_cost, bounce_cost, crawl_cost;
-  auto collect_costs = [&](const SweepOutcome& o) {
-    for (const auto& c : o.cells) {
-      if (!(c.fail_fraction < 0.5) || !std::isfinite(c.cost_mean) || !std::isfinite(c.p_mean)) continue;
-      all_p.push_back(c.p_mean);
-      all_cost.push_back(c.cost_mean);
-      (c.bounce_fraction >= 0.5 ? bounce_cost : crawl_cost).push_back(c.cost_mean);
+
+  // robustness: the crawl start (Figs. 7-8) and the bounce start (S6-S9)
+  const std::vector<std::string> mc = {"perturb.runs=" + std::to_string(Z.mc_runs)};
+  std::vector<std::string> bounce_mc = mc;
+  bounce_mc.push_back("model.fmax=1.35");
+  const SweepOutcome ric = sweep("robust-ic", "robust-ic", mc), rfm = sweep("robust-fmax", "robust-fmax", mc);
+  const SweepOutcome bic = sweep("robust-ic-bounce", "robust-ic", bounce_mc),
+                     bfm = sweep("robust-fmax-bounce", "robust-fmax", bounce_mc);
+  auto noisy = [](const Runs& R) {
+    return [&R](std::size_t r, const RunMeasures&) { return R.a(r) > 1e-9; };
+  };
+  auto noisy_stable = [](const Runs& R) {
+    return [&R](std::size_t r, const RunMeasures& m) { return R.a(r) > 1e-9 && stable(m); };
+  };
+  for (const auto& [fig, o] : {std::pair<std::string, const SweepOutcome*>{"fig7", &ric}, {"fig8", &rfm}}) {
+    const Runs R{*o};
+    const auto [kh, nh] = R.count([&](std::size_t r, const RunMeasures&) { return R.a(r) >= 0.4 - 1e-9; },
+                                  [](const RunMeasures& m) { return !stable(m); });
+    const auto [kl, nl] =
+        R.count([&](std::size_t r, const RunMeasures&) { return std::abs(R.a(r) - 0.1) < 1e-9; },
+                [](const RunMeasures& m) { return !stable(m); });
+    std::vector<double> w;
+    std::vector<int> k, n;
+    std::string per;
+    for (std::size_t c = 0; c < o->cells.size(); ++c) {
+      const double lev = o->axes[0].values[c];
+      const int fails = int(std::lround(o->cells[c].fail_fraction * o->cells[c].runs));
+      per += (per.empty() ? "" : ", ") + std::to_string(fails);
+      if (lev <= 1e-9) continue;
+      w.push_back(lev);
+      k.push_back(fails);
+      n.push_back(o->cells[c].runs);
     }
-  };
-  auto grid = [&](const std::string& a1, const std::string& r1, const std::string& a2,
-                  const std::string& r2) {
-    std::vector<std::string> s = {"sweep." + a1 + "=" + r1, "sweep." + a2 + "=" + r2};
-    if (a.quick) s.push_back("sweep.initial_states=4");
-    return s;
-  };
-  const int n1 = a.quick ? 6 : 21, n2 = a.quick ? 9 : 31, ng = a.quick ? 5 : 19;
+    put(fig + ".failure_rises", analysis::newcombe(kh, nh, kl, nl, L),
+        std::to_string(kh) + "/" + std::to_string(nh) + " fail at >= 0.4 vs " + std::to_string(kl) + "/" +
+            std::to_string(nl) + " at 0.1; failures per level " + per + " of " + std::to_string(R.K()) +
+            "; trend p = " + num(analysis::trend_p_value(w, k, n), 2));
+    if (fig == "fig7") {
+      const auto x = R.values(noisy_stable(R), [](const RunMeasures& m) { return m.x_displacement; });
+      const auto y = R.values(noisy_stable(R), [](const RunMeasures& m) { return m.mean_height; });
+      auto cv_of = [](const std::vector<std::vector<double>>& g) { return cv(g[0]); };
+      const Est ex = boot("fig7.tight_x", {x}, cv_of), ey = boot("fig7.tight_y", {y}, cv_of);
+      put("fig7.tight_x", ex,
+          "x-displacement " + num(analysis::mean(x)) + " +- " + num(analysis::stddev(x)) + " over " +
+              std::to_string(x.size()) + " stable runs");
+      put("fig7.tight_y", ey,
+          "mean height " + num(analysis::mean(y)) + " +- " + num(analysis::stddev(y)) + " over " +
+              std::to_string(y.size()) + " stable runs");
+      const auto [kf, nf] = R.count(noisy(R), [](const RunMeasures& m) { return !stable(m); });
+      put("podia.robust_ic_rare", analysis::wilson(kf, nf, L),
+          std::to_string(kf) + " of " + std::to_string(nf) + " runs at noise > 0 fail");
+    }
+  }
+  {
+    const Runs I{ric}, F{rfm};
+    auto sd_ratio = [](const std::vector<std::vector<double>>& g) {
+      return analysis::stddev(g[0]) / analysis::stddev(g[1]);
+    };
+    for (const auto& [id, p] :
+         {std::pair<std::string, double RunMeasures::*>{"fig8.wider_x", &RunMeasures::x_displacement},
+          {"fig8.wider_p", &RunMeasures::mean_p}}) {
+      const auto vf = F.values(noisy_stable(F), [p](const RunMeasures& m) { return m.*p; });
+      const auto vi = I.values(noisy_stable(I), [p](const RunMeasures& m) { return m.*p; });
+      const Est e = boot(id, {vf, vi}, sd_ratio);
+      put(id, e,
+          "std " + num(analysis::stddev(vf)) + " (F_max noise, " + std::to_string(vf.size()) + " runs) vs " +
+              num(analysis::stddev(vi)) + " (initial-angle noise, " + std::to_string(vi.size()) + ")");
+    }
+  }
+  for (const auto& [kind, o] : {std::pair<std::string, const SweepOutcome*>{"ic", &bic}, {"fmax", &bfm}}) {
+    const Runs R{*o};
+    const auto [kw, nw] = R.count(
+        [&](std::size_t r, const RunMeasures&) { return std::abs(R.a(r) - 0.1) < 1e-9; }, is(Gait::bounce));
+    put("bounce.robust_weak_" + kind, analysis::wilson(kw, nw, L),
+        std::to_string(kw) + " of " + std::to_string(nw) + " bounce at noise 0.1");
+    const auto [ks, ns] =
+        R.count([&](std::size_t r, const RunMeasures& m) { return R.a(r) >= 0.3 - 1e-9 && stable(m); },
+                is(Gait::bounce));
+    put("bounce.lost_strong_" + kind, analysis::wilson(ks, ns, L),
+        std::to_string(ks) + " of " + std::to_string(ns) + " stable runs bounce at noise >= 0.3");
+  }
+
+  // ---- phase planes -----------------------------------------------------------------------
   auto range = [](double from, double to, int steps) {
     return "{from=" + num(from, 6) + ",to=" + num(to, 6) + ",steps=" + std::to_string(steps) + "}";
   };
-  {
-    const SweepOutcome o =
-        sweep("phase-mg-fmax", grid("mg", range(0.5, 3.0, n1), "fmax", range(0.2, 3.2, n2)));
-    collect_costs(o);
-    const analysis::Limits L = o.limits.value();  // a two-axis grid has them
-    const double up = L.upper.slope;
-    const std::vector<double>& lower = L.lower.value;
-    const std::vector<double>& upper = L.upper.value;
-    claims.push_back(
-        {"(mg, F_max) at gamma = 50 (Fig. 9a)", "F_max bounded below and above for stable motion",
-         "lower limit " + join(lower) + "; upper limit " + join(upper) + " along mg",
-         std::count_if(lower.begin(), lower.end(), [](double v) { return std::isfinite(v); }) > 0 &&
-             std::count_if(upper.begin(), upper.end(), [](double v) { return std::isfinite(v); }) > 0});
-    claims.push_back({"(mg, F_max) at gamma = 50 (Fig. 9a)",
-                      "upper F_max limit grows with mg at slope about 0.7",
-                      "slope " + num(up) + " (r2 " + (std::isnan(L.upper.r2) ? "n/a" : num(L.upper.r2)) +
-                          "; MODEL §5 expects 0.5-0.6)",
-                      std::abs(up - 0.7) < 0.15});
-  }
-  auto bounce_share = [](const SweepOutcome& o, int axis, bool low_half) {
-    // mean bounce fraction over cells in the lower / upper half of one axis
-    const std::size_t n0 = o.axes[0].values.size(), n1b = o.axes[1].values.size();
-    double sum = 0;
-    int cnt = 0;
-    for (std::size_t i = 0; i < n0; ++i)
-      for (std::size_t k = 0; k < n1b; ++k) {
-        const std::size_t idx = axis == 0 ? i : k, n = axis == 0 ? n0 : n1b;
-        if ((idx < n / 2) != low_half) continue;
-        sum += o.cells[i * n1b + k].bounce_fraction;
-        ++cnt;
+  auto plane = [&](const std::string& preset, const std::string& a1, const std::string& r1,
+                   const std::string& a2, const std::string& r2) {
+    return sweep(preset, preset,
+                 {"sweep." + a1 + "=" + r1, "sweep." + a2 + "=" + r2,
+                  "sweep.initial_states=" + std::to_string(Z.states)});
+  };
+  const SweepOutcome pa =
+      plane("phase-mg-fmax", "mg", range(0.5, 3.0, Z.mg_steps), "fmax", range(0.2, 3.2, Z.fmax_steps));
+  const SweepOutcome pb = plane("phase-gamma-fmax", "gamma", range(10, 100, Z.gamma_steps), "fmax",
+                                range(0.2, 3.2, Z.fmax_steps));
+  const SweepOutcome pc =
+      plane("phase-gamma-mg", "gamma", range(10, 100, Z.gamma_steps), "mg", range(0.5, 3.0, Z.mg_steps));
+
+  // Bootstrap of a plane's limits: resample each cell's runs, recompute cells and limits.
+  auto limits_boot = [&](const std::string& id, const SweepOutcome& o,
+                         const std::function<double(const analysis::Limits&)>& stat, double widen) {
+    const Runs R{o};
+    const std::size_t K = R.K();
+    Est e;
+    e.value = stat(o.limits.value());
+    e.n = int(o.runs.size());
+    analysis::SplitMix64 rng{seed_of(id)};
+    std::vector<analysis::CellStats> cells(o.cells.size());
+    std::vector<RunMeasures> pick(K);
+    std::vector<double> reps;
+    const int B = std::max(100, Z.replicates / 4);
+    for (int b = 0; b < B; ++b) {
+      for (std::size_t c = 0; c < o.cells.size(); ++c) {
+        for (auto& m : pick) m = o.runs[c * K + rng.below(K)];
+        cells[c] = analysis::cell_stats(pick);
       }
-    return cnt ? sum / cnt : NAN;
+      const double s = stat(analysis::stability_limits(o.axes[0].values, o.axes[1].values, cells));
+      if (std::isfinite(s)) reps.push_back(s);
+    }
+    if (reps.size() < 10 || !std::isfinite(e.value)) return Est{e.value, -INFINITY, INFINITY, e.n};
+    std::sort(reps.begin(), reps.end());
+    const double tail = (1 - L) / 2;
+    e.lo = std::min(e.value, reps[std::size_t(tail * double(reps.size() - 1))]) - widen;
+    e.hi = std::max(e.value, reps[std::size_t((1 - tail) * double(reps.size() - 1))]) + widen;
+    return e;
+  };
+  auto step_of = [](const Axis& ax) { return ax.values.size() > 1 ? ax.values[1] - ax.values[0] : 0.0; };
+  auto fit_over = [](const analysis::LimitCurve& c, bool light) {
+    analysis::LimitCurve s;
+    for (std::size_t i = 0; i < c.along.size(); ++i)
+      if ((c.along[i] < 1.75) == light) {
+        s.along.push_back(c.along[i]);
+        s.value.push_back(c.value[i]);
+      }
+    analysis::fit_line(s);
+    return s;
+  };
+  auto span_of = [](const Axis& ax, bool light) {
+    double lo = 1e300, hi = -1e300;
+    for (double v : ax.values)
+      if ((v < 1.75) == light) lo = std::min(lo, v), hi = std::max(hi, v);
+    return hi - lo;
+  };
+  auto share_rows = [](const std::vector<double>& v) {
+    int k = 0;
+    for (double x : v) k += std::isfinite(x);
+    return v.empty() ? kNan : double(k) / double(v.size());
+  };
+  // crawl-then-bounce: per row (axis a), mean b of bounces minus of crawls, stable runs below the row's upper
+  // limit
+  auto crawl_then_bounce = [&](const std::string& id, const SweepOutcome& o) {
+    const Runs R{o};
+    const auto& up = o.limits->upper.value;
+    std::vector<std::vector<double>> groups;
+    for (std::size_t ia = 0; ia < o.axes[0].values.size(); ++ia) {
+      std::vector<double> cr, bo;
+      for (std::size_t r = 0; r < o.runs.size(); ++r) {
+        if ((r / R.K()) / R.nb() != ia || !stable(o.runs[r])) continue;
+        if (std::isfinite(up[ia]) && R.b(r) > up[ia]) continue;
+        (o.runs[r].gait == Gait::bounce ? bo : cr).push_back(R.b(r));
+      }
+      if (cr.size() >= 2 && bo.size() >= 2) {
+        groups.push_back(bo);
+        groups.push_back(cr);
+      }
+    }
+    if (groups.empty()) {
+      put(id, Est{kNan, kNan, kNan, 0}, "no row with both crawls and bounces");
+      return;
+    }
+    auto stat = [](const std::vector<std::vector<double>>& g) {
+      double s = 0;
+      for (std::size_t i = 0; i < g.size(); i += 2) s += analysis::mean(g[i]) - analysis::mean(g[i + 1]);
+      return s / double(g.size() / 2);
+    };
+    const Est e = boot(id, groups, stat);
+    put(id, e,
+        "mean F_max of bounces minus crawls, averaged over " + std::to_string(groups.size() / 2) +
+            " rows: " + interval(e));
+  };
+  auto bounce_share_diff = [&](const std::string& id, const SweepOutcome& o, int axis,
+                               const std::function<bool(double)>& first,
+                               const std::function<bool(double)>& second, const std::string& names) {
+    const Runs R{o};
+    auto coord = [&](std::size_t r) { return axis == 0 ? R.a(r) : R.b(r); };
+    const auto [k1, n1] = R.count(
+        [&](std::size_t r, const RunMeasures& m) { return first(coord(r)) && stable(m); }, is(Gait::bounce));
+    const auto [k2, n2] = R.count(
+        [&](std::size_t r, const RunMeasures& m) { return second(coord(r)) && stable(m); }, is(Gait::bounce));
+    const auto [f1, t1] = R.count([&](std::size_t r, const RunMeasures&) { return first(coord(r)); },
+                                  [](const RunMeasures& m) { return !stable(m); });
+    const auto [f2, t2] = R.count([&](std::size_t r, const RunMeasures&) { return second(coord(r)); },
+                                  [](const RunMeasures& m) { return !stable(m); });
+    put(id, analysis::newcombe(k1, n1, k2, n2, L),
+        names + ": " + std::to_string(k1) + "/" + std::to_string(n1) + " vs " + std::to_string(k2) + "/" +
+            std::to_string(n2) + " stable runs bounce (failed, excluded: " + std::to_string(f1) + "/" +
+            std::to_string(t1) + " and " + std::to_string(f2) + "/" + std::to_string(t2) + ")");
   };
   {
-    const SweepOutcome o =
-        sweep("phase-gamma-fmax", grid("gamma", range(10, 100, ng), "fmax", range(0.2, 3.2, n2)));
-    collect_costs(o);
-    const double lo = bounce_share(o, 0, true), hi = bounce_share(o, 0, false);
-    claims.push_back({"(gamma, F_max) at mg = 2 (Fig. 9b)", "bouncing needs inertia: it lives at low gamma",
-                      "bounce fraction " + num(lo) + " (low gamma) vs " + num(hi) + " (high gamma)",
-                      lo > hi});
+    const Runs R{pa};
+    const double fmin = pa.axes[1].values.front();
+    const auto [kf, nf] =
+        R.count([&](std::size_t r, const RunMeasures&) { return std::abs(R.b(r) - fmin) < 1e-9; },
+                [](const RunMeasures& m) { return !stable(m); });
+    put("fig9a.weak_unstable", analysis::wilson(kf, nf, L),
+        std::to_string(kf) + " of " + std::to_string(nf) + " runs fail at F_max = " + num(fmin));
+    const analysis::Limits& Lm = pa.limits.value();
+    const Est su = limits_boot(
+        "fig9a.strong_unstable", pa, [&](const analysis::Limits& l) { return share_rows(l.upper.value); }, 0);
+    put(
+        "fig9a.strong_unstable", su, "upper limit per mg row: " + [&] {
+          std::string s;
+          for (double v : Lm.upper.value) s += (s.empty() ? "" : ", ") + num(v, 2);
+          return s;
+        }());
+    crawl_then_bounce("fig9a.crawl_then_bounce", pa);
+    bounce_share_diff(
+        "fig9a.bounce_min_weight", pa, 0, [](double mg) { return mg >= 1.5 - 1e-9; },
+        [](double mg) { return mg <= 0.75 + 1e-9; }, "mg >= 1.5 vs mg <= 0.75");
+    const auto [kt, nt] = R.count([](std::size_t, const RunMeasures& m) { return stable(m); },
+                                  [](const RunMeasures& m) { return m.mean_p >= 0.5 && m.mean_p < 0.9; });
+    put("fig9a.abrupt_jump", analysis::wilson(kt, nt, L),
+        std::to_string(kt) + " of " + std::to_string(nt) + " stable runs have p in [0.5, 0.9)");
+    const double hb = step_of(pa.axes[1]);
+    const double span = pa.axes[0].values.back() - pa.axes[0].values.front();
+    const Est us = limits_boot(
+        "fig9a.upper_slope", pa, [](const analysis::Limits& l) { return l.upper.slope; }, hb / span);
+    const std::string ut = "upper-limit slope " + num(Lm.upper.slope) + " (r2 " + num(Lm.upper.r2) + ", " +
+                           std::to_string(Lm.upper.points) + " rows; widened by +-" + num(hb / span, 2) + ")";
+    put("fig9a.upper_slope", us, ut);
+    put("podia.upper_slope", us, ut);
+    for (const bool light : {true, false}) {
+      const std::string id = light ? "fig9a.lower_rises_light" : "fig9a.lower_flat_heavy";
+      const double w = hb / span_of(pa.axes[0], light);
+      const Est e = limits_boot(
+          id, pa, [light, &fit_over](const analysis::Limits& l) { return fit_over(l.lower, light).slope; },
+          w);
+      const analysis::LimitCurve c = fit_over(Lm.lower, light);
+      std::string vals;
+      for (std::size_t i = 0; i < c.along.size(); ++i)
+        vals += (vals.empty() ? "" : ", ") + num(c.along[i], 3) + ": " + num(c.value[i], 3);
+      put(id, e,
+          "lower limit (mg: F_max) " + vals + "; slope " + num(c.slope) + ", widened by +-" + num(w, 2));
+    }
   }
   {
-    const SweepOutcome o =
-        sweep("phase-gamma-mg", grid("gamma", range(10, 100, ng), "mg", range(0.5, 3.0, n1)));
-    collect_costs(o);
-    const double lo = bounce_share(o, 1, true), hi = bounce_share(o, 1, false);
-    claims.push_back({"(gamma, mg) at F_max = 1.5 (Fig. 9c)", "bouncing needs enough weight (mg)",
-                      "bounce fraction " + num(lo) + " (low mg) vs " + num(hi) + " (high mg)", hi > lo});
+    const Est e = limits_boot(
+        "fig9b.bounded", pb,
+        [](const analysis::Limits& l) {
+          int k = 0;
+          for (std::size_t i = 0; i < l.lower.value.size(); ++i)
+            k += std::isfinite(l.lower.value[i]) && std::isfinite(l.upper.value[i]);
+          return l.lower.value.empty() ? kNan : double(k) / double(l.lower.value.size());
+        },
+        0);
+    const auto& lm = pb.limits.value();
+    std::string s;
+    for (std::size_t i = 0; i < lm.lower.value.size(); ++i)
+      s += (s.empty() ? "" : ", ") + num(lm.lower.value[i], 2) + "-" + num(lm.upper.value[i], 2);
+    put("fig9b.bounded", e, "stable F_max band per gamma row: " + s);
+    crawl_then_bounce("fig9b.crawl_then_bounce", pb);
+    bounce_share_diff(
+        "fig9b.gamma_brings_crawl_back", pb, 0, [](double g) { return g <= 40 + 1e-9; },
+        [](double g) { return g >= 70 - 1e-9; }, "gamma <= 40 vs gamma >= 70");
   }
   {
-    const double r = pearson(all_p, all_cost);
-    auto mean = [](const std::vector<double>& v) {
-      return v.empty() ? NAN : std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
-    };
-    claims.push_back(
-        {"cost of locomotion (Fig. 10)", "cost correlates with the order parameter",
-         "Pearson r(p, cost) = " + num(r) + " over " + std::to_string(all_p.size()) + " stable cells",
-         r > 0.3});
-    claims.push_back({"cost of locomotion (Fig. 10)", "bouncing costs more than crawling",
-                      "mean cost " + num(mean(bounce_cost)) + " (bounce cells) vs " + num(mean(crawl_cost)) +
-                          " (crawl cells)",
-                      mean(bounce_cost) > mean(crawl_cost)});
+    bounce_share_diff(
+        "fig9c.gamma_shrinks_bounce", pc, 0, [](double g) { return g <= 40 + 1e-9; },
+        [](double g) { return g >= 70 - 1e-9; }, "gamma <= 40 vs gamma >= 70");
+    bounce_share_diff(
+        "fig9c.light_bounce_heavy_crawl", pc, 1, [](double mg) { return mg <= 1.5 + 1e-9; },
+        [](double mg) { return mg >= 2 - 1e-9; }, "mg <= 1.5 vs mg >= 2");
+  }
+  {
+    std::vector<double> p, cost;
+    for (const SweepOutcome* o : {&pa, &pb, &pc})
+      for (const RunMeasures& m : o->runs)
+        if (stable(m) && std::isfinite(m.mean_p) && std::isfinite(m.cost_of_locomotion)) {
+          p.push_back(m.mean_p);
+          cost.push_back(m.cost_of_locomotion);
+        }
+    std::vector<double> idx(p.size());
+    std::iota(idx.begin(), idx.end(), 0.0);
+    const Est e = boot("fig10.cost_correlates_p", {idx}, [&](const std::vector<std::vector<double>>& g) {
+      std::vector<double> a, b;
+      for (double i : g[0]) a.push_back(p[std::size_t(i)]), b.push_back(cost[std::size_t(i)]);
+      return analysis::spearman(a, b);
+    });
+    put("fig10.cost_correlates_p", e,
+        "Spearman rho " + interval(e) + " over " + std::to_string(p.size()) + " stable runs");
   }
 
   // ---- the report -----------------------------------------------------------------------
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ostringstream md;
+  const std::string pct = num(100 * L, 3) + "%";
   md << "# podia reproduces *Sea star inspired crawling and bouncing*\n\n"
-     << "podia " << PODIA_VERSION << ", " << (a.quick ? "quick (coarse grids, few runs)" : "full study")
-     << ", " << num(wall, 3) << " s. Every figure below was made by this run; the model is MODEL.md's (the "
-     << "paper's, with its sign fix), the failure rule MODEL.md §4's defaults (`"
-     << analysis::to_json(analysis::Rule{}).dump() << "`).\n\n"
-     << "A verdict **differs** is a finding to report, not an error: MODEL.md §5 lists where an independent "
-     << "integrator already disagrees with the paper.\n\n"
-     << "| figure | the paper's claim | podia measured | verdict |\n|---|---|---|---|\n";
-  int agree = 0;
-  for (const auto& c : claims) {
-    md << "| " << c.figure << " | " << c.claim << " | " << c.measured << " | "
-       << (c.agrees ? "agrees" : "**differs**") << " |\n";
-    agree += c.agrees;
-  }
-  md << "\n" << agree << " of " << claims.size() << " claims agree.\n\n## Figures\n\n";
+     << "podia " << PODIA_VERSION << ", " << (a.quick ? "quick (coarse grids, fewer runs)" : "full study")
+     << ". The report took " << num(wall, 3) << " s on " << host_line(a.threads) << ".\n\n"
+     << "The model is MODEL.md's (the paper's, with its sign fix); the failure rule MODEL.md §4's defaults (`"
+     << analysis::to_json(analysis::Rule{}).dump() << "`). Each verdict comes from its interval (" << pct
+     << (a.quick ? "; the quick study uses 99% intervals so that its calls are conservative" : "")
+     << "): **agrees** when the whole interval is on the paper's side of the rule, **differs** when it is "
+     << "wholly on the other side, *inconclusive* when it spans the decision point. A fraction's interval is "
+     << "Wilson's, a difference of fractions Newcombe's, a mean, ratio or correlation a seeded percentile "
+     << "bootstrap (" << Z.replicates << " replicates), a stability limit a bootstrap over each cell's runs "
+     << "widened by the grid step. A deterministic measurement of one run has no interval. See "
+     << "docs/reproduce.md for every rule.\n\n"
+     << "Sizes: " << Z.starts << " random starts at each of F_max = 1 and 1.35; " << Z.mc_runs
+     << " runs a noise level; phase planes " << Z.mg_steps << " mg x " << Z.fmax_steps << " F_max, "
+     << Z.gamma_steps << " gamma x " << Z.fmax_steps << " F_max, " << Z.gamma_steps << " gamma x "
+     << Z.mg_steps << " mg, " << Z.states << " initial states a cell.\n\n";
+  int count[4] = {0, 0, 0, 0};
+  auto table = [&](analysis::Source src) {
+    md << "| claim | where | the paper says | podia measures | runs | estimate [" << pct
+       << " interval] | rule | verdict | measured |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const analysis::ClaimSpec& c : analysis::claims()) {
+      if (c.source != src) continue;
+      const auto it = got.find(std::string(c.id));
+      Verdict v = Verdict::not_run;
+      std::string est = "-", n = "-", measured;
+      if (it != got.end()) {
+        const Est& e = it->second.e;
+        v = analysis::decide(e, c.decision);
+        est = e.exact ? num(e.value) + " (exact)" : num(e.value) + " [" + num(e.lo) + ", " + num(e.hi) + "]";
+        n = std::to_string(e.n);
+        measured = it->second.text;
+      } else {
+        measured = c.why_not.empty() ? std::string("not computed by this report") : std::string(c.why_not);
+      }
+      ++count[int(v)];
+      const std::string vs = v == Verdict::differs ? "**differs**" : std::string(analysis::to_string(v));
+      md << "| `" << c.id << "` | " << c.where << " | " << c.says << " | " << c.measure << "; " << c.statistic
+         << " | " << n << " | " << est << " | " << analysis::describe(c.decision) << " | " << vs << " | "
+         << measured << " |\n";
+    }
+  };
+  md << "## The paper's claims\n\n";
+  table(analysis::Source::paper);
+  const int paper_total = count[0] + count[1] + count[2] + count[3];
+  const int paper[4] = {count[0], count[1], count[2], count[3]};
+  md << "\n"
+     << count[0] << " agree, " << count[1] << " differ, " << count[2] << " inconclusive, " << count[3]
+     << " not run, of " << paper_total << " claims.\n\n"
+     << "A verdict **differs** is a finding to report, not an error.\n\n"
+     << "## podia's own expectations (MODEL.md §5: podia's earlier measurements, not claims of the "
+        "paper)\n\n";
+  table(analysis::Source::podia);
+  md << "\n## Figures\n\n";
   for (const auto& r : runs) md << "- `" << r << "`: ![" << r << "](runs/" << r << "/run.png)\n";
-  for (const char* s : {"robust-ic", "robust-fmax"})
+  md << "- `stand`: the standing foot's trace and cycle times in `runs/stand/` (`trace.csv`, `cycles.csv`)\n";
+  for (const char* s : {"robust-ic", "robust-fmax", "robust-ic-bounce", "robust-fmax-bounce"})
     md << "- `" << s << "`: ![" << s << "](" << s << "/robustness.png)\n";
   for (const char* s : {"phase-mg-fmax", "phase-gamma-fmax", "phase-gamma-mg"})
     md << "- `" << s << "`: ![p](" << s << "/phase_p.png) ![bounce](" << s << "/phase_bounce.png) ![cost]("
        << s << "/cost_locomotion.png) ![cost of transport](" << s << "/cost_transport.png)\n";
   md << "\nEach folder also holds the tables (`results.csv`, `cells.csv`, `sweep.json`, or `trajectory.csv`, "
-        "`events.csv`, `run.json`) with the config, seed, version and rule that made them.\n";
+        "`events.csv`, `run.json`) with the config, seed, version and rule that made them; `starts/` holds "
+        "the random starts at F_max = 1 and 1.35.\n";
   OutputSet files{dir};
   files.open("REPORT.md") << md.str();
   files.commit();
-  std::printf("podia reproduce: %d of %zu claims agree (%.1f s) -> %s\n", agree, claims.size(), wall,
-              (dir / "REPORT.md").c_str());
+  std::printf(
+      "podia reproduce: of %d paper claims %d agree, %d differ, %d inconclusive, %d not run (%.1f s) -> %s\n",
+      paper_total, paper[0], paper[1], paper[2], paper[3], wall, (dir / "REPORT.md").c_str());
   return 0;
 }
 
