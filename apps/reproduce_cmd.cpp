@@ -94,6 +94,16 @@ struct Runs {
   }
 };
 
+/// Text for a Markdown table cell: its pipes escaped.
+std::string cell(std::string_view s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '|') o += '\\';
+    o += c;
+  }
+  return o;
+}
+
 double cv(std::span<const double> v) { return analysis::stddev(v) / std::abs(analysis::mean(v)); }
 
 std::string host_line(int threads) {
@@ -188,6 +198,16 @@ int run_reproduce(const ReproduceArgs& a) {
     return num(e.value) + (e.exact ? "" : " [" + num(e.lo) + ", " + num(e.hi) + "]");
   };
   auto say = [&](const std::string& what) { std::fprintf(stderr, "podia reproduce: %s\n", what.c_str()); };
+  // where the time went: each stage's wall seconds
+  std::vector<std::pair<std::string, double>> spent;
+  auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  auto stage = std::chrono::steady_clock::now();
+  auto lap = [&](const std::string& what) {
+    spent.push_back({what, since(stage)});
+    stage = std::chrono::steady_clock::now();
+  };
 
   // ---- single runs: the paper's start (figures, and movies in the full study) ------------------
   const std::vector<std::string> runs = {"walker2",   "crawl",       "bounce",       "wavy-fine",
@@ -203,6 +223,7 @@ int run_reproduce(const ReproduceArgs& a) {
     s.quiet = true;
     run_simulate(s, &ran[r]);  // replaces an earlier run's files in that folder, nothing else
   }
+  lap(a.quick ? "single runs" : "single runs and their movies");
   // the standing foot (podia stand)
   {
     say("stand");
@@ -317,8 +338,10 @@ int run_reproduce(const ReproduceArgs& a) {
   }
 
   // ---- sweeps -----------------------------------------------------------------------------
+  lap("the standing foot and the runs' measures");
   auto sweep = [&](const std::string& folder, const std::string& preset, std::vector<std::string> sets) {
     say("sweep " + folder);
+    lap("statistics");
     SweepArgs s;
     s.preset = preset;
     s.sets = std::move(sets);
@@ -328,6 +351,7 @@ int run_reproduce(const ReproduceArgs& a) {
     clear_sweep_outputs(s.out);
     SweepOutcome o;
     run_sweep(s, &o);
+    lap("sweep " + folder + " (" + std::to_string(o.runs.size()) + " runs)");
     return o;
   };
   auto is = [](Gait g) { return [g](const RunMeasures& m) { return m.gait == g; }; };
@@ -695,12 +719,22 @@ int run_reproduce(const ReproduceArgs& a) {
   }
 
   // ---- the report -----------------------------------------------------------------------
+  lap("statistics");
+  double stats_s = 0;
+  std::string where_time;
+  for (const auto& [what, sec] : spent)
+    if (what == "statistics")
+      stats_s += sec;
+    else
+      where_time += (where_time.empty() ? "" : "; ") + what + " " + num(sec, 3) + " s";
+  where_time += "; statistics (bootstraps) " + num(stats_s, 3) + " s";
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ostringstream md;
   const std::string pct = num(100 * L, 3) + "%";
   md << "# podia reproduces *Sea star inspired crawling and bouncing*\n\n"
      << "podia " << PODIA_VERSION << ", " << (a.quick ? "quick (coarse grids, fewer runs)" : "full study")
-     << ". The report took " << num(wall, 3) << " s on " << host_line(a.threads) << ".\n\n"
+     << ". The report took " << num(wall, 3) << " s on " << host_line(a.threads)
+     << ". Where the time went: " << where_time << ".\n\n"
      << "The model is MODEL.md's (the paper's, with its sign fix); the failure rule MODEL.md §4's defaults (`"
      << analysis::to_json(analysis::Rule{}).dump() << "`). Each verdict comes from its interval (" << pct
      << (a.quick ? "; the quick study uses 99% intervals so that its calls are conservative" : "")
@@ -734,9 +768,9 @@ int run_reproduce(const ReproduceArgs& a) {
       }
       ++count[int(v)];
       const std::string vs = v == Verdict::differs ? "**differs**" : std::string(analysis::to_string(v));
-      md << "| `" << c.id << "` | " << c.where << " | " << c.says << " | " << c.measure << "; " << c.statistic
-         << " | " << n << " | " << est << " | " << analysis::describe(c.decision) << " | " << vs << " | "
-         << measured << " |\n";
+      md << "| `" << c.id << "` | " << cell(c.where) << " | " << cell(c.says) << " | " << cell(c.measure)
+         << "; " << cell(c.statistic) << " | " << n << " | " << est << " | " << analysis::describe(c.decision)
+         << " | " << vs << " | " << cell(measured) << " |\n";
     }
   };
   md << "## The paper's claims\n\n";

@@ -1,6 +1,8 @@
-// apps/reproduce_cmd.cpp: `podia reproduce --quick` runs every case of MODEL.md §3 and writes
-// REPORT.md with one verdict per claim, beside the figures it names; run again into its own
-// folder, it replaces its outputs and keeps a user's files.
+// apps/reproduce_cmd.cpp: `podia reproduce --quick` writes REPORT.md with one row for every
+// claim of analysis/claims.hpp (none silently dropped), each with its run count, estimate and
+// verdict; the Fig. 9c claim as the paper states it; the machine and time; the figures it
+// names. Run again into its own folder, it replaces its outputs and keeps a user's files.
+// `podia stand`: the standing foot's files and its refusals.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -8,39 +10,96 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "analysis/claims.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using podia::analysis::claims;
+using podia::analysis::Source;
 
-TEST(ReproduceCli, QuickWritesAReportWhoseFiguresExist) {
-  const fs::path dir = fs::temp_directory_path() / ("podia_reproduce_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  const std::string cmd = "'" + std::string(PODIA_BINARY_DIR) + "/apps/podia' reproduce --quick --out '" +
-                          dir.string() + "' >/dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-  std::ifstream in(dir / "REPORT.md");
+std::string slurp_file(const fs::path& p) {
+  std::ifstream in(p);
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string report = ss.str();
-  // one table row per claim, each with a verdict
-  int rows = 0, verdicts = 0;
-  std::istringstream lines(report);
-  for (std::string l; std::getline(lines, l);) {
-    if (l.rfind("| ", 0) == 0 && l.find("---") == std::string::npos &&
-        l.find("| figure |") == std::string::npos) {
-      ++rows;
-      verdicts += l.find("| agrees |") != std::string::npos || l.find("| **differs** |") != std::string::npos;
-    }
+  return ss.str();
+}
+
+// The cells of a table row "| a | b | c |" (cells escape their own pipes as "\\|").
+std::vector<std::string> cells_of(std::string row) {
+  std::vector<std::string> out;
+  if (row.size() < 4) return out;
+  row = row.substr(2, row.size() - 4);
+  for (std::size_t at = 0;;) {
+    const std::size_t next = row.find(" | ", at);
+    out.push_back(row.substr(at, next == std::string::npos ? std::string::npos : next - at));
+    if (next == std::string::npos) break;
+    at = next + 3;
   }
-  EXPECT_GE(rows, 12);
-  EXPECT_EQ(rows, verdicts);
-  // the walker's measured speed is MODEL.md §5's 0.68 (an independent integrator)
-  EXPECT_NE(report.find("mean speed 0.679"), std::string::npos) << report;
+  return out;
+}
+
+int run_cmd(const std::string& args) {
+  const std::string cmd = "'" + std::string(PODIA_BINARY_DIR) + "/apps/podia' " + args + " >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(ReproduceCli, QuickReportHasEveryClaimOfTheTableWithAVerdict) {
+  const fs::path dir = fs::temp_directory_path() / ("podia_reproduce_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  ASSERT_EQ(run_cmd("reproduce --quick --out '" + dir.string() + "'"), 0);
+  const std::string report = slurp_file(dir / "REPORT.md");
+  // rows: | `id` | where | says | measures | runs | estimate | rule | verdict | measured |
+  std::map<std::string, std::vector<std::string>> rows;
+  std::map<std::string, std::size_t> at;
+  std::istringstream lines(report);
+  for (std::string l; std::getline(lines, l);)
+    if (l.rfind("| `", 0) == 0) {
+      const auto c = cells_of(l);
+      ASSERT_GE(c.size(), 8u) << l;
+      const std::string id = c[0].substr(1, c[0].size() - 2);
+      EXPECT_EQ(rows.count(id), 0u) << "twice: " << id;
+      rows[id] = c;
+      at[id] = report.find(l);
+    }
+  const std::size_t podia_section = report.find("## podia's own expectations");
+  ASSERT_NE(podia_section, std::string::npos);
+  for (const auto& c : claims()) {
+    const std::string id(c.id);
+    ASSERT_EQ(rows.count(id), 1u) << "claim " << id << " is missing from REPORT.md";
+    const auto& r = rows[id];
+    const std::string verdict = r[7];
+    EXPECT_TRUE(verdict == "agrees" || verdict == "**differs**" || verdict == "inconclusive" ||
+                verdict == "not run")
+        << id << ": " << verdict;
+    // "not run" only for a claim the table says podia cannot test, and then with its reason
+    EXPECT_EQ(verdict == "not run", !c.why_not.empty()) << id << " " << r[8];
+    if (verdict != "not run") {
+      EXPECT_GE(std::stoi(r[4]), 1) << id;                                   // a run count
+      EXPECT_NE(r[5].find_first_of("0123456789"), std::string::npos) << id;  // an estimate
+    }
+    // the paper's claims above podia's own section, podia's below
+    EXPECT_EQ(at[id] > podia_section, c.source == Source::podia) << id;
+  }
+  EXPECT_EQ(rows.size(), claims().size());
+  // the Fig. 9c claim as the paper states it, and its stable-run statistic
+  const auto& c9 = rows["fig9c.light_bounce_heavy_crawl"];
+  EXPECT_NE(c9[2].find("light stars bounce and heavier ones crawl"), std::string::npos) << c9[2];
+  EXPECT_NE(c9[8].find("stable runs bounce (failed, excluded"), std::string::npos) << c9[8];
+  EXPECT_EQ(report.find("needs enough weight"), std::string::npos);
+  // how long and on what
+  EXPECT_NE(report.find("The report took "), std::string::npos);
+  EXPECT_NE(report.find("hardware threads"), std::string::npos);
+  // the standing foot ran
+  EXPECT_TRUE(fs::exists(dir / "runs" / "stand" / "cycles.csv"));
+  EXPECT_EQ(rows["stand.extension_slower"][7], "agrees");
 #if PODIA_HAVE_RENDER
   // every image the report links to was written
   const std::regex link(R"(\]\(([^)]+\.png)\))");
@@ -50,18 +109,34 @@ TEST(ReproduceCli, QuickWritesAReportWhoseFiguresExist) {
     EXPECT_TRUE(fs::exists(dir / (*it)[1].str())) << (*it)[1].str();
     ++images;
   }
-  EXPECT_GE(images, 7 + 2 + 12);
+  EXPECT_GE(images, 7 + 4 + 12);
 #endif
   // run again into its own folder: its outputs are replaced, a user's files inside are kept
-  // (podia never deletes a folder)
+  // (podia never deletes a folder), and the report is the same but for its time and load
   for (const char* sub : {"phase-mg-fmax", "runs/crawl"})
     std::ofstream(dir / sub / "mine.txt") << "my notes\n";
-  const int again = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(again) && WEXITSTATUS(again) == 0);
+  ASSERT_EQ(run_cmd("reproduce --quick --out '" + dir.string() + "'"), 0);
   for (const char* sub : {"phase-mg-fmax", "runs/crawl"})
     EXPECT_TRUE(fs::exists(dir / sub / "mine.txt")) << sub;
   EXPECT_TRUE(fs::exists(dir / "phase-mg-fmax" / "results.csv"));
-  EXPECT_TRUE(fs::exists(dir / "REPORT.md"));
+  const std::string again = slurp_file(dir / "REPORT.md");
+  auto tables = [](const std::string& r) { return r.substr(r.find("## The paper's claims")); };
+  EXPECT_EQ(tables(again), tables(report)) << "the verdicts are deterministic";
+  fs::remove_all(dir);
+}
+
+TEST(StandCli, WritesTraceAndCyclesAndRefusesBadInput) {
+  const fs::path dir = fs::temp_directory_path() / ("podia_stand_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  ASSERT_EQ(run_cmd("stand --out '" + dir.string() + "' --t-end 10"), 0);
+  const std::string cycles = slurp_file(dir / "cycles.csv");
+  EXPECT_EQ(cycles.rfind("cycle,start,extension,contraction\n", 0), 0u) << cycles;
+  EXPECT_NE(cycles.find("\n0,0,2.0027"), std::string::npos) << cycles;
+  EXPECT_NE(slurp_file(dir / "trace.csv").find("\n0,1,0,push,0\n"), std::string::npos);
+  EXPECT_NE(slurp_file(dir / "stand.json").find("\"mu\": 0.15"), std::string::npos);
+  fs::remove_all(dir);
+  EXPECT_EQ(run_cmd("stand --out '" + dir.string() + "' --mg -1"), 2);
+  EXPECT_EQ(run_cmd("stand --out '" + dir.string() + "' --dt 0"), 2);
   fs::remove_all(dir);
 }
 
