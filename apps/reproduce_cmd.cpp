@@ -29,6 +29,9 @@
 #include "ensemble/engine.hpp"
 #include "ensemble/sweep.hpp"
 #include "io/io.hpp"
+#if PODIA_HAVE_RENDER
+#include "render/phase_extras.hpp"
+#endif
 #include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 
 namespace podia {
@@ -513,9 +516,13 @@ int run_reproduce(const ReproduceArgs& a) {
   };
   auto plane = [&](const std::string& preset, const std::string& a1, const std::string& r1,
                    const std::string& a2, const std::string& r2) {
-    return sweep(preset, preset,
-                 {"sweep." + a1 + "=" + r1, "sweep." + a2 + "=" + r2,
-                  "sweep.initial_states=" + std::to_string(Z.states)});
+    SweepOutcome o = sweep(preset, preset,
+                           {"sweep." + a1 + "=" + r1, "sweep." + a2 + "=" + r2,
+                            "sweep.initial_states=" + std::to_string(Z.states)});
+#if PODIA_HAVE_RENDER
+    render::render_phase_extras((dir / preset).string());  // phase_gait.png, phase_fail.png
+#endif
+    return o;
   };
   const SweepOutcome pa =
       plane("phase-mg-fmax", "mg", range(0.5, 3.0, Z.mg_steps), "fmax", range(0.2, 3.2, Z.fmax_steps));

@@ -109,7 +109,7 @@ TEST(ReproduceCli, QuickReportHasEveryClaimOfTheTableWithAVerdict) {
     EXPECT_TRUE(fs::exists(dir / (*it)[1].str())) << (*it)[1].str();
     ++images;
   }
-  EXPECT_GE(images, 7 + 4 + 12);
+  EXPECT_GE(images, 7 + 4 + 3 * 5);
 #endif
   // run again into its own folder: its outputs are replaced, a user's files inside are kept
   // (podia never deletes a folder), and the report is the same but for its time and load
