@@ -797,8 +797,15 @@ int run_reproduce(const ReproduceArgs& a) {
   for (const char* s : {"robust-ic", "robust-fmax", "robust-ic-bounce", "robust-fmax-bounce"})
     md << "- `" << s << "`: ![" << s << "](" << s << "/robustness.png)\n";
   for (const char* s : {"phase-mg-fmax", "phase-gamma-fmax", "phase-gamma-mg"})
-    md << "- `" << s << "`: ![p](" << s << "/phase_p.png) ![bounce](" << s << "/phase_bounce.png) ![cost]("
-       << s << "/cost_locomotion.png) ![cost of transport](" << s << "/cost_transport.png)\n";
+    md << "- `" << s << "`: ![gait](" << s << "/phase_gait.png) ![bounce](" << s << "/phase_bounce.png) ![p]("
+       << s << "/phase_p.png) ![failures](" << s << "/phase_fail.png) ![cost](" << s
+       << "/cost_locomotion.png)\n";
+  md << "\nThe phase maps: the gait (unstable where at least half a cell's runs fail, else the majority of "
+        "its "
+        "stable runs), the bounce fraction, the mean p, the failure fraction, and the cost of locomotion. "
+        "`cost_transport.png` beside them is the same map times the metric window's length (20 at t = 100): "
+        "cost of transport = W / distance, cost of locomotion = (W / window) / distance, so it is not shown "
+        "twice.\n";
   md << "\nEach folder also holds the tables (`results.csv`, `cells.csv`, `sweep.json`, or `trajectory.csv`, "
         "`events.csv`, `run.json`) with the config, seed, version and rule that made them; `starts/` holds "
         "the random starts at F_max = 1 and 1.35.\n";
