@@ -132,9 +132,16 @@ constexpr std::array kClaims = {
               "stronger F_max heterogeneity loses the bounce: stable runs crawl instead",
               "the bounce start, F_max noise >= 0.3: share of stable runs that bounce", "Wilson interval",
               D::below(0.5)},
-    ClaimSpec{"bounce.robust_substrate", P, "Sec. III, S6-S9",
-              "the bounce survives weak perturbations of the substrate", "-", "-", D::above(0),
-              "podia has no bounce-on-terrain study yet (the terrain presets are the crawl's)"},
+    ClaimSpec{"bounce.robust_weak_substrate", P, "Sec. III, S6-S9",
+              "the bounce survives weak perturbations of the substrate",
+              "the bounce start on y = a sin(2 pi x) and y = a sin(2 pi x / 5), a = 0.01 ... 0.05 (10 runs): "
+              "share that bounce",
+              "share (deterministic runs)", D::above(0.5)},
+    ClaimSpec{"bounce.lost_strong_substrate", P, "Sec. III, S6-S9",
+              "on a rougher substrate the bounce is lost: stable runs crawl instead",
+              "the bounce start on both wavy substrates, a = 0.2, 0.25, 0.3 (6 runs): share of stable runs "
+              "that bounce",
+              "share (deterministic runs)", D::below(0.5)},
     // ---- phase planes (Fig. 9) -----------------------------------------------------------
     ClaimSpec{"fig9a.weak_unstable", P, "Fig. 9a", "weak feet (small F_max) can neither crawl nor bounce",
               "(mg, F_max) at gamma = 50: failure share at the lowest F_max row", "Wilson interval",

@@ -510,6 +510,36 @@ int run_reproduce(const ReproduceArgs& a) {
         std::to_string(ks) + " of " + std::to_string(ns) + " stable runs bounce at noise >= 0.3");
   }
 
+  // the bounce start on wavy substrates of rising amplitude (S6-S9): deterministic runs
+  {
+    int kw = 0, nw = 0, ks = 0, ns = 0;
+    std::string seen;
+    for (const char* wl : {"1.0", "5.0"}) {
+      const SweepOutcome o = sweep(
+          std::string("substrate-bounce-") + (wl[0] == '1' ? "fine" : "long"), "phase-mg-fmax",
+          {"sweep.mg=[1.5]", "sweep.fmax=[1.35]", "model.terrain=\"wavy\"",
+           std::string("model.wave_length=") + wl,
+           "sweep.wave_amplitude=[0.01, 0.02, 0.03, 0.04, 0.05, 0.2, 0.25, 0.3]", "sweep.initial_states=1"});
+      const auto& amp = o.axes.back().values;  // mg and F_max have one value each: cell c is amplitude c
+      seen += std::string(seen.empty() ? "" : "; ") + "wavelength " + wl + ":";
+      for (std::size_t c = 0; c < o.runs.size() && c < amp.size(); ++c) {
+        const RunMeasures& m = o.runs[c];
+        seen += " " + num(amp[c], 2) + " " + std::string(analysis::to_string(m.gait));
+        if (amp[c] <= 0.05 + 1e-9) {
+          ++nw;
+          kw += m.gait == Gait::bounce;
+        } else if (stable(m)) {
+          ++ns;
+          ks += m.gait == Gait::bounce;
+        }
+      }
+    }
+    put("bounce.robust_weak_substrate", exact(nw ? double(kw) / nw : kNan, nw),
+        std::to_string(kw) + " of " + std::to_string(nw) + " bounce (" + seen + ")");
+    put("bounce.lost_strong_substrate", exact(ns ? double(ks) / ns : kNan, ns),
+        std::to_string(ks) + " of " + std::to_string(ns) + " stable runs bounce");
+  }
+
   // ---- phase planes -----------------------------------------------------------------------
   auto range = [](double from, double to, int steps) {
     return "{from=" + num(from, 6) + ",to=" + num(to, 6) + ",steps=" + std::to_string(steps) + "}";
@@ -808,7 +838,9 @@ int run_reproduce(const ReproduceArgs& a) {
         "twice.\n";
   md << "\nEach folder also holds the tables (`results.csv`, `cells.csv`, `sweep.json`, or `trajectory.csv`, "
         "`events.csv`, `run.json`) with the config, seed, version and rule that made them; `starts/` holds "
-        "the random starts at F_max = 1 and 1.35.\n";
+        "the random starts at F_max = 1 and 1.35, `substrate-bounce-fine/` and `substrate-bounce-long/` the "
+        "bounce "
+        "start on wavy substrates.\n";
   OutputSet files{dir};
   files.open("REPORT.md") << md.str();
   files.commit();
