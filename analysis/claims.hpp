@@ -1,7 +1,7 @@
 #pragma once
 // The claims podia reproduce tests, as data (docs/reproduce.md). Each claim names where the
 // paper makes it, says it in podia's words, the measure podia computes, the statistic and the
-// decision rule. podia's own expectations (its earlier measurements, MODEL.md §5) are a
+// decision rule. podia's own expectations (its earlier measurements, docs/model.md §5) are a
 // separate list, never the paper's.
 //
 // Decision on an estimate's interval [lo, hi] (Estimate in stats.hpp):
@@ -41,7 +41,7 @@ enum class Source { paper, podia };
 /// One claim. `why_not` is set for a claim podia cannot test yet (its verdict is "not run").
 struct ClaimSpec {
   std::string_view id;         ///< stable key, e.g. "fig9c.light_bounce_heavy_crawl"
-  Source source;               ///< the paper's claim, or podia's own expectation (MODEL.md §5)
+  Source source;               ///< the paper's claim, or podia's own expectation (docs/model.md §5)
   std::string_view where;      ///< figure / section / movie
   std::string_view says;       ///< the claim, paraphrased
   std::string_view measure;    ///< what podia computes

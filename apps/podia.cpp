@@ -75,7 +75,7 @@ static int podia_main(int argc, char** argv) {
 
   podia::StandArgs st;
   auto* stand = app.add_subcommand(
-      "stand", "the standing foot (MODEL.md §7): one vertical foot under weight; trace and cycle times");
+      "stand", "the standing foot (docs/model.md §7): one vertical foot under weight; trace and cycle times");
   stand->add_option("--out", st.out, "output folder")->required();
   stand->add_option("--mg", st.mg, "weight (default 0.3; the foot rises from l_min only below 0.5)");
   stand->add_option("--gamma", st.gamma, "mu = mg / gamma (default 2)");

@@ -772,7 +772,8 @@ int run_reproduce(const ReproduceArgs& a) {
      << "podia " << PODIA_VERSION << ", " << (a.quick ? "quick (coarse grids, fewer runs)" : "full study")
      << ". The report took " << num(wall, 3) << " s on " << host_line(a.threads)
      << ". Where the time went: " << where_time << ".\n\n"
-     << "The model is MODEL.md's (the paper's, with its sign fix); the failure rule MODEL.md §4's defaults (`"
+     << "The model is docs/model.md's (the paper's, with its sign fix); the failure rule docs/model.md §4's "
+        "defaults (`"
      << analysis::to_json(analysis::Rule{}).dump() << "`). Each verdict comes from its interval (" << pct
      << (a.quick ? "; the quick study uses 99% intervals so that its calls are conservative" : "")
      << "): **agrees** when the whole interval is on the paper's side of the rule, **differs** when it is "
@@ -805,9 +806,12 @@ int run_reproduce(const ReproduceArgs& a) {
       }
       ++count[int(v)];
       const std::string vs = v == Verdict::differs ? "**differs**" : std::string(analysis::to_string(v));
-      md << "| `" << c.id << "` | " << cell(c.where) << " | " << cell(c.says) << " | " << cell(c.measure)
-         << "; " << cell(c.statistic) << " | " << n << " | " << est << " | " << analysis::describe(c.decision)
-         << " | " << vs << " | " << cell(measured) << " |\n";
+      const std::string how =
+          c.why_not.empty() ? cell(c.measure) + "; " + cell(c.statistic) : std::string("-");
+      md << "| `" << c.id << "` | " << cell(c.where) << " | " << cell(c.says) << " | " << how << " | " << n
+         << " | " << est << " | "
+         << (v == Verdict::not_run ? std::string("-") : analysis::describe(c.decision)) << " | " << vs
+         << " | " << cell(measured) << " |\n";
     }
   };
   md << "## The paper's claims\n\n";
@@ -818,7 +822,7 @@ int run_reproduce(const ReproduceArgs& a) {
      << count[0] << " agree, " << count[1] << " differ, " << count[2] << " inconclusive, " << count[3]
      << " not run, of " << paper_total << " claims.\n\n"
      << "A verdict **differs** is a finding to report, not an error.\n\n"
-     << "## podia's own expectations (MODEL.md §5: podia's earlier measurements, not claims of the "
+     << "## podia's own expectations (docs/model.md §5: podia's earlier measurements, not claims of the "
         "paper)\n\n";
   table(analysis::Source::podia);
   md << "\n## Figures\n\n";

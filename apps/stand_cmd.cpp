@@ -74,22 +74,23 @@ int run_stand(const StandArgs& a, StandOutcome* outcome) {
                   o.cycles[i].contraction);
     cf << b;
   }
-  nlohmann::json j = {{"podia_version", PODIA_VERSION},
-                      {"model", "standing foot (MODEL.md §7): mu l'' + c_d l' + k_p (l - l_o) = F_a - mg"},
-                      {"mg", a.mg},
-                      {"gamma", a.gamma},
-                      {"mu", p.mu()},
-                      {"fmax", a.fmax},
-                      {"l_min", p.l_min},
-                      {"l_max", p.l_max},
-                      {"l_o", p.l_o},
-                      {"l_c", p.l_c},
-                      {"k_p", p.k_p},
-                      {"c_d", p.c_d},
-                      {"t_end", a.t_end},
-                      {"dt", a.dt},
-                      {"switches", sw.size()},
-                      {"note", o.note}};
+  nlohmann::json j = {
+      {"podia_version", PODIA_VERSION},
+      {"model", "standing foot (docs/model.md §7): mu l'' + c_d l' + k_p (l - l_o) = F_a - mg"},
+      {"mg", a.mg},
+      {"gamma", a.gamma},
+      {"mu", p.mu()},
+      {"fmax", a.fmax},
+      {"l_min", p.l_min},
+      {"l_max", p.l_max},
+      {"l_o", p.l_o},
+      {"l_c", p.l_c},
+      {"k_p", p.k_p},
+      {"c_d", p.c_d},
+      {"t_end", a.t_end},
+      {"dt", a.dt},
+      {"switches", sw.size()},
+      {"note", o.note}};
   for (const auto& c : o.cycles)
     j["cycles"].push_back({{"start", c.start}, {"extension", c.extension}, {"contraction", c.contraction}});
   files.open("stand.json") << j.dump(2) << "\n";

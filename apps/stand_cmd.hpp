@@ -4,7 +4,7 @@
 
 namespace podia {
 
-/// `podia stand`: the standing foot (kernels/standing_foot.hpp, MODEL.md §7). The defaults are
+/// `podia stand`: the standing foot (kernels/standing_foot.hpp, docs/model.md §7). The defaults are
 /// the `stand` case: mg = 0.3 (below k_p (l_o - l_min) = 0.5, so the foot can rise from rest
 /// at l_min), gamma = 2 and F_max = 2 (enough inertia for the foot to reach l_max; with
 /// gamma = 50 it stalls short of it, since Phi = 0 there).

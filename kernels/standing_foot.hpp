@@ -1,5 +1,5 @@
 #pragma once
-// The standing foot (MODEL.md §7; the paper's Sec. II A): one vertical foot carrying mg, l = y,
+// The standing foot (docs/model.md §7; the paper's Sec. II A): one vertical foot carrying mg, l = y,
 //   mu l'' + c_d l' + k_p (l - l_o) = F_a - mg,   mu = mg / gamma,   F_a = F_max Phi(l),
 // with length-triggered control: push once l <= l_min, pull once l >= l_max. In the pushing
 // mode Phi = (l - l_min) / (l_c - l_min) on (l_min, l_c), (l - l_max) / (l_c - l_max) on

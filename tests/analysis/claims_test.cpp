@@ -155,11 +155,11 @@ TEST(ClaimsTable, IdsAreUniqueAndEveryClaimSaysWhereAndHow) {
 }
 
 TEST(ClaimsTable, PodiasOwnNumbersAreNotThePapers) {
-  // the walker's 0.68 and 3.3 and the terrain's 10-20% are podia's measurements (MODEL.md §5):
+  // the walker's 0.68 and 3.3 and the terrain's 10-20% are podia's measurements (docs/model.md §5):
   // no claim of the paper may quote them
   for (const ClaimSpec& c : claims()) {
     if (c.source != Source::paper) continue;
-    for (const char* own : {"0.68", "3.3", "10-20%", "MODEL"})
+    for (const char* own : {"0.68", "3.3", "10-20%", "model.md"})
       EXPECT_EQ(std::string(c.says).find(own), std::string::npos) << c.id << " quotes " << own;
   }
   for (const char* id : {"podia.walker_speed", "podia.walker_stride", "podia.terrain_slowdown"}) {
