@@ -272,17 +272,13 @@ int stiffness_refinement(const Model& m, double dt, StiffnessPolicy policy, doub
   return j;
 }
 
-std::int64_t whole_steps(double a, double dt, std::string_view key) {
+double run_steps(double a, double dt, std::string_view key) {
   const double r = a / dt;
   if (!(r <= max_run_steps))
     throw ConfigError("key '" + std::string(key) + "': " + fmt_num(a) + " is " + fmt_num(r) +
                       " steps of dt = " + fmt_num(dt) + ", more than a run may take (" +
                       fmt_num(max_run_steps) + ")");
-  const double n = std::round(r);
-  if (n < 1 || std::abs(r - n) > 1e-9 * std::max(1.0, n))
-    throw ConfigError("key '" + std::string(key) + "': " + fmt_num(a) +
-                      " must be a whole multiple of dt = " + fmt_num(dt));
-  return std::int64_t(n);
+  return r;
 }
 
 Terrain make_terrain(const RunConfig& c) {
@@ -340,8 +336,13 @@ RunConfig resolve_run(const toml::table& table, std::string_view where) {
   require(std::isfinite(I) && (I == 0 || std::isfinite(1 / I)), where, "body_length",
           "makes the inertia I = 0.04 mu D^2 = " + fmt_num(I) + ", which is not a usable number");
   require(c.dt <= c.t_end, where, "dt", "must be <= t_end");
-  whole_steps(c.t_end, c.dt, std::string(where) + "t_end");
-  whole_steps(c.sample_dt, c.dt, std::string(where) + "sample_dt");
+  // t_end and sample_dt need not be multiples of dt: the last step ends at t_end and samples
+  // come from the steps' dense output (ensemble/driver.hpp)
+  run_steps(c.t_end, c.dt, std::string(where) + "t_end");
+  if (!(c.t_end / c.sample_dt <= max_run_steps))
+    fail(where, "sample_dt",
+         fmt_num(c.sample_dt) + " makes " + fmt_num(c.t_end / c.sample_dt) + " samples to t_end = " +
+             fmt_num(c.t_end) + ", more than a run may take (" + fmt_num(max_run_steps) + ")");
   // A refused run is refused here, before anything is written.
   stiffness_refinement(m, c.dt, c.stiffness, c.stiffness_factor);
   return c;

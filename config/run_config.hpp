@@ -46,7 +46,7 @@ using FootAngles = std::optional<std::vector<double>>;  ///< (feet); unset: draw
   X(t_end, double, 100.0, gt(0), group, "T", "", "end time")                                                 \
   X(dt, double, 0.01, gt(0), group, "T", "", "base time step")                                               \
   X(sample_dt, double, 0.05, gt(0), group, "T", "",                                                          \
-    "sampling interval of the outputs and the measures (a multiple of dt)")                                  \
+    "sampling interval of the outputs and the measures (any; dense output between steps)")                   \
   X(terrain, TerrainKind, TerrainKind::flat, choice("flat|wavy|stairs"), fixed, "-", "",                     \
     "the ground's shape")                                                                                    \
   X(wave_amplitude, double, 0.2, ge(0), group, "L", "", "wavy: a in y = a sin(2 pi x / lambda)")             \
@@ -120,8 +120,8 @@ double stiff_time(const Model& m);
 /// The resolved configuration as JSON (for run.json / sweep.json): one member per key.
 nlohmann::json to_json(const RunConfig& c);
 
-/// Checks that `a / dt` is a whole number of steps (and not absurdly many); returns it.
-std::int64_t whole_steps(double a, double dt, std::string_view key);
+/// Checks that `a / dt` is not absurdly many steps (or samples); returns it (need not be whole).
+double run_steps(double a, double dt, std::string_view key);
 
 /// The most halvings the stiffness policy `refine` makes (dt / 2^j, j <= this).
 inline constexpr int max_refinement = 20;

@@ -231,7 +231,8 @@ Trajectories simulate_cuda(const EngineConfig& cfg, std::span<const RunInput> ru
   std::vector<RunInput> runs(runs_in.begin(), runs_in.end());
   for (const RunInput& in : runs) check_input(cfg, in);
   const DeviceJob tmpl = job_template(cfg);
-  const int cap = int(tmpl.clock.steps / tmpl.clock.sample_every) + 1;
+  const int cap =
+      int(tmpl.clock.sample_every > 0 ? tmpl.clock.steps / tmpl.clock.sample_every : tmpl.clock.samples) + 1;
   Block b;
   pack_block(cfg, runs, cap, b);
   BlockTiming timing;

@@ -24,12 +24,50 @@
 
 namespace podia {
 
-/// Step counts of a run: t_end and sample_dt as whole numbers of base steps.
+/// When a run's lanes step, end and are sampled. Steps lie on the grid j dt_lane whatever
+/// the sampling (dt_lane = dt / 2^j), so sampling never changes a trajectory.
+///   - t_end a whole number of steps (`whole_end`): the run is `steps` steps; else a last,
+///     shorter step ends exactly at t_end.
+///   - sample_dt a whole number of steps (`sample_every` >= 1): samples are step ends, as
+///     they always were; else (`sample_every` = 0) samples are dense, at exactly k sample_dt
+///     (k = 1 .. `samples`), from the interpolant of the sub-step that holds them
+///     (kernels/stepper.hpp `DenseSpan`); one that falls on a step's end is that end state.
+/// `make_clock` derives it; `Clock{dt, steps, sample_every}` is a whole-step clock.
 struct Clock {
   double dt = 0.01;               ///< base step
-  std::int64_t steps = 0;         ///< t_end / dt
-  std::int64_t sample_every = 1;  ///< sample_dt / dt
+  std::int64_t steps = 0;         ///< t_end / dt, whole steps (rounded down when t_end is not whole)
+  std::int64_t sample_every = 1;  ///< sample_dt / dt when whole; 0: dense samples
+  bool whole_end = true;          ///< t_end = steps dt; else the end is t_end
+  double t_end = 0;               ///< the end time, when not whole_end
+  double sample_dt = 0;           ///< the dense sampling interval (sample_every = 0)
+  std::int64_t samples = 0;       ///< dense samples after t = 0: k sample_dt <= t_end
 };
+
+/// a / b as a whole number n when it is one (to 1e-9 relative: the decimal multiples a
+/// config writes, 0.05 / 0.01), else -1; `below` receives floor(a / b) either way.
+PODIA_HD inline std::int64_t whole_ratio(double a, double b, std::int64_t& below) {
+  const double r = a / b, n = ::round(r);
+  below = std::int64_t(::floor(r));
+  if (::fabs(r - n) <= 1e-9 * (n > 1 ? n : 1.0)) {
+    below = std::int64_t(n);
+    return std::int64_t(n);
+  }
+  return -1;
+}
+
+/// The clock of a run to t_end with base step dt, sampled every sample_dt.
+inline Clock make_clock(double dt, double t_end, double sample_dt) {
+  Clock c;
+  c.dt = dt;
+  c.t_end = t_end;
+  c.sample_dt = sample_dt;
+  c.whole_end = whole_ratio(t_end, dt, c.steps) >= 0;
+  std::int64_t below = 0;
+  const std::int64_t every = whole_ratio(sample_dt, dt, below);
+  c.sample_every = every >= 1 ? every : 0;
+  whole_ratio(t_end, sample_dt, c.samples);
+  return c;
+}
 
 /// Per-lane bookkeeping of `run_lanes` (plain scalars: it runs once per lane per round).
 template <std::size_t W>
@@ -41,7 +79,9 @@ struct LaneSchedule {
 
 /// Integrates the runs in the lanes of `L` (those marked active in `sched`) to t_end: `feet`
 /// feet, foot arrays `f`, event scratch `ev`.
-///   on_sample(const double* t, const bool* which): lanes `which` reached a sample time t[k]
+///   on_sample(const double* t, const bool* which): lanes `which` reached a sample time t[k];
+///     it reads their state from `L` (and `f`): on a dense clock, a sample inside a step is
+///     called from within the round with L.body set to the interpolated state (restored after)
 ///   on_finish(k) -> bool: lane k finished (t_end reached or failed); return true after packing
 ///     a new run into lane k (and setting sched.refine[k] and `p` for it) to keep it busy.
 template <class T, class Ter, class Obs, class Sample, class Finish>
@@ -57,6 +97,12 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
     else
       return T::load_aligned(a);
   };
+  auto put = [](const T& v, S* a) {
+    if constexpr (W == 1)
+      a[0] = v;
+    else
+      v.store_aligned(a);
+  };
   // dt_step: each lane's step length as a lane value, written only when a run enters the lane:
   // a step's length then reaches the round from a vector load of settled memory. (Scalar
   // stores just before the load would stall it on the failed store-to-load forwarding, and
@@ -67,9 +113,20 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
   StepProgress<T> prog;
   double dt_lane[W];                         // dt / 2^j of each lane's run (set when a run enters the lane)
   std::int64_t to_sample[W], steps_lane[W];  // steps to the next sample; steps to t_end
+  // A clock whose t_end is not a whole number of steps: each lane's last step is shorter
+  // (`last_rest`) and ends at t_end exactly. Lanes whose run has such a step are `tail` bits.
+  const bool any_tail = !clock.whole_end;
+  alignas(64) S last_rest[W] = {}, t_end_s[W] = {};
+  // A dense clock: lane k's next sample is number next_k[k], at next_t[k] = next_k[k] sample_dt
+  // (infinity when none is left), also as the lane value `next_v` the hook compares.
+  const bool dense = clock.sample_every == 0;
+  std::int64_t next_k[W] = {};
+  double next_t[W] = {};
+  alignas(64) S next_s[W] = {}, t_now[W] = {};
   // Lane sets as bits (lane k is bit k), visited in increasing k: a round's bookkeeping costs
   // one pass over the lanes whose step ended, not over all W.
   using Bits = unsigned;
+  Bits tail = 0;
   auto each = [](Bits m, auto&& fn) {
     if constexpr (W == 1) {
       if (m & 1u) fn(std::size_t(0));
@@ -79,13 +136,28 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
   };
   Bits active = 0;
   for (std::size_t k = 0; k < W; ++k) active |= Bits(sched.active[k]) << k;
+  auto set_next = [&](std::size_t k, std::int64_t n) {  // lane k's next dense sample is number n
+    next_k[k] = n;
+    next_t[k] = n <= clock.samples ? double(n) * clock.sample_dt : HUGE_VAL;
+    next_s[k] = S(next_t[k]);
+  };
   auto enter = [&](std::size_t k) {                    // a run enters lane k
     dt_lane[k] = ::ldexp(clock.dt, -sched.refine[k]);  // exact: the same as std::ldexp
     dt_step[k] = S(dt_lane[k]);
     to_sample[k] = clock.sample_every << sched.refine[k];
     steps_lane[k] = clock.steps << sched.refine[k];
+    if (any_tail) {  // whole steps of dt_lane, then a shorter one to t_end if needed
+      std::int64_t full = 0;
+      const bool whole = whole_ratio(clock.t_end, dt_lane[k], full) >= 0;
+      steps_lane[k] = whole ? full : full + 1;
+      tail = whole ? tail & ~(Bits(1) << k) : tail | (Bits(1) << k);
+      last_rest[k] = S(clock.t_end - double(full) * dt_lane[k]);
+      t_end_s[k] = S(clock.t_end);
+    }
+    if (dense) set_next(k, 1);
   };
   for (std::size_t k = 0; k < W; ++k) enter(k);
+  T next_v = load(next_s);
   // Double lanes keep their steps done as a lane value too, so a step's end (done + 1) dt_lane
   // is one vector multiply, the same IEEE product as the scalar one, with no scalar stores
   // for the next load to wait on. (Float lanes round the double product to float: per lane.)
@@ -104,15 +176,48 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
       each(fresh, [&](std::size_t k) { t_next[k] = S(double(sched.done[k] + 1) * dt_lane[k]); });
       prog.t_next = lane::select(mask, load(t_next), prog.t_next);
     }
+    if (any_tail) {  // lanes starting their run's shorter last step
+      Bits last = 0;
+      each(fresh & tail & active, [&](std::size_t k) {
+        if (sched.done[k] + 1 == steps_lane[k]) last |= Bits(1) << k;
+      });
+      if (last != 0) {
+        const auto m = lane::from_bits<T>(last);
+        prog.rest = lane::select(m, load(last_rest), prog.rest);
+        prog.t_next = lane::select(m, load(t_end_s), prog.t_next);
+      }
+    }
     prog.rounds = lane::select(mask, T(0), prog.rounds);
     prog.start = select_body(mask, L.body, prog.start);
+  };
+  // Hands on_sample the lanes `due`, each at its next sample time (L as it stands), and
+  // moves their next sample on.
+  auto take = [&](Bits due) {
+    for (std::size_t k = 0; k < W; ++k) which[k] = (due >> k) & 1u;
+    each(due, [&](std::size_t k) { when[k] = next_t[k]; });
+    on_sample(when, which);
+    each(due, [&](std::size_t k) { set_next(k, next_k[k] + 1); });
+    next_v = load(next_s);
+  };
+  // The dense-output hook (kernels/stepper.hpp): every sample inside this round's sub-step,
+  // from the trial's interpolant, before the sub-step's events; several may fall in one.
+  auto hook = [&](Lanes<T>& lanes, const auto& span) {
+    if (!dense) return;
+    for (;;) {
+      const Bits due = lane::bits(span.live && (next_v >= span.t0) && (next_v < span.t1)) & active;
+      if (due == 0) return;
+      const Body<T> kept = lanes.body;
+      lanes.body = select_body(lane::from_bits<T>(due), span.at(next_v), kept);
+      take(due);
+      lanes.body = kept;
+    }
   };
   prog = {T(0), T(0), T(0), L.body};
   static_assert(W < 32, "lane sets are bits of an unsigned");
   begin_steps((Bits(1) << W) - 1);
   prime_events(p, feet, f, terrain, L, ev);
   while (active != 0) {
-    const Bits ended = lane::bits(step_round(p, feet, f, terrain, cfg, L, ev, prog, obs)) & active;
+    const Bits ended = lane::bits(step_round(p, feet, f, terrain, cfg, L, ev, prog, obs, hook)) & active;
     if constexpr (done_as_lanes) done_v = done_v + lane::select(lane::from_bits<T>(ended), T(1), T(0));
     // Most rounds end some lanes' steps and nothing else; samples, finished and failed runs
     // get their own passes only when a lane has one.
@@ -122,13 +227,27 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
       if (--to_sample[k] == 0) sampled |= Bits(1) << k;
       if (sched.done[k] >= steps_lane[k]) stop |= Bits(1) << k;
     });
-    if (sampled != 0) {
+    if (sampled != 0 && !dense) {
       for (std::size_t k = 0; k < W; ++k) which[k] = (sampled >> k) & 1u;
       each(sampled, [&](std::size_t k) {
         to_sample[k] = clock.sample_every << sched.refine[k];
         when[k] = double(sched.done[k]) * dt_lane[k];
       });
       on_sample(when, which);
+    }
+    if (dense && ended != 0) {
+      // a sample on a step's end is that end state (after its events); at the run's end,
+      // those left within rounding of t_end too
+      put(L.t, t_now);
+      for (;;) {
+        Bits due = 0;
+        each(ended, [&](std::size_t k) {
+          if (next_s[k] <= t_now[k] || (next_k[k] <= clock.samples && sched.done[k] >= steps_lane[k]))
+            due |= Bits(1) << k;
+        });
+        if (due == 0) break;
+        take(due);
+      }
     }
     Bits fresh = ended & ~stop, refilled = 0;
     each(stop, [&](std::size_t k) {
@@ -148,6 +267,7 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
     fresh |= refilled;
     if (fresh != 0) begin_steps(fresh);
     if (refilled != 0) {  // the new runs' event values; the other lanes keep theirs
+      if (dense) next_v = load(next_s);
       prog.rates_known = false;
       event_values_where(p, feet, f, terrain, L.body, L.t, ev, lane::from_bits<T>(refilled));
     }

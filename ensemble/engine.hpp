@@ -40,11 +40,11 @@ struct EngineConfig {
   analysis::Rule rule;
 };
 
-/// The step counts of every run of an ensemble: t_end and sample_dt as whole numbers of base
-/// steps (at least one step between samples). The one derivation, for every backend.
+/// The clock of every run of an ensemble (driver.hpp `make_clock`): whole steps to t_end and
+/// samples on step ends where t_end and sample_dt are multiples of dt, else a shorter last step
+/// and dense samples. The one derivation, for every backend.
 inline Clock engine_clock(const EngineConfig& cfg) {
-  return {cfg.dt, std::llround(cfg.t_end / cfg.dt),
-          std::max<std::int64_t>(1, std::llround(cfg.windows.sample_dt / cfg.dt))};
+  return make_clock(cfg.dt, cfg.t_end, cfg.windows.sample_dt);
 }
 
 /// One run, resolved: constants, initial state and its step refinement j (dt / 2^j).

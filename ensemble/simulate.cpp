@@ -70,7 +70,7 @@ SimulateResult simulate(const RunConfig& c, std::uint64_t run, const analysis::R
   pack(b, 0, init);
   const Model* mp = &c.model;
   const LaneParams<double> p = load_params<double>(&mp);
-  Clock clock{c.dt, whole_steps(c.t_end, c.dt, "t_end"), whole_steps(c.sample_dt, c.dt, "sample_dt")};
+  const Clock clock = make_clock(c.dt, c.t_end, c.sample_dt);
   Recorder rec{&r.events};
   for (int n = 0; n < c.model.feet; ++n) {  // the initial state, as events at t = 0
     if (init.att[n] > 0.5) {

@@ -4,6 +4,7 @@
 ///   trial    RK4 over what is left of the step, feet held fixed
 ///   events   the event functions at the trial's end; each lane's earliest firing fraction
 ///   locate   lanes with an event move to it along the trial's cubic Hermite dense output
+///   sample   (optional hook) dense output at sample times inside the sub-step, its feet
 ///   apply    detach / reattach / switch / touch at the located state; refresh event values
 ///   repeat   up to max_events times, then finish what is left with step-end events
 ///   checks   non-finite state (clause a: restore and freeze), |beta| > beta_max (clause d)
@@ -16,6 +17,8 @@
 /// With locate = false every event is handled at the step's end (first order; kept only to
 /// compare against, MODEL.md §6). Lanes without an event take the whole step through the same
 /// instructions; a fast path skips a stage only when no lane needs it.
+#include <type_traits>
+
 #include "kernels/body.hpp"
 #include "kernels/control.hpp"
 
@@ -86,18 +89,48 @@ struct StepProgress {
                              ///< cleared by a change of state outside the round (refill, revert)
 };
 
+/// What a round hands a sampling hook (`step_round`'s `smp`): the trial's dense output over
+/// [t0, t0 + h], the cubic Hermite from (y0, k0) to (y1, k1), and the part of it this round's
+/// sub-step covers, [t0, t1) for the lanes `live`. A located event's state lies on the same
+/// interpolant, so a sample inside the sub-step is taken from it: the feet are the sub-step's
+/// (its events are not applied yet). t1 is the sub-step's end, or the step's exact end t_next
+/// where the step ends this round; a sample at t1 itself belongs to what follows (the next
+/// sub-step at u = 0, or the step's end state: the driver takes it there, bit for bit).
+template <class T, class M>
+struct DenseSpan {
+  const Body<T>& y0;  ///< state at t0, and its rates k0
+  const Body<T>& k0;
+  const Body<T>& y1;  ///< the trial's end (t0 + h), and its rates k1
+  const Body<T>& k1;
+  T h, t0, t1;
+  M live;
+  /// The interpolated state at time t (per lane), t in [t0, t1).
+  PODIA_HD Body<T> at(const T& t) const { return hermite_state(y0, k0, y1, k1, h, (t - t0) / h); }
+};
+
+/// A sampling hook that samples nothing (`step`, and rounds without dense samples).
+struct NoSampler {
+  template <class T, class M>
+  PODIA_HD void operator()(Lanes<T>&, const DenseSpan<T, M>&) {}
+};
+
 /// One round for every lane still inside a step (rest > 0): trial RK4 over what is left,
 /// the event stage, a sub-step to the earliest event where a lane has one, and its events
 /// applied; a lane that has used max_events rounds finishes its step with step-end events.
 /// Returns the lanes whose step ended this round (clock snapped to t_next, checks done).
 /// Lanes need not be in the same step: each lane's sequence of operations depends on it alone.
-template <class T, class Ter, class Obs = NoObserver>
+/// `smp(lanes, DenseSpan)` is called once per round, between the sub-step and its events, for
+/// dense output (ensemble/driver.hpp); it may change `lanes` only if it restores them.
+template <class T, class Ter, class Obs, class Smp>
 PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
                                 const StepConfig& cfg, Lanes<T>& lanes, const EventScratch<T>& ev,
-                                StepProgress<T>& prog, Obs& obs) {
+                                StepProgress<T>& prog, Obs& obs, Smp& smp) {
   using S = lane::scalar_t<T>;
   const auto moving = (lanes.alive > T(0.5)) && (prog.rest > T(0));
   if (!lane::any(moving)) return moving;
+  using M = std::remove_const_t<decltype(moving)>;
+  const Body<T> y0 = lanes.body;  // the round's start: the dense output's first end
+  const T t0 = lanes.t, h = prog.rest;
   const T located = T(S(cfg.locate ? cfg.max_events : 0));
   const auto exhausted = moving && (prog.rounds >= located);
   const bool locating = lane::any(moving && !exhausted);
@@ -114,6 +147,7 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
     prog.rest = lane::select(moving, T(0), prog.rest);
     event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates);
     prog.rates_known = true;
+    smp(lanes, DenseSpan<T, M>{y0, rates0, trial, prog.rates, h, t0, prog.t_next, moving});
   } else {
     // events
     Body<T> rates1;
@@ -127,6 +161,7 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
       // every lane now sits at its trial's end (a lane that did not move: trial == state)
       prog.rates = rates1;
       prog.rates_known = true;  // exhausted lanes' step-end events below recompute or clear it
+      smp(lanes, DenseSpan<T, M>{y0, rates0, trial, rates1, h, t0, prog.t_next, moving});
     } else {
       // locate: the state at the event from the trial's dense output
       const T sub = lane::select(has, earliest * prog.rest, lane::select(moving, prog.rest, T(0)));
@@ -135,6 +170,9 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
       lanes.t = lanes.t + sub;
       prog.rest = prog.rest - sub;
       prog.rounds = prog.rounds + lane::select(has, T(1), T(0));
+      // samples inside the sub-step, before its events
+      smp(lanes, DenseSpan<T, M>{y0, rates0, trial, rates1, h, t0,
+                                 lane::select(prog.rest == T(0), prog.t_next, lanes.t), moving});
       // apply (it moves no body); the refreshed event values bring the rates for the next
       // trial's first stage
       const CosSin<T> tilt = cos_sin(lanes.body.beta);
@@ -163,6 +201,15 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
   lanes.body = select_body(bad, prog.start, lanes.body);
   prog.rates_known = prog.rates_known && !lane::any(bad);
   return ended;
+}
+
+/// A round without dense samples.
+template <class T, class Ter, class Obs = NoObserver>
+PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
+                                const StepConfig& cfg, Lanes<T>& lanes, const EventScratch<T>& ev,
+                                StepProgress<T>& prog, Obs& obs) {
+  NoSampler none;
+  return step_round(p, feet, f, terrain, cfg, lanes, ev, prog, obs, none);
 }
 
 /// Advances every live lane with h > 0 by one step of length h, ending at t_next (exact, so

@@ -86,8 +86,8 @@ TEST(RunConfig, BadValuesAreNamed) {
   EXPECT_ERROR_NAMES("mg = \"heavy\"\n", "mg");
   EXPECT_ERROR_NAMES("events = \"sometimes\"\n", "events");
   EXPECT_ERROR_NAMES("stiffness = \"maybe\"\n", "stiffness");
-  EXPECT_ERROR_NAMES("t_end = 1.005\n", "t_end");  // not a whole number of steps
-  EXPECT_ERROR_NAMES("sample_dt = 0.015\n", "sample_dt");
+  EXPECT_ERROR_NAMES("t_end = 1e300\n", "t_end");           // absurdly many steps
+  EXPECT_ERROR_NAMES("sample_dt = 1e-300\n", "sample_dt");  // absurdly many samples
   EXPECT_ERROR_NAMES("y0 = 0\n", "y0");
 }
 

@@ -126,8 +126,7 @@ Case make_case(const std::string& preset, int count, double t_end, bool light_fi
     c.refine.push_back(stiffness_refinement(rc.model, rc.dt, rc.stiffness, rc.stiffness_factor));
     c.terrain = make_terrain(rc);
     c.step = step_config(rc, analysis::Rule{});
-    c.clock =
-        Clock{rc.dt, whole_steps(rc.t_end, rc.dt, "t_end"), whole_steps(rc.sample_dt, rc.dt, "sample_dt")};
+    c.clock = make_clock(rc.dt, rc.t_end, rc.sample_dt);
   }
   return c;
 }

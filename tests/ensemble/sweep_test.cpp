@@ -303,7 +303,7 @@ TEST(SweepAxes, EachValueHasOneHome) {
   EXPECT_EQ(r[0].failure, analysis::Failure::tilt);
   // sample_dt is the model's: dt = 0.02 needs nothing else; measure.sample_dt is refused by name
   EXPECT_EQ(message({"model.dt=0.02", "model.sample_dt=0.1"}), "no error");
-  EXPECT_NE(message({"model.dt=0.02"}).find("model.sample_dt"), std::string::npos);  // 0.05 is 2.5 steps
+  EXPECT_EQ(message({"model.dt=0.02"}), "no error");  // 0.05 is 2.5 steps: dense output
   EXPECT_NE(message({"measure.sample_dt=0.1"}).find("model.sample_dt"), std::string::npos);
   EXPECT_EQ(s.engine().windows.sample_dt, 0.05);
 }
