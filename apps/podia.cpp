@@ -1,6 +1,7 @@
 /// The `podia` command line: `simulate` (one run, the scalar reference path), `sweep`
 /// (ensembles on SIMD lanes, threads and MPI ranks), `boundary` (stability limits by bisection), `render`
-/// (images from outputs) and `reproduce` (the paper's cases beside its claims).
+/// (images from outputs), `reproduce` (the paper's cases beside its claims) and `converge` (a preset's
+/// error against dt).
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "apps/boundary_cmd.hpp"
+#include "apps/converge_cmd.hpp"
 #include "apps/reproduce_cmd.hpp"
 #include "apps/simulate_cmd.hpp"
 #include "apps/sweep_cmd.hpp"
@@ -124,6 +126,24 @@ static int podia_main(int argc, char** argv) {
   bnd->add_flag("!--no-images", bd.images, "do not draw boundary.png");
   bnd->add_flag("--dry-run", bd.dry_run, "resolve and check the search, print its size; write nothing");
 
+  podia::ConvergeArgs cv;
+  auto* conv = app.add_subcommand(
+      "converge",
+      "run a simulate preset at a ladder of dt against a fine reference: errors, observed orders, the dt for "
+      "a tolerance; write convergence.csv, convergence.json, convergence.png");
+  conv->add_option("--preset", cv.preset,
+                   "a paper case: walker2, crawl, bounce, wavy-fine, wavy-long, stairs-wide, stairs-narrow")
+      ->required();
+  conv->add_option("--set", cv.sets, "key=value (TOML value), applied last; repeatable");
+  conv->add_option("--out", cv.out, "output folder (without it: print the table only)");
+  conv->add_option("--tol", cv.tol, "max error in x and y to find a dt for (default 1e-3)");
+  auto* conv_dts = conv->add_option(
+      "--dts", cv.dts,
+      "the ladder, comma-separated (default 0.04,0.02,0.01,0.005,0.0025; reference: a quarter of "
+      "the finest)");
+  conv->add_flag("!--no-images", cv.images, "do not draw convergence.png");
+  conv->add_flag("--allow-large", cv.allow_large, "run even when the estimated steps are over the cap");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -138,6 +158,10 @@ static int podia_main(int argc, char** argv) {
       return 0;
     }
     if (*sim) return podia::run_simulate(sa);
+    if (*conv) {
+      cv.dts_given = conv_dts->count() > 0;  // an empty --dts "" is refused, not the default
+      return podia::run_converge(cv);
+    }
     if (*repro) return podia::run_reproduce(ra);
     if (*render_cmd) {
 #if PODIA_HAVE_RENDER

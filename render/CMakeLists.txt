@@ -10,6 +10,7 @@ add_library(podia_render
   run_figure.cpp
   movie.cpp
   boundary.cpp
+  convergence.cpp
   render.cpp)
 add_library(podia::render ALIAS podia_render)
 

@@ -113,13 +113,16 @@ struct Case {
 };
 
 /// A batch of crawl-like instances (feet, terrain from `preset`) differing in seed, F_max, mg.
-Case make_case(const std::string& preset, int count, double t_end, bool light_first = false) {
+/// `sample_dt` and `t_end` as TOML text (any value: dense output).
+Case make_case(const std::string& preset, int count, double t_end, bool light_first = false,
+               const std::string& sample_dt = "0.5", const std::string& t_end_text = "") {
   Case c;
   for (int i = 0; i < count; ++i) {
     const bool light = light_first && i == 0;
     const RunConfig rc =
-        preset_config(preset, {"t_end=" + std::to_string(t_end), "sample_dt=0.5",
-                               "seed=" + std::to_string(3 + 5 * i), "fmax=" + std::to_string(0.85 + 0.04 * i),
+        preset_config(preset, {"t_end=" + (t_end_text.empty() ? std::to_string(t_end) : t_end_text),
+                               "sample_dt=" + sample_dt, "seed=" + std::to_string(3 + 5 * i),
+                               "fmax=" + std::to_string(0.85 + 0.04 * i),
                                "mg=" + std::to_string(light ? 0.5 : 1.5 + 0.1 * i)});
     c.models.push_back(rc.model);
     c.inits.push_back(initial_state(rc, initial_angles(rc, 0)));
@@ -311,6 +314,168 @@ TEST(Simd, MixedStiffnessRefinementMatchesEachInstanceAlone) {
   EXPECT_TRUE(same_bits(r.final.body.x, lanes[0].final.body.x))
       << r.final.body.x << " vs " << lanes[0].final.body.x;
   EXPECT_TRUE(same_bits(r.final.body.y, lanes[0].final.body.y));
+}
+
+// ---- dense output ---------------------------------------------------------------------------
+
+/// One scalar run through run_batch: every sample's time and instance, and the events.
+struct DenseRun {
+  std::vector<double> t;
+  std::vector<Instance> at;
+  std::vector<EventRecord> events;
+  Instance final;
+};
+
+DenseRun dense_run(const RunConfig& rc) {
+  DenseRun out;
+  const Instance init = initial_state(rc, initial_angles(rc, 0));
+  BatchStorage<double> b(rc.model.feet);
+  pack(b, 0, init);
+  const Model* mp = &rc.model;
+  const LaneParams<double> p = load_params<double>(&mp);
+  const int refine = stiffness_refinement(rc.model, rc.dt, rc.stiffness, rc.stiffness_factor);
+  std::vector<LaneRecord> rec(1);
+  const std::vector<int> slot = {0};
+  LaneRecorder<double> obs{&rec, &slot};
+  std::visit(
+      [&](const auto& ter) {
+        run_batch(p, b, ter, step_config(rc, analysis::Rule{}), make_clock(rc.dt, rc.t_end, rc.sample_dt),
+                  &refine, obs, [&](double t) {
+                    out.t.push_back(t);
+                    out.at.emplace_back();
+                    unpack(b, 0, out.at.back());
+                  });
+      },
+      make_terrain(rc));
+  unpack(b, 0, out.final);
+  out.events = rec[0].events;
+  return out;
+}
+
+/// The body's rates at state s with the feet of instance `feet_of` (the model's equations).
+Body<double> rates_at(const RunConfig& rc, const Instance& feet_of, const Body<double>& s) {
+  BatchStorage<double> b(rc.model.feet);
+  pack(b, 0, feet_of);
+  const Model* mp = &rc.model;
+  const LaneParams<double> p = load_params<double>(&mp);
+  const Feet<double> f = b.view();
+  for (int n = 0; n < rc.model.feet; ++n) foot_amplitudes(p, n, f);
+  return body_rates(p, rc.model.feet, f, s);
+}
+
+TEST(Dense, ASampleInsideAStepIsTheStepsHermiteInterpolant) {
+  // walker2 at dt = 0.02 sampled every 0.005 (a quarter step): the samples inside a step without
+  // events are the cubic Hermite of the step's two ends and their rates; the same run sampled
+  // at every step's end gives those ends (sampling does not move the step grid).
+  const std::initializer_list<std::string> base = {"t_end=6", "dt=0.02"};
+  RunConfig ends_cfg = preset_config("walker2", base), dense_cfg = ends_cfg;
+  ends_cfg.sample_dt = 0.02;
+  dense_cfg.sample_dt = 0.005;
+  ASSERT_EQ(make_clock(0.02, 6, 0.02).sample_every, 1);
+  ASSERT_EQ(make_clock(0.02, 6, 0.005).sample_every, 0);  // dense
+  const DenseRun ends = dense_run(ends_cfg), dense = dense_run(dense_cfg);
+  ASSERT_EQ(ends.t.size(), 300u);
+  ASSERT_EQ(dense.t.size(), 1200u);
+  for (std::size_t k = 0; k < dense.t.size(); ++k) ASSERT_EQ(dense.t[k], double(k + 1) * 0.005);  // exactly
+  // the trajectory is the same bits whatever the sampling
+  EXPECT_TRUE(same_bits(dense.final.body.x, ends.final.body.x));
+  EXPECT_TRUE(same_bits(dense.final.body.vy, ends.final.body.vy));
+  EXPECT_EQ(dense.final.t, ends.final.t);
+  ASSERT_EQ(dense.events.size(), ends.events.size());
+  for (std::size_t i = 0; i < ends.events.size(); ++i)
+    EXPECT_TRUE(same_bits(dense.events[i].t, ends.events[i].t));
+  int checked = 0;
+  const Instance init = initial_state(ends_cfg, initial_angles(ends_cfg, 0));
+  for (std::size_t n = 0; n < ends.t.size(); ++n) {
+    const Instance& a = n == 0 ? init : ends.at[n - 1];
+    const Instance& e = ends.at[n];
+    const double t0 = double(n) * 0.02, h = 0.02;
+    bool event_inside = false;
+    for (const EventRecord& ev : ends.events)
+      event_inside = event_inside || (ev.t > t0 - 1e-12 && ev.t <= t0 + h + 1e-12);
+    if (event_inside) continue;
+    const Body<double> k0 = rates_at(ends_cfg, a, a.body), k1 = rates_at(ends_cfg, a, e.body);
+    for (int q = 1; q < 4; ++q) {  // the three samples strictly inside the step
+      const std::size_t k = 4 * n + std::size_t(q) - 1;
+      const double t = dense.t[k];
+      ASSERT_GT(t, t0);
+      ASSERT_LT(t, t0 + h);
+      const Body<double> want = hermite_state(a.body, k0, e.body, k1, h, (t - t0) / h);
+      const Body<double>& got = dense.at[k].body;
+      for (auto [g, w] : {std::pair{got.x, want.x},
+                          {got.y, want.y},
+                          {got.beta, want.beta},
+                          {got.vx, want.vx},
+                          {got.vy, want.vy},
+                          {got.W, want.W}})
+        EXPECT_NEAR(g, w, 1e-12 * std::max(1.0, std::abs(w))) << "t = " << t;
+      ++checked;
+    }
+    // the sample at the step's end is the step's end state
+    EXPECT_NEAR(dense.at[4 * n + 3].body.x, e.body.x, 1e-12);
+    EXPECT_NEAR(dense.at[4 * n + 3].body.y, e.body.y, 1e-12);
+  }
+  std::printf("%d interior samples checked against the Hermite interpolant\n", checked);
+  EXPECT_GT(checked, 300);
+}
+
+TEST(Dense, InterpolatedSamplesAreAsAccurateAsStepEnds) {
+  // walker2 at dt = 0.02 sampled every 0.01 (every other sample falls mid-step) against a run at
+  // dt = 0.00125 (16 steps a sample): the interpolant's error is O(dt^4), far below the steps'
+  // own O(dt^2), so mid-step samples are no worse than step-end ones.
+  RunConfig coarse = preset_config("walker2", {"t_end=10", "dt=0.02"});
+  coarse.sample_dt = 0.01;
+  RunConfig fine = coarse;
+  fine.dt = 0.00125;
+  const DenseRun c = dense_run(coarse), f = dense_run(fine);
+  ASSERT_EQ(c.t.size(), f.t.size());
+  double mid = 0, end = 0;
+  for (std::size_t k = 0; k < c.t.size(); ++k) {
+    const double e = std::abs(c.at[k].body.x - f.at[k].body.x) + std::abs(c.at[k].body.y - f.at[k].body.y);
+    (k % 2 == 0 ? mid : end) = std::max(k % 2 == 0 ? mid : end, e);  // k = 0 is t = 0.01: mid-step
+  }
+  std::printf("max error at mid-step samples %.3g, at step ends %.3g\n", mid, end);
+  EXPECT_GT(end, 0);
+  EXPECT_LT(mid, 2 * end);
+}
+
+TEST(Dense, ARunWhoseEndIsNotAWholeStepEndsAtTEnd) {
+  // t_end = 1.005 with dt = 0.01: 100 steps and a half step ending at 1.005 exactly
+  const RunConfig rc = preset_config("walker2", {"t_end=1.005", "dt=0.01", "sample_dt=0.0335"});
+  const Clock clock = make_clock(rc.dt, rc.t_end, rc.sample_dt);
+  EXPECT_FALSE(clock.whole_end);
+  EXPECT_EQ(clock.steps, 100);
+  EXPECT_EQ(clock.samples, 30);  // 30 x 0.0335 = 1.005: the last sample is the end state
+  const DenseRun r = dense_run(rc);
+  EXPECT_EQ(r.final.t, 1.005);
+  ASSERT_EQ(r.t.size(), 30u);
+  EXPECT_EQ(r.t.back(), 30 * 0.0335);
+  EXPECT_TRUE(same_bits(r.at.back().body.x, r.final.body.x));
+  // simulate() agrees, row for row (t = 0 and the 30 samples)
+  const SimulateResult s = simulate(rc);
+  EXPECT_EQ(s.rows(), 31u);
+  EXPECT_EQ(s.final.t, 1.005);
+  EXPECT_TRUE(same_bits(s.final.body.x, r.final.body.x));
+  // the half step is integrated: the run ends beyond where 100 whole steps end
+  const DenseRun whole = dense_run(preset_config("walker2", {"t_end=1", "dt=0.01", "sample_dt=0.05"}));
+  EXPECT_NE(whole.final.body.x, r.final.body.x);
+}
+
+TEST(Dense, SimdLanesAreBitIdenticalToScalarAtAnySampleTime) {
+  // sample_dt = 0.037 (no multiple of dt) and t_end = 10.005 (not a whole step), with a light star
+  // (j = 2: its 4002 quarter steps end at t_end) beside ordinary crawls (a half last step)
+  const Case c = make_case("crawl", 7, 0, true, "0.037", "10.005");
+  ASSERT_EQ(c.clock.sample_every, 0);
+  ASSERT_FALSE(c.clock.whole_end);
+  ASSERT_EQ(c.refine[0], 2);
+  for (const std::vector<int>& order : {identity(7), std::vector<int>{3, 0, 6, 2, 5, 1, 4}}) {
+    const std::vector<LaneRecord> scalar = run_lanes<double>(c, order);
+    ASSERT_EQ(scalar[1].samples.size(), 270u * (8 + 4 * 10));  // floor(10.005 / 0.037) samples
+    EXPECT_EQ(scalar[1].final.t, 10.005);
+    expect_identical(run_lanes<DoubleDefault>(c, order), scalar, "dense, batch<double>");
+    expect_identical(run_lanes<DoubleSse2>(c, order), scalar, "dense, batch<double, sse2>");
+    expect_identical(run_lanes<FloatDefault>(c, order), run_lanes<float>(c, order), "dense, batch<float>");
+  }
 }
 
 }  // namespace

@@ -99,6 +99,33 @@ TEST(Sweep, BitIdenticalForAnyThreadsChunkAndInstructionSet) {
       }
 }
 
+TEST(Sweep, DenseSamplesAreBitIdenticalForAnyThreadsChunkAndInstructionSet) {
+  // dt = 0.02 (mg = 1 refines it), sample_dt = 0.03 and t_end = 30.01: no multiples of dt
+  const SweepSpec s = small_grid({"model.dt=0.02", "model.sample_dt=0.03", "model.t_end=30.01"});
+  ASSERT_EQ(engine_clock(s.engine()).sample_every, 0);
+  const auto base = run_all(s, EngineOptions{});
+  ASSERT_EQ(base.size(), std::size_t(s.runs()));
+  std::vector<Isa> isas = {Isa::scalar, Isa::sse2};
+  if (best_isa() == Isa::avx512 || best_isa() == Isa::avx2) isas.push_back(Isa::avx2);
+  if (best_isa() == Isa::avx512) isas.push_back(Isa::avx512);
+  for (Isa isa : isas)
+    for (int threads : {1, 2})
+      for (int chunk : {1, 5, 64}) {
+        const auto got = run_all(s, EngineOptions{isa, Precision::f64, threads, chunk});
+        ASSERT_EQ(got.size(), base.size());
+        for (std::size_t i = 0; i < got.size(); ++i)
+          EXPECT_TRUE(same(got[i], base[i]))
+              << "run " << i << " isa " << to_string(isa) << " threads " << threads << " chunk " << chunk;
+      }
+  // and the dense measures are the step-end ones to the integrator's accuracy: the same grid
+  // sampled every 0.02 instead
+  const auto ends =
+      run_all(small_grid({"model.dt=0.02", "model.sample_dt=0.02", "model.t_end=30.01"}), EngineOptions{});
+  for (std::size_t i = 0; i < base.size(); ++i)
+    if (base[i].failure == analysis::Failure::none && ends[i].failure == analysis::Failure::none)
+      EXPECT_NEAR(base[i].mean_height, ends[i].mean_height, 0.02) << "run " << i;
+}
+
 TEST(Sweep, FloatLanesAgreeAcrossInstructionSets) {
   const SweepSpec s = small_grid();
   const auto base = run_all(s, {Isa::scalar, Precision::f32, 1, 64});
