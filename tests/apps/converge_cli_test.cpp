@@ -62,7 +62,9 @@ TEST(ConvergeCli, WritesOneRowPerDtWithFiniteOrders) {
     const double ex = std::stod(rows[i][3]), ey = std::stod(rows[i][4]);
     EXPECT_TRUE(std::isfinite(ex) && ex > 0) << rows[i][3];
     EXPECT_TRUE(std::isfinite(ey) && ey > 0) << rows[i][4];
-    if (i > 1) EXPECT_TRUE(std::isfinite(std::stod(rows[i][5]))) << "order " << rows[i][5];
+    if (i > 1) {
+      EXPECT_TRUE(std::isfinite(std::stod(rows[i][5]))) << "order " << rows[i][5];
+    }
   }
   // the errors shrink as dt does
   EXPECT_LT(std::stod(rows[3][3]), std::stod(rows[1][3]));
