@@ -50,6 +50,21 @@ TEST(CudaEmulator, MatchesCpuEngineOnEveryTerrainAndIsa) {
   }
 }
 
+TEST(CudaEmulator, MatchesCpuEngineWithDenseSamples) {
+  // dt = 0.02, sample_dt = 0.03, t_end = 12.01: dense samples and a shorter last step on the
+  // device's W = 1 path, against lane vectors (the light star refines its steps)
+  for (const char* extra : {"t_end = 12.01\ndt = 0.02\nsample_dt = 0.03",
+                            "t_end = 12.01\ndt = 0.02\nsample_dt = 0.03\nmg = 0.5"}) {
+    const RunConfig c = test::run_preset("crawl", extra);
+    const EngineConfig cfg = test::engine_of(c);
+    ASSERT_EQ(engine_clock(cfg).sample_every, 0);
+    ASSERT_FALSE(engine_clock(cfg).whole_end);
+    std::vector<RunInput> runs;
+    for (std::uint64_t r = 0; r < 5; ++r) runs.push_back(test::input_of(c, r));
+    for (Isa isa : {Isa::scalar, best_isa()}) expect_emulator_matches_cpu(cfg, runs, isa, 2, extra);
+  }
+}
+
 TEST(CudaEmulator, HonoursTheRulesTiltBackstop) {
   // A sample backstop stricter than the integrator's own tilt check: both backends must pass
   // rule.beta_max to their reducer (the CPU's RunAccumulator, the device's ReduceConfig).

@@ -354,7 +354,7 @@ TEST(SweepAxes, NonsenseIsRefusedBeforeAnyWork) {
   EXPECT_NE(message({"sweep.mg=[1.0,1.0]"}).find("strictly increasing"), std::string::npos);
   EXPECT_NE(message({"sweep.mg={from=3,to=1,steps=3}"}).find("sweep.mg"), std::string::npos);
   // a pair of axes that is fine value by value but not together names the cell
-  const std::string pair = message({"sweep.dt=[0.01,0.025]", "sweep.t_end=[100,100.01]"});
+  const std::string pair = message({"sweep.dt=[0.01,0.5]", "sweep.t_end=[0.2,100]"});  // dt > t_end
   EXPECT_NE(pair.find("[cell"), std::string::npos) << pair;
 }
 
