@@ -28,8 +28,8 @@ namespace podia {
 /// the sampling (dt_lane = dt / 2^j), so sampling never changes a trajectory.
 ///   - t_end a whole number of steps (`whole_end`): the run is `steps` steps; else a last,
 ///     shorter step ends exactly at t_end.
-///   - sample_dt a whole number of steps (`sample_every` >= 1): samples are step ends, as
-///     they always were; else (`sample_every` = 0) samples are dense, at exactly k sample_dt
+///   - sample_dt and t_end whole numbers of steps (`sample_every` >= 1): samples are step
+///     ends, as they always were; else (`sample_every` = 0) samples are dense, at exactly k sample_dt
 ///     (k = 1 .. `samples`), from the interpolant of the sub-step that holds them
 ///     (kernels/stepper.hpp `DenseSpan`); one that falls on a step's end is that end state.
 /// `make_clock` derives it; `Clock{dt, steps, sample_every}` is a whole-step clock.
@@ -64,7 +64,8 @@ inline Clock make_clock(double dt, double t_end, double sample_dt) {
   c.whole_end = whole_ratio(t_end, dt, c.steps) >= 0;
   std::int64_t below = 0;
   const std::int64_t every = whole_ratio(sample_dt, dt, below);
-  c.sample_every = every >= 1 ? every : 0;
+  // step-end samples count steps, which a shorter last step would end off the sample grid
+  c.sample_every = every >= 1 && c.whole_end ? every : 0;
   whole_ratio(t_end, sample_dt, c.samples);
   return c;
 }

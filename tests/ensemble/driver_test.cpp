@@ -456,6 +456,12 @@ TEST(Dense, ARunWhoseEndIsNotAWholeStepEndsAtTEnd) {
   EXPECT_EQ(s.rows(), 31u);
   EXPECT_EQ(s.final.t, 1.005);
   EXPECT_TRUE(same_bits(s.final.body.x, r.final.body.x));
+  // sample_dt a multiple of dt but t_end not: samples k 0.05 <= t_end, none past it
+  EXPECT_EQ(make_clock(0.01, 1.043, 0.05).sample_every, 0);
+  const SimulateResult m = simulate(preset_config("walker2", {"t_end=1.043", "dt=0.01", "sample_dt=0.05"}));
+  ASSERT_EQ(m.rows(), 21u);
+  EXPECT_EQ(m.samples[20 * m.columns()], 20 * 0.05);
+  EXPECT_EQ(m.final.t, 1.043);
   // the half step is integrated: the run ends beyond where 100 whole steps end
   const DenseRun whole = dense_run(preset_config("walker2", {"t_end=1", "dt=0.01", "sample_dt=0.05"}));
   EXPECT_NE(whole.final.body.x, r.final.body.x);
