@@ -136,11 +136,12 @@ int run_converge(const ConvergeArgs& a) {
 
   std::printf("podia converge: %s, t_end = %g, sample_dt = %g, reference dt = %g (%zu samples)\n",
               a.preset.c_str(), t_end, sample_dt, dt_ref, ref.result.rows() > 0 ? ref.result.rows() - 1 : 0);
-  std::printf("%10s %11s %11s %7s %11s %11s %11s\n", "dt", "err_x", "err_y", "order", "err_speed",
-              "err_height", "err_mean_p");
+  // dt_used: the step the stiffness refinement took (a ladder's coarse rungs may all refine to it)
+  std::printf("%10s %10s %11s %11s %7s %11s %11s %11s\n", "dt", "dt_used", "err_x", "err_y", "order",
+              "err_speed", "err_height", "err_mean_p");
   for (const Rung& r : rungs)
-    std::printf("%10g %11.3e %11.3e %7.3f %11.3e %11.3e %11.3e\n", r.dt, r.err_x, r.err_y, r.order,
-                r.err_speed, r.err_height, r.err_p);
+    std::printf("%10g %10g %11.3e %11.3e %7.3f %11.3e %11.3e %11.3e\n", r.dt, r.dt_used, r.err_x, r.err_y,
+                r.order, r.err_speed, r.err_height, r.err_p);
   std::printf("least-squares order %.3f; dt for a max error of %g in x and y: %.4g\n", order, a.tol, dt_tol);
   if (a.out.empty()) return 0;
 
