@@ -11,6 +11,7 @@ add_library(podia_render
   movie.cpp
   boundary.cpp
   phase_extras.cpp
+  convergence.cpp
   render.cpp)
 add_library(podia::render ALIAS podia_render)
 

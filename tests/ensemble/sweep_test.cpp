@@ -99,6 +99,33 @@ TEST(Sweep, BitIdenticalForAnyThreadsChunkAndInstructionSet) {
       }
 }
 
+TEST(Sweep, DenseSamplesAreBitIdenticalForAnyThreadsChunkAndInstructionSet) {
+  // dt = 0.02 (mg = 1 refines it), sample_dt = 0.03 and t_end = 30.01: no multiples of dt
+  const SweepSpec s = small_grid({"model.dt=0.02", "model.sample_dt=0.03", "model.t_end=30.01"});
+  ASSERT_EQ(engine_clock(s.engine()).sample_every, 0);
+  const auto base = run_all(s, EngineOptions{});
+  ASSERT_EQ(base.size(), std::size_t(s.runs()));
+  std::vector<Isa> isas = {Isa::scalar, Isa::sse2};
+  if (best_isa() == Isa::avx512 || best_isa() == Isa::avx2) isas.push_back(Isa::avx2);
+  if (best_isa() == Isa::avx512) isas.push_back(Isa::avx512);
+  for (Isa isa : isas)
+    for (int threads : {1, 2})
+      for (int chunk : {1, 5, 64}) {
+        const auto got = run_all(s, EngineOptions{isa, Precision::f64, threads, chunk});
+        ASSERT_EQ(got.size(), base.size());
+        for (std::size_t i = 0; i < got.size(); ++i)
+          EXPECT_TRUE(same(got[i], base[i]))
+              << "run " << i << " isa " << to_string(isa) << " threads " << threads << " chunk " << chunk;
+      }
+  // and the dense measures are the step-end ones to the integrator's accuracy: the same grid
+  // sampled every 0.02 instead
+  const auto ends =
+      run_all(small_grid({"model.dt=0.02", "model.sample_dt=0.02", "model.t_end=30.01"}), EngineOptions{});
+  for (std::size_t i = 0; i < base.size(); ++i)
+    if (base[i].failure == analysis::Failure::none && ends[i].failure == analysis::Failure::none)
+      EXPECT_NEAR(base[i].mean_height, ends[i].mean_height, 0.02) << "run " << i;
+}
+
 TEST(Sweep, FloatLanesAgreeAcrossInstructionSets) {
   const SweepSpec s = small_grid();
   const auto base = run_all(s, {Isa::scalar, Precision::f32, 1, 64});
@@ -303,7 +330,7 @@ TEST(SweepAxes, EachValueHasOneHome) {
   EXPECT_EQ(r[0].failure, analysis::Failure::tilt);
   // sample_dt is the model's: dt = 0.02 needs nothing else; measure.sample_dt is refused by name
   EXPECT_EQ(message({"model.dt=0.02", "model.sample_dt=0.1"}), "no error");
-  EXPECT_NE(message({"model.dt=0.02"}).find("model.sample_dt"), std::string::npos);  // 0.05 is 2.5 steps
+  EXPECT_EQ(message({"model.dt=0.02"}), "no error");  // 0.05 is 2.5 steps: dense output
   EXPECT_NE(message({"measure.sample_dt=0.1"}).find("model.sample_dt"), std::string::npos);
   EXPECT_EQ(s.engine().windows.sample_dt, 0.05);
 }
@@ -327,7 +354,7 @@ TEST(SweepAxes, NonsenseIsRefusedBeforeAnyWork) {
   EXPECT_NE(message({"sweep.mg=[1.0,1.0]"}).find("strictly increasing"), std::string::npos);
   EXPECT_NE(message({"sweep.mg={from=3,to=1,steps=3}"}).find("sweep.mg"), std::string::npos);
   // a pair of axes that is fine value by value but not together names the cell
-  const std::string pair = message({"sweep.dt=[0.01,0.025]", "sweep.t_end=[100,100.01]"});
+  const std::string pair = message({"sweep.dt=[0.01,0.5]", "sweep.t_end=[0.2,100]"});  // dt > t_end
   EXPECT_NE(pair.find("[cell"), std::string::npos) << pair;
 }
 
