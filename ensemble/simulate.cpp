@@ -46,7 +46,7 @@ void sample_row(const Model& m, const Instance& s, double t, std::vector<double>
     const bool att = s.att[n] > 0.5;
     out[base + n] = att ? theta : m.direction * m.dtheta;  // a detached foot hangs at its swing angle
     out[base + N + n] = att ? l : nan;
-    out[base + 2 * N + n] = att ? active_force(l, s.mode[n], s.fmax[n], p) : 0.0;
+    out[base + 2 * N + n] = att ? active_force(l, s.mode[n], peak_force(s.fmax[n], s.mode[n], p), p) : 0.0;
   }
 }
 

@@ -1,11 +1,12 @@
 #pragma once
 /// Equations of motion of the rigid body (MODEL.md §1), in vector form:
 ///
-///   mu x''   = -c_x x'    + sum_n F_n v_n.x / l_n
-///   mu y''   = -c_y y'    + sum_n F_n v_n.y / l_n - mg
+///   mu x''   = -c_x x'    + sum_n F_n v_n.x / l_n - mg sin alpha
+///   mu y''   = -c_y y'    + sum_n F_n v_n.y / l_n - mg cos alpha
 ///   I beta'' = -c_b beta' + sum_n (P_n - (x, y)) x (F_n v_n / l_n)
 ///   W'       = sum_n F_a,n dl_n/dt,   dl_n/dt = v_n . dP_n/dt / l_n   (active work, §4)
 ///
+/// in the substrate's frame (incline alpha; alpha = 0: mg_x = 0, mg_y = mg, the level model),
 /// with dP_n/dt = (x' - d_n sin beta beta', y' + d_n cos beta beta'). A detached foot
 /// (foot_att = 0) adds nothing. The point mass (I = 0) has inv_I = 0: its tilt stays frozen.
 #include "kernels/foot.hpp"
@@ -37,8 +38,8 @@ PODIA_HDI inline Body<T> rates_from(const LaneParams<T>& p, const Body<T>& s, co
   return {s.vx,
           s.vy,
           s.w,
-          lane::fnma(p.cx, s.vx, sum.fx) * p.inv_mu,
-          (lane::fnma(p.cy, s.vy, sum.fy) - p.mg) * p.inv_mu,
+          (lane::fnma(p.cx, s.vx, sum.fx) - p.mg_x) * p.inv_mu,
+          (lane::fnma(p.cy, s.vy, sum.fy) - p.mg_y) * p.inv_mu,
           lane::fnma(p.cb, s.w, sum.torque) * p.inv_I,
           sum.power};
 }

@@ -7,6 +7,7 @@
 ///          = (L - s) / Delta       L - Delta <= s < L
 ///          = 0                     otherwise         ==  max(0, min(s/(L-Delta), (L-s)/Delta))
 ///   push: F_a = +F_max Phi(l - l_min),  pull: F_a = -F_max Phi(l_max - l)
+///   with a push/pull bias b the peaks are F_max (1 + m b): F_push = F_max (1 + b), F_pull = F_max (1 - b)
 ///   with m = +1 push / -1 pull both read  F_a = m F_max Phi(m (l - l_mid) + L/2)
 ///   F_n = F_a - k_p (l - l_o), acting on the body along v_n / l_n (only while attached).
 #include "kernels/lane.hpp"
@@ -34,14 +35,21 @@ PODIA_HDI inline T active_force(const T& l, const T& m, const T& fmax, const Lan
   return m * fmax * active_profile(l, m, p);
 }
 
+/// The peak force of a foot of per-foot F_max in mode m under the bias b: F_max (1 + m b).
+/// At b = 0 the factor is exactly 1, so the product is F_max to the bit.
+template <class T>
+PODIA_HDI inline T peak_force(const T& fmax, const T& m, const LaneParams<T>& p) {
+  return fmax * lane::fma(m, p.bias, T(1));
+}
+
 /// Foot n's amplitudes as `foot_load` reads them: amp = att (m F_max), the factor of Phi in
-/// its active force, and akp = att k_p. They derive from att, mode and fmax, and whoever
-/// changes those refreshes them (apply_foot_events, prime_events, event_values_where). The
-/// products are those `att * active_force(...)` and `att * k_p` took, so the forces keep
-/// their bits (att is 0 or 1, so att (m F_max) Phi = att ((m F_max) Phi), signed zeros too).
+/// its active force (F_max read as the biased peak, `peak_force`), and akp = att k_p. They derive from att,
+/// mode and fmax, and whoever changes those refreshes them (apply_foot_events, prime_events,
+/// event_values_where). The products are those `att * active_force(...)` and `att * k_p` took, so the forces
+/// keep their bits (att is 0 or 1, so att (m F_max) Phi = att ((m F_max) Phi), signed zeros too).
 template <class T>
 PODIA_HDI inline void foot_amplitudes(const LaneParams<T>& p, int n, const Feet<T>& f) {
-  f.amp[n] = f.att[n] * (f.mode[n] * f.fmax[n]);
+  f.amp[n] = f.att[n] * (f.mode[n] * peak_force(f.fmax[n], f.mode[n], p));
   f.akp[n] = f.att[n] * p.kp;
 }
 

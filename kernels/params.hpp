@@ -2,12 +2,14 @@
 /// Constants of one sea star (MODEL.md §1-2), kept apart from its state (STYLE.md §2).
 ///
 ///   mu = mg / gamma,  I = 0.04 mu D^2 (D = body length, default N d),
-///   L = l_max - l_min,  Delta = l_max - l_c.
+///   L = l_max - l_min,  Delta = l_max - l_c,
+///   gravity in the substrate's frame (incline alpha): (-mg sin alpha, -mg cos alpha).
 ///
 /// `Model` is one instance's values as the user gives them; `LaneParams<T>` holds the same
 /// values for the W instances of one lane vector, with the derived constants the kernels use.
 /// Every numeric constant is per lane, so one batch may mix the cells of a sweep; only the foot
 /// count and the terrain are shared by a batch.
+#include <cmath>
 #include <cstddef>
 #include <numbers>
 
@@ -30,6 +32,35 @@ struct Model {
   double offset(int n) const { return (n - 0.5 * (feet - 1)) * spacing; }
 };
 
+/// cos and sin of an angle given in degrees, exact at the multiples of 90 (so a level
+/// substrate's gravity is (0, -mg) to the bit, and a wall's has no stray 6e-17).
+inline void cos_sin_degrees(double deg, double& c, double& s) {
+  const double q = deg / 90.0;
+  if (q == std::floor(q) && std::fabs(q) <= 4.0) {
+    const int k = ((int(q) % 4) + 4) % 4;
+    constexpr double cs[4] = {1.0, 0.0, -1.0, 0.0}, sn[4] = {0.0, 1.0, 0.0, -1.0};
+    c = cs[k];
+    s = sn[k];
+    return;
+  }
+  const double a = deg * (std::numbers::pi / 180.0);
+  c = std::cos(a);
+  s = std::sin(a);
+}
+
+/// Gravity's components in the substrate's frame, (-mg_x, -mg_y) = (-mg sin alpha, -mg cos alpha);
+/// at alpha = 0, mg_x = 0 and mg_y = mg exactly.
+inline double gravity_along(const Model& m) {
+  double c, s;
+  cos_sin_degrees(m.incline, c, s);
+  return m.mg * s;
+}
+inline double gravity_normal(const Model& m) {
+  double c, s;
+  cos_sin_degrees(m.incline, c, s);
+  return m.mg * c;
+}
+
 /// The constants of W instances, one lane each, with what the kernels derive from them.
 template <class T>
 struct LaneParams {
@@ -39,6 +70,8 @@ struct LaneParams {
   T inv_rise, inv_fall;      ///< 1 / (L - Delta), 1 / Delta: slopes of Phi
   T sin_dtheta, cos_dtheta;  ///< of the step angle
   T e, tau, spacing;
+  T bias;        ///< push/pull bias b: peak forces F_max (1 + m b), m = +1 push / -1 pull
+  T mg_x, mg_y;  ///< gravity's along- and normal-substrate magnitudes, mg sin / cos alpha
 };
 
 /// Fills lane params from W models (pointer to W consecutive models, or one for a scalar).
@@ -76,6 +109,9 @@ LaneParams<T> load_params(const Model* const* models) {
   p.e = gather([](const Model& m) { return m.direction; });
   p.tau = gather([](const Model& m) { return m.tau; });
   p.spacing = gather([](const Model& m) { return m.spacing; });
+  p.bias = gather([](const Model& m) { return m.bias; });
+  p.mg_x = gather([](const Model& m) { return gravity_along(m); });
+  p.mg_y = gather([](const Model& m) { return gravity_normal(m); });
   return p;
 }
 

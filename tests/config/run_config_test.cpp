@@ -89,6 +89,10 @@ TEST(RunConfig, BadValuesAreNamed) {
   EXPECT_ERROR_NAMES("t_end = 1.005\n", "t_end");  // not a whole number of steps
   EXPECT_ERROR_NAMES("sample_dt = 0.015\n", "sample_dt");
   EXPECT_ERROR_NAMES("y0 = 0\n", "y0");
+  EXPECT_ERROR_NAMES("bias = 1.0\n", "bias");
+  EXPECT_ERROR_NAMES("bias = -1.0\n", "bias");
+  EXPECT_ERROR_NAMES("incline = 180.0\n", "incline");
+  EXPECT_ERROR_NAMES("incline = -180.0\n", "incline");
 }
 
 TEST(RunConfig, StiffnessRefuseNamesDtAndTheBound) {

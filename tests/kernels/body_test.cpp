@@ -183,5 +183,52 @@ TEST(Body, Rk4HandsOnTheTiltOfItsResultAndTakesKnownRatesAsTheyAre) {
   EXPECT_EQ(tilt_known.sin, cos_sin(d.beta).sin);
 }
 
+TEST(Body, LevelSubstrateHasTheLevelGravityToTheBit) {
+  Model m;
+  m.mg = 0.1 + 0.2;  // not a round number
+  const LaneParams<double> p = test::params_of(m);
+  EXPECT_EQ(p.mg_x, 0.0);
+  EXPECT_EQ(p.mg_y, m.mg);
+  m.incline = 90.0;  // a wall: all of the weight along it, exactly
+  EXPECT_EQ(test::params_of(m).mg_x, m.mg);
+  EXPECT_EQ(test::params_of(m).mg_y, 0.0);
+  m.incline = -90.0;
+  EXPECT_EQ(test::params_of(m).mg_x, -m.mg);
+  m.incline = 30.0;
+  EXPECT_NEAR(test::params_of(m).mg_x, 0.5 * m.mg, 1e-15);
+  EXPECT_NEAR(test::params_of(m).mg_y, std::sqrt(3.0) / 2 * m.mg, 1e-15);
+}
+
+TEST(Body, AFootAlongTheVerticalHoldsTheBodyStillOnASlope) {
+  // Substrate at alpha = 30 deg; one spring foot (F_max = 0) under a point mass, along the
+  // true vertical: v = l (sin alpha, cos alpha) in the substrate's frame. At rest the foot
+  // force F = -k_p (l - l_o) balances the weight when F = mg, i.e. l = l_o - mg / k_p = 1.2;
+  // then F v.x / l = mg sin alpha (along the slope) and F v.y / l = mg cos alpha (normal).
+  Model m;
+  m.feet = 1;
+  m.spacing = 0.0;
+  m.body_length = 0.0;
+  m.mg = 0.3;
+  m.incline = 30.0;
+  BatchStorage<double> b(1);
+  const double l = 1.2, sa = 0.5, ca = std::sqrt(3.0) / 2;
+  b.gx = {-l * sa};
+  b.gy = {1.0 - l * ca};
+  b.mode = {1.0};
+  b.att = {1.0};
+  b.fmax = {0.0};
+  const LaneParams<double> p = test::params_of(m);
+  const Body<double> s{0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  const Body<double> r = body_rates(p, 1, test::feet_of(p, b), s);
+  EXPECT_NEAR(r.vx, 0.0, 1e-13);
+  EXPECT_NEAR(r.vy, 0.0, 1e-13);
+  // the same foot on level ground leaves the along-slope part unbalanced: x'' = mg sin alpha / mu
+  m.incline = 0.0;
+  const LaneParams<double> q = test::params_of(m);
+  const Body<double> r0 = body_rates(q, 1, test::feet_of(q, b), s);
+  EXPECT_NEAR(r0.vx, m.mg * sa / m.mu(), 1e-12);
+  EXPECT_NEAR(r0.vy, m.mg * (ca - 1.0) / m.mu(), 1e-12);
+}
+
 }  // namespace
 }  // namespace podia

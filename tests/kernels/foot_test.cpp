@@ -145,5 +145,31 @@ TEST(Foot, OffsetsAreCentredAndSpacedByD) {
   EXPECT_EQ(m.offset(0), -4.5);  // Model::offset agrees
 }
 
+TEST(Foot, BiasScalesThePushAndPullPeaksApart) {
+  Model m;
+  const LaneParams<double> p0 = params_of(m);
+  // b = 0: the peak is F_max itself, to the bit, for any F_max and both modes
+  for (double fmax : {1.0, 1.35, 0.1 + 0.2, 2.0 / 3.0}) {
+    EXPECT_EQ(peak_force(fmax, 1.0, p0), fmax);
+    EXPECT_EQ(peak_force(fmax, -1.0, p0), fmax);
+  }
+  m.bias = 0.25;
+  const LaneParams<double> p = params_of(m);
+  EXPECT_NEAR(peak_force(2.0, 1.0, p), 2.5, tol);   // F_push = F_max (1 + b)
+  EXPECT_NEAR(peak_force(2.0, -1.0, p), 1.5, tol);  // F_pull = F_max (1 - b)
+  // the amplitudes foot_load reads: att (m F_max (1 + m b)), per foot
+  BatchStorage<double> b(3);
+  b.fmax = {2.0, 2.0, 0.8};
+  b.mode = {1.0, -1.0, -1.0};
+  b.att = {1.0, 1.0, 0.0};
+  const Feet<double> f = b.view();
+  for (int n = 0; n < 3; ++n) foot_amplitudes(p, n, f);
+  EXPECT_NEAR(b.amp[0], 2.5, tol);
+  EXPECT_NEAR(b.amp[1], -1.5, tol);
+  EXPECT_EQ(b.amp[2], 0.0);  // detached
+  // the active force at the pull peak l = 1.1 is -F_pull
+  EXPECT_NEAR(active_force(1.1, -1.0, peak_force(2.0, -1.0, p), p), -1.5, tol);
+}
+
 }  // namespace
 }  // namespace podia
