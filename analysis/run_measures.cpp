@@ -44,7 +44,8 @@ void RunAccumulator::reset() {
 }
 
 void RunAccumulator::sample(double t, double x, double y, double beta, double W,
-                            std::span<const double> theta, double clearance) {
+                            std::span<const double> theta, double clearance, double push_power,
+                            double pull_power, double pulling) {
   assert(static_cast<int>(theta.size()) == feet_);
   // Samples closer than sample_dt (a caller's own clock) may outgrow the room: make more.
   if (r_.spec_n >= rc_.spectrum_cap && inside(t, rc_.spectrum_from, rc_.spectrum_to)) {
@@ -52,7 +53,7 @@ void RunAccumulator::sample(double t, double x, double y, double beta, double W,
     spectrum_y_.resize(std::size_t(rc_.spectrum_cap));
   }
   reduce_sample(r_, rc_, t, x, y, beta, W, {theta.data(), 1}, {scratch_.data(), 1}, feet_, clearance,
-                {spectrum_y_.data(), 1});
+                {spectrum_y_.data(), 1}, push_power, pull_power, pulling);
 }
 
 void RunAccumulator::event(double t, int foot, podia::EventKind kind) {
@@ -112,6 +113,9 @@ RunMeasures finish_run(const RunTotals& r, std::span<const double> spectrum_y, d
     // P_a over the window is (W(t1) - W(t0)) / (t1 - t0) since W integrates P_a.
     m.cost_of_locomotion = (dW / dt) / std::fabs(dx);
     m.cost_of_transport = dW / std::fabs(dx);
+    m.push_work = r.push_work;
+    m.pull_work = r.pull_work;
+    m.pull_fraction = r.pull_sum / r.metric_n;
   }
 
   if (survived(w.spectrum_to) && covered(r.spec_n, r.spec_t0, r.spec_t1, w.spectrum_from, w.spectrum_to)) {

@@ -13,6 +13,10 @@
 //   mean_stroke        = mean (t_detach - t_attach) over strokes with stroke_from <= t_attach
 //                        and t_detach <= stroke_to; a foot's first, partial stroke never counts
 //   max_abs_beta, min_clearance, steps (detach events): over the whole run.
+//   push_work, pull_work = trapezoid integrals over the metric window of the sampled active
+//                        power of the pushing and of the pulling feet (their sum approximates
+//                        W(t1) - W(t0) to the sampling error: the power jumps at events)
+//   pull_fraction      = mean over the metric window of (feet attached and pulling) / N
 // Failure clauses (a)-(d) and the gait rule: see rule.hpp.
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -49,7 +53,10 @@ namespace podia::analysis {
   X(double, cost_of_transport, nan, "(W(t1) - W(t0)) / x-distance over the metric window")             \
   X(double, mean_stroke, nan, "mean power-stroke duration in the stroke window")                       \
   X(int, steps, 0, "detach events over the whole run")                                                 \
-  X(int, strokes, 0, "strokes counted in mean_stroke")
+  X(int, strokes, 0, "strokes counted in mean_stroke")                                                 \
+  X(double, push_work, nan, "active work of the pushing feet over the metric window (sampled)")        \
+  X(double, pull_work, nan, "active work of the pulling feet over the metric window (sampled)")        \
+  X(double, pull_fraction, nan, "time-mean share of the feet attached and pulling, metric window")
 
 /// Everything one run reports (fields: PODIA_RUN_MEASURES). A measure that needs a window is
 /// NaN when the run failed before that window ended (or never covered it).
@@ -98,8 +105,9 @@ class RunAccumulator {
   /// detached foot); `W`: active work so far; `clearance`: min over body points of the height
   /// above the terrain. A non-finite x, y, beta, W or clearance marks clause (a) at t and the
   /// sample is otherwise ignored; clearance <= 0 marks clause (b) at t.
+  /// `push_power`, `pull_power`, `pulling`: as reduce_sample takes them (run_totals.hpp).
   void sample(double t, double x, double y, double beta, double W, std::span<const double> theta,
-              double clearance);
+              double clearance, double push_power = 0.0, double pull_power = 0.0, double pulling = 0.0);
 
   /// An event of `foot` at time t: attach starts a power stroke, detach ends it (and counts a
   /// step); touch marks clause (b); push and pull are ignored.

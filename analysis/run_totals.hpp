@@ -3,7 +3,9 @@
 /// RunAccumulator owns its storage on the host, a CUDA thread runs it on the device. It keeps
 ///   whole run      last_t, max |beta|, min clearance, first non-finite sample, first sample
 ///                  with clearance <= 0, first sample with |beta| > beta_max, steps (detaches)
-///   metric window  first / last (t, x, W), sum of y, sum of p(theta) over samples with p != NaN
+///   metric window  first / last (t, x, W), sum of y, sum of p(theta) over samples with p != NaN,
+///                  the push and pull work (trapezoid rule over the sampled push and pull power)
+///                  and the sum of the share of feet pulling
 ///   spectrum       the y samples, in storage the caller owns (room for spectrum_cap of them)
 ///   strokes        attach -> detach durations with stroke_from <= t_attach, t_detach <= stroke_to
 /// and analysis::finish_run (run_measures.hpp) turns the totals into the run's measures.
@@ -59,6 +61,11 @@ struct ReduceConfig {
   X(double, spec_t0, nan_value(), "first sample time inside the spectrum window")             \
   X(double, spec_t1, nan_value(), "last sample time inside the spectrum window")              \
   X(double, stroke_sum, 0.0, "sum of the counted strokes' durations")                         \
+  X(double, push_work, 0.0, "metric window: trapezoid integral of the sampled push power")    \
+  X(double, pull_work, 0.0, "metric window: trapezoid integral of the sampled pull power")    \
+  X(double, pull_sum, 0.0, "sum of the share of feet attached and pulling over the window")   \
+  X(double, push_power, nan_value(), "push power at the last metric-window sample")           \
+  X(double, pull_power, nan_value(), "pull power at the last metric-window sample")           \
   X(int, steps, 0, "detach events")                                                           \
   X(int, metric_n, 0, "samples inside the metric window")                                     \
   X(int, p_n, 0, "of those, samples with p != NaN")                                           \
@@ -84,9 +91,13 @@ PODIA_HD inline void reset(RunTotals& r) {
 /// foot); `sort`: room for N angles, where the order parameter sorts (it may be theta itself);
 /// `spectrum_y`: room for w.spectrum_cap y samples. A non-finite x, y, beta, W or clearance
 /// marks clause (a) at t and the sample is otherwise ignored; clearance <= 0 marks clause (b).
+/// `push_power`, `pull_power`: the active power sum_n F_a,n dl_n/dt of the pushing and the
+/// pulling feet at t; `pulling`: the share of the N feet attached and pulling (all three read
+/// inside the metric window only; the sampler computes them there).
 PODIA_HD inline void reduce_sample(RunTotals& r, const ReduceConfig& w, double t, double x, double y,
                                    double beta, double W, Strided<const double> theta, Strided<double> sort,
-                                   int feet, double clearance, Strided<double> spectrum_y) {
+                                   int feet, double clearance, Strided<double> spectrum_y,
+                                   double push_power = 0.0, double pull_power = 0.0, double pulling = 0.0) {
   r.last_t = t;
   if (!(is_finite(x) && is_finite(y) && is_finite(beta) && is_finite(W) && is_finite(clearance))) {
     if (is_nan(r.nonfinite_time)) r.nonfinite_time = t;
@@ -106,7 +117,13 @@ PODIA_HD inline void reduce_sample(RunTotals& r, const ReduceConfig& w, double t
       r.m_t0 = t;
       r.m_x0 = x;
       r.m_W0 = W;
+    } else {  // trapezoid rule from the previous sample of the window
+      r.push_work += 0.5 * (r.push_power + push_power) * (t - r.m_t1);
+      r.pull_work += 0.5 * (r.pull_power + pull_power) * (t - r.m_t1);
     }
+    r.push_power = push_power;
+    r.pull_power = pull_power;
+    r.pull_sum += pulling;
     r.m_t1 = t;
     r.m_x1 = x;
     r.m_W1 = W;

@@ -41,9 +41,10 @@ PODIA_HD inline void run_instance(const DeviceJob& job, const Ter& terrain, int 
   auto sample = [&](const double* t, const bool* which) {
     sample_lanes(p, N, terrain, lanes, f, w.metric_from, w.metric_to, t, which, &ic.swing_theta, &theta,
                  [&](std::size_t, double tk, double x, double y, double beta, double Wk,
-                     Strided<const double> th, double clr) {
+                     Strided<const double> th, double clr, double push, double pull, double pulling) {
                    // the angles sort where they lie
-                   analysis::reduce_sample(r, w, tk, x, y, beta, Wk, th, theta, N, clr, spectrum_y);
+                   analysis::reduce_sample(r, w, tk, x, y, beta, Wk, th, theta, N, clr, spectrum_y, push,
+                                           pull, pulling);
                    if (traj_n < job.traj_cap) {
                      double* out = job.traj + std::ptrdiff_t(traj_n) * 4 * job.n + i;
                      out[0] = x;

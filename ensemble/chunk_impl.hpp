@@ -58,14 +58,14 @@ void run_chunk(const ChunkJob& job) {
       [&](const auto& ter) {
         // Feeds the accumulators of the lanes that reached a sample time (each at its own time).
         auto sample = [&](const double* t, const bool* which) {
-          sample_lanes(p, N, ter, b.lanes, f, cfg.windows.metric_from, cfg.windows.metric_to, t, which, swing,
-                       theta,
-                       [&](std::size_t k, double tk, double x, double y, double beta, double Wk,
-                           Strided<const double> th, double clr) {
-                         if (lane_run[k] < 0) return;
-                         job.acc[lane_run[k]].sample(tk, x, y, beta, Wk,
-                                                     std::span<const double>(th.p, std::size_t(N)), clr);
-                       });
+          sample_lanes(
+              p, N, ter, b.lanes, f, cfg.windows.metric_from, cfg.windows.metric_to, t, which, swing, theta,
+              [&](std::size_t k, double tk, double x, double y, double beta, double Wk,
+                  Strided<const double> th, double clr, double push, double pull, double pulling) {
+                if (lane_run[k] < 0) return;
+                job.acc[lane_run[k]].sample(tk, x, y, beta, Wk, std::span<const double>(th.p, std::size_t(N)),
+                                            clr, push, pull, pulling);
+              });
         };
         // A lane's run is over: keep its failure, then refill the lane (and take the new
         // run's first sample, at t = 0).

@@ -7,7 +7,8 @@
 /// A sample of lane k at its time t_k: x, y, beta, W, the clearance (min over body points of
 /// the height above the terrain) and, inside the metric window only (the order parameter's),
 /// the foot angles theta_n (kernels/foot_angle.hpp; a detached foot reports its swing angle
-/// e Delta_theta).
+/// e Delta_theta), and the active power of the pushing and of the pulling feet and the share
+/// of the feet attached and pulling (kernels/body.hpp's foot_load, split by mode).
 #include <cstddef>
 
 #include "analysis/run_totals.hpp"
@@ -20,8 +21,10 @@
 namespace podia {
 
 /// Samples the lanes `which` of a batch (state `L`, feet `f`), lane k at time t[k], and hands
-/// each to `take(k, t, x, y, beta, W, theta, clearance)` with theta its N foot angles, written
-/// into `theta[k]` (room for N). `swing[k]`: lane k's e Delta_theta.
+/// each to `take(k, t, x, y, beta, W, theta, clearance, push_power, pull_power, pulling)` with
+/// theta its N foot angles, written into `theta[k]` (room for N). `swing[k]`: lane k's
+/// e Delta_theta. Outside the metric window the angles are not written and the powers and
+/// the share are 0.
 template <class T, class Ter, class Take>
 PODIA_HD inline void sample_lanes(const LaneParams<T>& p, int feet, const Ter& terrain, const Lanes<T>& L,
                                   const Feet<T>& f, double metric_from, double metric_to, const double* t,
@@ -36,7 +39,7 @@ PODIA_HD inline void sample_lanes(const LaneParams<T>& p, int feet, const Ter& t
       v.store_aligned(a);
   };
   const Body<T>& s = L.body;
-  alignas(64) S bx[W], by[W], bb[W], bw[W], clr[W], th[W], att[W];
+  alignas(64) S bx[W], by[W], bb[W], bw[W], clr[W], th[W], att[W], ppush[W], ppull[W], npull[W];
   put(s.x, bx);
   put(s.y, by);
   put(s.beta, bb);
@@ -48,17 +51,32 @@ PODIA_HD inline void sample_lanes(const LaneParams<T>& p, int feet, const Ter& t
   if (angles) {  // foot angles feed only the order parameter, over the metric window
     T cbeta, sbeta;
     sincos(s.beta, sbeta, cbeta);
+    T push = T(0), pull = T(0), pulling = T(0);
     for (int n = 0; n < feet; ++n) {
       put(foot_angle(p, feet, f, s, n, cbeta, sbeta), th);
       put(f.att[n], att);
       for (std::size_t k = 0; k < W; ++k)
         if (which[k]) theta[k][n] = att[k] > S(0.5) ? double(th[k]) : swing[k];
+      // a detached foot's amplitude is 0: it adds no power
+      const FootGeometry<T> g =
+          foot_geometry(s.x, s.y, cbeta, sbeta, foot_offset(n, feet, p), f.gx[n], f.gy[n]);
+      const T power = foot_load(p, n, f, s, g, T(1) / g.l).power;
+      const auto pulls = f.mode[n] < T(0);
+      push = push + lane::select(pulls, T(0), power);
+      pull = pull + lane::select(pulls, power, T(0));
+      pulling = pulling + lane::select(pulls && (f.att[n] > T(0.5)), T(1), T(0));
     }
+    put(push, ppush);
+    put(pull, ppull);
+    put(pulling / T(S(feet)), npull);
+  } else {
+    for (std::size_t k = 0; k < W; ++k) ppush[k] = ppull[k] = npull[k] = S(0);
   }
   for (std::size_t k = 0; k < W; ++k)
     if (which[k])
       take(k, t[k], double(bx[k]), double(by[k]), double(bb[k]), double(bw[k]),
-           Strided<const double>{theta[k].p, theta[k].stride}, double(clr[k]));
+           Strided<const double>{theta[k].p, theta[k].stride}, double(clr[k]), double(ppush[k]),
+           double(ppull[k]), double(npull[k]));
 }
 
 /// The observer `run_lanes` gets: forwards each lane's attach and detach events to

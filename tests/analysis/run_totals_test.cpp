@@ -131,5 +131,19 @@ TEST(RunTotals, StrokesStartAndEndInsideTheirWindow) {
   EXPECT_EQ(red.r.touch_time, 4.5);
 }
 
+TEST(RunTotals, PushAndPullWorkAreTrapezoidIntegralsOverTheMetricWindow) {
+  // metric window [2, 4], samples every 0.5 from t = 0: push power 1 + t, pull power 3 t^0
+  // (constant 3), pulling share t / 10. Inside the window: t = 2, 2.5, 3, 3.5, 4.
+  Reducer red(2, windows());
+  for (int i = 0; i <= 8; ++i) {
+    const double t = 0.5 * i;
+    reduce_sample(red.r, red.w, t, 0, 1, 0, 2 * t, {red.theta.data(), 1}, {red.sort.data(), 1}, 2, 1,
+                  {red.spectrum.data(), 1}, 1 + t, 3.0, t / 10);
+  }
+  EXPECT_NEAR(red.r.push_work, 2.0 + 0.5 * (16 - 4), 1e-12);  // int_2^4 (1 + t) dt, exact for a line
+  EXPECT_NEAR(red.r.pull_work, 6.0, 1e-12);
+  EXPECT_NEAR(red.r.pull_sum / red.r.metric_n, 0.3, 1e-12);  // mean of t / 10 over 2 .. 4
+}
+
 }  // namespace
 }  // namespace podia::analysis

@@ -253,8 +253,21 @@ TEST(Simulate, ItsFootAnglesAreTheSweepSamplersBitForBit) {
     const Strided<double> th{theta.data(), 1};
     const double t = r.final.t, swing = c.model.direction * c.model.dtheta;
     const bool which = true;
-    sample_lanes(p, N, FlatTerrain{}, b.lanes, b.view(), 0.0, 1e9, &t, &which, &swing, &th,
-                 [](std::size_t, double, double, double, double, double, Strided<const double>, double) {});
+    const Feet<double> f = b.view();
+    for (int n = 0; n < N; ++n) foot_amplitudes(p, n, f);
+    double push = 0, pull = 0, pulling = -1;
+    sample_lanes(p, N, FlatTerrain{}, b.lanes, f, 0.0, 1e9, &t, &which, &swing, &th,
+                 [&](std::size_t, double, double, double, double, double, Strided<const double>, double,
+                     double pu, double pl, double share) {
+                   push = pu;
+                   pull = pl;
+                   pulling = share;
+                 });
+    // the push and pull power add up to the active power W' of the body's rates
+    EXPECT_NEAR(push + pull, body_rates(p, N, f, b.lanes.body).W, 1e-12) << "seed " << seed;
+    int pulls = 0;
+    for (int n = 0; n < N; ++n) pulls += (r.final.att[n] > 0.5 && r.final.mode[n] < 0) ? 1 : 0;
+    EXPECT_EQ(pulling, double(pulls) / N) << "seed " << seed;
     for (int n = 0; n < N; ++n) {
       EXPECT_EQ(std::memcmp(&row[std::size_t(5 + n)], &theta[std::size_t(n)], sizeof(double)), 0)
           << "seed " << seed << ", foot " << n << ": " << row[std::size_t(5 + n)] << " vs "

@@ -54,7 +54,8 @@ bool same(const RunMeasures& a, const RunMeasures& b) {
          eq(a.min_clearance, b.min_clearance) && eq(a.mean_p, b.mean_p) && eq(a.frequency, b.frequency) &&
          eq(a.y_std, b.y_std) && eq(a.cost_of_locomotion, b.cost_of_locomotion) &&
          eq(a.cost_of_transport, b.cost_of_transport) && eq(a.mean_stroke, b.mean_stroke) &&
-         a.steps == b.steps && a.strokes == b.strokes;
+         a.steps == b.steps && a.strokes == b.strokes && eq(a.push_work, b.push_work) &&
+         eq(a.pull_work, b.pull_work) && eq(a.pull_fraction, b.pull_fraction);
 }
 
 TEST(Sweep, ExpandsGridCellMajorWithAxesInWrittenOrder) {

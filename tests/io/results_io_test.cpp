@@ -77,7 +77,7 @@ std::string error_of(const std::string& name, const std::string& text) {
 TEST(ResultsIo, HeaderHasOneColumnPerField) {
   const std::string h = results_header(two_by_two());
   EXPECT_EQ(h.rfind("run,cell,mg,fmax,state,status,failure,failure_time,gait,x_displacement,", 0), 0u) << h;
-  EXPECT_NE(h.find(",mean_stroke,steps,strokes\n"), std::string::npos) << h;
+  EXPECT_NE(h.find(",mean_stroke,steps,strokes,push_work,pull_work,pull_fraction\n"), std::string::npos) << h;
   EXPECT_EQ(std::count(h.begin(), h.end(), ','), 5 + analysis::run_measure_fields) << h;
 }
 
