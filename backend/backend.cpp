@@ -90,6 +90,12 @@ std::unique_ptr<Backend> make_backend(const std::string& which, const EngineConf
           std::to_string(groups) + " groups); the GPU runs one group (use --backend cpu)");
     use_cuda = false;
   }
+  if (use_cuda && std::holds_alternative<ProfileTerrain>(cfg.terrain)) {  // its table lives on the host
+    if (which == "cuda")
+      throw ConfigError(
+          "--backend cuda: terrain \"profile\" or \"rough\" runs on the CPU only (use --backend cpu)");
+    use_cuda = false;
+  }
   if (world.size > 1 && use_cuda) {  // MPI ranks integrate on their CPUs (for now)
     if (which == "cuda") throw ConfigError("--backend cuda: not with several MPI ranks (use --backend cpu)");
     use_cuda = false;

@@ -2,11 +2,17 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 #include <type_traits>
 #include <utility>
+
+#include "ensemble/random.hpp"  // header only: the counter-based draws of the rough ground
 
 namespace podia {
 namespace {
@@ -59,6 +65,12 @@ class Reader {
     v = std::uint64_t(w);
   }
   /// A number (every foot's) or a list of numbers; the length is checked by the caller.
+  void read(std::string_view key, const keys::Check&, std::string& v) {
+    if (const toml::node* n = t_.get(key)) {
+      if (!n->is_string()) fail(where_, key, "must be a path (a string)");
+      v = *n->value<std::string>();
+    }
+  }
   void read(std::string_view key, const keys::Check& check, std::vector<double>& v) {
     const toml::node* n = t_.get(key);
     if (!n) return;
@@ -141,6 +153,7 @@ nlohmann::json json_of(double v, const keys::Check&) { return v; }
 nlohmann::json json_of(int v, const keys::Check&) { return v; }
 nlohmann::json json_of(std::uint64_t v, const keys::Check&) { return v; }
 nlohmann::json json_of(const std::vector<double>& v, const keys::Check&) { return v; }
+nlohmann::json json_of(const std::string& v, const keys::Check&) { return v; }
 template <class E>
 requires std::is_enum_v<E> nlohmann::json json_of(E v, const keys::Check& check) {
   return std::string(check.choice_name(int(v)));
@@ -285,8 +298,117 @@ std::int64_t whole_steps(double a, double dt, std::string_view key) {
   return std::int64_t(n);
 }
 
+namespace {
+
+using Table = std::shared_ptr<const std::vector<double>>;
+
+/// Tables already made, by what made them (a file's path, a rough ground's parameters): a
+/// sweep resolves a config per cell and makes a terrain per run, and they share one table.
+std::pair<Table, Table> cached(const std::string& key, const std::function<std::pair<Table, Table>()>& make) {
+  static std::mutex m;
+  static std::map<std::string, std::pair<Table, Table>> tables;
+  std::lock_guard<std::mutex> lock(m);
+  if (auto it = tables.find(key); it != tables.end()) return it->second;
+  auto made = make();
+  tables.emplace(key, made);
+  return made;
+}
+
+/// Reads a profile file: rows "x,y" (blank lines and lines starting with '#' skipped, and one
+/// header line "x,y"), finite numbers, x strictly increasing, at least 2 rows. Every problem is
+/// a ConfigError naming the key, the file and the line.
+std::pair<Table, Table> read_profile(const std::string& path, std::string_view where) {
+  const std::string key = std::string(where) + "profile_file";
+  auto bad = [&](std::size_t line, const std::string& what) {
+    throw ConfigError("key '" + key + "': " + path +
+                      (line ? " line " + std::to_string(line) : std::string()) + ": " + what);
+  };
+  if (path.empty()) throw ConfigError("key '" + key + "': terrain \"profile\" needs a profile_file");
+  std::ifstream in(path);
+  if (!in) bad(0, "cannot be read");
+  auto xs = std::make_shared<std::vector<double>>(), ys = std::make_shared<std::vector<double>>();
+  std::string text;
+  std::size_t line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (text.find_first_not_of(" \t") == std::string::npos || text[text.find_first_not_of(" \t")] == '#')
+      continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(text);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    if (text.back() == ',') cells.push_back("");
+    if (cells.size() != 2) bad(line, "needs 2 columns x,y (got " + std::to_string(cells.size()) + ")");
+    auto trim = [](std::string s) {
+      const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+      return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+    };
+    const std::string cx = trim(cells[0]), cy = trim(cells[1]);
+    if (xs->empty() && cx == "x" && cy == "y") continue;  // the header
+    double v[2];
+    for (int k = 0; k < 2; ++k) {
+      const std::string& c = k == 0 ? cx : cy;
+      std::size_t used = 0;
+      try {
+        v[k] = std::stod(c, &used);
+      } catch (const std::exception&) {
+        used = std::string::npos;
+      }
+      if (used != c.size() || c.empty()) bad(line, "'" + c + "' is not a number");
+      if (!std::isfinite(v[k])) bad(line, "'" + c + "' is not finite");
+    }
+    if (!xs->empty() && !(v[0] > xs->back()))
+      bad(line, "x must increase strictly (" + fmt_num(v[0]) + " after " + fmt_num(xs->back()) + ")");
+    xs->push_back(v[0]);
+    ys->push_back(v[1]);
+  }
+  if (xs->size() < 2) bad(0, "needs at least 2 rows x,y (got " + std::to_string(xs->size()) + ")");
+  return {xs, ys};
+}
+
+/// The seeded rough ground: a Gaussian random height with RMS h and correlation
+/// exp(-r^2 / (2 l^2)) by the random-phase method (K modes y = h sqrt(2/K) sum cos(k_j x + phi_j),
+/// k_j ~ Normal(0, 1/l^2), phi_j uniform), tabulated every l/16 on [-extent, extent].
+std::pair<Table, Table> make_rough(const RunConfig& c) {
+  constexpr int K = 64;
+  constexpr std::uint64_t stream = 4;  // beside ensemble/random.hpp's three streams
+  const double h = c.rough_rms, l = c.rough_length, ext = c.rough_extent;
+  std::vector<double> k(K), phase(K);
+  for (int j = 0; j < K; ++j) {
+    k[std::size_t(j)] = random::normal(c.rough_seed, 0, stream, std::uint64_t(j)) / l;
+    phase[std::size_t(j)] = 2 * std::numbers::pi * random::uniform(c.rough_seed, 1, stream, std::uint64_t(j));
+  }
+  const double dx = l / 16;
+  const auto n = std::size_t(std::ceil(2 * ext / dx)) + 1;
+  auto xs = std::make_shared<std::vector<double>>(n), ys = std::make_shared<std::vector<double>>(n);
+  const double amp = h * std::sqrt(2.0 / K);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = -ext + double(i) * dx;
+    double y = 0;
+    for (int j = 0; j < K; ++j) y += std::cos(k[std::size_t(j)] * x + phase[std::size_t(j)]);
+    (*xs)[i] = x;
+    (*ys)[i] = amp * y;
+  }
+  return {xs, ys};
+}
+
+std::pair<Table, Table> ground_table(const RunConfig& c, std::string_view where = "") {
+  if (c.terrain == TerrainKind::profile)
+    return cached("file:" + c.profile_file, [&] { return read_profile(c.profile_file, where); });
+  const std::string key = "rough:" + fmt_num(c.rough_rms) + ":" + fmt_num(c.rough_length) + ":" +
+                          fmt_num(c.rough_extent) + ":" + std::to_string(c.rough_seed);
+  return cached(key, [&] { return make_rough(c); });
+}
+
+}  // namespace
+
 Terrain make_terrain(const RunConfig& c) {
   switch (c.terrain) {
+    case TerrainKind::profile:
+    case TerrainKind::rough: {
+      const auto t = ground_table(c);
+      return ProfileTerrain{t.first, t.second};
+    }
     case TerrainKind::flat:
       return FlatTerrain{};
     case TerrainKind::wavy:
@@ -323,6 +445,9 @@ RunConfig resolve_run(const toml::table& table, std::string_view where) {
   if (!r.has("beta0") && c.terrain == TerrainKind::stairs)
     c.beta0 = std::atan(c.stair_height / c.stair_width);
   if (!r.has("sample_dt")) c.sample_dt = std::max(c.sample_dt, c.dt);
+  if (c.fmax_share > 0) {  // Table 1: the force per foot is weight / (share N)
+    c.fmax.assign(1, m.mg / (c.fmax_share * m.feet));
+  }
   if (c.fmax.size() == 1) c.fmax.assign(std::size_t(m.feet), c.fmax.front());
 
   // what one key's range cannot say
@@ -340,6 +465,13 @@ RunConfig resolve_run(const toml::table& table, std::string_view where) {
   require(std::isfinite(I) && (I == 0 || std::isfinite(1 / I)), where, "body_length",
           "makes the inertia I = 0.04 mu D^2 = " + fmt_num(I) + ", which is not a usable number");
   require(c.dt <= c.t_end, where, "dt", "must be <= t_end");
+  if (c.terrain == TerrainKind::rough) {
+    const double points = 2 * c.rough_extent / (c.rough_length / 16);
+    require(points <= 1e7, where, "rough_extent",
+            "makes a table of " + fmt_num(points) + " points (extent / length must be <= 3e5)");
+  }
+  if (c.terrain == TerrainKind::profile || c.terrain == TerrainKind::rough)
+    ground_table(c, where);  // checked here
   whole_steps(c.t_end, c.dt, std::string(where) + "t_end");
   whole_steps(c.sample_dt, c.dt, std::string(where) + "sample_dt");
   // A refused run is refused here, before anything is written.

@@ -24,7 +24,7 @@
 namespace podia {
 
 /// The ground's shape (its parameters are keys of their own).
-enum class TerrainKind { flat, wavy, stairs };
+enum class TerrainKind { flat, wavy, stairs, profile, rough };
 /// How events are handled inside a step (MODEL.md §6).
 enum class EventsMode { located, step_end };
 /// What to do with a run whose dt breaks the stiffness bound (MODEL.md §6).
@@ -37,6 +37,9 @@ using FootAngles = std::optional<std::vector<double>>;  ///< (feet); unset: draw
 /// kernels/model_keys.hpp: key, type, default, check, sweep, unit, shown, meaning).
 #define PODIA_RUN_KEYS(X)                                                                                    \
   X(fmax, PerFoot, {1.0}, ge(0), lane, "F", "1", "peak active force F_max: one number, or one per foot")     \
+  X(fmax_share, double, 0.0, between(0, 1), lane, "-", "0 (off)",                                            \
+    "Table 1's rule: when > 0, F_max = mg / (share N) for every foot, over fmax (share: of the feet that "   \
+    "carry the weight)")                                                                                     \
   X(theta0, FootAngles, std::nullopt, open(-std::numbers::pi / 2, std::numbers::pi / 2), fixed, "rad",       \
     "drawn from seed", "initial foot angles, a list of N (default: uniform in [-pi/3, pi/3] from seed)")     \
   X(y0, double, 1.0, gt(0), lane, "L", "", "initial height above the terrain at x = 0")                      \
@@ -47,12 +50,21 @@ using FootAngles = std::optional<std::vector<double>>;  ///< (feet); unset: draw
   X(dt, double, 0.01, gt(0), group, "T", "", "base time step")                                               \
   X(sample_dt, double, 0.05, gt(0), group, "T", "",                                                          \
     "sampling interval of the outputs and the measures (a multiple of dt)")                                  \
-  X(terrain, TerrainKind, TerrainKind::flat, choice("flat|wavy|stairs"), fixed, "-", "",                     \
-    "the ground's shape")                                                                                    \
+  X(terrain, TerrainKind, TerrainKind::flat, choice("flat|wavy|stairs|profile|rough"), fixed, "-", "",       \
+    "the ground's shape (profile and rough: CPU only)")                                                      \
   X(wave_amplitude, double, 0.2, ge(0), group, "L", "", "wavy: a in y = a sin(2 pi x / lambda)")             \
   X(wave_length, double, 1.0, gt(0), group, "L", "", "wavy: lambda")                                         \
   X(stair_width, double, 5.0, gt(0), group, "L", "", "stairs: tread width w")                                \
   X(stair_height, double, 0.5, ge(0), group, "L", "", "stairs: riser height h")                              \
+  X(profile_file, std::string, "", choice(""), fixed, "-", "none",                                           \
+    "profile: a CSV of x,y rows (piecewise linear, x strictly increasing, level beyond its ends)")           \
+  X(rough_rms, double, 0.1, ge(0), group, "L", "", "rough: RMS height of the seeded random ground")          \
+  X(rough_length, double, 1.0, gt(0), group, "L", "",                                                        \
+    "rough: correlation length (Gaussian correlation exp(-r^2 / (2 length^2)))")                             \
+  X(rough_extent, double, 300.0, gt(0), group, "L", "",                                                      \
+    "rough: the ground spans x in [-extent, extent], level beyond")                                          \
+  X(rough_seed, std::uint64_t, 0, between(0, 9007199254740992.0), group, "-", "",                            \
+    "rough: seed of the ground's random modes")                                                              \
   X(events, EventsMode, EventsMode::located, choice("located|step-end"), fixed, "-", "",                     \
     "located: events found inside each step (second order); step-end: at step ends (first order, for "       \
     "comparison)")                                                                                           \

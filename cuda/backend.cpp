@@ -36,6 +36,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 TerrainDesc terrain_desc(const Terrain& t) {
   TerrainDesc d;
+  if (std::holds_alternative<ProfileTerrain>(t))  // make_backend never sends one here
+    throw std::invalid_argument("CUDA backend: a profile terrain's table does not reach the device");
   d.kind = int(t.index());
   if (const auto* w = std::get_if<WavyTerrain>(&t)) d.wavy = *w;
   if (const auto* s = std::get_if<StairsTerrain>(&t)) d.stairs = *s;

@@ -11,10 +11,16 @@
 ///   flat:   y_t = 0
 ///   wavy:   y_t = a sin(2 pi x / lambda)
 ///   stairs: y_t = h floor(x / w)   (treads; the risers at x = k w are vertical walls)
+///   profile: piecewise linear through a table (x_i, y_i), level beyond its ends (a file's,
+///            or a seeded rough ground's: config/run_config.cpp); CPU only
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "kernels/lane.hpp"
 #include "kernels/trig.hpp"
@@ -122,8 +128,113 @@ struct StairsTerrain {
   }
 };
 
+/// A piecewise-linear height profile through the points (x_i, y_i), i = 0..n-1, x strictly
+/// increasing, held level beyond its ends (y_0 before x_0, y_{n-1} after x_{n-1}): a profile
+/// read from a file (`terrain = "profile"`) or a seeded rough ground tabulated on a grid
+/// (`terrain = "rough"`). The table is shared and outlives the runs; the terrain holds a
+/// pointer to it, so it never reaches a device (the CUDA backend refuses it and `auto` picks
+/// the CPU). Both members work lane by lane: each lane's point lies on its own segment.
+///   height: binary search for the segment, then the segment's line
+///   ray:    exact: from the segment under P, segment by segment along sign(u_x), the ray's
+///           crossing of each segment's line inside the segment (both are lines)
+struct ProfileTerrain {
+  std::shared_ptr<const std::vector<double>> xs, ys;  ///< (n) the table
+
+  int size() const { return int(xs->size()); }
+
+  /// Index i of the segment [x_i, x_{i+1}] holding x, -1 before x_0, n-1 after x_{n-1}.
+  int segment(double x) const {
+    const std::vector<double>& X = *xs;
+    if (!(x >= X.front())) return -1;
+    if (x >= X.back()) return int(X.size()) - 1;
+    return int(std::upper_bound(X.begin(), X.end(), x) - X.begin()) - 1;
+  }
+
+  /// Height and slope of segment i (the level extensions for -1 and n-1).
+  void line(int i, double& x0, double& y0, double& k) const {
+    const std::vector<double>&X = *xs, &Y = *ys;
+    const int n = int(X.size());
+    if (i < 0) {
+      x0 = X.front(), y0 = Y.front(), k = 0.0;
+    } else if (i >= n - 1) {
+      x0 = X.back(), y0 = Y.back(), k = 0.0;
+    } else {
+      x0 = X[std::size_t(i)], y0 = Y[std::size_t(i)];
+      k = (Y[std::size_t(i) + 1] - y0) / (X[std::size_t(i) + 1] - x0);
+    }
+  }
+
+  double height_at(double x) const {
+    double x0, y0, k;
+    line(segment(x), x0, y0, k);
+    return y0 + k * (x - x0);
+  }
+
+  double ray_at(double px, double py, double ux, double uy, double reach) const {
+    const double none = reach + 1.0;
+    if (!(uy < 0.0)) return none;
+    const int n = size();
+    int i = segment(px);
+    double s_in = 0.0;  // where the ray enters segment i
+    for (int guard = 0; guard <= n + 1; ++guard) {
+      double x0, y0, k;
+      line(i, x0, y0, k);
+      const double f_in = py + s_in * uy - (y0 + k * (px + s_in * ux - x0));  // height above the line
+      if (f_in <= 0.0) return s_in;
+      const double q = uy - k * ux;  // d f / d s along the segment
+      // where the ray leaves the segment through its right (ux > 0) or left edge
+      double s_out = std::numeric_limits<double>::infinity();
+      if (ux > 0.0 && i < n - 1) s_out = ((*xs)[std::size_t(i) + 1] - px) / ux;
+      if (ux < 0.0 && i >= 0) s_out = ((*xs)[std::size_t(i)] - px) / ux;
+      if (q < 0.0) {
+        const double s_hit = s_in - f_in / q;
+        if (s_hit <= s_out) return s_hit > reach ? none : s_hit;
+      }
+      if (!(s_out <= reach)) return none;
+      s_in = s_out;
+      i += ux > 0.0 ? 1 : -1;
+    }
+    return none;
+  }
+
+  template <class T>
+  T height(const T& x) const {
+    return per_lane(x, [&](double v) { return height_at(v); });
+  }
+
+  template <class T>
+  T ray(const T& px, const T& py, const T& ux, const T& uy, const T& reach) const {
+    using S = lane::scalar_t<T>;
+    constexpr std::size_t W = lane::width<T>;
+    if constexpr (W == 1) {
+      return T(S(ray_at(double(px), double(py), double(ux), double(uy), double(reach))));
+    } else {
+      alignas(64) S a[W], b[W], c[W], d[W], e[W];
+      px.store_aligned(a), py.store_aligned(b), ux.store_aligned(c), uy.store_aligned(d),
+          reach.store_aligned(e);
+      for (std::size_t j = 0; j < W; ++j) a[j] = S(ray_at(a[j], b[j], c[j], d[j], e[j]));
+      return T::load_aligned(a);
+    }
+  }
+
+ private:
+  template <class T, class F>
+  static T per_lane(const T& x, F&& f) {
+    using S = lane::scalar_t<T>;
+    constexpr std::size_t W = lane::width<T>;
+    if constexpr (W == 1) {
+      return T(S(f(double(x))));
+    } else {
+      alignas(64) S a[W];
+      x.store_aligned(a);
+      for (std::size_t j = 0; j < W; ++j) a[j] = S(f(double(a[j])));
+      return T::load_aligned(a);
+    }
+  }
+};
+
 /// The terrain of a batch (shared by its lanes), chosen once per batch with std::visit.
-using Terrain = std::variant<FlatTerrain, WavyTerrain, StairsTerrain>;
+using Terrain = std::variant<FlatTerrain, WavyTerrain, StairsTerrain, ProfileTerrain>;
 
 inline std::string terrain_name(const Terrain& t) {
   switch (t.index()) {
@@ -131,8 +242,10 @@ inline std::string terrain_name(const Terrain& t) {
       return "flat";
     case 1:
       return "wavy";
-    default:
+    case 2:
       return "stairs";
+    default:
+      return "profile";
   }
 }
 

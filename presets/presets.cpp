@@ -12,7 +12,7 @@ namespace {
   "feet = 10\nspacing = 1.0\nmg = 1.5\ngamma = 50.0\ncx = 1.0\ncy = 1.0\ncb = 10.0\n" \
   "y0 = 1.0\nseed = 14\nt_end = 100.0\ndt = 0.01\nsample_dt = 0.05\n"
 
-constexpr std::array<std::pair<std::string_view, std::string_view>, 7> kRuns = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 8> kRuns = {{
     {"walker2",
      "# Two-foot walker (MODEL.md §3): a point mass on two feet, one pushing, one pulling.\n"
      "feet = 2\nspacing = 0.0\nfmax = 2.0\nmg = 1.0\ngamma = 10.0\ncx = 1.0\ncy = 1.0\n"
@@ -29,6 +29,12 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 7> kRuns = {
     {"stairs-narrow",
      "# Crawl up stairs w = 1, h = 0.2 (the caption's height), tilted to the slope.\n" PODIA_TEN_FEET
      "fmax = 1.0\nterrain = \"stairs\"\nstair_width = 1.0\nstair_height = 0.2\n"},
+    {"asterias",
+     "# Asterias rubens (the paper's Table 1): N = 1000 feet on the crawl's body (D = 10, so d = 0.01),\n"
+     "# force per foot weight / (0.1 N), passive stiffness scaled by 10 / N (docs/model.md §7).\n"
+     "feet = 1000\nspacing = 0.01\nbody_length = 10.0\nmg = 1.5\ngamma = 50.0\ncx = 1.0\ncy = 1.0\ncb = "
+     "10.0\n"
+     "kp = 0.01\nfmax_share = 0.1\ny0 = 1.0\nseed = 14\nt_end = 100.0\ndt = 0.01\nsample_dt = 0.05\n"},
 }};
 
 #undef PODIA_TEN_FEET
@@ -36,7 +42,7 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 7> kRuns = {
 // Sweeps (MODEL.md §3). The phase planes run K = 8 initial states per cell, because crawl and
 // bounce are both stable and which one a run reaches depends on its start (MODEL.md §5). Their
 // default grids are coarse enough for the README's main job; `--set` refines them.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 5> kSweeps = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 7> kSweeps = {{
     {"robust-ic",
      "# Robustness to the initial state: the crawl start, theta_n(0) perturbed with std\n"
      "# 0 .. 0.5 theta_max, 20 runs a level, t = 100.\n"
@@ -56,6 +62,17 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 5> kSweeps =
      "# (gamma, mg) at F_max = 1.5.\n"
      "[model]\npreset = \"crawl\"\nfmax = 1.5\n[sweep]\ngamma = {from = 10.0, to = 100.0, steps = 10}\n"
      "mg = {from = 0.5, to = 3.0, steps = 11}\ninitial_states = 8\n"},
+    {"incline-bias",
+     "# Beyond the paper: substrate angle alpha (0 flat .. 90 a wall) x push/pull bias b, the crawl\n"
+     "# start at F_max = 2 (the crawl's F_max = 1 climbs no slope above 30 degrees at any bias),\n"
+     "# 8 starts a cell: failure, speed, gait and the push / pull work (docs/model.md §7).\n"
+     "[model]\npreset = \"crawl\"\nfmax = 2.0\n[sweep]\nincline = [0.0, 15.0, 30.0, 45.0, 60.0, 75.0, 90.0]\n"
+     "bias = [-0.6, -0.45, -0.3, -0.15, 0.0, 0.3]\ninitial_states = 8\n"},
+    {"rough",
+     "# Beyond the paper: seeded rough ground (correlation length 1) of growing RMS height, at the\n"
+     "# crawl (F_max = 1) and the bounce (F_max = 1.35) start, 8 starts a cell.\n"
+     "[model]\npreset = \"crawl\"\nterrain = \"rough\"\nrough_length = 1.0\n[sweep]\n"
+     "rough_rms = [0.0, 0.05, 0.1, 0.15, 0.2]\nfmax = [1.0, 1.35]\ninitial_states = 8\n"},
 }};
 
 // Boundaries (podia boundary) of the three phase planes: the inner axis's steps are the coarse

@@ -103,8 +103,14 @@ TEST(Keys, SignAndWordKeysRefuseOtherValues) {
       EXPECT_NE(msg.find(k.dotted()), std::string::npos) << msg;
       EXPECT_NE(msg.find(std::string(k.check.choice_name(0))), std::string::npos)
           << msg;  // says what is allowed
-      for (int i = 0; !k.check.choice_name(i).empty(); ++i)
-        EXPECT_EQ(error_of(k, "\"" + std::string(k.check.choice_name(i)) + "\""), "") << k.dotted();
+      for (int i = 0; !k.check.choice_name(i).empty(); ++i) {
+        const std::string word(k.check.choice_name(i));
+        const std::string msg = error_of(k, "\"" + word + "\"");
+        if (k.dotted() == "model.terrain" && word == "profile")  // needs its file too
+          EXPECT_NE(msg.find("needs a profile_file"), std::string::npos) << msg;
+        else
+          EXPECT_EQ(msg, "") << k.dotted();
+      }
     }
   }
 }

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <string>
+#include <variant>
 
 #include "presets/presets.hpp"
 
@@ -193,7 +195,7 @@ TEST(Parse, SyntaxErrorNamesOriginAndLine) {
 
 TEST(Presets, EveryPresetResolvesToItsCase) {
   const auto names = presets::run_preset_names();
-  EXPECT_EQ(names.size(), 7u);
+  EXPECT_EQ(names.size(), 8u);
   for (auto n : names) {
     const auto text = presets::run_preset(n);
     ASSERT_TRUE(text.has_value()) << n;
@@ -210,6 +212,11 @@ TEST(Presets, EveryPresetResolvesToItsCase) {
   const RunConfig b = resolve_run(parse_toml(*presets::run_preset("bounce"), "b"));
   EXPECT_EQ(b.fmax, std::vector<double>(10, 1.35));
   EXPECT_EQ(b.seed, 14u);
+  // Table 1's rule: F_max = mg / (0.1 N) = 1.5 / 100 on each of the 1000 feet
+  const RunConfig a = resolve_run(parse_toml(*presets::run_preset("asterias"), "a"));
+  EXPECT_EQ(a.model.feet, 1000);
+  EXPECT_EQ(a.fmax, std::vector<double>(1000, 1.5 / (0.1 * 1000)));
+  EXPECT_EQ(a.model.body_length, 10.0);
 }
 
 TEST(Json, RecordsTheResolvedParameters) {
@@ -229,6 +236,70 @@ TEST(Json, RecordsTheResolvedParameters) {
     if (k->name == "theta0") continue;
     EXPECT_TRUE(d.contains(std::string(k->name))) << k->name;
   }
+}
+
+/// Writes `text` to a file of the test's own in the build folder; returns its path.
+std::string profile_file(const std::string& name, const std::string& text) {
+  const std::string path = std::string(PODIA_BINARY_DIR) + "/run_config_test_" + name + ".csv";
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string profile_error(const std::string& name, const std::string& text) {
+  return error_of("terrain = \"profile\"\nprofile_file = \"" + profile_file(name, text) + "\"\n");
+}
+
+TEST(RunConfig, AProfileFileIsReadAndItsTerrainIsPiecewiseLinear) {
+  const std::string path = profile_file("good", "x,y\n# a tent\n-1, 0\n0,0.5\n\n1,0\r\n");
+  const RunConfig c =
+      resolve_run(parse_toml("terrain = \"profile\"\nprofile_file = \"" + path + "\"\n", "t"));
+  const Terrain t = make_terrain(c);
+  ASSERT_TRUE(std::holds_alternative<ProfileTerrain>(t));
+  const auto& p = std::get<ProfileTerrain>(t);
+  EXPECT_EQ(p.size(), 3);
+  EXPECT_EQ(p.height(-0.5), 0.25);
+  EXPECT_EQ(p.height(0.5), 0.25);
+  EXPECT_EQ(to_json(c)["profile_file"], path);
+}
+
+TEST(RunConfig, BadProfileFilesGetOneLineErrorsNamingFileAndLine) {
+  auto expect = [](const std::string& msg, const std::string& what) {
+    EXPECT_NE(msg.find("'profile_file'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  };
+  expect(profile_error("cols", "0,0\n1,2,3\n"), "line 2: needs 2 columns x,y (got 3)");
+  expect(profile_error("one", "0\n"), "line 1: needs 2 columns");
+  expect(profile_error("word", "0,0\n1,high\n"), "line 2: 'high' is not a number");
+  expect(profile_error("nan", "0,0\n1,nan\n"), "line 2: 'nan' is not finite");
+  expect(profile_error("order", "0,0\n1,0\n1,1\n"), "line 3: x must increase strictly");
+  expect(profile_error("back", "0,0\n2,0\n1,1\n"), "line 3: x must increase strictly");
+  expect(profile_error("short", "x,y\n0,0\n"), "needs at least 2 rows");
+  expect(error_of("terrain = \"profile\"\nprofile_file = \"/nonexistent/ground.csv\"\n"), "cannot be read");
+  expect(error_of("terrain = \"profile\"\n"), "needs a profile_file");
+  EXPECT_NE(profile_error("cols2", "0,0\n1,2,3\n").find("run_config_test_cols2.csv line 2"),
+            std::string::npos);
+}
+
+TEST(RunConfig, RoughGroundIsSeededWithTheRmsItWasAsked) {
+  const RunConfig c =
+      resolve_run(parse_toml("terrain = \"rough\"\nrough_rms = 0.05\nrough_length = 2.0\n", "t"));
+  const auto& a = std::get<ProfileTerrain>(make_terrain(c));
+  const auto& b = std::get<ProfileTerrain>(make_terrain(c));
+  EXPECT_EQ(*a.ys, *b.ys);  // the same seed, the same ground
+  double sum = 0, sq = 0;
+  for (double y : *a.ys) sum += y, sq += y * y;
+  const double n = double(a.ys->size());
+  const double rms = std::sqrt(sq / n - (sum / n) * (sum / n));
+  EXPECT_NEAR(rms, 0.05, 0.015);  // 64 random modes over 300 lengths: within 30%
+  EXPECT_EQ(a.xs->front(), -300.0);
+  EXPECT_NEAR(a.xs->at(1) - a.xs->at(0), 2.0 / 16, 1e-12);
+  const RunConfig d = resolve_run(
+      parse_toml("terrain = \"rough\"\nrough_rms = 0.05\nrough_length = 2.0\nrough_seed = 1\n", "t"));
+  EXPECT_NE(*std::get<ProfileTerrain>(make_terrain(d)).ys, *a.ys);
+  EXPECT_ERROR_NAMES("terrain = \"rough\"\nrough_length = 0.0\n", "rough_length");
+  EXPECT_ERROR_NAMES("terrain = \"rough\"\nrough_rms = -0.1\n", "rough_rms");
+  EXPECT_ERROR_NAMES("terrain = \"rough\"\nrough_length = 1e-6\n", "rough_extent");
 }
 
 }  // namespace

@@ -9,7 +9,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <map>
+#include <string>
 #include <vector>
 
 #include "ensemble/driver.hpp"
@@ -276,6 +278,45 @@ TEST(Simulate, ItsFootAnglesAreTheSweepSamplersBitForBit) {
     }
   }
   EXPECT_EQ(compared, 60);
+}
+
+TEST(Simulate, AProfileSampledFromTheWavyGroundCrawlsLikeIt) {
+  // wavy-fine (y = 0.2 sin(2 pi x)) tabulated every lambda / 500 on [-20, 220]: the interpolation
+  // error is a (k dx)^2 / 8 = 4e-6, and the run on the table reaches the wavy run's x(100)
+  // within 0.5% (measured: 2e-5). wavy-long is left out: its first differing event is a
+  // reattachment 0.007 later on the table, a grazing swing ray (the wavy ray counts a pass
+  // within its 1e-4 tolerance as contact, the table's ray is exact), and x(100) then ends
+  // 0.65% apart, the same at a ten times finer table.
+  for (const char* preset : {"wavy-fine"}) {
+    const RunConfig wavy = preset_config(preset);
+    const WavyTerrain w{wavy.wave_amplitude, wavy.wave_length};
+    const double dx = wavy.wave_length / 500;
+    const std::string path = std::string(PODIA_BINARY_DIR) + "/simulate_test_" + preset + ".csv";
+    {
+      std::ofstream out(path);
+      out.precision(17);
+      out << "x,y\n";
+      for (int i = 0; - 20 + i * dx <= 220; ++i) out << -20 + i * dx << ',' << w.height(-20 + i * dx) << '\n';
+    }
+    const SimulateResult a = simulate(wavy);
+    const SimulateResult b =
+        simulate(preset_config(preset, {"terrain = \"profile\"", "profile_file = \"" + path + "\""}));
+    std::printf("%s: x(100) = %.6f on the wave, %.6f on its table\n", preset, a.final.body.x, b.final.body.x);
+    EXPECT_EQ(b.final.fail, 0.0);
+    EXPECT_NEAR(b.final.body.x, a.final.body.x, 0.005 * a.final.body.x) << preset;
+  }
+}
+
+TEST(Simulate, ALevelInclineIsTheFlatGroundAndAWallPullsTheBodyDown) {
+  const SimulateResult flat = simulate(preset_config("crawl", {"t_end = 10"}));
+  const SimulateResult level =
+      simulate(preset_config("crawl", {"t_end = 10", "incline = 0.0", "bias = 0.0"}));
+  EXPECT_EQ(std::memcmp(&flat.final.body, &level.final.body, sizeof flat.final.body), 0);
+  ASSERT_EQ(flat.samples.size(), level.samples.size());  // bit for bit (NaN for detached feet too)
+  EXPECT_EQ(std::memcmp(flat.samples.data(), level.samples.data(), flat.samples.size() * sizeof(double)), 0);
+  // on a wall the same start climbs less far than on the level ground
+  const SimulateResult wall = simulate(preset_config("crawl", {"t_end = 10", "incline = 90.0"}));
+  EXPECT_LT(wall.final.body.x, flat.final.body.x);
 }
 
 }  // namespace

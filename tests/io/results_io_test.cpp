@@ -118,7 +118,8 @@ TEST(ResultsIo, RejectsABadRowNamingFileAndLine) {
       {"not_number", head + replace_cell(9, "1.5x"), "x_displacement '1.5x' is not a number"},
       {"empty_cell", head + replace_cell(10, ""), "mean_speed '' is not a number"},
       // strokes: the last integer column, before push_work, pull_work, pull_fraction
-      {"not_int", head + replace_cell(int(std::count(row.begin(), row.end(), ',')) - 3, "3.5"), "strokes '3.5'"},
+      {"not_int", head + replace_cell(int(std::count(row.begin(), row.end(), ',')) - 3, "3.5"),
+       "strokes '3.5'"},
       {"failure", head + replace_cell(6, "wobble"), "unknown failure 'wobble'"},
       {"run_id", head + replace_cell(0, "5"), "run 5 where run 2 belongs"},
   };

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <vector>
 
@@ -165,6 +166,77 @@ TEST(Terrain, StairsRayThatMeetsNothingWithinReach) {
   const StairsTerrain st{1.0, 0.5, 4.0};
   EXPECT_GT(st.ray(0.2, 3.0, 0.5, -std::sqrt(0.75), 2.0), 2.0);
   EXPECT_GT(st.ray(0.2, 1.0, 0.5, 0.1, 2.0), 2.0);  // pointing up
+}
+
+/// The tent (0, 0), (1, 1), (2, 0), level beyond its ends.
+ProfileTerrain tent() {
+  return {std::make_shared<const std::vector<double>>(std::vector<double>{0.0, 1.0, 2.0}),
+          std::make_shared<const std::vector<double>>(std::vector<double>{0.0, 1.0, 0.0})};
+}
+
+TEST(Terrain, ProfileHeightsArePiecewiseLinearAndLevelBeyondTheEnds) {
+  const ProfileTerrain t = tent();
+  EXPECT_EQ(t.height(0.5), 0.5);
+  EXPECT_EQ(t.height(1.0), 1.0);
+  EXPECT_EQ(t.height(1.5), 0.5);
+  EXPECT_EQ(t.height(0.0), 0.0);
+  EXPECT_EQ(t.height(2.0), 0.0);
+  EXPECT_EQ(t.height(-3.0), 0.0);
+  EXPECT_EQ(t.height(7.0), 0.0);
+}
+
+TEST(Terrain, ProfileRayIsTheExactCrossingOfTheFirstSegmentItMeets) {
+  const ProfileTerrain t = tent();
+  // straight down onto the rising side: y = x at x = 0.5
+  EXPECT_NEAR(t.ray(0.5, 2.0, 0.0, -1.0, 4.0), 1.5, 1e-15);
+  // from (-0.5, 1) along (0.6, -0.8): over the level part until x = 0 (s = 5/6, y = 1/3), then
+  // onto y = x: 1 - 0.8 s = -0.5 + 0.6 s, s = 1.5 / 1.4
+  EXPECT_NEAR(t.ray(-0.5, 1.0, 0.6, -0.8, 4.0), 1.5 / 1.4, 1e-14);
+  // from (-0.5, 0.3) along (0.6, -0.8): lands on the level part first, at s = 0.375
+  EXPECT_NEAR(t.ray(-0.5, 0.3, 0.6, -0.8, 4.0), 0.375, 1e-15);
+  // leftwards from (2.5, 1.2) along (-0.6, -0.8): level until x = 2 (s = 5/6, y = 8/15), then
+  // y = 2 - x: 1.2 - 0.8 s = 2 - 2.5 + 0.6 s, s = 1.7 / 1.4
+  EXPECT_NEAR(t.ray(2.5, 1.2, -0.6, -0.8, 4.0), 1.7 / 1.4, 1e-14);
+  // the ray that passes over the peak lands on the far side: from (0.2, 1.5) along (0.6, -0.8):
+  // y = x would need 1.5 - 0.8 s = 0.2 + 0.6 s, s = 1.3 / 1.4 at x = 0.757 < 1: the near side
+  EXPECT_NEAR(t.ray(0.2, 1.5, 0.6, -0.8, 4.0), 1.3 / 1.4, 1e-14);
+  // nothing within reach, or a ray that does not point down
+  EXPECT_GT(t.ray(0.5, 2.0, 0.0, -1.0, 1.0), 1.0);
+  EXPECT_GT(t.ray(0.5, 2.0, 1.0, 0.0, 4.0), 4.0);
+}
+
+TEST(Terrain, ProfileSampledFromTheWavyGroundHasItsHeightsAndRays) {
+  const WavyTerrain w{0.3, 5.0};
+  auto xs = std::make_shared<std::vector<double>>(), ys = std::make_shared<std::vector<double>>();
+  for (int i = 0; i <= 2000; ++i) {
+    xs->push_back(-10.0 + 0.01 * i);
+    ys->push_back(w.height(xs->back()));
+  }
+  const ProfileTerrain t{xs, ys};
+  // interpolation error a (k dx)^2 / 8 = 0.3 (2 pi 0.01 / 5)^2 / 8 = 6e-6
+  for (double x : {-7.3, -1.0, 0.0, 0.4, 1.25, 3.3, 9.0}) EXPECT_NEAR(t.height(x), w.height(x), 6e-6) << x;
+  const double ux = std::sin(pi / 6), uy = -std::cos(pi / 6);
+  for (double px : {-3.0, -0.7, 0.0, 1.1, 2.9})
+    for (double py : {0.5, 1.0, 1.6})
+      EXPECT_NEAR(t.ray(px, py, ux, uy, 4.0), w.ray(px, py, ux, uy, 4.0), 2e-5);
+}
+
+TEST(Terrain, ProfileSimdRayAndHeightEqualScalarLaneByLane) {
+  using B = xsimd::batch<double>;
+  constexpr std::size_t W = B::size;
+  const ProfileTerrain t = tent();
+  alignas(64) double px[W], py[W], out[W], h[W];
+  for (std::size_t i = 0; i < W; ++i) {
+    px[i] = 0.37 * double(i) - 0.6;
+    py[i] = 0.45 + 0.3 * double(i);
+  }
+  const double ux = std::sin(1.0), uy = -std::cos(1.0);
+  t.ray(B::load_aligned(px), B::load_aligned(py), B(ux), B(uy), B(3.0)).store_aligned(out);
+  t.height(B::load_aligned(px)).store_aligned(h);
+  for (std::size_t i = 0; i < W; ++i) {
+    EXPECT_EQ(out[i], t.ray(px[i], py[i], ux, uy, 3.0)) << i;
+    EXPECT_EQ(h[i], t.height(px[i])) << i;
+  }
 }
 
 }  // namespace
