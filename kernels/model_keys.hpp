@@ -32,4 +32,8 @@
     "step angle Delta_theta of the recovery stroke")                                                 \
   X(direction, double, 1.0, sign(), lane, "-", "", "global direction e: 1 (towards +x) or -1")       \
   X(tau, double, 0.0, ge(0), lane, "T", "", "recovery-stroke duration")                              \
+  X(bias, double, 0.0, open(-1, 1), lane, "-", "",                                                   \
+    "push/pull bias b: peak forces F_push = F_max (1 + b), F_pull = F_max (1 - b)")                  \
+  X(incline, double, 0.0, open(-180, 180), lane, "deg", "",                                          \
+    "substrate angle alpha (0 level, 90 a wall, > 90 an overhang; < 0 downhill for e = +1)")         \
   X(body_length, double, 10.0, ge(0), lane, "L", "N d", "body length D; the inertia is I = 0.04 mu D^2")
