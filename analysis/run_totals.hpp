@@ -150,6 +150,7 @@ PODIA_HD inline void reduce_event(RunTotals& r, const ReduceConfig& w, Strided<d
       break;
     case EventKind::push:
     case EventKind::pull:
+    case EventKind::kink:
       break;
   }
 }

@@ -45,8 +45,7 @@ int run_simulate(const SimulateArgs& a, driver::RunOutput* outcome) {
   {
     // samples kept in memory until written: (t_end / sample_dt + 1) rows of 5 + 3N doubles
     const double rows = std::floor(cfg.t_end / cfg.sample_dt) + 1;
-    const double steps = std::ldexp(
-        cfg.t_end / cfg.dt, stiffness_refinement(cfg.model, cfg.dt, cfg.stiffness, cfg.stiffness_factor));
+    const double steps = std::ldexp(cfg.t_end / cfg.dt, stiffness_refinement(cfg));
     const double bytes = rows * double(5 + 3 * cfg.model.feet) * 8.0;
     // caps: 1e9 steps is minutes on one core; 4 GB of samples (and more as CSV text)
     check_estimate("simulate of t_end = " + exact(cfg.t_end), {2 * steps, bytes}, 2e9, 4e9, a.allow_large);

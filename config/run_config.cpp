@@ -253,13 +253,25 @@ double stiff_time(const Model& m) {
   return tf;
 }
 
-int stiffness_refinement(const Model& m, double dt, StiffnessPolicy policy, double factor) {
+double spring_time(const Model& m) {
+  if (!(m.kp > 0)) return std::numeric_limits<double>::infinity();
+  return std::sqrt(m.mu() / (double(m.feet) * m.kp));
+}
+
+double stiff_time(const RunConfig& c) {
+  return c.scheme == Scheme::rk4 ? stiff_time(c.model) : spring_time(c.model);
+}
+
+namespace {
+
+int refinement(const Model& m, double dt, StiffnessPolicy policy, double factor, double time,
+               std::string_view what) {
   if (policy == StiffnessPolicy::off) return 0;
-  const double bound = factor * stiff_time(m);
+  const double bound = factor * time;
   if (dt <= bound) return 0;
   if (policy == StiffnessPolicy::refuse) {
     throw ConfigError("key 'dt': " + fmt_num(dt) + " breaks the stiffness bound dt <= " + fmt_num(factor) +
-                      " * min(mu/c_x, mu/c_y, I/c_b) = " + fmt_num(bound) + " (mu = mg/gamma = " +
+                      " * " + std::string(what) + " = " + fmt_num(bound) + " (mu = mg/gamma = " +
                       fmt_num(m.mu()) + "); use dt <= " + fmt_num(bound) + " or stiffness = \"refine\"");
   }
   int j = 0;
@@ -270,6 +282,18 @@ int stiffness_refinement(const Model& m, double dt, StiffnessPolicy policy, doub
                       fmt_num(bound) + " (mu = mg/gamma = " + fmt_num(m.mu()) +
                       "); use stiffness = \"off\" to run anyway");
   return j;
+}
+
+}  // namespace
+
+int stiffness_refinement(const Model& m, double dt, StiffnessPolicy policy, double factor) {
+  return refinement(m, dt, policy, factor, stiff_time(m), "min(mu/c_x, mu/c_y, I/c_b)");
+}
+
+int stiffness_refinement(const RunConfig& c) {
+  if (c.scheme == Scheme::rk4) return stiffness_refinement(c.model, c.dt, c.stiffness, c.stiffness_factor);
+  return refinement(c.model, c.dt, c.stiffness, c.stiffness_factor, spring_time(c.model),
+                    "sqrt(mu / (N k_p)) (scheme etd4)");
 }
 
 std::int64_t whole_steps(double a, double dt, std::string_view key) {
@@ -302,6 +326,8 @@ StepConfig step_config(const RunConfig& c, const analysis::Rule& rule) {
   s.locate = c.events == EventsMode::located;
   s.max_events = c.max_events;
   s.beta_max = rule.beta_max;
+  s.scheme = c.scheme;
+  s.kinks = c.kinks == KinksMode::located;
   return s;
 }
 
@@ -343,7 +369,7 @@ RunConfig resolve_run(const toml::table& table, std::string_view where) {
   whole_steps(c.t_end, c.dt, std::string(where) + "t_end");
   whole_steps(c.sample_dt, c.dt, std::string(where) + "sample_dt");
   // A refused run is refused here, before anything is written.
-  stiffness_refinement(m, c.dt, c.stiffness, c.stiffness_factor);
+  stiffness_refinement(c);
   return c;
 }
 

@@ -29,6 +29,9 @@ enum class TerrainKind { flat, wavy, stairs };
 enum class EventsMode { located, step_end };
 /// What to do with a run whose dt breaks the stiffness bound (MODEL.md §6).
 enum class StiffnessPolicy { refine, refuse, off };
+/// Whether the kinks of the force profile Phi end sub-steps (docs/model.md "Scheme").
+enum class KinksMode { located, ignored };
+// The trial's integrator is podia::Scheme (kernels/stepper.hpp): etd4 | rk4.
 
 using PerFoot = std::vector<double>;                    ///< (feet); one value is every foot's
 using FootAngles = std::optional<std::vector<double>>;  ///< (feet); unset: drawn from the seed
@@ -58,10 +61,16 @@ using FootAngles = std::optional<std::vector<double>>;  ///< (feet); unset: draw
     "comparison)")                                                                                           \
   X(max_events, int, 16, between(1, 1000), group, "-", "",                                                   \
     "located events per lane per step before step-end handling")                                             \
+  X(scheme, Scheme, Scheme::etd4, choice("etd4|rk4"), fixed, "-", "",                                        \
+    "etd4: exponential RK4, the damping exact (no damping step limit); rk4: classical RK4 (for "             \
+    "comparison)")                                                                                           \
+  X(kinks, KinksMode, KinksMode::located, choice("located|ignored"), fixed, "-", "",                         \
+    "located: sub-steps end where a foot's force profile kinks (l_min, the peak); ignored: stepped across")  \
   X(stiffness, StiffnessPolicy, StiffnessPolicy::refine, choice("refine|refuse|off"), fixed, "-", "",        \
     "when dt breaks the stiffness bound: refine (dt / 2^j), refuse, or off")                                 \
   X(stiffness_factor, double, 1.0, gt(0), lane, "-", "",                                                     \
-    "the stiffness bound: dt <= factor * min(mu/c_x, mu/c_y, I/c_b)")
+    "the stiffness bound: dt <= factor * the scheme's stiff time (rk4: min(mu/c_x, mu/c_y, I/c_b); "         \
+    "etd4: the feet's, see stiff_time)")
 
 /// Everything that fixes one run (its initial angles may still be drawn from the seed): the
 /// model, then one member per run key.
@@ -111,11 +120,21 @@ struct SimulateConfig {
 };
 SimulateConfig resolve_simulate(const toml::table& doc);
 
-/// The refinement exponent j (dt_run = dt / 2^j) that the stiffness policy gives this model,
-/// or a ConfigError for StiffnessPolicy::refuse when the bound is broken.
+/// The refinement exponent j (dt_run = dt / 2^j) that the stiffness policy gives this model
+/// under the damping bound (classical RK4's), or a ConfigError for StiffnessPolicy::refuse
+/// when the bound is broken.
 int stiffness_refinement(const Model& m, double dt, StiffnessPolicy policy, double factor);
-/// The stiffness time scale min(mu/c_x, mu/c_y, I/c_b) of MODEL.md §6.
+/// The same for a run, under its scheme's bound (`stiff_time(c)`): what the engine uses.
+int stiffness_refinement(const RunConfig& c);
+/// The damping time scale min(mu/c_x, mu/c_y, I/c_b) of MODEL.md §6: what limits an explicit
+/// scheme (rk4).
 double stiff_time(const Model& m);
+/// The feet's time scale sqrt(mu / (N k_p)): what still limits etd4, which integrates the
+/// damping exactly (docs/model.md "Scheme"); infinite with k_p = 0.
+double spring_time(const Model& m);
+/// The time scale the run's scheme is bound by: stiff_time(model) for rk4, spring_time(model)
+/// for etd4.
+double stiff_time(const RunConfig& c);
 
 /// The resolved configuration as JSON (for run.json / sweep.json): one member per key.
 nlohmann::json to_json(const RunConfig& c);

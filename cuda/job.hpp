@@ -13,6 +13,7 @@
 ///   feet        (feet_arrays x feet x n)  gx gy mode att ready fmax | gA gB gC dA dB fracA fracB fracC
 ///                                | attach_t | theta (order-parameter scratch for feet > 64)
 ///                                | amp akp (foot_amplitudes: derived, set by prime_events)
+///                                | gKe gKp fracKe fracKp (the kink functions' scratch) | seg
 ///   red         (n)              analysis::RunTotals out (the reducer every backend runs)
 ///   traj_n      (n)              samples recorded in traj
 ///   spectrum_y  (spectrum_cap x n)   y samples inside the spectrum window (sample s at [s n + i])
@@ -45,7 +46,7 @@ struct TerrainDesc {
 };
 
 /// Number of (feet x n) arrays in DeviceJob::feet.
-inline constexpr int feet_arrays = 18;
+inline constexpr int feet_arrays = 23;
 /// Order-parameter angles sort in a thread-local array up to this many feet.
 inline constexpr int local_feet = 64;
 
@@ -74,10 +75,10 @@ PODIA_HD inline Strided<double> column(const DeviceJob& job, int k, int i) {
   return {job.array(k) + i, std::ptrdiff_t(job.n)};
 }
 
-/// Instance i's foot state (arrays 0-5, and the derived amp, akp: 16, 17).
+/// Instance i's foot state (arrays 0-5, and the derived amp, akp: 16, 17; seg: 22).
 PODIA_HD inline Feet<double> feet_of(const DeviceJob& job, int i) {
-  return {column(job, 0, i), column(job, 1, i), column(job, 2, i),  column(job, 3, i),
-          column(job, 4, i), column(job, 5, i), column(job, 16, i), column(job, 17, i)};
+  return {column(job, 0, i), column(job, 1, i),  column(job, 2, i),  column(job, 3, i), column(job, 4, i),
+          column(job, 5, i), column(job, 16, i), column(job, 17, i), column(job, 22, i)};
 }
 
 }  // namespace podia::cuda

@@ -64,7 +64,7 @@ SimulateResult simulate(const RunConfig& c, std::uint64_t run, const analysis::R
   r.feet = c.model.feet;
   r.theta0 = initial_angles(c, run);
   const Instance init = initial_state(c, r.theta0);
-  r.refine = stiffness_refinement(c.model, c.dt, c.stiffness, c.stiffness_factor);
+  r.refine = stiffness_refinement(c);
   r.dt_used = std::ldexp(c.dt, -r.refine);
   BatchStorage<double> b(c.model.feet);
   pack(b, 0, init);

@@ -58,7 +58,7 @@ RunInput SweepSpec::make(std::int64_t run) const {
   RunInput in;
   in.model = c.model;
   in.initial = initial_instance(c.model, make_terrain(c), c.y0, c.beta0, theta, c.fmax);
-  in.refine = stiffness_refinement(c.model, c.dt, c.stiffness, c.stiffness_factor);
+  in.refine = stiffness_refinement(c);
   if (!group_engines.empty()) in.engine = &group_engines[std::size_t(group_of(cell_index))];
   return in;
 }

@@ -12,6 +12,9 @@ enum class EventKind : int {
   push = 2,    ///< an attached foot switched to pushing (foot behind the body point)
   pull = 3,    ///< an attached foot switched to pulling (foot ahead of the body point)
   touch = 4,   ///< a body point reached the terrain: the run fails (MODEL.md §4 clause b)
+  kink = 5,    ///< an attached foot crossed a kink of Phi (l = l_min or the peak): it changes no
+               ///< state, only ends the sub-step; the stepper reports it only when asked
+               ///< (StepConfig::report_kinks), so events.csv and the analysis never see it
 };
 
 constexpr std::string_view to_string(EventKind k) {
@@ -26,6 +29,8 @@ constexpr std::string_view to_string(EventKind k) {
       return "pull";
     case EventKind::touch:
       return "touch";
+    case EventKind::kink:
+      return "kink";
   }
   return "?";
 }

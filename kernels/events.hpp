@@ -7,11 +7,22 @@
 ///                 the swing ray from P_n at theta+ = e Delta_theta lands within l_max)
 ///   B  attached:  g = m_n e sin(theta_n) = -m_n e v_n.x / l_n        (wrong mode: switch push/pull)
 ///   C             g = y_t(P_n.x) - P_n.y                             (body point touches terrain)
+///   Ke attached:  Ke = l_n - l_min                                   (Phi's kink at s = 0 pushing,
+///                                                                     s = L pulling)
+///   Kp attached:  Kp = s / (L - Delta) - (L - s) / Delta             (Phi's peak, s = L - Delta)
+///      detached:  Ke = Kp = -1 (no force, no kink); s = m_n (l_n - l_mid) + L/2. The third
+///      kink, l_n = l_max, is detach (A). Ke and Kp fire on a change of sign either way
+///      (oriented by the side the sub-step starts on); their signs name the piece of Phi the
+///      next trial holds the foot on (`kink_piece`), and a kink event changes nothing else.
+///      Rates: dKe = dl_n/dt = dA, dKp = m_n dA (1/(L - Delta) + 1/Delta).
 /// with rates dA = dl_n/dt = v_n . dP_n/dt / l_n and dB = -m_n e (dP_n.x - v_n.x dA / l_n) / l_n.
 ///
 /// Location: from g at the sub-step's ends (g0, g1) and, for A and B of an attached foot, their
 /// rates there, the cubic Hermite interpolant of g is solved by Newton from the secant root;
-/// the other functions use the secant root. A function already >= 0 at the start fires at 0.
+/// the other functions use the secant root. A function already >= 0 at the start fires at 0;
+/// K never fires from 0 (a lane sitting on a kink starts on whichever piece it moves into).
+#include <limits>
+
 #include "kernels/body.hpp"
 #include "kernels/foot.hpp"
 #include "kernels/state.hpp"
@@ -25,6 +36,7 @@ inline constexpr double no_event = 2.0;
 template <class T>
 struct FootEvents {
   T A, B, C, dA, dB;
+  T Ke, Kp;  ///< the kink functions (their rates follow from dA)
 };
 
 /// The reattachment ray of a foot at body point (px, py): distance to the terrain along
@@ -57,6 +69,15 @@ PODIA_HDI inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, const 
     ev.B = lane::select(attached, ev.B, T(-1));
     ev.dB = lane::select(attached, ev.dB, T(0));
   }
+  {  // kinks: Phi's two breaks inside the stroke
+    const T s = lane::fma(f.mode[n], g.l - p.l_mid, p.half_L);
+    ev.Ke = g.l - p.l_min;
+    ev.Kp = lane::fms(s, p.inv_rise, (p.L - s) * p.inv_fall);
+    if (!lane::all(attached)) {
+      ev.Ke = lane::select(attached, ev.Ke, T(-1));
+      ev.Kp = lane::select(attached, ev.Kp, T(-1));
+    }
+  }
   ev.C = terrain.height(g.px) - g.py;
   return ev;
 }
@@ -70,14 +91,39 @@ PODIA_HD inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, int fee
   return foot_events(p, n, f, terrain, s, g, T(1) / g.l, t);
 }
 
+/// The kink function's start value after a located sub-step: k (its value at the new state)
+/// where no kink fired, or where k already lies on the side of `k_end` (the trial's end value,
+/// past the crossing); else the smallest normal number of k_end's sign, so the next sub-step
+/// starts past the kink and does not find the same crossing again at a fraction of ~1e-16.
+template <class T, class M>
+PODIA_HDI inline T kink_side(const T& k, const T& k_end, const M& fired) {
+  using S = lane::scalar_t<T>;
+  const T tiny = T(std::numeric_limits<S>::min());
+  const auto short_of = fired && !(k * k_end > T(0));
+  return lane::select(short_of, lane::select(k_end > T(0), tiny, -tiny), k);
+}
+
+/// The piece of Phi (Feet::seg) that kink functions of these signs name: 1 zero (Ke < 0:
+/// l < l_min), 2 rising (Kp < 0), 3 falling.
+template <class T>
+PODIA_HDI inline T kink_piece(const T& ke, const T& kp) {
+  return lane::select(ke < T(0), T(1), lane::select(kp < T(0), T(2), T(3)));
+}
+
 /// Writes the event functions at state s (time t) into the scratch: the values a sub-step
 /// starting there compares against. With `rates`, the body's rates at s come out too, from
 /// the same geometry pass (the next trial's first stage).
 /// `tilt`, when given, is cos_sin(s.beta) already in hand.
+/// `kink_at`, when given, is the fraction at which each lane's sub-step just ended (a value no
+/// fraction takes where none did): a foot whose kink fired there is put on the far side of it
+/// (`kink_side`), since the located state may lie a rounding error short of the kink.
+/// With `pieces`, each foot's piece of Phi (Feet::seg) is set from the new kink values before
+/// its load is taken, so the rates handed on are those of the piece the next trial holds.
 template <class T, class Ter>
 PODIA_HD inline void event_values(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
                                   const Body<T>& s, const T& t, const EventScratch<T>& ev,
-                                  Body<T>* rates = nullptr, const CosSin<T>* tilt = nullptr) {
+                                  Body<T>* rates = nullptr, const CosSin<T>* tilt = nullptr,
+                                  const T* kink_at = nullptr, bool pieces = false) {
   const CosSin<T> cs = tilt ? *tilt : cos_sin(s.beta);
   const T &cb = cs.cos, &sb = cs.sin;
   FootLoad<T> sum{T(0), T(0), T(0), T(0)};
@@ -85,8 +131,11 @@ PODIA_HD inline void event_values(const LaneParams<T>& p, int feet, const Feet<T
   for (int n = 0; n < feet; ++n, k = k + T(1)) {
     const FootGeometry<T> g = foot_geometry(s.x, s.y, cb, sb, k * p.spacing, f.gx[n], f.gy[n]);
     const T inv_l = T(1) / g.l;
-    if (rates) add_load(sum, foot_load(p, n, f, s, g, inv_l));
     const FootEvents<T> e = foot_events(p, n, f, terrain, s, g, inv_l, t);
+    ev.gKe[n] = kink_at ? kink_side(e.Ke, ev.gKe[n], ev.fracKe[n] == *kink_at) : e.Ke;
+    ev.gKp[n] = kink_at ? kink_side(e.Kp, ev.gKp[n], ev.fracKp[n] == *kink_at) : e.Kp;
+    if (pieces) f.seg[n] = kink_piece(ev.gKe[n], ev.gKp[n]);
+    if (rates) add_load(sum, foot_load(p, n, f, s, g, inv_l));
     ev.gA[n] = e.A;
     ev.gB[n] = e.B;
     ev.gC[n] = e.C;
@@ -113,6 +162,8 @@ PODIA_HD inline void event_values_where(const LaneParams<T>& p, int feet, const 
     ev.gC[n] = lane::select(where, e.C, ev.gC[n]);
     ev.dA[n] = lane::select(where, e.dA, ev.dA[n]);
     ev.dB[n] = lane::select(where, e.dB, ev.dB[n]);
+    ev.gKe[n] = lane::select(where, e.Ke, ev.gKe[n]);
+    ev.gKp[n] = lane::select(where, e.Kp, ev.gKp[n]);
   }
 }
 
@@ -158,16 +209,28 @@ PODIA_HD inline T fire_fraction(const T& g0, const T& g1, const T& m0, const T& 
   return fire_fraction(g0, g1, m0, m1, hermite, fires);
 }
 
+/// Fraction at which a kink function K crosses zero in the sub-step, either way (no_event
+/// where it does not; never from K0 = 0): K oriented by its start side, then the Hermite root.
+template <class T>
+PODIA_HD inline T kink_fraction(const T& k0, const T& k1, const T& m0, const T& m1, bool hermite) {
+  const T side = lane::select(k0 < T(0), T(1), T(-1));
+  const auto fires = (side * k1 > T(0)) && (k0 != T(0));
+  if (!lane::any(fires)) return T(no_event);
+  const T s = crossing(lane::min(side * k0, T(0)), side * k1, side * m0, side * m1, hermite, fires);
+  return lane::select(fires, s, T(no_event));
+}
+
 /// Event stage of a trial sub-step of length h ending in state s1 at time t1: each function's
 /// firing fraction goes to the scratch, the scratch's start values are replaced by the end
 /// values, and the earliest fraction per lane is returned (no_event where none fires).
 /// The body's rates at s1 come out too (`rates1`): they share the feet's geometry, and give
 /// the dense output its end slope and the next step its first stage.
-/// `tilt1` is cos_sin(s1.beta).
+/// `tilt1` is cos_sin(s1.beta). With `kinks`, the kink function K is located too (fracK).
 template <class T, class Ter>
 PODIA_HD inline T locate_events(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
                                 const Body<T>& s1, const CosSin<T>& tilt1, const T& t1, const T& h,
-                                bool hermite, const EventScratch<T>& ev, Body<T>& rates1) {
+                                bool hermite, const EventScratch<T>& ev, Body<T>& rates1,
+                                bool kinks = false) {
   const T &cb = tilt1.cos, &sb = tilt1.sin;
   T earliest = T(no_event);
   FootLoad<T> sum{T(0), T(0), T(0), T(0)};
@@ -186,11 +249,24 @@ PODIA_HD inline T locate_events(const LaneParams<T>& p, int feet, const Feet<T>&
     ev.fracB[n] = fb;
     ev.fracC[n] = fc;
     earliest = lane::min(earliest, lane::min(fa, lane::min(fb, fc)));
+    if (kinks) {
+      const T fe = kink_fraction(ev.gKe[n], e.Ke, h * ev.dA[n], h * e.dA, hermite);
+      const T kdl = h * f.mode[n] * (p.inv_rise + p.inv_fall);
+      const T fp = kink_fraction(ev.gKp[n], e.Kp, kdl * ev.dA[n], kdl * e.dA, hermite);
+      ev.fracKe[n] = fe;
+      ev.fracKp[n] = fp;
+      earliest = lane::min(earliest, lane::min(fe, fp));
+    } else {
+      ev.fracKe[n] = T(no_event);
+      ev.fracKp[n] = T(no_event);
+    }
     ev.gA[n] = e.A;
     ev.gB[n] = e.B;
     ev.gC[n] = e.C;
     ev.dA[n] = e.dA;
     ev.dB[n] = e.dB;
+    ev.gKe[n] = e.Ke;
+    ev.gKp[n] = e.Kp;
   }
   rates1 = rates_from(p, s1, sum);
   return earliest;

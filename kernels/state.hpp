@@ -47,6 +47,10 @@ struct Feet {
   Strided<T> gx, gy, mode, att, ready, fmax;
   /// Derived from att, mode and fmax (foot_amplitudes): amp = att (m F_max), akp = att k_p.
   Strided<T> amp, akp;
+  /// The piece of Phi a foot's force is held on through a trial (`held_profile`): 0 none (Phi
+  /// as written, kinks ignored), 1 zero (l < l_min), 2 rising, 3 falling. Set by the stepper at
+  /// each round's start from the kink functions' signs (`kink_piece`), so it is derived too.
+  Strided<T> seg;
 };
 
 /// Everything about one lane vector's run that is not a foot array.
@@ -64,9 +68,12 @@ struct Lanes {
 ///   A: attached -> l - l_max (detach); detached -> min(t - ready, l_max - s_ray) (attach)
 ///   B: attached -> m e sin(theta) with m = +1 push / -1 pull: > 0 when the mode is wrong
 ///   C: the body point's depth below the terrain (touch)
+///   Ke: attached -> l - l_min; Kp: attached -> s / (L - Delta) - (L - s) / Delta (Phi's peak);
+///       detached -> -1 (their rates follow from dA: dl and m dl (1/(L - Delta) + 1/Delta))
 template <class T>
 struct EventScratch {
   Strided<T> gA, gB, gC, dA, dB, fracA, fracB, fracC;
+  Strided<T> gKe, gKp, fracKe, fracKp;
 };
 
 /// Owning storage for one CPU batch of W instances with `feet` feet.
@@ -74,23 +81,23 @@ template <class T>
 struct BatchStorage {
   int feet = 0;
   Lanes<T> lanes{};
-  std::vector<T> gx, gy, mode, att, ready, fmax, amp, akp;
-  std::vector<T> gA, gB, gC, dA, dB, fracA, fracB, fracC;
+  std::vector<T> gx, gy, mode, att, ready, fmax, amp, akp, seg;
+  std::vector<T> gA, gB, gC, dA, dB, fracA, fracB, fracC, gKe, gKp, fracKe, fracKp;
 
   explicit BatchStorage(int n = 0) { resize(n); }
   void resize(int n) {
     feet = n;
-    for (auto* v :
-         {&gx, &gy, &mode, &att, &ready, &fmax, &amp, &akp, &gA, &gB, &gC, &dA, &dB, &fracA, &fracB, &fracC})
+    for (auto* v : {&gx, &gy, &mode, &att,   &ready, &fmax,  &amp, &akp, &seg,    &gA,    &gB,
+                    &gC, &dA, &dB,   &fracA, &fracB, &fracC, &gKe, &gKp, &fracKe, &fracKp})
       v->assign(std::size_t(n), T(0));
   }
   Feet<T> view() {
-    return {{gx.data()},    {gy.data()},   {mode.data()}, {att.data()},
-            {ready.data()}, {fmax.data()}, {amp.data()},  {akp.data()}};
+    return {{gx.data()},   {gy.data()},  {mode.data()}, {att.data()}, {ready.data()},
+            {fmax.data()}, {amp.data()}, {akp.data()},  {seg.data()}};
   }
   EventScratch<T> scratch() {
-    return {{gA.data()}, {gB.data()},    {gC.data()},    {dA.data()},
-            {dB.data()}, {fracA.data()}, {fracB.data()}, {fracC.data()}};
+    return {{gA.data()},    {gB.data()},    {gC.data()},  {dA.data()},  {dB.data()},     {fracA.data()},
+            {fracB.data()}, {fracC.data()}, {gKe.data()}, {gKp.data()}, {fracKe.data()}, {fracKp.data()}};
   }
 };
 

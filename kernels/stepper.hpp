@@ -1,8 +1,10 @@
 #pragma once
 /// One fixed step of length h for W lanes in lockstep (MODEL.md §6), as stages:
 ///
-///   trial    RK4 over what is left of the step, feet held fixed
+///   trial    ETDRK4 (or classical RK4) over what is left of the step, feet held fixed
 ///   events   the event functions at the trial's end; each lane's earliest firing fraction
+///            (with kinks located, also where a foot's force profile Phi breaks: the
+///            sub-step then ends there and changes nothing, so every trial is smooth)
 ///   locate   lanes with an event move to it along the trial's cubic Hermite dense output
 ///   apply    detach / reattach / switch / touch at the located state; refresh event values
 ///   repeat   up to max_events times, then finish what is left with step-end events
@@ -21,12 +23,21 @@
 
 namespace podia {
 
+/// The integrator of a trial sub-step (docs/model.md "Scheme").
+enum class Scheme {
+  etd4,  ///< ETDRK4: the linear damping exactly, the rest fourth order (`etd4`)
+  rk4,   ///< classical RK4 (`rk4`); explicit in the damping, so dt < 2.78 mu / c
+};
+
 /// How the stepper handles events. Shared by the lanes of a batch.
 struct StepConfig {
-  int max_events = 16;    ///< located events per lane per step before step-end handling
-  bool locate = true;     ///< false: step-end events only (first order)
-  bool hermite = true;    ///< cubic Hermite root for detach / switch (else secant)
-  double beta_max = 0.5;  ///< tilt backstop, clause (d)
+  int max_events = 16;           ///< located events per lane per step before step-end handling
+  bool locate = true;            ///< false: step-end events only (first order)
+  bool hermite = true;           ///< cubic Hermite root for detach / switch (else secant)
+  double beta_max = 0.5;         ///< tilt backstop, clause (d)
+  Scheme scheme = Scheme::etd4;  ///< the trial's integrator
+  bool kinks = true;             ///< locate Phi's kinks (with `locate`): sub-steps end there
+  bool report_kinks = false;     ///< hand located kinks to the observer (EventKind::kink)
 };
 
 /// Sets up the event stage at the lane's current state: call once after the initial state is
@@ -38,15 +49,19 @@ PODIA_HD inline void prime_events(const LaneParams<T>& p, int feet, const Feet<T
   event_values(p, feet, f, terrain, lanes.body, lanes.t, ev);
 }
 
-/// Applies, for every foot, the events whose fire fraction equals the lane's earliest.
+/// Applies, for every foot, the events whose fire fraction equals the lane's earliest. A kink
+/// changes nothing; with `report_kinks` the observer hears of it.
 /// `tilt` is cos_sin(lanes.body.beta).
 template <class T, class M, class Ter, class Obs>
 PODIA_HD inline void apply_located(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
                                    Lanes<T>& lanes, const CosSin<T>& tilt, const EventScratch<T>& ev,
-                                   const M& has, const T& earliest, Obs& obs) {
+                                   const M& has, const T& earliest, Obs& obs, bool report_kinks = false) {
   const T &cb = tilt.cos, &sb = tilt.sin;
   const auto live = has && (lanes.alive > T(0.5));
   for (int n = 0; n < feet; ++n) {
+    if (report_kinks)
+      obs.on_event(live && ((ev.fracKe[n] == earliest) || (ev.fracKp[n] == earliest)), n, EventKind::kink,
+                   lanes.t);
     const auto a = live && (ev.fracA[n] == earliest), b = live && (ev.fracB[n] == earliest),
                c = live && (ev.fracC[n] == earliest);
     if (lane::any(a || b || c)) apply_foot_events(p, n, feet, f, terrain, lanes, cb, sb, a, b, c, obs);
@@ -84,7 +99,42 @@ struct StepProgress {
   Body<T> rates{};           ///< the body's rates at the current state, when `rates_known`
   bool rates_known = false;  ///< set whenever a round ends with the rates at its state in hand;
                              ///< cleared by a change of state outside the round (refill, revert)
+  /// ETDRK4's coefficients for the step length `coeffs_h` and the damping `coeffs_lambda`
+  /// per lane, kept from the last full step (a lane's first round): the next full step of a
+  /// lane with the same constants reuses them (the same bits as recomputing them).
+  EtdCoeffs<T> coeffs{};
+  T coeffs_h = T(-1);
+  Damping<T> coeffs_lambda{T(-1), T(-1), T(-1)};
 };
+
+template <class T, class M>
+PODIA_HDI inline EtdBlock<T> select_block(const M& m, const EtdBlock<T>& a, const EtdBlock<T>& b) {
+  auto s = [&](const T& x, const T& y) { return lane::select(m, x, y); };
+  return {s(a.e2, b.e2),   s(a.hv2, b.hv2), s(a.hg2, b.hg2), s(a.e, b.e),     s(a.hv, b.hv), s(a.vu, b.vu),
+          s(a.vab, b.vab), s(a.vc, b.vc),   s(a.qu, b.qu),   s(a.qab, b.qab), s(a.qc, b.qc)};
+}
+
+/// ETDRK4's coefficients for steps of length h (per lane), from the cache where every moving
+/// lane's h and damping match it; else computed, and kept for the lanes in their first round.
+template <class T, class M>
+PODIA_HD inline EtdCoeffs<T> step_coeffs(const LaneParams<T>& p, const T& h, const M& moving,
+                                         StepProgress<T>& prog) {
+  const Damping<T> d = damping_of(p);
+  const auto same = (h == prog.coeffs_h) && (d.x == prog.coeffs_lambda.x) && (d.y == prog.coeffs_lambda.y) &&
+                    (d.b == prog.coeffs_lambda.b);
+  if (lane::all(same || !moving)) return prog.coeffs;
+  const EtdCoeffs<T> c = etd_coeffs(p, h);
+  const auto keep = moving && (prog.rounds == T(0));
+  if (lane::any(keep)) {
+    prog.coeffs = {select_block(keep, c.x, prog.coeffs.x), select_block(keep, c.y, prog.coeffs.y),
+                   select_block(keep, c.b, prog.coeffs.b)};
+    prog.coeffs_h = lane::select(keep, h, prog.coeffs_h);
+    prog.coeffs_lambda = {lane::select(keep, d.x, prog.coeffs_lambda.x),
+                          lane::select(keep, d.y, prog.coeffs_lambda.y),
+                          lane::select(keep, d.b, prog.coeffs_lambda.b)};
+  }
+  return c;
+}
 
 /// One round for every lane still inside a step (rest > 0): trial RK4 over what is left,
 /// the event stage, a sub-step to the earliest event where a lane has one, and its events
@@ -101,24 +151,32 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
   const T located = T(S(cfg.locate ? cfg.max_events : 0));
   const auto exhausted = moving && (prog.rounds >= located);
   const bool locating = lane::any(moving && !exhausted);
+  // each foot held on its piece of Phi through the trial (kinks located), or on Phi as written
+  const bool pieces = cfg.kinks && cfg.locate;
+  const CosSin<T>* const no_tilt = nullptr;
+  const T* const no_kink = nullptr;
+  for (int n = 0; n < feet; ++n) f.seg[n] = pieces ? kink_piece(ev.gKe[n], ev.gKp[n]) : T(0);
   // trial (its first stage is known when the last round ended without events)
   Body<T> rates0 = prog.rates;
   CosSin<T> trial_tilt;
-  const Body<T> trial =
-      rk4(p, feet, f, lanes.body, prog.rest, &rates0, prog.rates_known, locating ? &trial_tilt : nullptr);
+  CosSin<T>* const tilt_out = locating ? &trial_tilt : nullptr;
+  const Body<T> trial = cfg.scheme == Scheme::rk4
+                            ? rk4(p, feet, f, lanes.body, prog.rest, &rates0, prog.rates_known, tilt_out)
+                            : etd4(p, feet, f, lanes.body, prog.rest, step_coeffs(p, prog.rest, moving, prog),
+                                   &rates0, prog.rates_known, tilt_out);
   prog.rates_known = false;
   if (!locating) {
     // every moving lane takes the trial and handles its events at the step's end
     lanes.body = select_body(moving, trial, lanes.body);
     lanes.t = lanes.t + lane::select(moving, prog.rest, T(0));
     prog.rest = lane::select(moving, T(0), prog.rest);
-    event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates);
+    event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates, no_tilt, no_kink, pieces);
     prog.rates_known = true;
   } else {
     // events
     Body<T> rates1;
     const T earliest = locate_events(p, feet, f, terrain, trial, trial_tilt, lanes.t + prog.rest, prog.rest,
-                                     cfg.hermite, ev, rates1);
+                                     cfg.hermite, ev, rates1, pieces);
     const auto has = moving && !exhausted && (earliest <= T(1));
     if (!lane::any(has)) {  // fast path: nobody has an event in what is left
       lanes.body = select_body(moving, trial, lanes.body);
@@ -138,15 +196,17 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
       // apply (it moves no body); the refreshed event values bring the rates for the next
       // trial's first stage
       const CosSin<T> tilt = cos_sin(lanes.body.beta);
-      apply_located(p, feet, f, terrain, lanes, tilt, ev, has, earliest, obs);
+      apply_located(p, feet, f, terrain, lanes, tilt, ev, has, earliest, obs, pieces && cfg.report_kinks);
       prog.rest = lane::select(lanes.alive > T(0.5), prog.rest, T(0));
-      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates, &tilt);
+      const T kink_at = lane::select(has, earliest, T(-1));
+      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates, &tilt,
+                   pieces ? &kink_at : no_kink, pieces);
       prog.rates_known = true;
     }
   }
   if (lane::any(exhausted)) {  // step-end handling for lanes out of located rounds
     if (apply_pending(p, feet, f, terrain, lanes, ev, exhausted && (lanes.alive > T(0.5)), obs)) {
-      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates);
+      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates, no_tilt, no_kink, pieces);
       prog.rates_known = true;
     }
   }

@@ -47,7 +47,7 @@ inline RunInput input_of(const RunConfig& c, std::uint64_t run) {
   RunInput in;
   in.model = c.model;
   in.initial = initial_state(c, initial_angles(c, run));
-  in.refine = stiffness_refinement(c.model, c.dt, c.stiffness, c.stiffness_factor);
+  in.refine = stiffness_refinement(c);
   return in;
 }
 

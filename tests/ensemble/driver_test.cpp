@@ -123,7 +123,7 @@ Case make_case(const std::string& preset, int count, double t_end, bool light_fi
                                "mg=" + std::to_string(light ? 0.5 : 1.5 + 0.1 * i)});
     c.models.push_back(rc.model);
     c.inits.push_back(initial_state(rc, initial_angles(rc, 0)));
-    c.refine.push_back(stiffness_refinement(rc.model, rc.dt, rc.stiffness, rc.stiffness_factor));
+    c.refine.push_back(stiffness_refinement(rc));
     c.terrain = make_terrain(rc);
     c.step = step_config(rc, analysis::Rule{});
     c.clock =

@@ -1,6 +1,7 @@
 // kernels/body.hpp: the equations of motion. A single vertical foot settles to the root of the
 // vertical equation worked out by hand; body_rates of a hand-built two-foot state; RK4 on the
-// linear free fall.
+// linear free fall; ETDRK4 exact on the damped fall at any lambda h, equal to RK4 without
+// damping, and fourth order.
 #include "kernels/body.hpp"
 
 #include <gtest/gtest.h>
@@ -181,6 +182,123 @@ TEST(Body, Rk4HandsOnTheTiltOfItsResultAndTakesKnownRatesAsTheyAre) {
   EXPECT_NE(d.w, a.w);
   EXPECT_NE(d.beta, a.beta);
   EXPECT_EQ(tilt_known.sin, cos_sin(d.beta).sin);
+}
+
+// ---- ETDRK4 ---------------------------------------------------------------------------
+
+/// n ETDRK4 steps of h from s.
+Body<double> etd_steps(const LaneParams<double>& p, int feet, const Feet<double>& f, Body<double> s, double h,
+                       int n) {
+  const EtdCoeffs<double> c = etd_coeffs(p, h);
+  for (int i = 0; i < n; ++i) s = etd4(p, feet, f, s, h, c);
+  return s;
+}
+
+TEST(Body, Etd4IsExactForTheDampedFallWhereRk4BlowsUp) {
+  // All feet detached: the force is constant (gravity), mu = 0.1, lambda = c / mu. With
+  // lambda = 10 (x, y) and 100 (tilt: c_b = 10 I), from vx = 1, vy = 0, w = 0.3:
+  //   vy -> -g / lambda_y = -1: vy(t) = -(1 - e^{-10 t}), y(t) = 1 - t + 0.1 (1 - e^{-10 t}),
+  //   vx(t) = e^{-10 t}, x(t) = 0.1 (1 - e^{-10 t}), w(t) = 0.3 e^{-100 t}, beta = 0.003 (1 - e^{-100 t}).
+  // At lambda h = 5 and 50 (h = 0.5, 5 for x, y) ETDRK4 is exact to rounding; RK4's factor
+  // R(-5) = 13.7 per step makes it blow up.
+  for (double h : {0.5, 5.0}) {
+    TwoFeet c;
+    c.b.att = {0.0, 0.0};
+    c.m.cx = c.m.cy = 1.0;
+    c.m.cb = 100.0 * c.m.inertia();
+    const LaneParams<double> p = test::params_of(c.m);
+    const Feet<double> f = test::feet_of(p, c.b);
+    const Body<double> s0{0.0, 1.0, 0.0, 1.0, 0.0, 0.3, 0.0};
+    const int n = 4;
+    const Body<double> e = etd_steps(p, 2, f, s0, h, n);
+    const double t = n * h, ex = std::exp(-10 * t), eb = std::exp(-100 * t);
+    EXPECT_NEAR(e.vy, -(1 - ex), 1e-14) << h;
+    EXPECT_NEAR(e.y, 1 - t + 0.1 * (1 - ex), 1e-14 * (1 + t)) << h;
+    EXPECT_NEAR(e.vx, ex, 1e-14) << h;
+    EXPECT_NEAR(e.x, 0.1 * (1 - ex), 1e-15) << h;
+    EXPECT_NEAR(e.w, 0.3 * eb, 1e-15) << h;
+    EXPECT_NEAR(e.beta, 0.003 * (1 - eb), 1e-15) << h;
+    Body<double> r = s0;
+    for (int i = 0; i < n; ++i) r = rk4(p, 2, f, r, h);
+    EXPECT_FALSE(std::abs(r.vy) < 10.0) << h;  // RK4 is unstable there (huge or NaN)
+  }
+}
+
+TEST(Body, Etd4EqualsRk4WithoutDamping) {
+  // c = 0: A = [[0, 1], [0, 0]] and the feet detached (a constant force): both are exact on the
+  // quadratic fall and agree to rounding (100 steps: a few ulps of |v| ~ 10 apart).
+  TwoFeet c;
+  c.b.att = {0.0, 0.0};
+  c.m.cx = c.m.cy = c.m.cb = 0.0;
+  const LaneParams<double> p = test::params_of(c.m);
+  const Feet<double> f = test::feet_of(p, c.b);
+  Body<double> s{0.3, 1.0, 0.1, 0.5, 0.2, -0.4, 0.0}, r = s;
+  const double h = 0.01;
+  s = etd_steps(p, 2, f, s, h, 100);
+  for (int i = 0; i < 100; ++i) r = rk4(p, 2, f, r, h);
+  EXPECT_NEAR(s.x, r.x, 1e-15 * (1 + 10 * std::abs(r.x)));
+  EXPECT_NEAR(s.y, r.y, 1e-15 * (1 + 10 * std::abs(r.y)));
+  EXPECT_NEAR(s.beta, r.beta, 1e-15 * (1 + 10 * std::abs(r.beta)));
+  EXPECT_NEAR(s.vx, r.vx, 1e-15 * (1 + 10 * std::abs(r.vx)));
+  EXPECT_NEAR(s.vy, r.vy, 1e-15 * (1 + 10 * std::abs(r.vy)));
+  EXPECT_NEAR(s.w, r.w, 1e-15 * (1 + 10 * std::abs(r.w)));
+  EXPECT_NEAR(s.y, 1.0 + 0.2 - 0.5 * 10.0, 1e-13);  // y0 + vy t - g t^2 / 2, g = mg / mu = 10, t = 1
+}
+
+TEST(Body, Etd4IsFourthOrderWithAttachedFeet) {
+  // The hand-built two-foot state, feet attached, one step of h against 64 steps of h / 64:
+  // the local error falls as h^5 (halving h gains ~32x), with and without damping.
+  for (double cdamp : {0.0, 1.0}) {
+    TwoFeet c;
+    c.m.cx = c.m.cy = cdamp;
+    c.m.cb = cdamp * 10.0 * c.m.inertia();  // lambda_b = 10
+    const LaneParams<double> p = test::params_of(c.m);
+    const Feet<double> f = test::feet_of(p, c.b);
+    double last = 0;
+    for (double h : {0.02, 0.01, 0.005}) {
+      const Body<double> a = etd_steps(p, 2, f, c.s, h, 1), b = etd_steps(p, 2, f, c.s, h / 64, 64);
+      const double err =
+          std::abs(a.x - b.x) + std::abs(a.y - b.y) + std::abs(a.vx - b.vx) + std::abs(a.vy - b.vy);
+      if (last > 0) {
+        EXPECT_GT(last / err, 20.0) << cdamp << " " << h;
+        EXPECT_LT(last / err, 45.0) << cdamp << " " << h;
+      }
+      last = err;
+    }
+  }
+}
+
+TEST(Body, Etd4KeepsThePointMassTiltFrozenAndTakesKnownRatesAsTheyAre) {
+  TwoFeet c;
+  c.s.beta = 0.21;
+  {
+    TwoFeet pm = c;
+    pm.m.spacing = 0.0;  // I = 0 -> inv_I = 0
+    pm.s.w = 0.0;
+    const LaneParams<double> p = test::params_of(pm.m);
+    const Body<double> r = etd_steps(p, 2, test::feet_of(p, pm.b), pm.s, 0.05, 10);
+    EXPECT_EQ(r.beta, 0.21);
+    EXPECT_EQ(r.w, 0.0);
+  }
+  const LaneParams<double> p = test::params_of(c.m);
+  const Feet<double> f = test::feet_of(p, c.b);
+  const double h = 0.03;
+  const EtdCoeffs<double> k = etd_coeffs(p, h);
+  CosSin<double> tilt{};
+  Body<double> k1{};
+  const Body<double> a = etd4(p, 2, f, c.s, h, k, &k1, false, &tilt);
+  EXPECT_EQ(tilt.sin, cos_sin(a.beta).sin);
+  const Body<double> want = body_rates(p, 2, f, c.s);
+  EXPECT_EQ(k1.vx, want.vx);
+  EXPECT_EQ(k1.w, want.w);
+  Body<double> given = k1;
+  const Body<double> b = etd4(p, 2, f, c.s, h, k, &given, true);
+  EXPECT_EQ(b.x, a.x);
+  EXPECT_EQ(b.vy, a.vy);
+  EXPECT_EQ(b.beta, a.beta);
+  given.vy += 0.5;
+  const Body<double> d = etd4(p, 2, f, c.s, h, k, &given, true);
+  EXPECT_NE(d.vy, a.vy);
 }
 
 }  // namespace

@@ -198,5 +198,107 @@ TEST(Stepper, FootAmplitudesFollowEveryEventBitForBit) {
   }
 }
 
+// ---- kinks of Phi as located events ------------------------------------------------------
+
+/// Records, at each kink event, the foot's length and mode at the located state.
+struct KinkProbe {
+  const LaneParams<double>* p = nullptr;
+  BatchStorage<double>* b = nullptr;
+  int feet = 0;
+  struct Hit {
+    double t, l, mode;
+    int foot;
+  };
+  std::vector<Hit> hits;
+  int others = 0;
+  void on_event(bool m, int n, EventKind k, double t) {
+    if (!m) return;
+    if (k != EventKind::kink) {
+      ++others;
+      return;
+    }
+    const Body<double>& s = b->lanes.body;
+    const double dn = foot_offset(n, feet, *p);
+    const double px = s.x + dn * std::cos(s.beta), py = s.y + dn * std::sin(s.beta);
+    hits.push_back(
+        {t, std::hypot(px - b->gx[std::size_t(n)], py - b->gy[std::size_t(n)]), b->mode[std::size_t(n)], n});
+  }
+};
+
+/// The walker (y0 = 1, feet at -+pi/6, F_max = 2) for `steps` of dt with kinks located and reported.
+KinkProbe walker_kinks(double dt, int steps, bool kinks) {
+  test::ScalarRun r = walker(1.0, 2.0);
+  BatchStorage<double> b(2);
+  pack(b, 0, r.state);
+  const LaneParams<double> p = test::params_of(r.model);
+  StepConfig cfg;
+  cfg.kinks = kinks;
+  cfg.report_kinks = true;
+  KinkProbe probe{&p, &b, 2, {}, 0};
+  const Feet<double> f = b.view();
+  const EventScratch<double> ev = b.scratch();
+  const FlatTerrain ter{};
+  prime_events(p, 2, f, ter, b.lanes, ev);
+  for (int i = 0; i < steps; ++i) step(p, 2, f, ter, cfg, b.lanes, ev, dt, double(i + 1) * dt, probe);
+  EXPECT_EQ(b.lanes.alive, 1.0);
+  return probe;
+}
+
+TEST(Stepper, KinkEventsFireWherePhiBreaks) {
+  // Phi breaks at l = l_min = 1 (either mode) and at its peak: l_c = 1.9 pushing, l_min + Delta
+  // = 1.1 pulling (Delta = l_max - l_c = 0.1). Every kink event must sit on one of them, to the
+  // Hermite root's accuracy, and never twice at one time for one foot (no re-firing at 0).
+  const Model m = walker_model();
+  KinkProbe k = walker_kinks(0.01, 1000, true);  // to t = 10
+  ASSERT_GE(k.hits.size(), 10u);
+  int at_min = 0, at_peak = 0;
+  for (std::size_t i = 0; i < k.hits.size(); ++i) {
+    const KinkProbe::Hit& h = k.hits[i];
+    const double peak = h.mode > 0 ? m.l_c : m.l_min + (m.l_max - m.l_c);
+    const double d = std::min(std::abs(h.l - m.l_min), std::abs(h.l - peak));
+    EXPECT_LT(d, 1e-9) << "t = " << h.t << " foot " << h.foot << " l = " << h.l;
+    (std::abs(h.l - m.l_min) < 1e-9 ? at_min : at_peak)++;
+    for (std::size_t j = 0; j < i; ++j)
+      if (k.hits[j].foot == h.foot) {
+        EXPECT_GT(h.t - k.hits[j].t, 1e-6) << "refired at t = " << h.t;
+      }
+  }
+  EXPECT_GT(at_peak, 0);
+  std::printf("kinks to t = 10: %zu (%d at l_min, %d at the peak), other events %d\n", k.hits.size(), at_min,
+              at_peak, k.others);
+  // ignored: none reported, and the other events are the same in number
+  const KinkProbe off = walker_kinks(0.01, 1000, false);
+  EXPECT_TRUE(off.hits.empty());
+  EXPECT_EQ(off.others, k.others);
+}
+
+TEST(Stepper, ALaneOnAKinkStepsOnWithoutRefiring) {
+  // A point mass on one vertical pushing foot with l = l_c exactly (the peak): the foot sits on
+  // the kink at the step's start; the step must end on time with at most one kink event.
+  Model m = walker_model();
+  m.feet = 1;
+  BatchStorage<double> b(1);
+  b.gx = {0.0};
+  b.gy = {0.0};
+  b.mode = {1.0};
+  b.att = {1.0};
+  b.fmax = {2.0};
+  b.lanes.body = {0.0, m.l_c, 0.0, 0.0, 0.3, 0.0, 0.0};
+  b.lanes.alive = 1.0;
+  const LaneParams<double> p = test::params_of(m);
+  StepConfig cfg;
+  cfg.report_kinks = true;
+  KinkProbe probe{&p, &b, 1, {}, 0};
+  const Feet<double> f = b.view();
+  const EventScratch<double> ev = b.scratch();
+  const FlatTerrain ter{};
+  prime_events(p, 1, f, ter, b.lanes, ev);
+  ev.gKp[0] = 0.0;  // exactly on the kink
+  step(p, 1, f, ter, cfg, b.lanes, ev, 0.01, 0.01, probe);
+  EXPECT_EQ(b.lanes.t, 0.01);
+  EXPECT_LE(probe.hits.size(), 1u);
+  EXPECT_GT(b.lanes.body.y, m.l_c);  // it moved on up, off the kink
+}
+
 }  // namespace
 }  // namespace podia
