@@ -69,8 +69,8 @@ using FootAngles = std::optional<std::vector<double>>;  ///< (feet); unset: draw
   X(stiffness, StiffnessPolicy, StiffnessPolicy::refine, choice("refine|refuse|off"), fixed, "-", "",        \
     "when dt breaks the stiffness bound: refine (dt / 2^j), refuse, or off")                                 \
   X(stiffness_factor, double, 1.0, gt(0), lane, "-", "",                                                     \
-    "the stiffness bound: dt <= factor * the scheme's stiff time (rk4: min(mu/c_x, mu/c_y, I/c_b); "         \
-    "etd4: the feet's, see stiff_time)")
+    "the stiffness bound: dt <= factor * min(mu/c_x, mu/c_y, I/c_b) (rk4), factor * sqrt(mu / (N k_p)) "     \
+    "(etd4)")
 
 /// Everything that fixes one run (its initial angles may still be drawn from the seed): the
 /// model, then one member per run key.

@@ -41,6 +41,14 @@ TEST(RunConfig, DefaultsAreTheCrawlModel) {
   EXPECT_EQ(c.dt, 0.01);
   EXPECT_EQ(c.events, EventsMode::located);
   EXPECT_EQ(c.stiffness, StiffnessPolicy::refine);
+  EXPECT_EQ(c.scheme, Scheme::etd4);
+  EXPECT_EQ(c.kinks, KinksMode::located);
+  const StepConfig s = step_config(c, analysis::Rule{});
+  EXPECT_EQ(s.scheme, Scheme::etd4);
+  EXPECT_TRUE(s.kinks);
+  const RunConfig old = resolve_run(parse_toml("scheme = \"rk4\"\nkinks = \"ignored\"\n", "test"));
+  EXPECT_EQ(step_config(old, analysis::Rule{}).scheme, Scheme::rk4);
+  EXPECT_FALSE(step_config(old, analysis::Rule{}).kinks);
 }
 
 TEST(RunConfig, UnknownKeyIsNamed) {
@@ -86,14 +94,17 @@ TEST(RunConfig, BadValuesAreNamed) {
   EXPECT_ERROR_NAMES("mg = \"heavy\"\n", "mg");
   EXPECT_ERROR_NAMES("events = \"sometimes\"\n", "events");
   EXPECT_ERROR_NAMES("stiffness = \"maybe\"\n", "stiffness");
+  EXPECT_ERROR_NAMES("scheme = \"rk45\"\n", "scheme");
+  EXPECT_ERROR_NAMES("kinks = \"smoothed\"\n", "kinks");
   EXPECT_ERROR_NAMES("t_end = 1.005\n", "t_end");  // not a whole number of steps
   EXPECT_ERROR_NAMES("sample_dt = 0.015\n", "sample_dt");
   EXPECT_ERROR_NAMES("y0 = 0\n", "y0");
 }
 
 TEST(RunConfig, StiffnessRefuseNamesDtAndTheBound) {
-  // mg = 0.5, gamma = 50, N = 10, d = 1: mu = 0.01, I / c_b = 0.04 * 0.01 * 100 / 10 = 0.004.
-  const std::string msg = error_of("mg = 0.5\nstiffness = \"refuse\"\n");
+  // mg = 0.5, gamma = 50, N = 10, d = 1: mu = 0.01, I / c_b = 0.04 * 0.01 * 100 / 10 = 0.004
+  // (rk4's bound); etd4 is bound by sqrt(mu / (N k_p)) = sqrt(0.001) = 0.0316 only.
+  const std::string msg = error_of("mg = 0.5\nstiffness = \"refuse\"\nscheme = \"rk4\"\n");
   EXPECT_NE(msg.find("'dt'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("0.004"), std::string::npos) << msg;
   Model m;
@@ -104,6 +115,21 @@ TEST(RunConfig, StiffnessRefuseNamesDtAndTheBound) {
   EXPECT_EQ(stiffness_refinement(m, 0.01, StiffnessPolicy::off, 1.0), 0);
   EXPECT_EQ(stiffness_refinement(m, 0.01, StiffnessPolicy::refine, 0.5), 3);  // bound 0.002 -> 0.00125
   EXPECT_THROW(stiffness_refinement(m, 0.01, StiffnessPolicy::refuse, 1.0), ConfigError);
+  // etd4 (the default): the same light star runs at dt = 0.01 unrefined; dt = 0.04 breaks 0.0316
+  RunConfig c = resolve_run(parse_toml("mg = 0.5\nstiffness = \"refuse\"\n", "test"));
+  EXPECT_NEAR(spring_time(c.model), std::sqrt(0.001), 1e-15);
+  EXPECT_EQ(stiff_time(c), spring_time(c.model));
+  EXPECT_EQ(stiffness_refinement(c), 0);
+  const std::string msg2 = error_of("mg = 0.5\nstiffness = \"refuse\"\ndt = 0.04\nsample_dt = 0.08\n");
+  EXPECT_NE(msg2.find("etd4"), std::string::npos) << msg2;
+  c.dt = 0.04;
+  c.stiffness = StiffnessPolicy::refine;
+  EXPECT_EQ(stiffness_refinement(c), 1);  // 0.04 -> 0.02
+  c.scheme = Scheme::rk4;
+  EXPECT_EQ(stiffness_refinement(c), 4);  // 0.04 -> 0.0025
+  c.model.kp = 0;
+  c.scheme = Scheme::etd4;
+  EXPECT_EQ(stiffness_refinement(c), 0);  // no springs: nothing bounds etd4
 }
 
 TEST(RunConfig, TerrainsAndTheStairsTilt) {
@@ -219,6 +245,8 @@ TEST(Json, RecordsTheResolvedParameters) {
   EXPECT_EQ(j["theta0"].size(), 2u);
   EXPECT_EQ(j["stiffness"], "refine");
   EXPECT_EQ(j["events"], "located");
+  EXPECT_EQ(j["scheme"], "etd4");
+  EXPECT_EQ(j["kinks"], "located");
   // every key of the [model] table appears (theta0 only when given)
   const nlohmann::json d = to_json(resolve_run(toml::table{}));
   for (const keys::Key* k : keys::of("model")) {

@@ -79,6 +79,59 @@ TEST(Convergence, LocatedEventsAreSecondOrderStepEndIsFirst) {
   EXPECT_GT(step_end, 0.5);  // it does converge
 }
 
+/// x and y of the walker at t = 0.2, 0.4, ..., 10 with the given run keys.
+std::vector<double> walker_xy10(double dt, const std::vector<std::string>& keys) {
+  std::vector<std::string> sets = {"t_end=10", "sample_dt=0.2", "dt=" + std::to_string(dt),
+                                   "stiffness=\"off\""};
+  sets.insert(sets.end(), keys.begin(), keys.end());
+  const SimulateResult r = simulate(preset_config("walker2", sets));
+  EXPECT_EQ(r.final.fail, 0.0);
+  std::vector<double> xy;
+  for (std::size_t i = 1; i < r.rows(); ++i) {
+    xy.push_back(r.samples[i * r.columns() + 1]);
+    xy.push_back(r.samples[i * r.columns() + 2]);
+  }
+  return xy;
+}
+
+TEST(Convergence, Etd4WithKinksLocatedIsFourthOrderOnTheWalker) {
+  // The walker to t = 10, error = max over 50 samples of |dx| + |dy| against dt = 0.000625
+  // (the same keys). With Phi's kinks located every sub-step is smooth and the errors fall
+  // steadily, at the scheme's fourth order; stepped across (kinks ignored) they do not.
+  const std::vector<double> dts = {0.04, 0.02, 0.01, 0.005, 0.0025};
+  auto slope = [&](const std::vector<std::string>& keys, bool* monotone) {
+    const std::vector<double> ref = walker_xy10(0.000625, keys);
+    std::vector<double> lx, ly;
+    *monotone = true;
+    for (double dt : dts) {
+      const std::vector<double> xy = walker_xy10(dt, keys);
+      double err = 0;
+      for (std::size_t i = 0; i + 1 < xy.size(); i += 2)
+        err = std::max(err, std::abs(xy[i] - ref[i]) + std::abs(xy[i + 1] - ref[i + 1]));
+      std::printf("  %s %s dt = %-7g error = %.4g\n", keys[0].c_str(), keys[1].c_str(), dt, err);
+      if (!ly.empty() && !(std::log(err) < ly.back())) *monotone = false;
+      lx.push_back(std::log(dt));
+      ly.push_back(std::log(err));
+    }
+    const double n = double(lx.size());
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < lx.size(); ++i) {
+      sx += lx[i];
+      sy += ly[i];
+      sxx += lx[i] * lx[i];
+      sxy += lx[i] * ly[i];
+    }
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  };
+  bool mono = false, mono_rk4 = false;
+  const double located = slope({"scheme=\"etd4\"", "kinks=\"located\""}, &mono);
+  const double rk4_located = slope({"scheme=\"rk4\"", "kinks=\"located\""}, &mono_rk4);
+  std::printf("slopes: etd4 + kinks located %.3f, rk4 + kinks located %.3f\n", located, rk4_located);
+  EXPECT_GE(located, 3.0);
+  EXPECT_TRUE(mono);
+  EXPECT_GE(rk4_located, 3.0);  // the walker is not stiff (lambda h <= 0.4): both are fourth order
+}
+
 // ---- SIMD lanes against the scalar path ---------------------------------------------------
 
 /// What one instance's run leaves: every sample of the body, the final instance, its events.
