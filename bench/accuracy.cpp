@@ -7,6 +7,9 @@
 // the wall time per run of each at its dt (about 30 s). Then the single-start tables.
 //
 //   podia_accuracy [--quick]      (--quick: no equal-accuracy search, no dt = 1e-4 peer run)
+//   podia_accuracy --schemes      the same 1% search for podia's schemes only: etd4 with kinks
+//                                 located (the default) against rk4 with kinks ignored (the
+//                                 old scheme), each start against the etd4 dt = 1e-4 reference
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -35,9 +38,15 @@ analysis::Windows windows() {
   return w;
 }
 
+/// The scheme podia runs under (the defaults unless `--schemes` changes them).
+Scheme g_scheme = Scheme::etd4;
+KinksMode g_kinks = KinksMode::located;
+
 RunConfig config(const char* preset, double dt, bool locate) {
   RunConfig c = bench::crawl_config(10, preset);
   c.dt = dt;
+  c.scheme = g_scheme;
+  c.kinks = g_kinks;
   c.events = locate ? EventsMode::located : EventsMode::step_end;
   c.stiffness = StiffnessPolicy::off;  // run at the dt asked for (crawl: I / c_b = 0.012 < 2e-2)
   return c;
@@ -179,9 +188,49 @@ void equal_accuracy(const char* preset) {
   std::fflush(stdout);
 }
 
+/// The largest dt of a ladder at which every start of `preset` is within 1% of its reference
+/// (etd4, kinks located, dt = 1e-4), for etd4 + kinks located and for rk4 + kinks ignored.
+void scheme_accuracy(const char* preset) {
+  constexpr int kCheck = 8;
+  const std::vector<double> dts = {4e-2, 2e-2, 1e-2, 5e-3, 2e-3, 1e-3};
+  std::vector<Stats> refs;
+  for (int k = 0; k < kCheck; ++k) refs.push_back(run_podia(preset, 1e-4, true, k));
+  struct Variant {
+    const char* name;
+    Scheme scheme;
+    KinksMode kinks;
+  };
+  for (const Variant v : {Variant{"etd4 kinks located", Scheme::etd4, KinksMode::located},
+                          Variant{"rk4 kinks ignored", Scheme::rk4, KinksMode::ignored}}) {
+    g_scheme = v.scheme;
+    g_kinks = v.kinks;
+    double best = 0;
+    for (double dt : dts) {
+      double worst = 0;
+      int worst_k = -1;
+      for (int k = 0; k < kCheck; ++k) {
+        if (!refs[std::size_t(k)].stable) continue;
+        const Stats s = run_podia(preset, dt, true, k);
+        const double e = s.stable ? max_err(s, refs[std::size_t(k)]) : INFINITY;
+        if (e > worst) worst = e, worst_k = k;
+      }
+      std::printf("  %s %s dt %g: max err %.3f%% (start %d)\n", preset, v.name, dt, 100 * worst, worst_k);
+      std::fflush(stdout);
+      if (worst <= 0.01 && best == 0) best = dt;
+    }
+    std::printf("%s %s: largest dt with all starts within 1%%: %g\n", preset, v.name, best);
+  }
+  g_scheme = Scheme::etd4;
+  g_kinks = KinksMode::located;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::strcmp(argv[1], "--schemes") == 0) {
+    for (const char* preset : {"crawl", "bounce"}) scheme_accuracy(preset);
+    return 0;
+  }
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   struct Row {
     std::string scheme;

@@ -62,7 +62,7 @@ double convergence_slope(const std::string& events, const std::vector<double>& r
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
-TEST(Convergence, LocatedEventsAreSecondOrderStepEndIsFirst) {
+TEST(Convergence, LocatedEventsBeatStepEndWhichIsFirstOrder) {
   // The walker to t = 20 (12 strokes, each a detach + reattach and a push/pull switch), against a
   // located-event run at dt = 5e-5; error = max over 40 samples of |dx| + |dy|.
   // Why t = 20 and not 10: Phi's kinks (l = l_min, the peak, l_max) are not events, so each
@@ -70,6 +70,8 @@ TEST(Convergence, LocatedEventsAreSecondOrderStepEndIsFirst) {
   // the kink falls inside its step. Single halvings then gain anywhere from 1x to 10x (here
   // dt 0.005 -> 0.0025 gains 1.3x at t = 20, nothing at t = 10), and with only 6 strokes the
   // four-point slope is 1.3-1.6 depending on the sampling; over 12 strokes it is about 1.9.
+  // That was RK4 with kinks ignored; the default (etd4, kinks located) reads 3.6 here (the
+  // order test below).
   const std::vector<double> ref = walker_xy(5e-5, "located");
   const double located = convergence_slope("located", ref);
   const double step_end = convergence_slope("step-end", ref);
@@ -81,10 +83,9 @@ TEST(Convergence, LocatedEventsAreSecondOrderStepEndIsFirst) {
 
 /// x and y of the walker at t = 0.2, 0.4, ..., 10 with the given run keys.
 std::vector<double> walker_xy10(double dt, const std::vector<std::string>& keys) {
-  std::vector<std::string> sets = {"t_end=10", "sample_dt=0.2", "dt=" + std::to_string(dt),
-                                   "stiffness=\"off\""};
-  sets.insert(sets.end(), keys.begin(), keys.end());
-  const SimulateResult r = simulate(preset_config("walker2", sets));
+  const RunConfig c = preset_config("walker2", {"t_end=10", "sample_dt=0.2", "dt=" + std::to_string(dt),
+                                                "stiffness=\"off\"", keys[0], keys[1]});
+  const SimulateResult r = simulate(c);
   EXPECT_EQ(r.final.fail, 0.0);
   std::vector<double> xy;
   for (std::size_t i = 1; i < r.rows(); ++i) {
@@ -173,7 +174,9 @@ Case make_case(const std::string& preset, int count, double t_end, bool light_fi
     const RunConfig rc =
         preset_config(preset, {"t_end=" + std::to_string(t_end), "sample_dt=0.5",
                                "seed=" + std::to_string(3 + 5 * i), "fmax=" + std::to_string(0.85 + 0.04 * i),
-                               "mg=" + std::to_string(light ? 0.5 : 1.5 + 0.1 * i)});
+                               "mg=" + std::to_string(light ? 0.5 : 1.5 + 0.1 * i),
+                               // only rk4 refines a light star (etd4 takes the damping exactly)
+                               light_first ? "scheme=\"rk4\"" : "scheme=\"etd4\""});
     c.models.push_back(rc.model);
     c.inits.push_back(initial_state(rc, initial_angles(rc, 0)));
     c.refine.push_back(stiffness_refinement(rc));
@@ -345,7 +348,8 @@ TEST(Simd, ResultsDoNotDependOnLanePosition) {
 }
 
 TEST(Simd, MixedStiffnessRefinementMatchesEachInstanceAlone) {
-  // Instance 0 is a light star (mg = 0.5: bound 0.004, j = 2, dt / 4) beside ordinary crawls (j = 0).
+  // Instance 0 is a light star (mg = 0.5: bound 0.004, j = 2, dt / 4) beside ordinary crawls (j = 0),
+  // all with scheme rk4, whose bound is the damping's.
   const Case c = make_case("crawl", 5, 10.0, true);
   ASSERT_EQ(c.refine[0], 2);
   for (std::size_t i = 1; i < c.refine.size(); ++i) ASSERT_EQ(c.refine[i], 0);
@@ -357,8 +361,8 @@ TEST(Simd, MixedStiffnessRefinementMatchesEachInstanceAlone) {
                      "mixed refinement, float");
   }
   // The scalar driver alone is simulate(): the light star's lane equals its own simulate() run.
-  const RunConfig rc = preset_config(
-      "crawl", {"t_end=10", "sample_dt=0.5", "seed=3", "fmax=" + std::to_string(0.85), "mg=0.5"});
+  const RunConfig rc = preset_config("crawl", {"t_end=10", "sample_dt=0.5", "seed=3",
+                                               "fmax=" + std::to_string(0.85), "mg=0.5", "scheme=\"rk4\""});
   const SimulateResult r = simulate(rc);
   const std::vector<LaneRecord> lanes = run_lanes<DoubleDefault>(c, identity(5));
   EXPECT_EQ(r.refine, 2);
