@@ -20,7 +20,7 @@
 /// Location: from g at the sub-step's ends (g0, g1) and, for A and B of an attached foot, their
 /// rates there, the cubic Hermite interpolant of g is solved by Newton from the secant root;
 /// the other functions use the secant root. A function already >= 0 at the start fires at 0;
-/// K never fires from 0 (a lane sitting on a kink starts on whichever piece it moves into).
+/// Ke and Kp at 0 count as positive (a lane on a kink moving down fires once, at 0).
 #include <limits>
 
 #include "kernels/body.hpp"
@@ -210,11 +210,13 @@ PODIA_HD inline T fire_fraction(const T& g0, const T& g1, const T& m0, const T& 
 }
 
 /// Fraction at which a kink function K crosses zero in the sub-step, either way (no_event
-/// where it does not; never from K0 = 0): K oriented by its start side, then the Hermite root.
+/// where it does not): K oriented by its start side, K0 = 0 counting as the positive side as it
+/// does in `kink_piece` (so a lane on a kink that moves to the negative side fires at 0 once,
+/// and no piece ever changes without an event), then the Hermite root.
 template <class T>
 PODIA_HD inline T kink_fraction(const T& k0, const T& k1, const T& m0, const T& m1, bool hermite) {
   const T side = lane::select(k0 < T(0), T(1), T(-1));
-  const auto fires = (side * k1 > T(0)) && (k0 != T(0));
+  const auto fires = side * k1 > T(0);
   if (!lane::any(fires)) return T(no_event);
   const T s = crossing(lane::min(side * k0, T(0)), side * k1, side * m0, side * m1, hermite, fires);
   return lane::select(fires, s, T(no_event));

@@ -151,6 +151,7 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
   const T located = T(S(cfg.locate ? cfg.max_events : 0));
   const auto exhausted = moving && (prog.rounds >= located);
   const bool locating = lane::any(moving && !exhausted);
+  T kink_at = T(-1);  // where a lane's sub-step ended at an event this round (-1: none)
   // each foot held on its piece of Phi through the trial (kinks located), or on Phi as written
   const bool pieces = cfg.kinks && cfg.locate;
   const CosSin<T>* const no_tilt = nullptr;
@@ -198,15 +199,18 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
       const CosSin<T> tilt = cos_sin(lanes.body.beta);
       apply_located(p, feet, f, terrain, lanes, tilt, ev, has, earliest, obs, pieces && cfg.report_kinks);
       prog.rest = lane::select(lanes.alive > T(0.5), prog.rest, T(0));
-      const T kink_at = lane::select(has, earliest, T(-1));
+      kink_at = lane::select(has, earliest, T(-1));
       event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates, &tilt,
                    pieces ? &kink_at : no_kink, pieces);
       prog.rates_known = true;
     }
   }
   if (lane::any(exhausted)) {  // step-end handling for lanes out of located rounds
-    if (apply_pending(p, feet, f, terrain, lanes, ev, exhausted && (lanes.alive > T(0.5)), obs)) {
-      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates, no_tilt, no_kink, pieces);
+    // (with pieces, an exhausted lane may have crossed a kink unlocated: its pieces, and so
+    // the rates handed on, are refreshed then too; a located kink keeps its far side)
+    if (apply_pending(p, feet, f, terrain, lanes, ev, exhausted && (lanes.alive > T(0.5)), obs) || pieces) {
+      event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates, no_tilt,
+                   pieces ? &kink_at : no_kink, pieces);
       prog.rates_known = true;
     }
   }
