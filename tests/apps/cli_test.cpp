@@ -172,7 +172,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(BadInput{"--set foo=1", "foo"}, BadInput{"--set dt=-1", "dt"},
                       BadInput{"--set 'theta0=[0.1]'", "theta0"},
                       BadInput{"--set t_end=5 --set fmax=[1,2,3]", "fmax"}, BadInput{"--set feet=0", "feet"},
-                      BadInput{"--set mg=0.5 --set 'stiffness=\"refuse\"' --set gamma=500", "dt"}));
+                      BadInput{"--set mg=0.5 --set 'stiffness=\"refuse\"' --set gamma=5000", "dt"}));
 
 TEST(Cli, UnknownPresetExitsTwo) {
   Scratch s("preset");

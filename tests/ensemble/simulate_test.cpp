@@ -183,8 +183,10 @@ TEST(Stiffness, CrawlNeedsNoRefinementAtDtOneHundredth) {
 
 TEST(Stiffness, LightStarIsRefinedOrRefused) {
   // mg = 0.5, gamma = 50: mu = 0.01, I = 0.04 * 0.01 * 100 = 0.04, I / c_b = 0.004: the bound is
-  // 0.004, so dt = 0.01 halves twice (0.005 > 0.004, 0.0025 <= 0.004): j = 2.
-  const RunConfig c = preset_config("crawl", {"mg=0.5", "t_end=1"});
+  // 0.004, so dt = 0.01 halves twice (0.005 > 0.004, 0.0025 <= 0.004): j = 2. That is rk4's
+  // bound; etd4 (the default) is bound by sqrt(mu / (N k_p)) = 0.0316 only and does not refine.
+  EXPECT_EQ(simulate(preset_config("crawl", {"mg=0.5", "t_end=1"})).refine, 0);
+  const RunConfig c = preset_config("crawl", {"mg=0.5", "t_end=1", "scheme=\"rk4\""});
   EXPECT_NEAR(stiff_time(c.model), 0.004, 1e-15);
   const SimulateResult r = simulate(c);
   EXPECT_GE(r.refine, 1);
@@ -192,7 +194,7 @@ TEST(Stiffness, LightStarIsRefinedOrRefused) {
   EXPECT_EQ(r.dt_used, 0.0025);
   // Refused: a ConfigError naming dt and the bound.
   try {
-    (void)preset_config("crawl", {"mg=0.5", "stiffness=\"refuse\""});
+    (void)preset_config("crawl", {"mg=0.5", "stiffness=\"refuse\"", "scheme=\"rk4\""});
     ADD_FAILURE() << "stiffness = refuse did not refuse dt = 0.01";
   } catch (const ConfigError& e) {
     const std::string msg = e.what();
@@ -201,12 +203,12 @@ TEST(Stiffness, LightStarIsRefinedOrRefused) {
     EXPECT_NE(msg.find("0.004"), std::string::npos) << msg;
   }
   // dt within the bound is accepted even under refuse
-  EXPECT_NO_THROW((void)preset_config(
-      "crawl", {"mg=0.5", "stiffness=\"refuse\"", "dt=0.004", "t_end=1", "sample_dt=0.04"}));
+  EXPECT_NO_THROW((void)preset_config("crawl", {"mg=0.5", "stiffness=\"refuse\"", "dt=0.004", "t_end=1",
+                                                "sample_dt=0.04", "scheme=\"rk4\""}));
 }
 
 TEST(Stiffness, RefinedRunMatchesAFineReferenceAndTheUnrefinedDoesNot) {
-  const std::initializer_list<std::string> base = {"mg=0.5", "t_end=20", "sample_dt=0.5"};
+  const std::initializer_list<std::string> base = {"mg=0.5", "t_end=20", "sample_dt=0.5", "scheme=\"rk4\""};
   auto run = [&](std::initializer_list<std::string> more) {
     std::vector<std::string> all(base);
     all.insert(all.end(), more);
@@ -226,6 +228,15 @@ TEST(Stiffness, RefinedRunMatchesAFineReferenceAndTheUnrefinedDoesNot) {
       e_ref, e_off, ref.final.body.x);
   EXPECT_LT(e_ref, 1e-3);
   EXPECT_LT(5 * e_ref, e_off);
+  // etd4 is not refined (its bound is the feet's) and runs stably at dt = 0.01; measured, its
+  // error here is that of rk4 unrefined (1.1e-2 against 9.8e-3), not that of rk4 refined: what
+  // limits a light star at dt = 0.01 is then not the damping's stability (docs/model.md).
+  const SimulateResult etd = run({"scheme=\"etd4\""});
+  ASSERT_EQ(etd.refine, 0);
+  ASSERT_EQ(etd.final.fail, 0.0);
+  const double e_etd = state_error(etd, ref);
+  std::printf("light star t = 20: etd4 (dt 0.01, unrefined) error %.3g\n", e_etd);
+  EXPECT_LT(e_etd, 3 * e_off);
 }
 
 }  // namespace
