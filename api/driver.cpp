@@ -84,8 +84,7 @@ void check_sweep_caps(const SweepSpec& spec, bool allow_large) {
 void check_run_caps(const RunConfig& cfg, bool allow_large) {
   // samples kept in memory until written: (t_end / sample_dt + 1) rows of 5 + 3N doubles
   const double rows = std::floor(cfg.t_end / cfg.sample_dt) + 1;
-  const double steps = std::ldexp(
-      cfg.t_end / cfg.dt, stiffness_refinement(cfg));
+  const double steps = std::ldexp(cfg.t_end / cfg.dt, stiffness_refinement(cfg));
   const double bytes = rows * double(5 + 3 * cfg.model.feet) * 8.0;
   char t_end[32];
   std::snprintf(t_end, sizeof t_end, "%.17g", cfg.t_end);

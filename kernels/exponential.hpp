@@ -28,7 +28,11 @@ template <class T>
 PODIA_HD inline T lane_exp(const T& z) {
   using S = lane::scalar_t<T>;
   if constexpr (lane::width<T> == 1) {
-    return T(::exp(z));
+#if defined(__CUDA_ARCH__)
+    return T(::exp(z));  // the device's overload for T
+#else
+    return T(std::exp(z));  // expf for float, as the lanes below: ::exp would round e^z twice
+#endif
   } else {
     constexpr std::size_t W = lane::width<T>;
     alignas(64) S v[W];
