@@ -312,8 +312,9 @@ TEST(RunConfig, BadProfileFilesGetOneLineErrorsNamingFileAndLine) {
 TEST(RunConfig, RoughGroundIsSeededWithTheRmsItWasAsked) {
   const RunConfig c =
       resolve_run(parse_toml("terrain = \"rough\"\nrough_rms = 0.05\nrough_length = 2.0\n", "t"));
-  const auto& a = std::get<ProfileTerrain>(make_terrain(c));
-  const auto& b = std::get<ProfileTerrain>(make_terrain(c));
+  const Terrain ta = make_terrain(c), tb = make_terrain(c);  // held: get<> of a temporary dangles
+  const auto& a = std::get<ProfileTerrain>(ta);
+  const auto& b = std::get<ProfileTerrain>(tb);
   EXPECT_EQ(*a.ys, *b.ys);  // the same seed, the same ground
   double sum = 0, sq = 0;
   for (double y : *a.ys) sum += y, sq += y * y;
