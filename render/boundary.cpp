@@ -69,7 +69,7 @@ std::vector<std::string> render_boundary_dir(const std::string& dir, const std::
   std::vector<LegendItem> legend;
   for (const auto& [k, col] : kinds())
     if (curves.count(k)) legend.push_back({k + " (band: interval)", col});
-  const std::string title = "Boundaries in (" + outer + ", " + inner +
+  const std::string title = "Boundaries in (" + axis_symbol(outer) + ", " + axis_symbol(inner) +
                             "): " + j["boundary"].value("measure", "") + " at level " +
                             fmt_num(j["boundary"].value("level", 0.5)) + ", resolution " +
                             fmt_num(j["boundary"].value("resolution", 0.0));
@@ -118,7 +118,9 @@ std::vector<std::string> render_boundary_dir(const std::string& dir, const std::
     }
     const cv::Vec2d xr = auto_range(xs, 0.03), yr = auto_range(ys, 0.06);
     Axes ax{L.plots[0], xr[0], xr[1], yr[0], yr[1]};
-    draw_axes(img, ax, outer, inner, "boundary estimates and their intervals");
+    ax.xpi = is_angle_axis(outer);
+    ax.ypi = is_angle_axis(inner);
+    draw_axes(img, ax, axis_symbol(outer), axis_symbol(inner), "boundary estimates and their intervals");
     for (const auto& [k, col] : kinds()) {
       if (!curves.count(k)) continue;
       const Curve& c = curves[k];

@@ -30,7 +30,7 @@ cv::Mat convergence_figure(const ConvergencePlot& c) {
   if (c.tol > 0) all.push_back(std::log10(c.tol));
   const cv::Vec2d xr = auto_range(lx, 0.08), yr = auto_range(all, 0.08);
   Axes ax{lay.plots[0], xr[0], xr[1], yr[0], yr[1]};
-  draw_axes(img, ax, "log10 dt", "log10 max error over the samples", "");
+  draw_axes(img, ax, "$log_{10} Delta t$", "$log_{10}$ max error over the samples", "");
   const cv::Scalar kx{180, 110, 30}, ky{40, 40, 200}, kfit{90, 90, 90}, ktol{60, 150, 40};
   if (c.tol > 0) {
     const double lt = std::log10(c.tol);

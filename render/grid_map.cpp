@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
@@ -14,11 +15,47 @@ namespace {
 constexpr int kTick = 4;
 constexpr int kBarWidth = 20;
 
-int max_width(const std::vector<double>& v, int step) {
+int max_width(const std::vector<std::string>& v) {
   int w = 0;
-  for (std::size_t i = 0; i < v.size(); i += std::size_t(step))
-    w = std::max(w, text_box(fmt_num(v[i]), kTickScale).width);
+  for (const auto& s : v) w = std::max(w, text_box(s, kTickScale).width);
   return w;
+}
+
+/// Ticks of one axis of `n` cells of `cell` px: `room(labels)` is the px a label needs along the
+/// axis. Returns the step in cells (about) and fills positions and labels.
+int axis_ticks(const std::vector<double>& v, int cell, bool pi, const std::function<int(int)>& room,
+               std::vector<double>& at, std::vector<std::string>& label) {
+  const std::size_t n = v.size();
+  at.clear();
+  label.clear();
+  bool even = n >= 3;
+  const double d = n >= 2 ? v[1] - v[0] : 0.0;
+  for (std::size_t i = 1; even && i < n; ++i)
+    even = d != 0 && std::abs((v[i] - v[i - 1]) - d) <= 1e-6 * std::abs(d);
+  if (even) {
+    for (int count = std::max(2, int(n)); count >= 2; --count) {
+      const auto t = pi ? pi_ticks(std::min(v.front(), v.back()), std::max(v.front(), v.back()), count)
+                        : nice_ticks(std::min(v.front(), v.back()), std::max(v.front(), v.back()), count);
+      std::vector<std::string> lab;
+      for (double x : t) lab.push_back(tick_label(x, pi));
+      int w = 0;
+      for (const auto& l : lab) w = std::max(w, room(text_box(l, kTickScale).width));
+      if (t.size() < 2 || double(cell) * std::abs(t[1] - t[0]) / std::abs(d) >= w || count == 2) {
+        for (double x : t) at.push_back((x - v.front()) / d);
+        label = lab;
+        return t.size() >= 2 ? std::max(1, int(std::lround(std::abs(t[1] - t[0]) / std::abs(d)))) : 1;
+      }
+    }
+  }
+  // uneven: every step-th cell centre
+  int w = 0;
+  for (double x : v) w = std::max(w, room(text_box(tick_label(x, pi), kTickScale).width));
+  const int step = std::max(1, (w + cell - 1) / std::max(1, cell));
+  for (std::size_t i = 0; i < n; i += std::size_t(step)) {
+    at.push_back(double(i));
+    label.push_back(tick_label(v[i], pi));
+  }
+  return step;
 }
 
 struct Legend {
@@ -58,10 +95,11 @@ GridLayout layout_grid_map(const GridMapSpec& s) {
   const int pw = L.nx * L.cw, ph = L.ny * L.ch;
 
   const int lab_h = text_box("0123456789", kTickScale).height;
-  L.ystep = std::max(1, (lab_h + 4 + L.ch - 1) / L.ch);
-  const int xw = max_width(s.xv, 1);
-  L.xstep = std::max(1, (xw + 12 + L.cw - 1) / L.cw);
-  const int yw = max_width(s.yv, L.ystep);
+  L.xstep = axis_ticks(
+      s.xv, L.cw, s.xpi, [](int w) { return w + 14; }, L.xtick_at, L.xtick_label);
+  L.ystep = axis_ticks(
+      s.yv, L.ch, s.ypi, [lab_h](int) { return lab_h + 8; }, L.ytick_at, L.ytick_label);
+  const int yw = max_width(L.ytick_label);
   const int label_h = text_box("Ag", kLabelScale).height;
 
   const int left = 14 + label_h + 8 + yw + 3 + kTick;
@@ -142,16 +180,16 @@ cv::Mat draw_grid_map(const GridMapSpec& s) {
   }
   cv::rectangle(img, {L.plot.x - 1, L.plot.y - 1, L.plot.width + 2, L.plot.height + 2}, kBlack, 1);
 
-  // ticks at the cell centres
-  for (int ix = 0; ix < L.nx; ix += L.xstep) {
-    const int x = L.plot.x + ix * L.cw + L.cw / 2, y = L.plot.y + L.plot.height;
+  // ticks: at round values between the cell centres (or at cell centres)
+  for (std::size_t k = 0; k < L.xtick_at.size(); ++k) {
+    const int x = int(std::lround(L.plot.x + (L.xtick_at[k] + 0.5) * L.cw)), y = L.plot.y + L.plot.height;
     cv::line(img, {x, y}, {x, y + kTick}, kBlack, 1);
-    draw_text(img, fmt_num(s.xv[std::size_t(ix)]), {x, L.xticks.y}, kTickScale, 0, -1);
+    draw_text(img, L.xtick_label[k], {x, L.xticks.y}, kTickScale, 0, -1);
   }
-  for (int iy = 0; iy < L.ny; iy += L.ystep) {
-    const int y = L.plot.y + (L.ny - 1 - iy) * L.ch + L.ch / 2, x = L.plot.x;
+  for (std::size_t k = 0; k < L.ytick_at.size(); ++k) {
+    const int y = int(std::lround(L.plot.y + L.plot.height - (L.ytick_at[k] + 0.5) * L.ch)), x = L.plot.x;
     cv::line(img, {x - kTick, y}, {x, y}, kBlack, 1);
-    draw_text(img, fmt_num(s.yv[std::size_t(iy)]), {L.plot.x - kTick - 3, y}, kTickScale, 1, 0);
+    draw_text(img, L.ytick_label[k], {L.plot.x - kTick - 3, y}, kTickScale, 1, 0);
   }
   const int label_h = text_box("Ag", kLabelScale).height;
   draw_text(img, s.xname, {L.plot.x + L.plot.width / 2, L.xticks.y + L.xticks.height + 8}, kLabelScale, 0,
@@ -225,8 +263,10 @@ const char* grid_map_file(GridQuantity q) {
 
 GridMapSpec grid_map_spec(const Sweep& sw, GridQuantity q) {
   GridMapSpec s;
-  s.xname = sw.axes.at(0).name;
-  s.yname = sw.axes.at(1).name;
+  s.xname = axis_symbol(sw.axes.at(0).name);
+  s.yname = axis_symbol(sw.axes.at(1).name);
+  s.xpi = is_angle_axis(sw.axes[0].name);
+  s.ypi = is_angle_axis(sw.axes[1].name);
   s.xv = sw.axes[0].values;
   s.yv = sw.axes[1].values;
   const GridField fail = grid_field(sw, "fail_fraction");
@@ -247,9 +287,9 @@ GridMapSpec grid_map_spec(const Sweep& sw, GridQuantity q) {
   s.subtitle = fixed.empty() ? runs : runs.empty() ? fixed : fixed + ", " + runs;
   switch (q) {
     case GridQuantity::p:
-      s.title = "Order parameter p (mean over runs)";
+      s.title = "Order parameter $p$ (mean over runs)";
       s.value = grid_field(sw, "p_mean");
-      s.bar_label = "p (mean over runs)";
+      s.bar_label = "$p$ (mean over runs)";
       break;
     case GridQuantity::bounce:
       s.title = "Fraction of runs that bounce";

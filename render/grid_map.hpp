@@ -19,7 +19,8 @@ struct GridMapSpec {
   std::string title;     // first title line
   std::string subtitle;  // wrapped at ", "
   std::string xname, yname;
-  std::vector<double> xv, yv;  // axis values, one per column / row
+  std::vector<double> xv, yv;     // axis values, one per column / row
+  bool xpi = false, ypi = false;  // angle axes: ticks at pi fractions
   GridField value;
   double lo = 0, hi = 1;     // colour range
   std::vector<char> failed;  // per cell, same order as value
@@ -36,7 +37,12 @@ struct GridLayout {
   cv::Rect bar;              // the colour bar itself (bottom = lo, top = hi)
   cv::Rect xticks;           // the band holding the x tick labels
   cv::Rect yticks;           // the band holding the y tick labels
-  int xstep = 1, ystep = 1;  // label every xstep-th column, ystep-th row
+  int xstep = 1, ystep = 1;  // about one tick every xstep-th column, ystep-th row
+  /// Ticks: on an evenly spaced axis at round values (1-2-5 steps, or pi fractions), placed
+  /// between cell centres by their value; else at every xstep-th cell centre. Position in cells
+  /// from the first cell's centre (0 = centre of column / row 0), and the (markup) label.
+  std::vector<double> xtick_at, ytick_at;
+  std::vector<std::string> xtick_label, ytick_label;
   std::vector<std::string> title;
   int legend_y = 0;
   int nx = 0, ny = 0;

@@ -17,6 +17,12 @@ inline const cv::Scalar kBlack{0, 0, 0};
 inline const cv::Scalar kWhite{255, 255, 255};
 inline const cv::Scalar kGridGrey{228, 228, 228};
 
+/// Text markup, understood by every function here that takes text: a span between two '$' is
+/// math, in which the names alpha beta gamma Delta theta phi lambda mu pi pm times (whole words)
+/// are drawn as Greek letters / signs (the Hershey fonts have none), "_x" or "_{xy}" is a
+/// subscript (smaller, lowered), "^{xy}" a superscript. "$F_{max}$" is F with subscript max.
+/// The same text with the markup spelled out plainly ("F_max"), e.g. for a test.
+std::string plain_text(const std::string& s);
 /// Box of `s` at `scale`: width, and height including the part below the baseline.
 cv::Size text_box(const std::string& s, double scale);
 /// Draws `s` with its box aligned to `at`: ha -1/0/+1 = left/centre/right, va -1/0/+1 = top/middle/bottom.
@@ -31,8 +37,19 @@ std::vector<std::string> wrap_text(const std::string& s, const std::string& sep,
 
 /// Short text for a number: up to `sig` significant digits, no trailing zeros, "-0" shown as "0".
 std::string fmt_num(double v, int sig = 4);
-/// Ticks at 1, 2, 2.5 or 5 times a power of ten inside [lo, hi], at most about `max_count` of them.
+/// Ticks at 1, 2 or 5 times a power of ten inside [lo, hi], at most about `max_count` of them.
 std::vector<double> nice_ticks(double lo, double hi, int max_count);
+/// Ticks at multiples of pi/36, pi/24, pi/12, pi/6, pi/4, pi/3, pi/2, pi, 2 pi, ... (an angle axis).
+std::vector<double> pi_ticks(double lo, double hi, int max_count);
+/// A multiple of pi/72 as a reduced fraction in markup ("$pi/6$", "$2pi/3$", "-$pi$", "0"); else fmt_num.
+std::string pi_label(double v);
+/// The label of tick value v: pi_label on an angle axis, else fmt_num.
+std::string tick_label(double v, bool pi);
+/// The axis label of a model / perturbation key as the paper writes it (markup): fmax -> "$F_{max}$",
+/// gamma -> "$gamma$", mg -> "$mg$", dtheta -> "$Delta theta$ (rad)", ...; other names unchanged.
+std::string axis_symbol(const std::string& name);
+/// Whether the key is an angle in radians (its ticks are pi fractions).
+bool is_angle_axis(const std::string& name);
 /// [min, max] of the finite values, padded by `pad` of the span; a safe range when all equal or none finite.
 cv::Vec2d auto_range(const std::vector<double>& v, double pad = 0.05);
 cv::Vec2d merge_range(cv::Vec2d a, cv::Vec2d b);
@@ -43,13 +60,16 @@ cv::Vec3b viridis(double u);
 const std::vector<cv::Vec3b>& viridis_table();
 /// Index of the viridis entry nearest to `c` (squared BGR distance).
 int viridis_index(const cv::Vec3b& c);
-/// A distinct line colour for series k of n (darker part of viridis-like hues, readable on white).
+/// A distinct line colour for series k of n: tab10 for n <= 10, a hue sweep beyond.
 cv::Scalar series_color(int k, int n);
+/// Colour k (mod 10) of the qualitative tab10 palette, BGR.
+cv::Scalar tab10(int k);
 
 /// A plot area: data ranges mapped onto pixel rectangle `r` (y up).
 struct Axes {
   cv::Rect r;
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  bool xpi = false, ypi = false;  // angle axes: ticks at pi fractions
   double px(double x) const { return r.x + (x - x0) / (x1 - x0) * r.width; }
   double py(double y) const { return r.y + r.height - (y - y0) / (y1 - y0) * r.height; }
 };

@@ -31,11 +31,7 @@ Stat stat(const std::vector<double>& v) {
   return s;
 }
 
-std::string axis_label(const std::string& name) {
-  if (name == "theta0_std") return "theta0_std (fraction of theta_max)";
-  if (name == "fmax_std") return "fmax_std (std of F_max per foot)";
-  return name;
-}
+std::string axis_label(const std::string& name) { return axis_symbol(name); }
 
 std::vector<std::string> figure_title(const std::string& first, const Sweep& s, int width) {
   std::vector<std::string> t{first};
@@ -187,12 +183,13 @@ cv::Mat line_sweep_figure(const Sweep& s) {
   cv::Mat img(L.image, CV_8UC3, kWhite);
   draw_title(img, title);
   draw_legend_row(img, L.title_height - text_box("Ag", kTitleScale).height - 4,
-                  {{"failed", kGrey}, {"crawl", kGreen}, {"bounce", kRed}, {"mean +- std (band)", kBlue}});
+                  {{"failed", kGrey}, {"crawl", kGreen}, {"bounce", kRed}, {"mean $pm$ std (band)", kBlue}});
   const cv::Vec2d xr = auto_range(xs, 0.04);
 
   {  // gait fractions
-    const Axes ax = make_axes(L.plots[0], xr, {-0.03, 1.03});
-    draw_axes(img, ax, axis, "fraction of runs", "gait fractions");
+    Axes ax = make_axes(L.plots[0], xr, {-0.03, 1.03});
+    ax.xpi = is_angle_axis(axis);
+    draw_axes(img, ax, axis_label(axis), "fraction of runs", "gait fractions");
     const std::pair<const char*, cv::Scalar> series[] = {
         {"fail_fraction", kGrey}, {"crawl_fraction", kGreen}, {"bounce_fraction", kRed}};
     for (const auto& [name, c] : series) {
@@ -212,14 +209,15 @@ cv::Mat line_sweep_figure(const Sweep& s) {
     std::vector<double> all(m);
     all.insert(all.end(), lo.begin(), lo.end());
     all.insert(all.end(), hi.begin(), hi.end());
-    const Axes ax = make_axes(L.plots[std::size_t(k)], xr, auto_range(all, 0.08));
-    draw_axes(img, ax, axis, ylabel, ttl);
+    Axes ax = make_axes(L.plots[std::size_t(k)], xr, auto_range(all, 0.08));
+    ax.xpi = is_angle_axis(axis);
+    draw_axes(img, ax, axis_label(axis), ylabel, ttl);
     fill_band(img, ax, xs, lo, hi, c, 0.22);
     plot_line(img, ax, xs, m, c, 2);
     plot_dots(img, ax, xs, m, c, 3);
   };
-  band_panel(1, "p_mean", "p_std", "p", "order parameter p (mean +- std)", kBlue);
-  band_panel(2, "speed_mean", "speed_std", "mean speed", "mean speed (mean +- std)", kGreen);
+  band_panel(1, "p_mean", "p_std", "$p$", "order parameter $p$ (mean $pm$ std)", kBlue);
+  band_panel(2, "speed_mean", "speed_std", "mean speed", "mean speed (mean $pm$ std)", kGreen);
   band_panel(3, "cost_mean", nullptr, "cost of locomotion", "cost of locomotion (mean)", kOrange);
   band_panel(4, "cot_mean", nullptr, "cost of transport", "cost of transport (mean)", kRed);
   return img;

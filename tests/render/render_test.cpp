@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -345,4 +346,114 @@ TEST(RunFigure, MissingColumnThrows) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("trajectory.csv: no column 'y'"), std::string::npos) << e.what();
   }
+}
+
+TEST(Markup, SymbolsSubscriptsAndPlainText) {
+  EXPECT_EQ(axis_symbol("fmax"), "$F_{max}$");
+  EXPECT_EQ(axis_symbol("gamma"), "$gamma$");
+  EXPECT_EQ(axis_symbol("mg"), "$mg$");
+  EXPECT_EQ(axis_symbol("no_such_key"), "no_such_key");
+  EXPECT_EQ(plain_text("$F_{max}$"), "F_max");
+  EXPECT_EQ(plain_text("order $p(t)$, $Delta theta$ = $pi/6$"), "order p(t), Delta theta = pi/6");
+  EXPECT_EQ(plain_text("$theta_{max}$ rad"), "theta_max rad");
+  // a Greek letter is a drawn glyph, narrower than its spelled name, and it inks the image
+  EXPECT_LT(text_box("$gamma$", kLabelScale).width, text_box("gamma", kLabelScale).width);
+  EXPECT_GT(text_box("$gamma$", kLabelScale).width, 4);
+  EXPECT_EQ(text_box("$F_{max}$", kLabelScale).height, text_box("F", kLabelScale).height);
+  for (const char* g :
+       {"$alpha$", "$beta$", "$gamma$", "$Delta$", "$theta$", "$phi$", "$lambda$", "$mu$", "$pi$"}) {
+    cv::Mat img(40, 60, CV_8UC3, kWhite);
+    draw_text(img, g, {5, 5}, kLabelScale, -1, -1);
+    EXPECT_GT(dark_pixels(img, {0, 0, 60, 40}), 3) << g;
+  }
+  // the subscript is smaller than the base letters: "F_{max}" is narrower than "Fmax"
+  EXPECT_LT(text_box("$F_{max}$", kLabelScale).width, text_box("Fmax", kLabelScale).width);
+}
+
+TEST(Ticks, OneTwoFiveAndPiFractions) {
+  EXPECT_EQ(nice_ticks(0, 1, 4), (std::vector<double>{0, 0.5, 1}));  // never 0.25 steps
+  EXPECT_EQ(nice_ticks(0, 10, 5), (std::vector<double>{0, 2, 4, 6, 8, 10}));
+  const double pi = std::numbers::pi;
+  const auto t = pi_ticks(0, pi / 2, 4);
+  ASSERT_EQ(t.size(), 4u);
+  std::vector<std::string> lab;
+  for (double v : t) lab.push_back(pi_label(v));
+  EXPECT_EQ(lab, (std::vector<std::string>{"0", "$pi/6$", "$pi/3$", "$pi/2$"}));
+  EXPECT_EQ(pi_label(2 * pi / 3), "$2pi/3$");
+  EXPECT_EQ(pi_label(-pi), "-$pi$");
+  EXPECT_EQ(pi_label(0.5236), "0.5236");  // not a fraction of pi: the number
+  EXPECT_EQ(tick_label(0.5, false), "0.5");
+  EXPECT_TRUE(is_angle_axis("dtheta"));
+  EXPECT_FALSE(is_angle_axis("fmax"));
+}
+
+TEST(GridMap, TicksAtRoundValuesAndPiFractions) {
+  GridMapSpec s;
+  s.title = "t";
+  for (int i = 0; i < 21; ++i) s.xv.push_back(0.5 + 0.125 * i);                 // 0.5 .. 3 in 1/8 steps
+  for (int j = 0; j < 6; ++j) s.yv.push_back(std::numbers::pi / 12 * (j + 1));  // pi/12 .. pi/2
+  s.ypi = true;
+  s.value.nx = 21, s.value.ny = 6;
+  s.value.value.assign(21 * 6, 0.5);
+  s.xname = axis_symbol("mg"), s.yname = axis_symbol("dtheta");
+  const GridLayout L = layout_grid_map(s);
+  ASSERT_GE(L.xtick_label.size(), 3u);
+  const double step = std::stod(L.xtick_label[1]) - std::stod(L.xtick_label[0]);
+  const double mag = std::pow(10.0, std::floor(std::log10(step)));
+  const double m = step / mag;
+  EXPECT_TRUE(std::abs(m - 1) < 1e-9 || std::abs(m - 2) < 1e-9 || std::abs(m - 5) < 1e-9) << step;
+  for (std::size_t k = 0; k < L.xtick_label.size(); ++k) {
+    const double v = std::stod(L.xtick_label[k]);
+    EXPECT_NEAR(v / step, std::round(v / step), 1e-9) << L.xtick_label[k];
+    EXPECT_NEAR(L.xtick_at[k], (v - 0.5) / 0.125, 1e-9);  // placed by value between cell centres
+  }
+  bool sixth = false;
+  for (const auto& l : L.ytick_label) {
+    EXPECT_NE(l.find("pi"), std::string::npos) << l;
+    sixth = sixth || l == "$pi/6$";
+  }
+  EXPECT_TRUE(sixth);
+  EXPECT_FALSE(draw_grid_map(s).empty());
+}
+
+TEST(RunFigure, PanelsFootColoursAndStates) {
+  // foot colours: tab10 for up to 10 feet, all far apart
+  for (int a = 0; a < 10; ++a)
+    for (int b = a + 1; b < 10; ++b)
+      EXPECT_GT(cv::norm(series_color(a, 10) - series_color(b, 10)), 60.0) << a << " " << b;
+  RunData w;  // a two-foot point-mass walker
+  w.feet = 2;
+  w.spacing = 0;
+  w.t = {0, 1, 2};
+  w.x = {0, 1, 2};
+  w.y = {1, 1, 1};
+  w.beta = {0, 0, 0};
+  w.W = {0, 0, 0};
+  w.theta = {{0.1, 0.2, 0.3}, {-0.1, -0.2, -0.3}};
+  w.l = {{1.2, NAN, 1.3}, {1.1, 1.1, 1.1}};
+  w.fa = {{0.5, 0, -0.4}, {0, 0, 0}};
+  const auto p = run_figure_panels(w);
+  EXPECT_EQ(std::count(p.begin(), p.end(), "tilt"), 0);
+  EXPECT_EQ(std::count(p.begin(), p.end(), "order"), 0);
+  EXPECT_EQ(std::count(p.begin(), p.end(), "raster"), 1);
+  EXPECT_EQ(foot_state(w, 0, 0), FootState::push);
+  EXPECT_EQ(foot_state(w, 0, 1), FootState::detached);
+  EXPECT_EQ(foot_state(w, 0, 2), FootState::pull);
+  EXPECT_EQ(foot_state(w, 1, 0), FootState::push);  // F_a = 0, behind: the control law's push side
+  const RunData r = read_run(synthetic_run("panels", 20).string());
+  const auto q = run_figure_panels(r);
+  EXPECT_EQ(std::count(q.begin(), q.end(), "tilt"), 1);
+  EXPECT_EQ(std::count(q.begin(), q.end(), "order"), 1);
+  // the state rasters are drawn in the exact state colours
+  const cv::Mat img = run_figure(r);
+  int push = 0, pull = 0;
+  const cv::Vec3b cp(190, 110, 30), cq(45, 45, 205);
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b v = img.at<cv::Vec3b>(y, x);
+      push += v == cp;
+      pull += v == cq;
+    }
+  EXPECT_GT(push, 5000);
+  EXPECT_GT(pull, 5000);
 }
