@@ -27,6 +27,7 @@
 #include "apps/stand_cmd.hpp"
 #include "apps/sweep_cmd.hpp"
 #include "ensemble/engine.hpp"
+#include "ensemble/random.hpp"
 #include "ensemble/sweep.hpp"
 #include "io/io.hpp"
 #if PODIA_HAVE_RENDER
@@ -510,6 +511,100 @@ int run_reproduce(const ReproduceArgs& a) {
         std::to_string(ks) + " of " + std::to_string(ns) + " stable runs bounce at noise >= 0.3");
   }
 
+  // movies S6-S9 (full study only): one representative run of each bounce-robustness study. The
+  // noisy starts are the first run at noise 0.1 of robust-ic-bounce / robust-fmax-bounce, rebuilt
+  // from the sweep's own draws (ensemble/sweep.cpp: the base start plus level x the run's normal
+  // draw); the substrates are the bounce start on y = a sin(2 pi x) with a = 0.03 (weak) and 0.25
+  // (strong), cells of substrate-bounce-fine.
+  struct MovieRun {
+    std::string paper, folder, what;
+  };
+  std::vector<MovieRun> robust_movies;
+  if (!a.quick) {
+    say("movies S6-S9");
+    auto exact_list = [](const std::vector<double>& v) {
+      std::string o = "[";
+      char buf[40];
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        std::snprintf(buf, sizeof buf, "%.17g", v[i]);
+        o += (i ? ", " : "") + std::string(buf);
+      }
+      return o + "]";
+    };
+    const std::vector<double>& base = ran.at("bounce").result.theta0;
+    const std::uint64_t seed = 14;  // the ten-foot presets' seed (presets/presets.cpp)
+    auto noisy_run = [&](const SweepOutcome& o, bool ic) {
+      // run index of the first run of the cell at level 0.1
+      const Runs R{o};
+      std::size_t r = o.runs.size();
+      for (std::size_t k = 0; k < o.runs.size(); ++k)
+        if (std::abs(R.a(k) - 0.1) < 1e-9) {
+          r = k;
+          break;
+        }
+      std::vector<std::string> sets;
+      if (r < o.runs.size()) {
+        std::vector<double> v;
+        if (ic) {
+          const double theta_max = std::numbers::pi / 3, lim = std::numbers::pi / 2 - 0.05;
+          for (std::size_t n = 0; n < base.size(); ++n)
+            v.push_back(std::clamp(
+                base[n] + 0.1 * theta_max * random::normal(seed, std::uint64_t(r), random::theta_noise, n),
+                -lim, lim));
+          sets.push_back("theta0=" + exact_list(v));
+        } else {
+          for (std::size_t n = 0; n < base.size(); ++n)
+            v.push_back(std::max(
+                0.0, 1.35 * (1.0 + 0.1 * random::normal(seed, std::uint64_t(r), random::fmax_noise, n))));
+          sets.push_back("fmax=" + exact_list(v));
+        }
+      }
+      return std::pair{r, sets};
+    };
+    struct Plan {
+      std::string paper, folder, what;
+      std::vector<std::string> sets;
+      const SweepOutcome* from = nullptr;
+      std::size_t run = 0;
+    };
+    std::vector<Plan> plans;
+    {
+      auto [r, sets] = noisy_run(bic, true);
+      plans.push_back({"S6", "bounce-ic-noise",
+                       "the bounce start, initial angles perturbed (std 0.1 theta_max)", sets, &bic, r});
+    }
+    {
+      auto [r, sets] = noisy_run(bfm, false);
+      plans.push_back(
+          {"S7", "bounce-fmax-noise", "the bounce start, per-foot F_max perturbed (std 0.1)", sets, &bfm, r});
+    }
+    plans.push_back({"S8",
+                     "bounce-wavy-weak",
+                     "the bounce start on y = 0.03 sin(2 pi x) (weak substrate)",
+                     {"terrain=\"wavy\"", "wave_length=1.0", "wave_amplitude=0.03"}});
+    plans.push_back({"S9",
+                     "bounce-wavy-strong",
+                     "the bounce start on y = 0.25 sin(2 pi x) (strong substrate)",
+                     {"terrain=\"wavy\"", "wave_length=1.0", "wave_amplitude=0.25"}});
+    for (const Plan& p : plans) {
+      if (p.sets.empty()) continue;  // no run at noise 0.1 in this study
+      SimulateArgs sa;
+      sa.preset = "bounce";
+      sa.sets = p.sets;
+      sa.out = (dir / "runs" / p.folder).string();
+      sa.movie = true;
+      sa.quiet = true;
+      driver::RunOutput out;
+      run_simulate(sa, &out);
+      std::string what = p.what + ": " + std::string(analysis::to_string(out.verdict.gait));
+      if (p.from)
+        what += " (run " + std::to_string(p.run) +
+                " of the sweep: " + std::string(analysis::to_string(p.from->runs[p.run].gait)) + ")";
+      robust_movies.push_back({p.paper, p.folder, what});
+    }
+    lap("movies S6-S9");
+  }
+
   // the bounce start on wavy substrates of rising amplitude (S6-S9): deterministic runs
   {
     int kw = 0, nw = 0, ks = 0, ns = 0;
@@ -840,6 +935,33 @@ int run_reproduce(const ReproduceArgs& a) {
         "`cost_transport.png` beside them is the same map times the metric window's length (20 at t = 100): "
         "cost of transport = W / distance, cost of locomotion = (W / window) / distance, so it is not shown "
         "twice.\n";
+  {
+    // the paper's supplemental movies beside podia's
+    md << "\n## Movies\n\n";
+    if (a.quick) {
+      md << "The quick study makes no movies; `podia reproduce` (full) writes one for each of the paper's "
+            "supplemental movies S1-S9.\n";
+    } else {
+      auto movie_of = [&](const std::string& folder) {
+        for (const char* f : {"run.mp4", "run.avi"})
+          if (fs::exists(dir / "runs" / folder / f)) return "runs/" + folder + "/" + f;
+        return std::string("(no movie written)");
+      };
+      const std::pair<const char*, const char*> first[] = {
+          {"S1", "walker2"}, {"S2", "crawl"}, {"S3", "bounce"}, {"S4", "wavy-fine"}, {"S5", "stairs-wide"}};
+      md << "| paper | podia's movie | the run |\n|---|---|---|\n";
+      for (const auto& [sn, f] : first)
+        md << "| " << sn << " | `" << movie_of(f) << "` | preset `" << f << "` |\n";
+      for (const auto& m : robust_movies)
+        md << "| " << m.paper << " | `" << movie_of(m.folder) << "` | " << cell(m.what) << " |\n";
+      md << "\nThe paper cites S6-S9 together for the bounce's robustness to noise and to the substrate "
+            "without saying which is which; podia's order is initial-angle noise, F_max noise, a weak and a "
+            "strong wavy substrate. Each is one run: the first run at noise 0.1 of `robust-ic-bounce` / "
+            "`robust-fmax-bounce` (its start rebuilt from the sweep's seeded draws; the gait in brackets is "
+            "the sweep's own verdict on that run), and the bounce start on wavy ground of amplitude 0.03 and "
+            "0.25.\n";
+    }
+  }
   md << "\nEach folder also holds the tables (`results.csv`, `cells.csv`, `sweep.json`, or `trajectory.csv`, "
         "`events.csv`, `run.json`) with the config, seed, version and rule that made them; `starts/` holds "
         "the random starts at F_max = 1 and 1.35, `substrate-bounce-fine/` and `substrate-bounce-long/` the "

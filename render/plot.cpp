@@ -516,6 +516,7 @@ void draw_axes(cv::Mat& img, const Axes& ax, const std::string& xlabel, const st
     const int x = int(std::lround(ax.px(t)));
     if (x < r.x - 1 || x > r.x + r.width + 1) continue;
     cv::line(img, {x, r.y + r.height}, {x, r.y + r.height + tick}, kBlack, 1);
+    if (!ax.xtick_labels) continue;
     const std::string s = tick_label(t, ax.xpi);
     draw_text(img, s, {x, r.y + r.height + tick + 3}, kTickScale, 0, -1);
     lab_h = std::max(lab_h, text_box(s, kTickScale).height);

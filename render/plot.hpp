@@ -70,6 +70,7 @@ struct Axes {
   cv::Rect r;
   double x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   bool xpi = false, ypi = false;  // angle axes: ticks at pi fractions
+  bool xtick_labels = true;       // false: x tick marks and grid only (another axis below labels them)
   double px(double x) const { return r.x + (x - x0) / (x1 - x0) * r.width; }
   double py(double y) const { return r.y + r.height - (y - y0) / (y1 - y0) * r.height; }
 };

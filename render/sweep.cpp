@@ -27,6 +27,7 @@ Sweep read_sweep(const std::string& dir) {
   }
   s.kind = j.value("kind", std::string("grid"));
   if (j.contains("model") && j["model"].is_object()) s.model = j["model"];
+  if (j.contains("measure") && j["measure"].is_object()) s.measure = j["measure"];
   if (!j.contains("axes") || !j["axes"].is_array()) throw std::runtime_error(jpath + ": no 'axes' list");
   for (const auto& a : j["axes"]) {
     SweepAxis ax;

@@ -20,6 +20,7 @@ struct Sweep {
   std::string kind;  // "grid" or "montecarlo"
   std::vector<SweepAxis> axes;
   nlohmann::json model;          // fixed parameter values (may be empty)
+  nlohmann::json measure;        // the measure windows (metric_from, metric_to, ...; may be empty)
   std::optional<Table> cells;    // cells.csv, when present
   std::optional<Table> results;  // results.csv, when present
 };

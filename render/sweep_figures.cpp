@@ -77,47 +77,62 @@ cv::Mat robustness_figure(const Sweep& s) {
     return best;
   };
 
+  std::string window = "the metric window";
+  if (s.measure.is_object() && s.measure.contains("metric_from") && s.measure.contains("metric_to") &&
+      s.measure["metric_from"].is_number() && s.measure["metric_to"].is_number())
+    window = "[" + fmt_num(s.measure["metric_from"].get<double>()) + ", " +
+             fmt_num(s.measure["metric_to"].get<double>()) + "]";
   struct Metric {
-    const char* column;
-    const char* title;
-    const char* ylabel;
+    std::string column, title, ylabel;
   };
-  const Metric metrics[] = {{"", "failure rate", "fraction of runs failed"},
-                            {"mean_p", "order parameter p", "p (time mean)"},
-                            {"x_displacement", "x-displacement", "x displacement"},
-                            {"mean_height", "mean height", "mean height y"}};
-  const PanelLayout probe = panel_layout(4, 2, {460, 260}, 1);
-  const auto title =
-      figure_title("Robustness: " + axis + " (" + std::to_string(t.rows()) + " runs)", s, probe.image.width);
-  const PanelLayout L = panel_layout(4, 2, {460, 260}, int(title.size()) + 1);  // + the key
+  const Metric metrics[] = {
+      {"", "failure rate (95% Wilson interval; k / n above each level)", "fraction of runs failed"},
+      {"mean_p", "order parameter $p$, mean over " + window, "$p$"},
+      {"x_displacement", "$x$-displacement over " + window, "$Delta x$"},
+      {"mean_height", "mean height over " + window, "mean $y$"}};
+  const PanelLayout probe = panel_layout(4, 2, {460, 290}, 1);
+  const auto title = figure_title(
+      "Robustness to " + axis_label(axis) + " (" + std::to_string(t.rows()) + " runs)", s, probe.image.width);
+  const PanelLayout L = panel_layout(4, 2, {460, 290}, int(title.size()) + 1);  // + the key
   cv::Mat img(L.image, CV_8UC3, kWhite);
   draw_title(img, title);
-  const cv::Scalar kRunDot(200, 150, 90), kBand(235, 210, 185);
+  const cv::Scalar kRunDot(200, 150, 90), kBand(235, 210, 185), kFailMark(90, 90, 90);
   draw_legend_row(img, L.title_height - text_box("Ag", kTitleScale).height - 4,
-                  {{"successful run", kRunDot, true},
-                   {"failed run", kGrey, true},
-                   {"mean (successful runs; failure rate: all runs)", kBlue},
-                   {"+- std (failure rate: binomial std)", kBand}});
+                  {{"stable run", kRunDot, true},
+                   {"failed run (own row, value not plotted)", kFailMark, true},
+                   {"mean of the stable runs", kBlue},
+                   {"mean $pm$ std (band)", kBand}});
   const auto [lmin, lmax] = std::minmax_element(levels.begin(), levels.end());
   const cv::Vec2d xr(*lmin - 0.7 * spacing, *lmax + 0.7 * spacing);
+  const bool xpi = is_angle_axis(axis);
+  constexpr int kFailRow = 30;  // height of the failed runs' row under a metric panel
 
   for (int m = 0; m < 4; ++m) {
     std::vector<double> mx(levels.size()), mean(levels.size(), kNaN), lo(levels.size(), kNaN),
         hi(levels.size(), kNaN);
     for (std::size_t k = 0; k < levels.size(); ++k) mx[k] = levels[k];
-    std::vector<double> ok_x, ok_y, bad_x, bad_y;
+    std::vector<double> ok_x, ok_y, bad_x;
+    std::vector<int> runs(levels.size(), 0), fails(levels.size(), 0);
+    for (std::size_t i = 0; i < t.rows(); ++i)
+      if (std::isfinite(noise[i])) {
+        const std::size_t k = level_of(noise[i]);
+        ++runs[k];
+        fails[k] += status[i] != "ok";
+      }
+    cv::Rect main = L.plots[std::size_t(m)];
     if (m == 0) {
       for (std::size_t k = 0; k < levels.size(); ++k) {
-        int n = 0, f = 0;
-        for (std::size_t i = 0; i < t.rows(); ++i)
-          if (std::isfinite(noise[i]) && level_of(noise[i]) == k) ++n, f += status[i] != "ok";
+        const int n = runs[k];
         if (n == 0) continue;
-        const double p = double(f) / n, sd = std::sqrt(p * (1 - p) / n);
+        const double p = double(fails[k]) / n, z = 1.959963984540054, z2 = z * z;
+        const double c = (p + z2 / (2 * n)) / (1 + z2 / n),
+                     h = z / (1 + z2 / n) * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n));
         mean[k] = p;
-        lo[k] = std::max(0.0, p - sd);
-        hi[k] = std::min(1.0, p + sd);
+        lo[k] = std::max(0.0, c - h);
+        hi[k] = std::min(1.0, c + h);
       }
     } else {
+      main.height -= kFailRow;
       const std::vector<double> v = t.numbers(metrics[m].column);
       std::vector<std::vector<double>> per(levels.size());
       for (std::size_t i = 0; i < t.rows(); ++i) {
@@ -128,7 +143,7 @@ cv::Mat robustness_figure(const Sweep& s) {
           per[k].push_back(v[i]);
           ok_x.push_back(x), ok_y.push_back(v[i]);
         } else {
-          bad_x.push_back(x), bad_y.push_back(v[i]);
+          bad_x.push_back(x);
         }
       }
       for (std::size_t k = 0; k < levels.size(); ++k) {
@@ -138,23 +153,40 @@ cv::Mat robustness_figure(const Sweep& s) {
         hi[k] = st.mean + st.std;
       }
     }
-    cv::Vec2d yr = m == 0 ? cv::Vec2d(-0.03, 1.03)
+    cv::Vec2d yr = m == 0 ? cv::Vec2d(-0.03, 1.12)
                           : auto_range(
                                 [&] {
                                   std::vector<double> all(ok_y);
-                                  all.insert(all.end(), bad_y.begin(), bad_y.end());
                                   all.insert(all.end(), lo.begin(), lo.end());
                                   all.insert(all.end(), hi.begin(), hi.end());
                                   return all;
                                 }(),
                                 0.08);
-    const Axes ax = make_axes(L.plots[std::size_t(m)], xr, yr);
-    draw_axes(img, ax, axis_label(axis), metrics[m].ylabel, metrics[m].title);
+    Axes ax = make_axes(main, xr, yr);
+    ax.xpi = xpi;
+    if (m == 0) {
+      draw_axes(img, ax, axis_label(axis), metrics[m].ylabel, metrics[m].title, {},
+                {0.0, 0.25, 0.5, 0.75, 1.0});
+    } else {
+      // the x axis goes under the failed runs' row: draw the metric without x labels, then the row
+      ax.xtick_labels = false;
+      draw_axes(img, ax, "", metrics[m].ylabel, metrics[m].title, {}, {});
+      Axes row = make_axes({main.x, main.y + main.height, main.width, kFailRow}, xr, {0, 1});
+      row.xpi = xpi;
+      draw_axes(img, row, axis_label(axis), "", "", {}, {-1.0});
+      draw_text(img, "failed", {row.r.x - 8, row.r.y + row.r.height / 2}, kTickScale, 1, 0, kFailMark);
+      plot_dots(img, row, bad_x, std::vector<double>(bad_x.size(), 0.5), kFailMark, 3);
+    }
     fill_band(img, ax, mx, lo, hi, kBlue, 0.22);
-    plot_dots(img, ax, bad_x, bad_y, kGrey, 3);
     plot_dots(img, ax, ok_x, ok_y, kRunDot, 3);
     plot_line(img, ax, mx, mean, kBlue, 2);
     plot_dots(img, ax, mx, mean, kBlue, 3);
+    if (m == 0)
+      for (std::size_t k = 0; k < levels.size(); ++k)
+        if (runs[k])
+          draw_text(img, std::to_string(fails[k]) + "/" + std::to_string(runs[k]),
+                    {int(std::lround(ax.px(levels[k]))), int(std::lround(ax.py(hi[k]))) - 4}, 0.38, 0, 1,
+                    cv::Scalar(60, 60, 60));
   }
   return img;
 }
