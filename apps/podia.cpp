@@ -66,6 +66,13 @@ static int podia_main(int argc, char** argv) {
       app.add_subcommand("render", "redraw the images of a sweep or run folder without rerunning");
   render_cmd->add_option("DIR", render_dir, "a podia sweep or podia simulate output folder")->required();
   render_cmd->add_flag("--movie", render_movie, "for a run folder, also write run.mp4");
+  std::string render_units = "model";
+  render_cmd
+      ->add_option(
+          "--units", render_units,
+          "for a run folder: label run.png in model units or in the paper's Table 1 units (asterias: "
+          "mm, s, mN; docs/model.md)")
+      ->check(CLI::IsMember({"model", "asterias"}));
 
   podia::ReproduceArgs ra;
   auto* repro =
@@ -191,7 +198,7 @@ static int podia_main(int argc, char** argv) {
       else if (fs::exists(fs::path(render_dir) / "results.csv"))
         made = podia::render::render_sweep_dir(render_dir);
       else if (fs::exists(fs::path(render_dir) / "trajectory.csv"))
-        made = podia::render::render_run_dir(render_dir, render_movie);
+        made = podia::render::render_run_dir(render_dir, render_movie, 2000, render_units);
       else
         throw ConfigError("render: '" + render_dir +
                           "' holds neither a sweep (results.csv) nor a run (trajectory.csv)");

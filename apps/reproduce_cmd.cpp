@@ -597,9 +597,11 @@ int run_reproduce(const ReproduceArgs& a) {
       driver::RunOutput out;
       run_simulate(sa, &out);
       std::string what = p.what + ": " + std::string(analysis::to_string(out.verdict.gait));
+      what += ", x-displacement " + num(out.verdict.x_displacement, 6);
       if (p.from)
         what += " (run " + std::to_string(p.run) +
-                " of the sweep: " + std::string(analysis::to_string(p.from->runs[p.run].gait)) + ")";
+                " of the sweep: " + std::string(analysis::to_string(p.from->runs[p.run].gait)) + ", " +
+                num(p.from->runs[p.run].x_displacement, 6) + ")";
       robust_movies.push_back({p.paper, p.folder, what});
     }
     lap("movies S6-S9");
@@ -958,8 +960,8 @@ int run_reproduce(const ReproduceArgs& a) {
             "without saying which is which; podia's order is initial-angle noise, F_max noise, a weak and a "
             "strong wavy substrate. Each is one run: the first run at noise 0.1 of `robust-ic-bounce` / "
             "`robust-fmax-bounce` (its start rebuilt from the sweep's seeded draws; the gait in brackets is "
-            "the sweep's own verdict on that run), and the bounce start on wavy ground of amplitude 0.03 and "
-            "0.25.\n";
+            "the sweep's own gait and x-displacement for that run, which the movie's run must match), and "
+            "the bounce start on wavy ground of amplitude 0.03 and 0.25.\n";
     }
   }
   md << "\nEach folder also holds the tables (`results.csv`, `cells.csv`, `sweep.json`, or `trajectory.csv`, "

@@ -72,7 +72,7 @@ Legend legend_of(const GridMapSpec& s) {
     else if (!std::isfinite(s.value.value[i]))
       ++nodata;
   }
-  if (failed) L.labels.push_back("fail fraction >= 0.5"), L.kinds.push_back(0);
+  if (failed) L.labels.push_back(s.fail_label), L.kinds.push_back(0);
   if (s.contour.nx > 0) L.labels.push_back(s.contour_label), L.kinds.push_back(1);
   if (nodata) L.labels.push_back("no data"), L.kinds.push_back(2);
   return L;
@@ -106,6 +106,7 @@ GridLayout layout_grid_map(const GridMapSpec& s) {
   std::vector<double> bt = nice_ticks(s.lo, s.hi, std::max(2, ph / 40));
   int bar_w = 0;
   for (double t : bt) bar_w = std::max(bar_w, text_box(fmt_num(t), kTickScale).width);
+  for (const auto& c : s.categories) bar_w = std::max(bar_w, text_box(c.second, kTickScale).width);
   const int right = 22 + kBarWidth + kTick + 3 + bar_w + 10 + label_h + 14;
 
   // Legend items side by side when they fit, else one per row.
@@ -196,25 +197,38 @@ cv::Mat draw_grid_map(const GridMapSpec& s) {
             -1);
   draw_text_up(img, s.yname, {L.yticks.x - 8 - label_h / 2, L.plot.y + L.plot.height / 2}, kLabelScale);
 
-  // colour bar: row k from the bottom shows index round(255 k / (h - 1))
-  for (int k = 0; k < L.bar.height; ++k) {
-    const cv::Vec3b c = viridis(L.bar.height > 1 ? double(k) / (L.bar.height - 1) : 0.0);
-    const int y = L.bar.y + L.bar.height - 1 - k;
-    cv::line(img, {L.bar.x, y}, {L.bar.x + L.bar.width - 1, y}, cv::Scalar(c[0], c[1], c[2]), 1);
+  if (!s.categories.empty()) {
+    // a categorical key: one block per category, bottom to top in the order given
+    const int n = int(s.categories.size());
+    for (int k = 0; k < n; ++k) {
+      const int h = std::min(L.bar.height / n, 40);  // blocks stacked from the top, bounce on top
+      const int y0 = L.bar.y + (n - 1 - k) * h, y1 = y0 + h;
+      const cv::Vec3b c = viridis((s.categories[std::size_t(k)].first - s.lo) / span);
+      img(cv::Rect(L.bar.x, y0, L.bar.width, y1 - y0)).setTo(cv::Scalar(c[0], c[1], c[2]));
+      cv::rectangle(img, {L.bar.x - 1, y0 - 1, L.bar.width + 2, y1 - y0 + 2}, kBlack, 1);
+      draw_text(img, s.categories[std::size_t(k)].second, {L.bar.x + L.bar.width + 6, (y0 + y1) / 2},
+                kTickScale, -1, 0);
+    }
+  } else {
+    // colour bar: row k from the bottom shows index round(255 k / (h - 1))
+    for (int k = 0; k < L.bar.height; ++k) {
+      const cv::Vec3b c = viridis(L.bar.height > 1 ? double(k) / (L.bar.height - 1) : 0.0);
+      const int y = L.bar.y + L.bar.height - 1 - k;
+      cv::line(img, {L.bar.x, y}, {L.bar.x + L.bar.width - 1, y}, cv::Scalar(c[0], c[1], c[2]), 1);
+    }
+    cv::rectangle(img, {L.bar.x - 1, L.bar.y - 1, L.bar.width + 2, L.bar.height + 2}, kBlack, 1);
+    int bar_w = 0;
+    for (double t : nice_ticks(s.lo, s.hi, std::max(2, L.bar.height / 40))) {
+      const int y = int(std::lround(L.bar.y + L.bar.height - 1 - (t - s.lo) / span * (L.bar.height - 1)));
+      cv::line(img, {L.bar.x + L.bar.width, y}, {L.bar.x + L.bar.width + kTick, y}, kBlack, 1);
+      const std::string lab = fmt_num(t);
+      draw_text(img, lab, {L.bar.x + L.bar.width + kTick + 3, y}, kTickScale, -1, 0);
+      bar_w = std::max(bar_w, text_box(lab, kTickScale).width);
+    }
+    draw_text_up(img, s.bar_label,
+                 {L.bar.x + L.bar.width + kTick + 3 + bar_w + 10 + label_h / 2, L.bar.y + L.bar.height / 2},
+                 kLabelScale);
   }
-  cv::rectangle(img, {L.bar.x - 1, L.bar.y - 1, L.bar.width + 2, L.bar.height + 2}, kBlack, 1);
-  int bar_w = 0;
-  for (double t : nice_ticks(s.lo, s.hi, std::max(2, L.bar.height / 40))) {
-    const int y = int(std::lround(L.bar.y + L.bar.height - 1 - (t - s.lo) / span * (L.bar.height - 1)));
-    cv::line(img, {L.bar.x + L.bar.width, y}, {L.bar.x + L.bar.width + kTick, y}, kBlack, 1);
-    const std::string lab = fmt_num(t);
-    draw_text(img, lab, {L.bar.x + L.bar.width + kTick + 3, y}, kTickScale, -1, 0);
-    bar_w = std::max(bar_w, text_box(lab, kTickScale).width);
-  }
-  draw_text_up(img, s.bar_label,
-               {L.bar.x + L.bar.width + kTick + 3 + bar_w + 10 + label_h / 2, L.bar.y + L.bar.height / 2},
-               kLabelScale);
-
   // legend
   const Legend leg = legend_of(s);
   int leg_w = 0;

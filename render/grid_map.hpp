@@ -28,6 +28,10 @@ struct GridMapSpec {
   double contour_level = 0.5;
   std::string contour_label;  // legend text for the boundary
   std::string bar_label;
+  /// A categorical map: each (value, name) a block of the key in place of the colour bar
+  /// (the cells' values are these values); empty for a continuous colour bar.
+  std::vector<std::pair<double, std::string>> categories;
+  std::string fail_label = "fail fraction >= 0.5";  // legend text of the hatched cells
 };
 
 struct GridLayout {

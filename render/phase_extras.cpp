@@ -25,7 +25,9 @@ std::vector<std::string> render_phase_extras(const std::string& dir) {
     g.value.value[i] = !std::isfinite(f) ? NAN : f >= 0.5 ? 0.0 : (b > c ? 1.0 : 0.5);
   }
   g.title = "Gait: unstable / crawl / bounce (the majority of a cell's stable runs)";
-  g.bar_label = "0 unstable, 0.5 crawl, 1 bounce";
+  g.bar_label = "gait";
+  g.categories = {{0.5, "crawl"}, {1.0, "bounce"}};  // unstable: the hatched cells
+  g.fail_label = "unstable (fail fraction >= 0.5)";
   g.lo = 0;
   g.hi = 1;
   const std::string gait = (fs::path(dir) / "phase_gait.png").string();

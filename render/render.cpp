@@ -39,12 +39,14 @@ std::vector<std::string> render_sweep_dir(const std::string& dir) {
   return out;
 }
 
-std::vector<std::string> render_run_dir(const std::string& dir, bool movie, int max_frames) {
+std::vector<std::string> render_run_dir(const std::string& dir, bool movie, int max_frames,
+                                        const std::string& units) {
   if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": not a directory");
   const RunData r = read_run(dir);
+  const Units u = units_for(units, r);
   std::vector<std::string> out;
   const std::string png = (fs::path(dir) / "run.png").string();
-  save_png(run_figure(r), png);
+  save_png(run_figure(r, u), png);
   out.push_back(png);
   if (movie) {
     MovieOptions o;

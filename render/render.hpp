@@ -16,7 +16,10 @@ namespace podia::render {
 std::vector<std::string> render_sweep_dir(const std::string& dir);
 
 /// A `podia simulate` folder (trajectory.csv, events.csv, run.json): run.png, and with `movie`
-/// run.mp4 (or run.avi when H.264 is unavailable) of at most `max_frames` frames.
-std::vector<std::string> render_run_dir(const std::string& dir, bool movie, int max_frames = 2000);
+/// run.mp4 (or run.avi when H.264 is unavailable) of at most `max_frames` frames. `units`: "model"
+/// (the default) or "asterias" (run.png's lengths, times and forces in mm, s and mN from the
+/// paper's Table 1, docs/model.md "Physical units"; the movie stays in model units).
+std::vector<std::string> render_run_dir(const std::string& dir, bool movie, int max_frames = 2000,
+                                        const std::string& units = "model");
 
 }  // namespace podia::render

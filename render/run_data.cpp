@@ -90,6 +90,8 @@ RunData read_run(const std::string& dir) {
   r.l_min = num("l_min", 1.0);
   r.l_max = num("l_max", 2.0);
   r.direction = num("direction", 1.0) < 0 ? -1.0 : 1.0;
+  r.mg = num("mg", 1.5);
+  r.gamma = num("gamma", 50.0);
   if (p.contains("feet") && p["feet"].is_number() && p["feet"].get<int>() != r.feet)
     throw std::runtime_error(jpath.string() + ": feet = " + std::to_string(p["feet"].get<int>()) +
                              " but trajectory.csv has " + std::to_string(r.feet) + " theta columns");
@@ -101,20 +103,20 @@ RunData read_run(const std::string& dir) {
 
   r.label = r.run.value("preset", std::string());
   if (r.label.empty()) r.label = fs::path(dir).filename().string();
-  std::string ps = "N = " + std::to_string(r.feet);
+  std::string ps = "$N$ = " + std::to_string(r.feet);
   for (const char* k : {"mg", "gamma"})
-    if (p.contains(k) && p[k].is_number()) ps += std::string(", ") + k + " = " + fmt_num(p[k].get<double>());
+    if (p.contains(k) && p[k].is_number()) ps += ", " + axis_symbol(k) + " = " + fmt_num(p[k].get<double>());
   if (p.contains("fmax") && p["fmax"].is_array() && !p["fmax"].empty()) {
     const auto& f = p["fmax"];
     bool same = true;
     for (const auto& e : f) same = same && e == f[0];
-    ps += ", fmax = " + (same ? fmt_num(f[0].get<double>()) : std::string("per-foot"));
+    ps += ", $F_{max}$ = " + (same ? fmt_num(f[0].get<double>()) : std::string("per-foot"));
   }
   ps += ", terrain " + r.terrain.kind;
   if (r.terrain.kind == "wavy")
-    ps += " (a = " + fmt_num(r.terrain.amplitude) + ", lambda = " + fmt_num(r.terrain.wavelength) + ")";
+    ps += " ($a$ = " + fmt_num(r.terrain.amplitude) + ", $lambda$ = " + fmt_num(r.terrain.wavelength) + ")";
   if (r.terrain.kind == "stairs")
-    ps += " (w = " + fmt_num(r.terrain.width) + ", h = " + fmt_num(r.terrain.height) + ")";
+    ps += " ($w$ = " + fmt_num(r.terrain.width) + ", $h$ = " + fmt_num(r.terrain.height) + ")";
   r.params = ps;
   if (r.run.contains("status") && r.run["status"].is_object()) {
     const auto& s = r.run["status"];
@@ -126,6 +128,52 @@ RunData read_run(const std::string& dir) {
       r.status = "ok";
     }
   }
+  return r;
+}
+
+std::string Units::label(const std::string& sym, char dim) const {
+  if (!physical()) return sym;
+  const std::string u = dim == 'L' ? len : dim == 'T' ? time : dim == 'F' ? force : dim == 'f' ? "Hz" : "";
+  return u.empty() ? sym : sym + " (" + u + ")";
+}
+
+Units units_for(const std::string& name, const RunData& r) {
+  Units u;
+  u.name = name;
+  if (name == "model") return u;
+  if (name != "asterias") throw std::runtime_error("units: '" + name + "' (want model or asterias)");
+  constexpr double kFootMaxMm = 8.0;          // Table 1: tube feet 1.25-8 mm long
+  constexpr double kWeightMn = 4.625 * 9.81;  // Table 1: wet weight 3.25-6 g (the middle), in mN
+  constexpr double kG = 9.81;                 // m/s^2
+  u.L = kFootMaxMm / r.l_max;
+  u.F = kWeightMn / r.mg;
+  u.T = std::sqrt(r.gamma * u.L * 1e-3 / kG);
+  u.len = "mm";
+  u.time = "s";
+  u.force = "mN";
+  return u;
+}
+
+RunData in_units(const RunData& r0, const Units& u) {
+  RunData r = r0;
+  if (!u.physical()) return r;
+  auto scale = [](std::vector<double>& v, double k) {
+    for (double& e : v) e *= k;
+  };
+  scale(r.t, u.T);
+  scale(r.x, u.L);
+  scale(r.y, u.L);
+  for (auto& v : r.l) scale(v, u.L);
+  for (auto& v : r.fa) scale(v, u.F);
+  scale(r.W, u.F * u.L);
+  r.spacing *= u.L;
+  r.body_length *= u.L;
+  r.l_min *= u.L;
+  r.l_max *= u.L;
+  r.terrain.amplitude *= u.L;
+  r.terrain.wavelength *= u.L;
+  r.terrain.width *= u.L;
+  r.terrain.height *= u.L;
   return r;
 }
 

@@ -150,7 +150,7 @@ void draw_body(cv::Mat& img, const Axes& ax, const RunData& r, std::size_t i, co
   }
   const double D = std::max(r.body_length, 0.0);
   if (D > 0) {
-    const double H = std::clamp(0.11 * D, 0.35, 1.3), under = 0.25 * H;
+    const double H = 0.11 * D, under = 0.25 * H;  // the movie's body shape, in the run's own length unit
     std::vector<cv::Point> poly;
     const int m = 40;
     for (int k = 0; k <= m; ++k) {
@@ -245,7 +245,11 @@ void draw_foot_axis(cv::Mat& img, const Axes& ax, int N, const std::string& titl
 
 }  // namespace
 
-cv::Mat run_figure(const RunData& r) {
+cv::Mat run_figure(const RunData& r0, const Units& u) {
+  const RunData r = in_units(r0, u);
+  const double T = u.T;  // the time windows below are in model time units
+  auto L = [&](const std::string& sym) { return u.label(sym, 'L'); };
+  const std::string tl = u.label("$t$", 'T');
   const std::size_t ns = r.samples();
   const int N = r.feet;
   const double tb = r.t.front(), te = r.t.back();
@@ -305,7 +309,7 @@ cv::Mat run_figure(const RunData& r) {
                    {"body", cv::Scalar(90, 140, 230)}});
   auto foot_color = [&](int n) { return series_color(n, N); };
   const bool lines = N <= 10;  // per-foot lines; beyond 10 feet the per-foot panels are rasters
-  const double w0 = std::max(tb, te - 5.0);
+  const double w0 = std::max(tb, te - 5.0 * T);
   const std::size_t a = first_at(r.t, w0);
   const std::string win = ", $t$ in [" + fmt_num(r.t[a], 3) + ", " + fmt_num(te, 3) + "]";
 
@@ -325,7 +329,8 @@ cv::Mat run_figure(const RunData& r) {
         r.terrain.outline(ax.x0, ax.x1, 300, tx, ty);
         std::vector<double> floor(tx.size(), ax.y0 - 1.0);
         fill_band(img, ax, tx, floor, ty, kSand, 0.6);
-        draw_axes(img, ax, "$x$", k == 0 ? "$y$" : "", "$t$ = " + fmt_num(r.t[i], 4));
+        draw_axes(img, ax, L("$x$"), k == 0 ? L("$y$") : "",
+                  "$t$ = " + fmt_num(r.t[i], 4) + (u.physical() ? " s" : ""));
         plot_line(img, ax, tx, ty, kDarkSand, 2);
         plot_line(img, ax, r.x, r.y, cv::Scalar(170, 170, 170), 1);
         draw_body(img, ax, r, i, cv::Scalar(90, 140, 230), cv::Scalar(30, 60, 150));
@@ -338,12 +343,12 @@ cv::Mat run_figure(const RunData& r) {
       r.terrain.outline(xr[0], xr[1], 800, tx, ty);
       std::vector<double> floor(tx.size(), yr[0] - 1.0);
       fill_band(img, ax, tx, floor, ty, kSand, 0.6);
-      draw_axes(img, ax, "$x$", "$y$", "centre of mass path $(x, y)$, $y$ stretched");
+      draw_axes(img, ax, L("$x$"), L("$y$"), "centre of mass path $(x, y)$, $y$ stretched");
       plot_line(img, ax, tx, ty, kDarkSand, 2);
       plot_line(img, ax, r.x, r.y, kBlue, 1);
     } else if (id == "tilt") {
       const Axes ax = make_axes(sl.r, {tb, te}, auto_range(r.beta, 0.08));
-      draw_axes(img, ax, "$t$", "$beta$ (rad)", "body tilt $beta(t)$");
+      draw_axes(img, ax, tl, "$beta$ (rad)", "body tilt $beta(t)$");
       plot_line(img, ax, r.t, r.beta, kBlue, 1);
     } else if (id == "angles" || id == "lengths" || id == "forces") {
       const auto& q = id == "angles" ? r.theta : id == "lengths" ? r.l : r.fa;
@@ -364,10 +369,10 @@ cv::Mat run_figure(const RunData& r) {
         const std::string ttl = sine              ? "foot angles $sin theta_n(t)$"
                                 : id == "lengths" ? "foot lengths $l_n(t)$ (gaps: detached)"
                                                   : "active forces $F_{a,n}(t)$ (> 0 push, < 0 pull)";
-        draw_axes(img, ax, "$t$",
+        draw_axes(img, ax, tl,
                   sine              ? "$sin theta_n$"
-                  : id == "lengths" ? "$l_n$"
-                                    : "$F_{a,n}$",
+                  : id == "lengths" ? L("$l_n$")
+                                    : u.label("$F_{a,n}$", 'F'),
                   ttl + win);
         const auto ts = slice(r.t, a, ns);
         for (double m : marks) plot_line(img, ax, {r.t[a], te}, {m, m}, cv::Scalar(150, 150, 150), 1);
@@ -382,7 +387,7 @@ cv::Mat run_figure(const RunData& r) {
         draw_foot_axis(
             img, ax, N,
             what + " (viridis from " + fmt_num(rg[0], 3) + " to " + fmt_num(rg[1], 3) + "; white: detached)",
-            "$t$");
+            tl);
         draw_raster(img, ax, r, [&](int n, std::size_t i) {
           double v = q[std::size_t(n)][i];
           if (!std::isfinite(v)) return cv::Scalar(255, 255, 255);
@@ -394,12 +399,13 @@ cv::Mat run_figure(const RunData& r) {
       }
     } else if (id == "raster" || id == "raster-end") {
       const bool end = id == "raster-end";
-      const double z0 = end ? std::max(tb, te - 10.0) : tb;
+      const double z0 = end ? std::max(tb, te - 10.0 * T) : tb;
       const Axes ax = make_axes(sl.r, {z0, te}, {0, 1});
-      draw_foot_axis(img, ax, N,
-                     end ? "the same over the last " + fmt_num(te - z0, 3) + " time units"
-                         : "each foot's state over the whole run: push, pull or detached",
-                     "$t$");
+      draw_foot_axis(
+          img, ax, N,
+          end ? "the same over the last " + fmt_num(te - z0, 3) + (u.physical() ? " s" : " time units")
+              : "each foot's state over the whole run: push, pull or detached",
+          tl);
       draw_raster(img, ax, r, [&](int n, std::size_t i) { return foot_state_color(foot_state(r, n, i)); });
       cv::rectangle(img, ax.r, kBlack, 1);
     } else if (id == "pulling") {
@@ -415,9 +421,11 @@ cv::Mat run_figure(const RunData& r) {
         push[i] = double(kq) / N;
       }
       const Axes ax = make_axes(sl.r, {tb, te}, {-0.02, 1.02});
-      draw_axes(img, ax, "$t$", "fraction of feet", "fraction of the feet pulling and pushing (1-unit mean)");
-      plot_line(img, ax, r.t, moving_mean(r.t, push, 1.0), foot_state_color(FootState::push), 2);
-      plot_line(img, ax, r.t, moving_mean(r.t, pull, 1.0), foot_state_color(FootState::pull), 2);
+      draw_axes(img, ax, tl, "fraction of feet",
+                "fraction of the feet pulling and pushing (mean over " +
+                    (u.physical() ? fmt_num(T, 2) + " s)" : std::string("1 time unit)")));
+      plot_line(img, ax, r.t, moving_mean(r.t, push, 1.0 * T), foot_state_color(FootState::push), 2);
+      plot_line(img, ax, r.t, moving_mean(r.t, pull, 1.0 * T), foot_state_color(FootState::pull), 2);
       draw_legend(
           img, ax,
           {{"pushing", foot_state_color(FootState::push)}, {"pulling", foot_state_color(FootState::pull)}});
@@ -428,31 +436,36 @@ cv::Mat run_figure(const RunData& r) {
         for (int n = 0; n < N; ++n) ang[std::size_t(n)] = r.theta[std::size_t(n)][i];
         p[i] = order_parameter(ang, kPi / 50);
       }
-      const double m0 = te >= 100.0 ? 80.0 : tb + 0.8 * (te - tb);
+      const double m0 = te >= 100.0 * T ? 80.0 * T : tb + 0.8 * (te - tb);
       double sum = 0;
       int cnt = 0;
       for (std::size_t i = first_at(r.t, m0); i < ns; ++i)
         if (std::isfinite(p[i])) sum += p[i], ++cnt;
       const double pm = cnt ? sum / cnt : kNaN;
       const Axes ax = make_axes(sl.r, {tb, te}, {0.0, 1.5});
-      draw_axes(img, ax, "$t$", "$p$",
+      draw_axes(img, ax, tl, "$p$",
                 "order parameter $p(t)$; mean over [" + fmt_num(m0, 3) + ", " + fmt_num(te, 3) +
                     "] = " + (cnt ? fmt_num(pm, 3) : std::string("nan")),
                 {}, {0.0, 0.2, 0.4, 0.6, 0.8, 1.0});
       plot_line(img, ax, r.t, p, cv::Scalar(225, 200, 175), 1);
-      plot_line(img, ax, r.t, moving_mean(r.t, p, 5.0), kBlue, 2);
+      plot_line(img, ax, r.t, moving_mean(r.t, p, 5.0 * T), kBlue, 2);
       if (cnt) plot_line(img, ax, {m0, te}, {pm, pm}, kRed, 2);
       draw_legend(img, ax,
                   {{"$p(t)$", cv::Scalar(225, 200, 175)},
-                   {"5-unit running mean", kBlue},
+                   {u.physical() ? "running mean over " + fmt_num(5 * T, 2) + " s"
+                                 : std::string("5-unit running mean"),
+                    kBlue},
                    {"mean over [" + fmt_num(m0, 3) + ", " + fmt_num(te, 3) + "]", kRed}},
                   0);
     } else if (id == "spectrum") {
-      const Spectrum s = y_spectrum(r);
+      Spectrum s = y_spectrum(r0);
+      for (double& f : s.freq) f /= T;
+      for (double& v : s.amp) v *= u.L;
+      s.t0 *= T, s.t1 *= T;
       std::string ttl = "spectrum of $y$, $t$ in [" + fmt_num(s.t0, 3) + ", " + fmt_num(s.t1, 3) + "]";
       if (s.freq.empty()) {
         const Axes ax = make_axes(sl.r, {0, 1}, {0, 1});
-        draw_axes(img, ax, "frequency $f$", "$|Y(f)|$ / peak", ttl + ": too few samples");
+        draw_axes(img, ax, u.label("frequency $f$", 'f'), "$|Y(f)|$ / peak", ttl + ": too few samples");
         continue;
       }
       double total = 0, acc = 0, peak = 0;
@@ -473,8 +486,9 @@ cv::Mat run_figure(const RunData& r) {
           std::min(s.freq.back(), std::max({1.4 * s.freq[kmax], 1.5 * s.freq[kp],
                                             s.freq[std::min<std::size_t>(s.freq.size() - 1, 9)]}));
       const Axes ax = make_axes(sl.r, {0.0, fmax}, {0.0, 1.08});
-      draw_axes(img, ax, "frequency $f$ (1 / time)", "$|Y(f)|$ / peak",
-                ttl + ": peak $f$ = " + fmt_num(s.freq[kp], 3) + ", amplitude " + fmt_num(peak, 3));
+      draw_axes(img, ax, u.physical() ? "frequency $f$ (Hz)" : "frequency $f$ (1 / time)", "$|Y(f)|$ / peak",
+                ttl + ": peak $f$ = " + fmt_num(s.freq[kp], 3) + ", amplitude " + fmt_num(peak, 3) +
+                    (u.physical() ? " " + u.len : std::string()));
       std::vector<double> f{0.0}, m{0.0};
       f.insert(f.end(), s.freq.begin(), s.freq.end());
       for (double v : s.amp) m.push_back(peak > 0 ? v / peak : 0.0);
@@ -482,7 +496,7 @@ cv::Mat run_figure(const RunData& r) {
       plot_dots(img, ax, {s.freq[kp]}, {1.0}, kRed, 4);
     } else if (id == "circle") {
       const cv::Rect pr = sl.r;
-      const double ts = te >= 50.0 && tb <= 50.0 ? 50.0 : 0.5 * (tb + te);
+      const double ts = te >= 50.0 * T && tb <= 50.0 * T ? 50.0 * T : 0.5 * (tb + te);
       const std::size_t i = std::min(ns - 1, first_at(r.t, ts));
       double tmax = 0;
       for (const auto& th : r.theta)
@@ -519,7 +533,7 @@ cv::Mat run_figure(const RunData& r) {
         }
       }
       draw_text(img,
-                "foot angles on the unit circle at $t$ = " + fmt_num(r.t[i], 4) +
+                "foot angles on the unit circle at $t$ = " + fmt_num(r.t[i], 4) + (u.physical() ? " s" : "") +
                     ", $p$ = " + fmt_num(order_parameter(ang, kPi / 50), 3),
                 {pr.x + pr.width / 2, pr.y - 6}, kLabelScale, 0, 1);
       const int kx = c.x + rad + 78;

@@ -19,7 +19,8 @@ namespace podia::render {
 std::vector<std::string> run_figure_panels(const RunData& r);
 /// Whether the tilt beta carries anything (a body with spacing > 0 that tilts at all).
 bool tilt_matters(const RunData& r);
-cv::Mat run_figure(const RunData& r);
+/// Drawn in `u` (model units by default; "asterias": mm, s, mN, see Units).
+cv::Mat run_figure(const RunData& r, const Units& u = {});
 
 /// A foot's state at sample i: detached (l NaN), else push (F_a > 0) or pull (F_a < 0; at F_a = 0
 /// the control law's side).

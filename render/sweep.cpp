@@ -97,7 +97,7 @@ std::string fixed_parameters(const Sweep& s) {
     const auto& v = s.model[k];
     std::string text;
     if (v.is_number()) {
-      text = fmt_num(v.get<double>());
+      text = is_angle_axis(k) ? pi_label(v.get<double>()) : fmt_num(v.get<double>());
     } else if (v.is_string()) {
       text = v.get<std::string>();
     } else if (v.is_array() && !v.empty() && v[0].is_number()) {
@@ -108,7 +108,9 @@ std::string fixed_parameters(const Sweep& s) {
     } else {
       continue;
     }
-    out += (out.empty() ? "" : ", ") + std::string(k) + " = " + text;
+    std::string sym = std::string(k) == "t_end" ? std::string("$t_{end}$") : axis_symbol(k);
+    if (const auto cut = sym.find(" ("); cut != std::string::npos) sym.resize(cut);  // "$N$ (feet)" -> "$N$"
+    out += (out.empty() ? "" : ", ") + sym + " = " + text;
   }
   return out;
 }

@@ -97,6 +97,10 @@ TEST(ReproduceCli, QuickReportHasEveryClaimOfTheTableWithAVerdict) {
   // how long and on what
   EXPECT_NE(report.find("The report took "), std::string::npos);
   EXPECT_NE(report.find("hardware threads"), std::string::npos);
+  // the movies section names the paper's S1-S9; the quick study makes none
+  EXPECT_NE(report.find("## Movies"), std::string::npos);
+  EXPECT_NE(report.find("S1-S9"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "runs" / "bounce-ic-noise"));
   // the standing foot ran
   EXPECT_TRUE(fs::exists(dir / "runs" / "stand" / "cycles.csv"));
   EXPECT_EQ(rows["stand.extension_slower"][7], "agrees");

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "render/grid_map.hpp"
+#include "render/phase_extras.hpp"
 #include "render/plot.hpp"
 #include "render/run_data.hpp"
 #include "render/run_figure.hpp"
@@ -456,4 +457,25 @@ TEST(RunFigure, PanelsFootColoursAndStates) {
     }
   EXPECT_GT(push, 5000);
   EXPECT_GT(pull, 5000);
+}
+
+TEST(PhaseExtras, CategoricalGaitKey) {
+  const fs::path d = grid_sweep("extras", 8, 6);
+  const auto files = render_phase_extras(d.string());
+  ASSERT_EQ(files.size(), 2u);
+  const cv::Mat img = read_png((d / "phase_gait.png").string());
+  // crawl and bounce cells and key blocks in their category colours; no continuous bar (no
+  // viridis(0): unstable cells are the hatched failure grey)
+  int crawl = 0, bounce = 0, low = 0;
+  const cv::Vec3b c = viridis(0.5), b = viridis(1.0), z = viridis(0.0);
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b v = img.at<cv::Vec3b>(y, x);
+      crawl += v == c;
+      bounce += v == b;
+      low += v == z;
+    }
+  EXPECT_GT(crawl, 100);
+  EXPECT_GT(bounce, 100);
+  EXPECT_EQ(low, 0);
 }
