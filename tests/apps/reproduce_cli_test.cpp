@@ -129,6 +129,19 @@ TEST(ReproduceCli, QuickReportHasEveryClaimOfTheTableWithAVerdict) {
   fs::remove_all(dir);
 }
 
+#if PODIA_HAVE_RENDER
+TEST(RenderCli, UnitsOption) {
+  const fs::path dir = fs::temp_directory_path() / ("podia_units_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  ASSERT_EQ(run_cmd("simulate --preset walker2 --set t_end=5 --no-images --out '" + dir.string() + "'"), 0);
+  EXPECT_FALSE(fs::exists(dir / "run.png"));
+  EXPECT_EQ(run_cmd("render '" + dir.string() + "' --units asterias"), 0);
+  EXPECT_TRUE(fs::exists(dir / "run.png"));
+  EXPECT_EQ(run_cmd("render '" + dir.string() + "' --units furlongs"), 2);
+  fs::remove_all(dir);
+}
+#endif
+
 TEST(StandCli, WritesTraceAndCyclesAndRefusesBadInput) {
   const fs::path dir = fs::temp_directory_path() / ("podia_stand_" + std::to_string(::getpid()));
   fs::remove_all(dir);

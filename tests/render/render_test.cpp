@@ -479,3 +479,29 @@ TEST(PhaseExtras, CategoricalGaitKey) {
   EXPECT_GT(bounce, 100);
   EXPECT_EQ(low, 0);
 }
+
+TEST(Units, AsteriasScalesFromTableOne) {
+  RunData r = read_run(synthetic_run("units", 10).string());
+  r.l_max = 2, r.mg = 1.5, r.gamma = 50;
+  const Units m = units_for("model", r);
+  EXPECT_FALSE(m.physical());
+  EXPECT_EQ(m.label("$x$", 'L'), "$x$");
+  const Units u = units_for("asterias", r);
+  EXPECT_TRUE(u.physical());
+  EXPECT_DOUBLE_EQ(u.L, 4.0);                             // 8 mm / l_max
+  EXPECT_NEAR(u.F, 4.625 * 9.81 / 1.5, 1e-12);            // wet weight / mg, mN
+  EXPECT_NEAR(u.T, std::sqrt(50 * 0.004 / 9.81), 1e-12);  // sqrt(gamma L / g), s
+  EXPECT_EQ(u.label("$x$", 'L'), "$x$ (mm)");
+  EXPECT_EQ(u.label("$t$", 'T'), "$t$ (s)");
+  EXPECT_EQ(u.label("$F_{a,n}$", 'F'), "$F_{a,n}$ (mN)");
+  const RunData s = in_units(r, u);
+  EXPECT_DOUBLE_EQ(s.t.back(), r.t.back() * u.T);
+  EXPECT_DOUBLE_EQ(s.x[7], r.x[7] * u.L);
+  EXPECT_DOUBLE_EQ(s.l_max, 8.0);
+  EXPECT_DOUBLE_EQ(s.fa[3][5], r.fa[3][5] * u.F);
+  EXPECT_DOUBLE_EQ(s.theta[2][4], r.theta[2][4]);  // angles stay radians
+  EXPECT_THROW(units_for("furlongs", r), std::runtime_error);
+  const auto files = render_run_dir(r.dir, false, 10, "asterias");
+  ASSERT_EQ(files.size(), 1u);
+  EXPECT_FALSE(read_png(files[0]).empty());
+}
