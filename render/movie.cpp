@@ -174,7 +174,7 @@ cv::Mat movie_frame(const RunData& r, std::size_t i, const MovieOptions& o) {
   draw_text(img, "t = " + fmt_num(r.t[i], 5), {20, 18}, kLabelScale, -1, -1);
   draw_text(img, "speed = " + fmt_num(speed_at(r, i), 3) + "   x = " + fmt_num(bx, 5), {20, 40}, kTickScale,
             -1, -1);
-  draw_text(img, "beta = " + fmt_num(beta, 3) + " rad", {20, 60}, kTickScale, -1, -1);
+  draw_text(img, "$beta$ = " + fmt_num(beta, 3) + " rad", {20, 60}, kTickScale, -1, -1);
   const int kx = S.width - 150;
   cv::Mat roi2 = img(cv::Rect(kx - 10, 10, 150, 72));
   cv::Mat white2(roi2.size(), roi2.type(), kWhite);

@@ -143,6 +143,7 @@ struct Piece {
   std::string text;
   const Glyph* glyph = nullptr;
   int level = 0;
+  bool thin = false;  // a thin space
 };
 
 bool is_alpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
@@ -180,8 +181,15 @@ void parse_math(const std::string& m, int level, std::vector<Piece>& out) {
       i = e;
       continue;
     }
+    if (c == ' ') {  // spaces in math are thin (as in TeX, where they would be none)
+      std::size_t e = i;
+      while (e < m.size() && m[e] == ' ') ++e;
+      out.push_back({"", nullptr, level, true});
+      i = e;
+      continue;
+    }
     std::size_t e = i;
-    while (e < m.size() && !is_alpha(m[e]) && m[e] != '_' && m[e] != '^') ++e;
+    while (e < m.size() && !is_alpha(m[e]) && m[e] != '_' && m[e] != '^' && m[e] != ' ') ++e;
     out.push_back({m.substr(i, e - i), nullptr, level});
     i = e;
   }
@@ -216,6 +224,7 @@ double x_height(double scale) {
 
 double piece_width(const Piece& p, double scale) {
   const double s = piece_scale(p, scale);
+  if (p.thin) return 0.4 * x_height(s);
   if (p.glyph) return (p.glyph->advance + 0.3) * x_height(s);
   int base = 0;
   return cv::getTextSize(p.text, kFont, s, 1, &base).width;
@@ -238,7 +247,7 @@ std::string plain_text(const std::string& s) {
            {"alpha", "beta", "gamma", "Delta", "theta", "phi", "lambda", "mu", "pi", "pm", "times"})
         if (glyph_of(n) == p.glyph) o += n;
     } else {
-      o += p.level < 0 ? "_" + p.text : p.level > 0 ? "^" + p.text : p.text;
+      o += p.thin ? " " : p.level < 0 ? "_" + p.text : p.level > 0 ? "^" + p.text : p.text;
     }
   }
   return o;
@@ -285,7 +294,7 @@ void draw_text(cv::Mat& img, const std::string& s, cv::Point at, double scale, i
                            int(std::lround((baseline + dy - q.y * xh) * kOne))});
           cv::polylines(img, pts, false, color, 1, cv::LINE_AA, kShift);
         }
-    } else {
+    } else if (!p.text.empty()) {
       cv::putText(img, p.text, {int(std::lround(cx)), int(std::lround(baseline + dy))}, kFont, ps, color, 1,
                   cv::LINE_AA);
     }
