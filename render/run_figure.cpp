@@ -106,7 +106,8 @@ cv::Scalar foot_state_color(FootState s) {
 std::vector<std::string> run_figure_panels(const RunData& r) {
   std::vector<std::string> p{"snapshots", "path"};
   if (tilt_matters(r)) p.push_back("tilt");
-  for (const char* k : {"angles", "lengths", "forces", "pulling", "raster", "raster-end"}) p.push_back(k);
+  for (const char* k : {"angles", "lengths", "forces", "pulling", "raster"}) p.push_back(k);
+  if (r.t.back() - r.t.front() > 15.0) p.push_back("raster-end");  // a zoom only where it zooms
   if (r.feet > 2) p.push_back("order");
   p.push_back("spectrum");
   p.push_back("circle");

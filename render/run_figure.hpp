@@ -13,9 +13,9 @@ namespace podia::render {
 /// path, equal scales), "path" (y stretched), "tilt" (left out for a point mass), "angles",
 /// "lengths", "forces" (the last 5 time units as lines for N <= 10, else whole-run foot x time
 /// rasters), "pulling" (fraction of feet pulling / pushing), "raster" (push / pull / detached per
-/// foot over the whole run), "raster-end" (the same over the last 10 time units), "order" (p(t), its running
-/// and window means; left out for N <= 2), "spectrum" (normalised to the peak) and "circle" (the angles on
-/// the unit circle, feet 1..N).
+/// foot over the whole run), "raster-end" (the same over the last 10 time units; runs longer than 15),
+/// "order" (p(t), its running and window means; left out for N <= 2), "spectrum" (normalised to the peak) and
+/// "circle" (the angles on the unit circle, feet 1..N).
 std::vector<std::string> run_figure_panels(const RunData& r);
 /// Whether the tilt beta carries anything (a body with spacing > 0 that tilts at all).
 bool tilt_matters(const RunData& r);

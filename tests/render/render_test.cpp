@@ -12,7 +12,9 @@
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <set>
 #include <string>
+#include <tuple>
 
 #include "render/grid_map.hpp"
 #include "render/phase_extras.hpp"
@@ -445,6 +447,8 @@ TEST(RunFigure, PanelsFootColoursAndStates) {
   const auto q = run_figure_panels(r);
   EXPECT_EQ(std::count(q.begin(), q.end(), "tilt"), 1);
   EXPECT_EQ(std::count(q.begin(), q.end(), "order"), 1);
+  EXPECT_EQ(std::count(q.begin(), q.end(), "raster-end"), 1);  // 20 time units: the zoom
+  EXPECT_EQ(std::count(p.begin(), p.end(), "raster-end"), 0);  // 2 time units: none
   // the state rasters are drawn in the exact state colours
   const cv::Mat img = run_figure(r);
   int push = 0, pull = 0;
@@ -504,4 +508,29 @@ TEST(Units, AsteriasScalesFromTableOne) {
   const auto files = render_run_dir(r.dir, false, 10, "asterias");
   ASSERT_EQ(files.size(), 1u);
   EXPECT_FALSE(read_png(files[0]).empty());
+}
+
+TEST(RunFigure, ManyFeetAreRasters) {
+  // 12 feet: no per-foot lines (tab10 has 10 colours); the angle, length and force panels are
+  // viridis rasters, so the figure holds many viridis pixels, which the 10-foot figure does not
+  RunData r = read_run(synthetic_run("many", 20).string());
+  auto count_viridis = [](const cv::Mat& img) {
+    std::set<std::tuple<int, int, int>> v;
+    for (const auto& c : viridis_table()) v.insert({c[0], c[1], c[2]});
+    int n = 0;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+        n += v.count({p[0], p[1], p[2]}) > 0;
+      }
+    return n;
+  };
+  const int ten = count_viridis(run_figure(r));
+  for (auto* q : {&r.theta, &r.l, &r.fa}) {
+    q->push_back(q->at(0));
+    q->push_back(q->at(1));
+  }
+  r.feet = 12;
+  const int twelve = count_viridis(run_figure(r));
+  EXPECT_GT(twelve, ten + 3 * 50000) << ten;
 }
