@@ -532,7 +532,8 @@ int run_reproduce(const ReproduceArgs& a) {
       return o + "]";
     };
     const std::vector<double>& base = ran.at("bounce").result.theta0;
-    const std::uint64_t seed = 14;  // the ten-foot presets' seed (presets/presets.cpp)
+    const RunConfig& bounce_cfg = ran.at("bounce").config.run;  // the sweeps' base: the crawl at F_max 1.35
+    const std::uint64_t seed = bounce_cfg.seed;
     auto noisy_run = [&](const SweepOutcome& o, bool ic) {
       // run index of the first run of the cell at level 0.1
       const Runs R{o};
@@ -553,9 +554,10 @@ int run_reproduce(const ReproduceArgs& a) {
                 -lim, lim));
           sets.push_back("theta0=" + exact_list(v));
         } else {
-          for (std::size_t n = 0; n < base.size(); ++n)
+          for (std::size_t n = 0; n < bounce_cfg.fmax.size(); ++n)  // the sweep's loop (ensemble/sweep.cpp)
             v.push_back(std::max(
-                0.0, 1.35 * (1.0 + 0.1 * random::normal(seed, std::uint64_t(r), random::fmax_noise, n))));
+                0.0, bounce_cfg.fmax[n] *
+                         (1.0 + 0.1 * random::normal(seed, std::uint64_t(r), random::fmax_noise, n))));
           sets.push_back("fmax=" + exact_list(v));
         }
       }
