@@ -55,7 +55,21 @@ struct Bracket {
   bool rising;  ///< side(b) (the statistic at b is >= the level)
   int probes = 2;
   std::string dead;  ///< why it stopped unresolved
+  int moves = 0;     ///< a seed's moves so far
 };
+
+/// A seed's half width beyond the interpolated crossing, in grid steps, and how often a seed
+/// found on one side of the level moves before its column is scanned instead.
+constexpr int seed_margin = 2;
+constexpr int seed_moves = 3;
+
+/// The spacing S of the scanned (anchor) columns: the largest power of two up to 8 and below
+/// the number of columns (1, every column scanned, for one or two).
+int anchor_spacing(int columns) {
+  int s = 1;
+  while (s < 8 && 2 * s <= columns - 1) s *= 2;
+  return s;
+}
 
 std::string kind_of(Statistic s, bool rising) {
   switch (s) {
@@ -263,25 +277,108 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
     return x;
   };
 
-  // Two passes. Anchors (even columns, and the last) are scanned; each other column is seeded
-  // from its neighbours' final brackets: for each of their crossings (the same kinds, the same
-  // number of each, all resolved), a bracket from the lowest neighbour bracket end - 2 grid
-  // steps to the highest + 2, probed at both ends. If every seed holds (its ends differ in side,
-  // the right way, and seeds of one statistic do not overlap), the column skips the scan;
-  // otherwise it is scanned like an anchor.
+  // Columns in levels. Anchors (every S-th column and the last) are scanned. Every other column
+  // c waits for its two parents, c -+ s (s the lowest set bit of c; the right one clipped to the
+  // last column), which lie on a coarser level: once both are complete, c is seeded from them.
+  // For each of their crossings (the same kinds, the same number of each, all resolved), the
+  // seed is the parents' estimates interpolated linearly to c, -+ `seed_margin` grid steps,
+  // probed at both ends in one round. A seed whose ends lie on one side of the level moves that
+  // way (the next bracket as wide again, beyond the end it probed; up to `seed_moves` times).
+  // Seeds that hold are bisected; a column with one that cannot (a range end, a wrong-way or
+  // undefined end, parents that differ) is scanned like an anchor. Levels overlap: a column
+  // starts as soon as its parents are done, so every round holds probes of many columns.
   const int n = spec.inner_points();
-  auto anchor = [&](int c) { return c % 2 == 0 || c == C - 1; };
+  const int S = anchor_spacing(C);
+  auto anchor = [&](int c) { return c % S == 0 || c == C - 1; };
+  auto parents = [&](int c) {
+    const int s = c & -c;
+    return std::pair<int, int>{c - s, std::min(c + s, C - 1)};
+  };
+  const double from = spec.inner().values.front(), grid_step = (spec.inner().values.back() - from) / (n - 1);
   std::vector<Bracket> open, done;
   std::vector<std::vector<bool>> any(std::size_t(C), std::vector<bool>(stats.size(), false));
+  enum class Col { waiting, working, complete };
+  std::vector<Col> col(std::size_t(C), Col::waiting);
   std::set<int> scanning;                       // columns whose scan is in this round
-  std::map<int, std::vector<Bracket>> seeding;  // columns whose seeds are probed in this round
+  std::map<int, std::vector<Bracket>> seeding;  // columns whose seeds are being probed
   for (int c = 0; c < C; ++c)
-    if (anchor(c)) scanning.insert(c);
-  bool seeded_pass = false;
+    if (anchor(c)) scanning.insert(c), col[std::size_t(c)] = Col::working;
   auto stat_index = [&](Statistic st) {
     return std::size_t(std::find(stats.begin(), stats.end(), st) - stats.begin());
   };
+  auto side = [&](const Bracket& br, int i) {  // -1 undefined, else whether the value is >= the level
+    const double v = value(br.stat, br.column, i).value;
+    return std::isfinite(v) ? int(v >= L) : -1;
+  };
+  // the seeds of column c from its parents' final brackets (empty and false: scan it)
+  auto seeds_of = [&](int c, std::vector<Bracket>& seeds) {
+    const auto [p1, p2] = parents(c);
+    std::map<std::pair<Statistic, bool>, std::vector<const Bracket*>> mine[2];
+    // a statistic that crosses in one parent only: scan (neither: none here either)
+    for (std::size_t si = 0; si < stats.size(); ++si)
+      if (any[std::size_t(p1)][si] != any[std::size_t(p2)][si]) return false;
+    for (const Bracket& br : done)
+      if (br.column == p1 || br.column == p2) {
+        if (!br.dead.empty()) return false;
+        mine[br.column == p1 ? 0 : 1][{br.stat, br.rising}].push_back(&br);
+      }
+    if (mine[0].size() != mine[1].size()) return false;
+    for (auto& [key, r0] : mine[0]) {
+      auto it = mine[1].find(key);
+      if (it == mine[1].end() || it->second.size() != r0.size()) return false;
+      auto by_a = [](const Bracket* x, const Bracket* y) { return x->a < y->a; };
+      std::sort(r0.begin(), r0.end(), by_a);
+      std::sort(it->second.begin(), it->second.end(), by_a);
+      for (std::size_t o = 0; o < r0.size(); ++o) {
+        const double e1 = (estimate(*r0[o]).estimate - from) / grid_step;
+        const double e2 = (estimate(*it->second[o]).estimate - from) / grid_step;
+        if (!std::isfinite(e1) || !std::isfinite(e2)) return false;
+        const double e = e1 + (e2 - e1) * double(c - p1) / double(p2 - p1);
+        int a = std::max(0, int(std::floor(e)) - seed_margin),
+            b = std::min(n - 1, int(std::ceil(e)) + seed_margin);
+        if (b - a < 2) a = std::max(0, b - 2), b = std::min(n - 1, a + 2);
+        Bracket br{c, key.first, a, b, a, b, key.second, 2, {}};
+        br.moves = 0;
+        seeds.push_back(br);
+      }
+    }
+    // seeds of one statistic must not overlap
+    for (std::size_t i = 0; i < seeds.size(); ++i)
+      for (std::size_t k = i + 1; k < seeds.size(); ++k)
+        if (seeds[i].stat == seeds[k].stat && seeds[i].a <= seeds[k].b && seeds[k].a <= seeds[i].b)
+          return false;
+    return true;
+  };
   for (;;) {
+    // columns with nothing in flight are complete; the columns they were waiting for start
+    std::vector<int> busy(std::size_t(C), 0);
+    for (const Bracket& br : open) ++busy[std::size_t(br.column)];
+    for (int c = 0; c < C; ++c)
+      if (col[std::size_t(c)] == Col::working && !busy[std::size_t(c)] && !scanning.count(c) &&
+          !seeding.count(c))
+        col[std::size_t(c)] = Col::complete;
+    bool anchors_done = true;
+    for (int c = 0; c < C; ++c)
+      anchors_done = anchors_done && (!anchor(c) || col[std::size_t(c)] == Col::complete);
+    if (anchors_done && done.empty() && open.empty()) {
+      std::string what;
+      for (Statistic st : stats) what += (what.empty() ? "" : " or the ") + stat_name(st, bm);
+      throw ConfigError("boundary: no crossing of the " + what + " at level " + keys::number_text(L) +
+                        " in " + spec.inner().name + " " + keys::number_text(spec.inner().values.front()) +
+                        " .. " + keys::number_text(spec.inner().values.back()) +
+                        " in any column (widen the range or change the level)");
+    }
+    for (int c = 0; c < C; ++c) {
+      if (col[std::size_t(c)] != Col::waiting) continue;
+      const auto [p1, p2] = parents(c);
+      if (col[std::size_t(p1)] != Col::complete || col[std::size_t(p2)] != Col::complete) continue;
+      col[std::size_t(c)] = Col::working;
+      std::vector<Bracket> seeds;
+      if (seeds_of(c, seeds))
+        seeding[c] = std::move(seeds);
+      else
+        scanning.insert(c);
+    }
     std::set<std::pair<int, int>> want;
     for (const Bracket& br : open)
       if (br.b - br.a > 1) want.insert({br.column, (br.a + br.b) / 2});
@@ -290,60 +387,10 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
     for (const auto& [c, seeds] : seeding)
       for (const Bracket& br : seeds) want.insert({c, br.a}), want.insert({c, br.b});
     if (want.empty() && open.empty()) {
-      if (seeded_pass) break;
-      seeded_pass = true;
-      if (done.empty()) {
-        std::string what;
-        for (Statistic st : stats) what += (what.empty() ? "" : " or the ") + stat_name(st, bm);
-        throw ConfigError("boundary: no crossing of the " + what + " at level " + keys::number_text(L) +
-                          " in " + spec.inner().name + " " + keys::number_text(spec.inner().values.front()) +
-                          " .. " + keys::number_text(spec.inner().values.back()) +
-                          " in any column (widen the range or change the level)");
-      }
-      // seeds for the other columns from their anchors' final brackets
-      std::map<int, std::vector<const Bracket*>> by_col;
-      for (const Bracket& br : done) by_col[br.column].push_back(&br);
-      for (int c = 0; c < C; ++c) {
-        if (anchor(c)) continue;
-        bool ok = true;
-        std::map<std::pair<Statistic, bool>, std::vector<std::pair<int, int>>> ranges[2];
-        int side = 0;
-        for (int nb : {c - 1, c + 1}) {
-          for (std::size_t si = 0; si < stats.size(); ++si) ok = ok && any[std::size_t(nb)][si];
-          for (const Bracket* br : by_col[nb]) {
-            ok = ok && br->dead.empty();
-            ranges[side][{br->stat, br->rising}].push_back({br->a, br->b});
-          }
-          ++side;
-        }
-        ok = ok && ranges[0].size() == ranges[1].size();
-        std::vector<Bracket> seeds;
-        for (auto& [key, r0] : ranges[0]) {
-          if (!ok) break;
-          auto it = ranges[1].find(key);
-          if (it == ranges[1].end() || it->second.size() != r0.size()) {
-            ok = false;
-            break;
-          }
-          std::sort(r0.begin(), r0.end());
-          std::sort(it->second.begin(), it->second.end());
-          for (std::size_t o = 0; o < r0.size(); ++o) {
-            const int a = std::max(0, std::min(r0[o].first, it->second[o].first) - 2);
-            const int b = std::min(n - 1, std::max(r0[o].second, it->second[o].second) + 2);
-            seeds.push_back({c, key.first, a, b, a, b, key.second, 2, {}});
-          }
-        }
-        // seeds of one statistic must not overlap
-        for (std::size_t i = 0; ok && i < seeds.size(); ++i)
-          for (std::size_t k = i + 1; ok && k < seeds.size(); ++k)
-            if (seeds[i].stat == seeds[k].stat && seeds[i].a <= seeds[k].b && seeds[k].a <= seeds[i].b)
-              ok = false;
-        if (ok)
-          seeding[c] = std::move(seeds);
-        else
-          scanning.insert(c);
-      }
-      continue;
+      bool all = true;
+      for (int c = 0; c < C; ++c) all = all && col[std::size_t(c)] == Col::complete;
+      if (all) break;
+      continue;  // columns just completed: their children start next pass
     }
     integrate(want);
     // bisection: keep the half whose ends differ in side
@@ -376,24 +423,52 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
           any[std::size_t(c)][si] = true;
         }
     scanning.clear();
-    // seeds that hold become brackets; a column with one that does not is scanned next round
+    // seeds that hold become brackets; one on one side of the level moves that way; a column
+    // with a seed that can do neither is scanned next round
+    std::map<int, std::vector<Bracket>> moving;
     for (auto& [c, seeds] : seeding) {
-      bool hold = true;
-      for (const Bracket& br : seeds) {
-        const double fa = value(br.stat, c, br.a).value, fb = value(br.stat, c, br.b).value;
-        hold = hold && std::isfinite(fa) && std::isfinite(fb) && (fb >= L) == br.rising &&
-               (fa >= L) != br.rising;
+      bool fails = false, all_hold = true;
+      std::vector<Bracket> next;
+      for (Bracket br : seeds) {
+        const int sa = side(br, br.a), sb = side(br, br.b);
+        if (sa < 0 || sb < 0 || (sa == int(br.rising) && sb != int(br.rising))) {
+          fails = true;  // undefined, or a crossing the other way inside
+          break;
+        }
+        if (sa != sb) {
+          next.push_back(br);
+          continue;
+        }
+        all_hold = false;
+        const int w = br.b - br.a;
+        const bool left = sa == int(br.rising);  // both ends past the crossing: it lies lower
+        if (br.moves >= seed_moves || (left ? br.a == 0 : br.b == n - 1)) {
+          fails = true;
+          break;
+        }
+        ++br.moves;
+        if (left)
+          br.b = br.a, br.a = std::max(0, br.a - w);
+        else
+          br.a = br.b, br.b = std::min(n - 1, br.b + w);
+        br.A = std::min(br.A, br.a), br.B = std::max(br.B, br.b);
+        ++br.probes;
+        next.push_back(br);
       }
-      if (!hold) {
+      if (fails) {
         scanning.insert(c);
         continue;
       }
-      for (const Bracket& br : seeds) {
+      if (!all_hold) {
+        moving[c] = std::move(next);
+        continue;
+      }
+      for (const Bracket& br : next) {
         still.push_back(br);
         any[std::size_t(c)][stat_index(br.stat)] = true;
       }
     }
-    seeding.clear();
+    seeding = std::move(moving);
     open = std::move(still);
   }
 

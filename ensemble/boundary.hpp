@@ -15,13 +15,18 @@
 ///   round r   every open bracket (b - a > 1 grid steps) probes its midpoint and keeps the half
 ///             whose ends differ in side, until b - a = 1 (the resolution). All the round's new
 ///             probes, of all columns, go to the engine in one call, so lanes and threads stay full.
-///   seeding   the scan is made only in the anchor columns (even ones, and the last); once they
-///             are resolved, each other column is seeded from its two neighbours: for each of
-///             their crossings (the same kinds and number of each, all resolved) a bracket from
-///             the lowest neighbour bracket end - 2 grid steps to the highest + 2, probed at both
-///             ends in one round. Seeds that hold are bisected; a column with one that does not
-///             (or whose neighbours differ) is scanned after all. A seeded column can miss a
-///             crossing that neither neighbour has (a narrow band between two columns);
+///   seeding   the scan is made only in the anchor columns (every S-th, S = 8 for 17 columns or
+///             more, and the last). Every other column c is seeded from its two parents c -+ s
+///             (s the lowest set bit of c; the right one clipped to the last column), which are
+///             anchors or columns of a coarser level, as soon as both are complete: for each of
+///             their crossings (the same kinds and number of each, all resolved) a bracket of the
+///             parents' estimates interpolated to c, -+ 2 grid steps, probed at both ends in one
+///             round. A seed with both ends on one side of the level moves that way (a bracket as
+///             wide again beyond the end it probed; up to 3 times). Seeds that hold are bisected;
+///             a column with one that cannot (a range end, an end the wrong way or undefined), or
+///             whose parents' crossings differ, is scanned after all. A statistic crossing in
+///             neither parent is taken to cross nowhere in between: a seeded column can miss a
+///             crossing that neither parent has (a narrow band);
 ///   estimate  the level's linear interpolation between the final bracket's two probes;
 ///   interval  estimate -+ 1.96 s / |slope|: s the statistic's spread at the level (binomial
 ///             sqrt(L (1 - L) / K) for a fraction, over the runs it counts; the standard error

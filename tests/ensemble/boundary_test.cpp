@@ -156,9 +156,12 @@ TEST(Boundary, SeedsAColumnFromItsNeighboursAndFallsBackToAScan) {
     EXPECT_DOUBLE_EQ((at[{"transition", c}]->bracket_hi), tr[c]);
   }
   // column 0: the scan and two brackets 10 steps wide (midpoints +5, +2, +1 from the low end: 3 each);
-  // column 1 was seeded, [0.18, 0.43] and [0.68, 0.93] (25 steps: 4 midpoints each), no scan
+  // column 1 was seeded from the estimates of columns 0 and 2 (0.205, 0.405; 0.705, 0.905),
+  // interpolated (index 30.5, 80.5) -+ 2 steps: [0.28, 0.33] and [0.78, 0.83], 2 ends and 2
+  // midpoints each (+2, then +1), no scan
   EXPECT_EQ(R.column_probes[0], 11 + 3 + 3);
-  EXPECT_EQ(R.column_probes[1], 4 + 4 + 4);
+  EXPECT_EQ(R.column_probes[1], 4 + 4);
+  for (int i : {28, 33, 30, 31, 78, 83, 80, 81}) EXPECT_TRUE(R.probes.count(std::int64_t(1) * 101 + i)) << i;
   EXPECT_FALSE(R.probes.count(std::int64_t(1) * 101 + 100));  // its scan end (1.0) was never probed
   // a middle column unlike its neighbours (no crossing in range) fails its seeds and is scanned
   const BoundaryResult F =
@@ -170,6 +173,49 @@ TEST(Boundary, SeedsAColumnFromItsNeighboursAndFallsBackToAScan) {
     none1 += x.column == 1 && (x.kind == "no_limit" || x.kind == "no_transition");
   EXPECT_EQ(none1, 2);
   EXPECT_TRUE(F.probes.count(std::int64_t(1) * 101 + 100));  // scanned after all
+}
+
+TEST(Boundary, ASeedOnOneSideOfTheLevelMovesThatWay) {
+  // as above, but the middle column fails 0.08 later than its neighbours' line says
+  const BoundarySpec s = spec_of(
+      "[model]\npreset = \"crawl\"\n[sweep]\nmg = [0.5, 1.0, 1.5]\n"
+      "fmax = {from = 0.0, to = 1.0, steps = 11}\ninitial_states = 2\n[boundary]\nresolution = 0.01\n");
+  auto thr = [](int, double mg) { return 0.6 + 0.2 * mg + 0.001 + (mg == 1.0 ? 0.08 : 0.0); };
+  const BoundaryResult R = find_boundaries(s, synthetic(s, thr));
+  const Crossing* up = nullptr;
+  for (const Crossing& x : R.crossings)
+    if (x.column == 1 && x.kind == "upper") up = &x;
+  ASSERT_NE(up, nullptr);
+  // the seed [0.78, 0.83] is stable at both ends: it moves to [0.83, 0.88] (stable again), then
+  // [0.88, 0.93], which holds; midpoints 0.90, 0.89: the crossing at 0.881 lies in [0.88, 0.89]
+  EXPECT_DOUBLE_EQ(up->bracket_lo, 0.88);
+  EXPECT_DOUBLE_EQ(up->bracket_hi, 0.89);
+  EXPECT_EQ(up->probes, 2 + 2 + 2);
+  EXPECT_EQ(R.column_probes[1], 6);
+  EXPECT_FALSE(R.probes.count(std::int64_t(1) * 101 + 100));  // never scanned
+}
+
+TEST(Boundary, ColumnsBetweenAnchorsAreSeededLevelByLevel) {
+  // 17 columns: anchors 0, 8, 16 are scanned; 4, then 2, 6, ..., then the odd ones are seeded
+  const BoundarySpec s = spec_of(
+      "[model]\npreset = \"crawl\"\n[sweep]\nmg = {from = 0.5, to = 2.1, steps = 17}\n"
+      "fmax = {from = 0.0, to = 2.0, steps = 11}\ninitial_states = 1\n[boundary]\nresolution = 0.01\n");
+  ASSERT_EQ(s.columns(), 17);
+  // fails above 0.5 mg + 0.2 + a hair: on the grid, column c fails from 0.45 + 0.05 c (+ 0.01)
+  const BoundaryResult R =
+      find_boundaries(s, synthetic(s, [](int, double mg) { return 0.5 * mg + 0.2 + 0.001; }));
+  int scanned = 0;
+  for (int c = 0; c < 17; ++c) {
+    const Crossing* up = nullptr;
+    for (const Crossing& x : R.crossings)
+      if (x.column == c && x.kind == "upper") up = &x;
+    ASSERT_NE(up, nullptr) << c;
+    const double mg = 0.5 + 0.1 * c;
+    EXPECT_NEAR(up->bracket_lo, 0.5 * mg + 0.2, 1e-9) << c;  // the grid point just below the threshold
+    scanned += R.probes.count(std::int64_t(c) * 201 + 200) > 0;
+  }
+  EXPECT_EQ(scanned, 3);       // only the anchors probed the scan's top end
+  EXPECT_LT(R.runs, 17 * 11);  // fewer runs than one scan a column
 }
 
 TEST(Boundary, LineFitsAgainstTheOuterAxis) {
