@@ -59,7 +59,7 @@ std::string shown(double v) {
 
 }  // namespace
 
-int run_boundary(const BoundaryArgs& a) {
+int run_boundary(const BoundaryArgs& a, BoundaryResult* out) {
   const Distributed world = Distributed::world();
   if (world.root()) check_out(a.out);
   const driver::BoundaryRequest request{a.preset,    a.config,  "",        a.sets, a.isa,
@@ -242,6 +242,7 @@ int run_boundary(const BoundaryArgs& a) {
                     shown(1.96 * f.slope_se).c_str(), shown(f.curve.intercept).c_str(), f.curve.points);
     }
   }
+  if (out) *out = std::move(R);
   return 0;
 }
 

@@ -18,8 +18,10 @@ struct BoundaryArgs {
 /// `podia boundary`: finds the boundaries (ensemble/boundary.hpp) and writes boundary.csv,
 /// results.csv (the probes' runs, as a sweep's rows), probes.csv (their cell statistics),
 /// boundary.json (+ boundary.png). The same layering, presets, checkpoint, --resume, lock and
-/// exit codes as `podia sweep`.
-int run_boundary(const BoundaryArgs& a);
+/// exit codes as `podia sweep`. With `out`, the search's crossings and fits are handed back too
+/// (podia reproduce reads them typed, not from the files).
+struct BoundaryResult;
+int run_boundary(const BoundaryArgs& a, BoundaryResult* out = nullptr);
 
 /// The hidden file in a boundary folder that records what the search is (`--resume` compares it).
 inline constexpr const char* kBoundaryIdentityFile = ".podia-boundary.json";

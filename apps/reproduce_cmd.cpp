@@ -21,11 +21,13 @@
 #include "analysis/claims.hpp"
 #include "analysis/rule.hpp"
 #include "analysis/stats.hpp"
+#include "apps/boundary_cmd.hpp"
 #include "apps/files.hpp"
 #include "apps/out_folder.hpp"
 #include "apps/simulate_cmd.hpp"
 #include "apps/stand_cmd.hpp"
 #include "apps/sweep_cmd.hpp"
+#include "ensemble/boundary.hpp"
 #include "ensemble/engine.hpp"
 #include "ensemble/sweep.hpp"
 #include "io/io.hpp"
@@ -161,6 +163,13 @@ void clear_sweep_outputs(const fs::path& dir) {
   for (const char* f : {"results.csv", "cells.csv", "sweep.json", ".results.csv.partial", kSweepIdentityFile})
     io::remove_file(dir / f);
   for (const char* f : kSweepImages) io::remove_file(dir / f);
+}
+
+/// What `podia boundary` wrote into `dir` before: those files only.
+void clear_boundary_outputs(const fs::path& dir) {
+  for (const char* f : {"results.csv", "boundary.csv", "probes.csv", "boundary.json", "boundary.png",
+                        ".results.csv.partial", kBoundaryIdentityFile})
+    io::remove_file(dir / f);
 }
 
 ReproduceSizes reproduce_sizes(bool quick) {
@@ -561,6 +570,44 @@ int run_reproduce(const ReproduceArgs& a) {
   const SweepOutcome pc =
       plane("phase-gamma-mg", "gamma", range(10, 100, Z.gamma_steps), "mg", range(0.5, 3.0, Z.mg_steps));
 
+  // The (mg, F_max) plane's limits found directly (podia boundary, preset boundary-mg-fmax): the
+  // upper limit's slope and the lower limit's two regimes come from its columns' estimates.
+  // Quick: 9 mg columns, resolution 0.05, 8 starts a probe (the full: the preset, 100 columns
+  // to 0.01, 16 starts).
+  const BoundaryResult bd = [&] {
+    say("boundary boundary-mg-fmax");
+    lap("statistics");
+    BoundaryArgs b;
+    b.preset = "boundary-mg-fmax";
+    if (a.quick)
+      b.sets = {"sweep.mg={from=0.5,to=3.0,steps=9}", "sweep.initial_states=8", "boundary.resolution=0.05"};
+    b.out = (dir / "boundary-mg-fmax").string();
+    b.over = (dir / "phase-mg-fmax").string();  // boundary.png over that plane's phase map
+    b.quiet = true;
+    b.threads = a.threads;
+    clear_boundary_outputs(b.out);
+    BoundaryResult r;
+    run_boundary(b, &r);
+    lap("boundary boundary-mg-fmax (" + std::to_string(r.runs) + " runs)");
+    return r;
+  }();
+  // the t interval of the slope of one boundary kind's column estimates, over mg in [lo, hi)
+  auto boundary_slope = [&](const std::string& kind, double lo, double hi, std::string& text) {
+    std::vector<double> x, y;
+    for (const BoundaryFit& f : bd.fits)
+      if (f.kind == kind)
+        for (std::size_t i = 0; i < f.curve.along.size(); ++i)
+          if (std::isfinite(f.curve.value[i]) && f.curve.along[i] >= lo && f.curve.along[i] < hi)
+            x.push_back(f.curve.along[i]), y.push_back(f.curve.value[i]);
+    Est e = analysis::regression_slope(x, y, L);
+    text = "podia boundary (boundary-mg-fmax/boundary.csv): " + kind + " limit at " +
+           std::to_string(x.size()) + " mg columns" +
+           (x.empty() ? "" : " in " + num(x.front(), 3) + " .. " + num(x.back(), 3)) + ", slope " +
+           interval(e) + " (" + std::to_string(bd.runs) + " runs)";
+    e.n = int(bd.runs);
+    return e;
+  };
+
   // Bootstrap of a plane's limits: resample each cell's runs, recompute cells and limits.
   auto limits_boot = [&](const std::string& id, const SweepOutcome& o,
                          const std::function<double(const analysis::Limits&)>& stat, double widen) {
@@ -588,23 +635,6 @@ int run_reproduce(const ReproduceArgs& a) {
     e.lo = std::min(e.value, reps[std::size_t(tail * double(reps.size() - 1))]) - widen;
     e.hi = std::max(e.value, reps[std::size_t((1 - tail) * double(reps.size() - 1))]) + widen;
     return e;
-  };
-  auto step_of = [](const Axis& ax) { return ax.values.size() > 1 ? ax.values[1] - ax.values[0] : 0.0; };
-  auto fit_over = [](const analysis::LimitCurve& c, bool light) {
-    analysis::LimitCurve s;
-    for (std::size_t i = 0; i < c.along.size(); ++i)
-      if ((c.along[i] < 1.75) == light) {
-        s.along.push_back(c.along[i]);
-        s.value.push_back(c.value[i]);
-      }
-    analysis::fit_line(s);
-    return s;
-  };
-  auto span_of = [](const Axis& ax, bool light) {
-    double lo = 1e300, hi = -1e300;
-    for (double v : ax.values)
-      if ((v < 1.75) == light) lo = std::min(lo, v), hi = std::max(hi, v);
-    return hi - lo;
   };
   auto share_rows = [](const std::vector<double>& v) {
     int k = 0;
@@ -686,26 +716,16 @@ int run_reproduce(const ReproduceArgs& a) {
                                   [](const RunMeasures& m) { return m.mean_p >= 0.5 && m.mean_p < 0.9; });
     put("fig9a.abrupt_jump", analysis::wilson(kt, nt, L),
         std::to_string(kt) + " of " + std::to_string(nt) + " stable runs have p in [0.5, 0.9)");
-    const double hb = step_of(pa.axes[1]);
-    const double span = pa.axes[0].values.back() - pa.axes[0].values.front();
-    const Est us = limits_boot(
-        "fig9a.upper_slope", pa, [](const analysis::Limits& l) { return l.upper.slope; }, hb / span);
-    const std::string ut = "upper-limit slope " + num(Lm.upper.slope) + " (r2 " + num(Lm.upper.r2) + ", " +
-                           std::to_string(Lm.upper.points) + " rows; widened by +-" + num(hb / span, 2) + ")";
-    put("fig9a.upper_slope", us, ut);
-    put("podia.upper_slope", us, ut);
-    for (const bool light : {true, false}) {
-      const std::string id = light ? "fig9a.lower_rises_light" : "fig9a.lower_flat_heavy";
-      const double w = hb / span_of(pa.axes[0], light);
-      const Est e = limits_boot(
-          id, pa, [light, &fit_over](const analysis::Limits& l) { return fit_over(l.lower, light).slope; },
-          w);
-      const analysis::LimitCurve c = fit_over(Lm.lower, light);
-      std::string vals;
-      for (std::size_t i = 0; i < c.along.size(); ++i)
-        vals += (vals.empty() ? "" : ", ") + num(c.along[i], 3) + ": " + num(c.value[i], 3);
-      put(id, e,
-          "lower limit (mg: F_max) " + vals + "; slope " + num(c.slope) + ", widened by +-" + num(w, 2));
+    {
+      std::string ut;
+      const Est us = boundary_slope("upper", -1e300, 1e300, ut);
+      put("fig9a.upper_slope", us, ut);
+      put("podia.upper_slope", us, ut);
+      for (const bool light : {true, false}) {
+        std::string t;
+        const Est e = boundary_slope("lower", light ? -1e300 : 1.75, light ? 1.75 : 1e300, t);
+        put(light ? "fig9a.lower_rises_light" : "fig9a.lower_flat_heavy", e, t);
+      }
     }
   }
   {
@@ -834,6 +854,9 @@ int run_reproduce(const ReproduceArgs& a) {
     md << "- `" << s << "`: ![gait](" << s << "/phase_gait.png) ![bounce](" << s << "/phase_bounce.png) ![p]("
        << s << "/phase_p.png) ![failures](" << s << "/phase_fail.png) ![cost](" << s
        << "/cost_locomotion.png)\n";
+  md << "- `boundary-mg-fmax`: ![boundary](boundary-mg-fmax/boundary.png) (podia boundary: the F_max limits "
+        "and "
+        "the transition at each mg, with their intervals, over the (mg, F_max) gait map)\n";
   md << "\nThe phase maps: the gait (unstable where at least half a cell's runs fail, else the majority of "
         "its "
         "stable runs), the bounce fraction, the mean p, the failure fraction, and the cost of locomotion. "

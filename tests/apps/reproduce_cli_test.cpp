@@ -94,6 +94,11 @@ TEST(ReproduceCli, QuickReportHasEveryClaimOfTheTableWithAVerdict) {
   EXPECT_NE(c9[2].find("light stars bounce and heavier ones crawl"), std::string::npos) << c9[2];
   EXPECT_NE(c9[8].find("stable runs bounce (failed, excluded"), std::string::npos) << c9[8];
   EXPECT_EQ(report.find("needs enough weight"), std::string::npos);
+  // the (mg, F_max) slope claims rest on the boundary search, whose tables are in the folder
+  for (const char* id : {"fig9a.upper_slope", "fig9a.lower_rises_light", "fig9a.lower_flat_heavy"})
+    EXPECT_NE(rows[id][8].find("podia boundary (boundary-mg-fmax/boundary.csv)"), std::string::npos) << id;
+  EXPECT_TRUE(fs::exists(dir / "boundary-mg-fmax" / "boundary.csv"));
+  EXPECT_TRUE(fs::exists(dir / "boundary-mg-fmax" / "results.csv"));
   // how long and on what
   EXPECT_NE(report.find("The report took "), std::string::npos);
   EXPECT_NE(report.find("hardware threads"), std::string::npos);
@@ -109,7 +114,7 @@ TEST(ReproduceCli, QuickReportHasEveryClaimOfTheTableWithAVerdict) {
     EXPECT_TRUE(fs::exists(dir / (*it)[1].str())) << (*it)[1].str();
     ++images;
   }
-  EXPECT_GE(images, 7 + 4 + 3 * 5);
+  EXPECT_GE(images, 7 + 4 + 3 * 5 + 1);
 #endif
   // run again into its own folder: its outputs are replaced, a user's files inside are kept
   // (podia never deletes a folder), and the report is the same but for its time and load
