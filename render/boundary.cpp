@@ -105,7 +105,18 @@ std::vector<std::string> render_boundary_dir(const std::string& dir, const std::
         cv::line(clip, {int(px(c.x[i - 1])) - Lg.plot.x, int(py(c.est[i - 1])) - Lg.plot.y},
                  {int(px(c.x[i])) - Lg.plot.x, int(py(c.est[i])) - Lg.plot.y}, col, 2, cv::LINE_AA);
     }
-    draw_legend_row(img, Lg.legend_y + 18, legend);
+    // the curves' key under the map's own legend, in as many rows as the width needs
+    std::vector<std::vector<LegendItem>> rows(1);
+    int w = 0;
+    for (const auto& it : legend) {
+      const int iw = 22 + 6 + text_box(it.label, kTickScale).width + 24;
+      if (w + iw > img.cols - 16 && !rows.back().empty()) rows.emplace_back(), w = 0;
+      rows.back().push_back(it);
+      w += iw;
+    }
+    const int row_h = text_box("Ag", kTickScale).height + 10, y0 = img.rows + 4;
+    cv::copyMakeBorder(img, img, 0, int(rows.size()) * row_h + 8, 0, 0, cv::BORDER_CONSTANT, kWhite);
+    for (std::size_t k = 0; k < rows.size(); ++k) draw_legend_row(img, y0 + int(k) * row_h, rows[k]);
   } else {
     const PanelLayout L = panel_layout(1, 1, {760, 460}, 2);
     img = cv::Mat(L.image, CV_8UC3, kWhite);
