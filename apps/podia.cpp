@@ -59,6 +59,10 @@ static int podia_main(int argc, char** argv) {
   sim->add_flag("--movie", sa.movie, "also write run.mp4 (H.264; run.avi if that fails)");
   sim->add_flag("--allow-large", sa.allow_large,
                 "run even when the estimated steps or memory are over the caps");
+  sim->add_option("--units", sa.units,
+                  "label run.png in model units or in the paper's Table 1 units (asterias: mm, s, mN; "
+                  "docs/model.md)")
+      ->check(CLI::IsMember({"model", "asterias"}));
 
   std::string render_dir;
   bool render_movie = false;
@@ -81,6 +85,11 @@ static int podia_main(int argc, char** argv) {
   repro->add_flag("--quick", ra.quick, "coarse grids and few runs (minutes)");
   repro->add_option("--threads", ra.threads, "worker threads (default: every core)")
       ->check(at_least_one(" (leave --threads out for every core)"));
+  repro
+      ->add_option("--units", ra.units,
+                   "label the runs' figures in model units or in the paper's Table 1 units (asterias: mm, "
+                   "s, mN); the report's numbers stay in model units")
+      ->check(CLI::IsMember({"model", "asterias"}));
 
   podia::StandArgs st;
   auto* stand = app.add_subcommand(

@@ -234,6 +234,7 @@ int run_reproduce(const ReproduceArgs& a) {
     s.movie = !a.quick &&
               (r == "walker2" || r == "crawl" || r == "bounce" || r == "wavy-fine" || r == "stairs-wide");
     s.quiet = true;
+    s.units = a.units;
     run_simulate(s, &ran[r]);  // replaces an earlier run's files in that folder, nothing else
   }
   lap(a.quick ? "single runs" : "single runs and their movies");
@@ -899,8 +900,12 @@ int run_reproduce(const ReproduceArgs& a) {
      << "wholly on the other side, *inconclusive* when it spans the decision point. A fraction's interval is "
      << "Wilson's, a difference of fractions Newcombe's, a mean, ratio or correlation a seeded percentile "
      << "bootstrap (" << Z.replicates << " replicates), a stability limit a bootstrap over each cell's runs "
-     << "widened by the grid step. A deterministic measurement of one run has no interval. See "
-     << "docs/reproduce.md for every rule.\n\n"
+     << "widened by the grid step, a slope of the boundary search's columns a regression t interval. A "
+     << "deterministic measurement of one run has no interval. See docs/reproduce.md for every rule.\n\n"
+     << (a.units == "asterias"
+             ? "The runs' figures (runs/*/run.png) are labelled in the paper's Table 1 units (mm, s, mN; "
+               "docs/model.md §7); every number in this report is in model units.\n\n"
+             : "")
      << "Sizes: " << Z.starts << " random starts at each of F_max = 1 and 1.35; " << Z.mc_runs
      << " runs a noise level; phase planes " << Z.mg_steps << " mg x " << Z.fmax_steps << " F_max, "
      << Z.gamma_steps << " gamma x " << Z.fmax_steps << " F_max, " << Z.gamma_steps << " gamma x "

@@ -7,6 +7,7 @@ struct ReproduceArgs {
   std::string out;
   bool quick = false;  ///< coarse grids and fewer runs: seconds, not the full study
   int threads = 0;
+  std::string units = "model";  ///< the runs' figures: model, or asterias (the paper's Table 1 units)
 };
 
 /// How many runs each study of the report takes (docs/reproduce.md). The quick grids are

@@ -103,7 +103,7 @@ int run_simulate(const SimulateArgs& a, driver::RunOutput* outcome) {
   }
   files.commit();
 #if PODIA_HAVE_RENDER
-  if (images || movie) render::render_run_dir(out, movie);
+  if (images || movie) render::render_run_dir(out, movie, 2000, a.units);
 #else
   (void)images;
   (void)movie;

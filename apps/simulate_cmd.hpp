@@ -11,7 +11,8 @@ struct SimulateArgs {
   std::vector<std::string> sets;
   bool images = true, movie = false;
   bool quiet = false;
-  bool allow_large = false;  ///< lift the caps on estimated steps and memory
+  bool allow_large = false;     ///< lift the caps on estimated steps and memory
+  std::string units = "model";  ///< run.png's labels: model, or asterias (the paper's Table 1: mm, s, mN)
 };
 
 /// `podia simulate`: one run on the scalar reference path; writes trajectory.csv, events.csv,

@@ -143,6 +143,16 @@ TEST(RenderCli, UnitsOption) {
   EXPECT_EQ(run_cmd("render '" + dir.string() + "' --units asterias"), 0);
   EXPECT_TRUE(fs::exists(dir / "run.png"));
   EXPECT_EQ(run_cmd("render '" + dir.string() + "' --units furlongs"), 2);
+  // podia simulate --units draws the same figure as podia render --units; model units differ
+  const std::string asterias = slurp_file(dir / "run.png");
+  ASSERT_EQ(run_cmd("simulate --preset walker2 --set t_end=5 --units asterias --out '" + dir.string() + "'"),
+            0);
+  EXPECT_TRUE(slurp_file(dir / "run.png") == asterias);
+  ASSERT_EQ(run_cmd("simulate --preset walker2 --set t_end=5 --out '" + dir.string() + "'"), 0);
+  EXPECT_FALSE(slurp_file(dir / "run.png") == asterias);
+  EXPECT_EQ(run_cmd("simulate --preset walker2 --set t_end=5 --units furlongs --out '" + dir.string() + "'"),
+            2);
+  EXPECT_EQ(run_cmd("reproduce --quick --units furlongs --out '" + (dir / "r").string() + "'"), 2);
   fs::remove_all(dir);
 }
 #endif
