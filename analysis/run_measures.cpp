@@ -76,6 +76,8 @@ RunMeasures finish_run(const RunTotals& r, std::span<const double> spectrum_y, d
   m.max_abs_beta = r.max_abs_beta;
   m.min_clearance = r.min_clearance;
   m.steps = r.steps;
+  m.adhesion_detachments = r.adhesion_detachments;
+  m.friction_detachments = r.friction_detachments;
 
   // Earliest failure: the kernel's first, so it wins ties; then the samples' backstops.
   if (kernel_failure != Failure::none) {

@@ -17,6 +17,7 @@
 //                        power of the pushing and of the pulling feet (their sum approximates
 //                        W(t1) - W(t0) to the sampling error: the power jumps at events)
 //   pull_fraction      = mean over the metric window of (feet attached and pulling) / N
+//   adhesion_detachments, friction_detachments: let-go events by each limit, whole run
 // Failure clauses (a)-(d) and the gait rule: see rule.hpp.
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -56,7 +57,9 @@ namespace podia::analysis {
   X(int, strokes, 0, "strokes counted in mean_stroke")                                                 \
   X(double, push_work, nan, "active work of the pushing feet over the metric window (sampled)")        \
   X(double, pull_work, nan, "active work of the pulling feet over the metric window (sampled)")        \
-  X(double, pull_fraction, nan, "time-mean share of the feet attached and pulling, metric window")
+  X(double, pull_fraction, nan, "time-mean share of the feet attached and pulling, metric window")     \
+  X(int, adhesion_detachments, 0, "feet that let go by the adhesion limit, whole run (no steps)")      \
+  X(int, friction_detachments, 0, "feet that let go by the friction limit, whole run (no steps)")
 
 /// Everything one run reports (fields: PODIA_RUN_MEASURES). A measure that needs a window is
 /// NaN when the run failed before that window ended (or never covered it).

@@ -70,7 +70,9 @@ struct ReduceConfig {
   X(int, metric_n, 0, "samples inside the metric window")                                     \
   X(int, p_n, 0, "of those, samples with p != NaN")                                           \
   X(int, spec_n, 0, "samples inside the spectrum window (stored: at most spectrum_cap)")      \
-  X(int, strokes, 0, "strokes counted in stroke_sum")
+  X(int, strokes, 0, "strokes counted in stroke_sum")                                         \
+  X(int, adhesion_detachments, 0, "let-go events by the adhesion limit")                      \
+  X(int, friction_detachments, 0, "let-go events by the friction limit")
 
 /// What the reducer keeps of one run (fields: PODIA_RUN_TOTALS). Trivially copyable: a
 /// device's totals come back as they are.
@@ -144,7 +146,8 @@ PODIA_HD inline void reduce_sample(RunTotals& r, const ReduceConfig& w, double t
 }
 
 /// An event of `foot` at time t: attach starts a power stroke, detach ends it (and counts a
-/// step); touch marks clause (b); push and pull are ignored. `attach_t`: per-foot attach
+/// step); a let-go by adhesion or friction is counted and ends the stroke uncounted; touch marks
+/// clause (b); push and pull are ignored. `attach_t`: per-foot attach
 /// time, NaN before the foot's first attach (a foot attached at t = 0 has no whole stroke).
 PODIA_HD inline void reduce_event(RunTotals& r, const ReduceConfig& w, Strided<double> attach_t, double t,
                                   int foot, EventKind kind) {
@@ -164,6 +167,14 @@ PODIA_HD inline void reduce_event(RunTotals& r, const ReduceConfig& w, Strided<d
     }
     case EventKind::touch:
       if (is_nan(r.touch_time)) r.touch_time = t;
+      break;
+    case EventKind::adhesion:
+    case EventKind::friction:  // the foot let go: its stroke ends, uncounted (it is no step)
+      if (kind == EventKind::adhesion)
+        ++r.adhesion_detachments;
+      else
+        ++r.friction_detachments;
+      attach_t[foot] = nan_value();
       break;
     case EventKind::push:
     case EventKind::pull:

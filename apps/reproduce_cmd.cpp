@@ -23,6 +23,7 @@
 #include "analysis/stats.hpp"
 #include "apps/files.hpp"
 #include "apps/out_folder.hpp"
+#include "apps/reproduce_beyond.hpp"
 #include "apps/simulate_cmd.hpp"
 #include "apps/stand_cmd.hpp"
 #include "apps/sweep_cmd.hpp"
@@ -757,6 +758,8 @@ int run_reproduce(const ReproduceArgs& a) {
 
   // ---- the report -----------------------------------------------------------------------
   lap("statistics");
+  const std::string beyond = reproduce_beyond(dir, a.quick, a.threads, L);  // podia's own studies
+  lap("beyond the paper's sweeps");
   double stats_s = 0;
   std::string where_time;
   for (const auto& [what, sec] : spent)
@@ -845,6 +848,7 @@ int run_reproduce(const ReproduceArgs& a) {
         "the random starts at F_max = 1 and 1.35, `substrate-bounce-fine/` and `substrate-bounce-long/` the "
         "bounce "
         "start on wavy substrates.\n";
+  md << "\n" << beyond;
   OutputSet files{dir};
   files.open("REPORT.md") << md.str();
   files.commit();

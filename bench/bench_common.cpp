@@ -20,6 +20,14 @@ RunConfig crawl_config(int feet, const char* preset) {
   return resolve_run(t);
 }
 
+RunConfig asterias_config(int feet) {
+  toml::table t = parse_toml(*presets::run_preset("asterias"), "asterias");
+  t.insert_or_assign("feet", feet);
+  t.insert_or_assign("spacing", 10.0 / feet);
+  t.insert_or_assign("kp", 10.0 / feet);
+  return resolve_run(t);
+}
+
 namespace {
 
 /// Integrates one instance on the scalar path from its state to t_end; false if it failed.
@@ -44,13 +52,9 @@ bool advance_scalar(const RunConfig& c, Instance& s, double t_end) {
 
 }  // namespace
 
-const std::vector<Instance>& warm_states(int feet) {
-  static std::mutex mu;
-  static std::map<int, std::vector<Instance>> cache;
-  std::lock_guard<std::mutex> lock(mu);
-  auto it = cache.find(feet);
-  if (it != cache.end()) return it->second;
-  const RunConfig c = crawl_config(feet);
+namespace {
+
+std::vector<Instance> choose_warm(const RunConfig& c) {
   std::vector<Instance> good, any;
   for (std::uint64_t run = 0; run < 64 && int(good.size()) < kMaxLanes; ++run) {
     Instance s = initial_state(c, initial_angles(c, run));
@@ -66,7 +70,24 @@ const std::vector<Instance>& warm_states(int feet) {
   for (std::size_t i = 0; int(good.size()) < kMaxLanes && i < any.size(); ++i) good.push_back(any[i]);
   if (good.empty()) good.push_back(initial_state(c, initial_angles(c, 0)));
   for (std::size_t i = 0; good.size() < std::size_t(kMaxLanes); ++i) good.push_back(good[i]);
-  return cache.emplace(feet, std::move(good)).first->second;
+  return good;
 }
+
+const std::vector<Instance>& cached(int feet, bool asterias) {
+  static std::mutex mu;
+  static std::map<std::pair<int, bool>, std::vector<Instance>> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache.find({feet, asterias});
+  if (it != cache.end()) return it->second;
+  return cache
+      .emplace(std::pair{feet, asterias}, choose_warm(asterias ? asterias_config(feet) : crawl_config(feet)))
+      .first->second;
+}
+
+}  // namespace
+
+const std::vector<Instance>& warm_states(int feet) { return cached(feet, false); }
+
+const std::vector<Instance>& asterias_warm_states(int feet) { return cached(feet, true); }
 
 }  // namespace podia::bench

@@ -23,6 +23,13 @@ inline constexpr int kMaxLanes = 16;
 /// N = 2 gives the walker2 preset (two crawl-weight feet cannot stand).
 RunConfig crawl_config(int feet, const char* preset = "crawl");
 
+/// The asterias preset's scaling rule at `feet` feet (docs/model.md §7): D = 10, d = 10 / N,
+/// k_p = 10 / N, F_max = mg / (0.1 N), the crawl's mg, gamma, damping and seed.
+RunConfig asterias_config(int feet);
+
+/// warm_states for the asterias rule at `feet` feet (asterias_config), chosen the same way.
+const std::vector<Instance>& asterias_warm_states(int feet);
+
 /// kMaxLanes instances of the crawl preset with `feet` feet, each integrated (scalar double,
 /// located events, dt = kDt) from its own seeded start to t = kWarmFrom, chosen among the
 /// seeded starts that stay alive to kWarmTo. Thread-safe; computed once per foot count.

@@ -8,6 +8,10 @@
 /// batch's last event round is done (rounds = 1 + E, E the batch's event rounds per step).
 /// A batch starts over from its warm state when its clock reaches kWarmTo or any lane fails.
 ///
+/// BM_Asterias<lane>/N: BM_Kernel on the asterias scaling rule (bench_common.hpp
+/// asterias_config) at N = 10, 100, 1000, with the counter s/foot-step (wall time per foot per
+/// instance-step): the kernel's cost per foot as N grows, on gaits, not failures.
+///
 /// BM_Lanes<lane>/N: the kernel as the engine runs it: ensemble/driver.hpp `run_lanes` on one
 /// batch, pipelined (a lane whose step ended starts its next one in the next round), refilled
 /// from a pool of kPoolPerLane x W runs, each a warm start (shifted to t = 0) integrated for
@@ -137,8 +141,9 @@ struct KernelBatch {
   LaneParams<T> p;
   BatchStorage<T> snap;  ///< the warm state every restart goes back to
 
-  explicit KernelBatch(int N) : feet(N), cfg(crawl_config(N)), snap(N) {
-    const auto& warm = warm_states(N);
+  explicit KernelBatch(int N, bool asterias = false)
+      : feet(N), cfg(asterias ? asterias_config(N) : crawl_config(N)), snap(N) {
+    const auto& warm = asterias ? asterias_warm_states(N) : warm_states(N);
     const Model* models[W];
     for (std::size_t k = 0; k < W; ++k) {
       models[k] = &cfg.model;
@@ -172,11 +177,11 @@ inline void set_counters(benchmark::State& st, double inst_steps, int N, const W
   st.counters["flop/step"] = benchmark::Counter(w.flops(N), benchmark::Counter::kAvgThreads);
 }
 
-template <class T>
+template <class T, bool Asterias = false>
 void BM_Kernel(benchmark::State& st) {
   constexpr std::size_t W = lane::width<T>;
   const int N = int(st.range(0));
-  const KernelBatch<T> kb(N);
+  const KernelBatch<T> kb(N, Asterias);
   // calibration: count passes and rounds over 100 steps from the warm state
   Work w;
   {
@@ -208,6 +213,9 @@ void BM_Kernel(benchmark::State& st) {
   }
   set_counters(st, double(st.iterations()) * kSteps * double(W), N, w);
   st.counters["restarts"] = double(restarts);
+  // the cost of one foot for one step: wall time / (instance-steps x N)
+  st.counters["s/foot-step"] = benchmark::Counter(double(st.iterations()) * kSteps * double(W) * N,
+                                                  benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 /// A pool of runs for BM_Lanes: the warm states moved to t = 0 (clock and recovery times
@@ -359,6 +367,14 @@ void register_kernel(const std::string& lane) {
   auto* k = benchmark::RegisterBenchmark(("BM_Kernel<" + lane + ">").c_str(), BM_Kernel<T>);
   k->Arg(2)->Arg(10)->Arg(100)->Arg(1000)->Threads(1)->Threads(2)->UseRealTime()->Unit(
       benchmark::kMicrosecond);
+  // BM_Asterias: BM_Kernel under the asterias scaling rule (F_max = mg / (0.1 N), k_p = d = 10 / N,
+  // D = 10), so that every N crawls: the cost per foot-step at N = 10, 100, 1000 (BENCHMARKS.md)
+  benchmark::RegisterBenchmark(("BM_Asterias<" + lane + ">").c_str(), BM_Kernel<T, true>)
+      ->Arg(10)
+      ->Arg(100)
+      ->Arg(1000)
+      ->UseRealTime()
+      ->Unit(benchmark::kMicrosecond);
   auto* l = benchmark::RegisterBenchmark(("BM_Lanes<" + lane + ">").c_str(), BM_Lanes<T>);
   l->Arg(2)->Arg(10)->Arg(100)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark(("BM_LanesStepEnd<" + lane + ">").c_str(), BM_LanesStepEnd<T>)

@@ -14,6 +14,7 @@
 ///                                | attach_t | theta (order-parameter scratch for feet > 64)
 ///                                | amp akp (foot_amplitudes: derived, set by prime_events)
 ///                                | gKe gKp fracKe fracKp (the kink functions' scratch) | seg
+///                                | gD gF fracD fracF (the grip functions' scratch)
 ///   red         (n)              analysis::RunTotals out (the reducer every backend runs)
 ///   traj_n      (n)              samples recorded in traj
 ///   spectrum_y  (spectrum_cap x n)   y samples inside the spectrum window (sample s at [s n + i])
@@ -46,7 +47,7 @@ struct TerrainDesc {
 };
 
 /// Number of (feet x n) arrays in DeviceJob::feet.
-inline constexpr int feet_arrays = 23;
+inline constexpr int feet_arrays = 27;
 /// Order-parameter angles sort in a thread-local array up to this many feet.
 inline constexpr int local_feet = 64;
 

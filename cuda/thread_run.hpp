@@ -20,10 +20,11 @@ PODIA_HD inline void run_instance(const DeviceJob& job, const Ter& terrain, int 
   const InstanceConst ic = job.consts[i];
   LaneParams<double> p = ic.p;
   const Feet<double> f = feet_of(job, i);
-  const EventScratch<double> ev{column(job, 6, i),  column(job, 7, i),  column(job, 8, i),
-                                column(job, 9, i),  column(job, 10, i), column(job, 11, i),
-                                column(job, 12, i), column(job, 13, i), column(job, 18, i),
-                                column(job, 19, i), column(job, 20, i), column(job, 21, i)};
+  const EventScratch<double> ev{
+      column(job, 6, i),  column(job, 7, i),  column(job, 8, i),  column(job, 9, i),
+      column(job, 10, i), column(job, 11, i), column(job, 12, i), column(job, 13, i),
+      column(job, 18, i), column(job, 19, i), column(job, 20, i), column(job, 21, i),
+      column(job, 23, i), column(job, 24, i), column(job, 25, i), column(job, 26, i)};
   const Strided<double> attach_t = column(job, 14, i);
   const Strided<double> spectrum_y{job.spectrum_y + i, std::ptrdiff_t(job.n)};
   double local_theta[local_feet];

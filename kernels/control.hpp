@@ -6,6 +6,9 @@
 ///                            (e sin Delta_theta, -cos Delta_theta) first meets the terrain
 ///                            within l_max; until it does, the foot stays detached (no force)
 ///   a body point on the terrain: the run fails (clause b) and the lane freezes
+///   tension > adhesion, or compressed with tangential > mu normal: the foot lets go (as at
+///                            l_max: a recovery stroke, then the swing ray; it is no step), and
+///                            with a finite limit a foot plants only where it would hold
 ///
 /// `apply_events` carries out the events whose masks fire at the lane's current state and
 /// reports each to the observer as (lanes, foot, kind, time).
@@ -34,7 +37,8 @@ PODIA_HD inline void try_attach(const LaneParams<T>& p, int n, const Feet<T>& f,
   using S = lane::scalar_t<T>;
   const T ux = p.e * p.sin_dtheta, uy = -p.cos_dtheta;
   const T s = swing_ray(p, terrain, g.px, g.py);
-  const auto lands = want && lane::finite(s) && (s <= p.l_max + T(S(1e-9)));
+  auto lands = want && lane::finite(s) && (s <= p.l_max + T(S(1e-9)));
+  if (p.grip) lands = lands && (landing_hold(p, f.fmax[n], s) >= grip_tol<T>());
   if (!lane::any(lands)) return;
   const T gx = g.px + s * ux, gy = g.py + s * uy;
   f.gx[n] = lane::select(lands, gx, f.gx[n]);
@@ -48,18 +52,21 @@ PODIA_HD inline void try_attach(const LaneParams<T>& p, int n, const Feet<T>& f,
   obs.on_event(changed && (f.mode[n] < T(0)), n, EventKind::pull, t);
 }
 
-/// Applies foot n's fired events: masks fireA (detach / reattach), fireB (switch), fireC (touch).
+/// Applies foot n's fired events: masks fireA (detach / reattach), fireB (switch), fireC (touch),
+/// fireD and fireF (let go by adhesion and by friction).
 template <class T, class M, class Ter, class Obs>
 PODIA_HDI inline void apply_foot_events(const LaneParams<T>& p, int n, int feet, const Feet<T>& f,
                                         const Ter& terrain, Lanes<T>& lanes, const T& cb, const T& sb,
-                                        M fireA, M fireB, M fireC, Obs& obs) {
+                                        M fireA, M fireB, M fireC, M fireD, M fireF, Obs& obs) {
   using S = lane::scalar_t<T>;
   const T& t = lanes.t;
   const auto alive = lanes.alive > T(0.5);
   fireA = fireA && alive;
   fireB = fireB && alive;
   fireC = fireC && alive;
-  if (!lane::any(fireA || fireB || fireC)) return;
+  fireD = fireD && alive;
+  fireF = fireF && alive;
+  if (!lane::any(fireA || fireB || fireC || fireD || fireF)) return;
   const T dn = foot_offset(n, feet, p);
   const FootGeometry<T> g = foot_geometry(lanes.body.x, lanes.body.y, cb, sb, dn, f.gx[n], f.gy[n]);
   // touch: the run fails here
@@ -78,8 +85,18 @@ PODIA_HDI inline void apply_foot_events(const LaneParams<T>& p, int n, int feet,
     f.ready[n] = lane::select(detach, t + p.tau, f.ready[n]);
     obs.on_event(detach, n, EventKind::detach, t);
   }
+  // let go: the load passed the adhesion or the friction limit (a recovery stroke starts)
+  const auto unstuck = fireD && attached && !detach && !fireC;
+  const auto slipped = fireF && attached && !detach && !unstuck && !fireC;
+  const auto let_go = unstuck || slipped;
+  if (lane::any(let_go)) {
+    f.att[n] = lane::select(let_go, T(0), f.att[n]);
+    f.ready[n] = lane::select(let_go, t + p.tau, f.ready[n]);
+    obs.on_event(unstuck, n, EventKind::adhesion, t);
+    obs.on_event(slipped, n, EventKind::friction, t);
+  }
   // switch push <-> pull
-  const auto flip = fireB && attached && !detach && !fireC;
+  const auto flip = fireB && attached && !detach && !let_go && !fireC;
   if (lane::any(flip)) {
     f.mode[n] = lane::select(flip, -f.mode[n], f.mode[n]);
     obs.on_event(flip && (f.mode[n] > T(0)), n, EventKind::push, t);
@@ -87,9 +104,18 @@ PODIA_HDI inline void apply_foot_events(const LaneParams<T>& p, int n, int feet,
   }
   // reattach: a detached foot whose event fired, or one that just let go with tau = 0
   const auto ready = t + T(S(1e-9)) >= f.ready[n];
-  const auto want = !fireC && ready && ((fireA && !attached) || (detach && p.tau <= T(0)));
+  const auto want = !fireC && ready && ((fireA && !attached) || ((detach || let_go) && p.tau <= T(0)));
   if (lane::any(want)) try_attach(p, n, f, terrain, g, want, t, obs);
   foot_amplitudes(p, n, f);
+}
+
+/// The same without grip events (fireD, fireF none).
+template <class T, class M, class Ter, class Obs>
+PODIA_HDI inline void apply_foot_events(const LaneParams<T>& p, int n, int feet, const Feet<T>& f,
+                                        const Ter& terrain, Lanes<T>& lanes, const T& cb, const T& sb,
+                                        M fireA, M fireB, M fireC, Obs& obs) {
+  const M none = fireA && !fireA;
+  apply_foot_events(p, n, feet, f, terrain, lanes, cb, sb, fireA, fireB, fireC, none, none, obs);
 }
 
 }  // namespace podia

@@ -7,14 +7,16 @@
 namespace podia {
 
 enum class EventKind : int {
-  detach = 0,  ///< an attached foot passed l_max and let go (start of the recovery stroke)
-  attach = 1,  ///< a foot planted a new ground point (start of a power stroke)
-  push = 2,    ///< an attached foot switched to pushing (foot behind the body point)
-  pull = 3,    ///< an attached foot switched to pulling (foot ahead of the body point)
-  touch = 4,   ///< a body point reached the terrain: the run fails (MODEL.md §4 clause b)
-  kink = 5,    ///< an attached foot crossed a kink of Phi (l = l_min or the peak): it changes no
-               ///< state, only ends the sub-step; the stepper reports it only when asked
-               ///< (StepConfig::report_kinks), so events.csv and the analysis never see it
+  detach = 0,    ///< an attached foot passed l_max and let go (start of the recovery stroke)
+  attach = 1,    ///< a foot planted a new ground point (start of a power stroke)
+  push = 2,      ///< an attached foot switched to pushing (foot behind the body point)
+  pull = 3,      ///< an attached foot switched to pulling (foot ahead of the body point)
+  touch = 4,     ///< a body point reached the terrain: the run fails (MODEL.md §4 clause b)
+  kink = 5,      ///< an attached foot crossed a kink of Phi (l = l_min or the peak): it changes no
+                 ///< state, only ends the sub-step; the stepper reports it only when asked
+                 ///< (StepConfig::report_kinks), so events.csv and the analysis never see it
+  adhesion = 6,  ///< an attached foot let go: its tension passed the adhesion limit (not a step)
+  friction = 7,  ///< an attached foot let go: its tangential load passed mu times its compression
 };
 
 constexpr std::string_view to_string(EventKind k) {
@@ -31,6 +33,10 @@ constexpr std::string_view to_string(EventKind k) {
       return "touch";
     case EventKind::kink:
       return "kink";
+    case EventKind::adhesion:
+      return "adhesion";
+    case EventKind::friction:
+      return "friction";
   }
   return "?";
 }

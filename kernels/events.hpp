@@ -15,6 +15,16 @@
 ///      (oriented by the side the sub-step starts on); their signs name the piece of Phi the
 ///      next trial holds the foot on (`kink_piece`), and a kink event changes nothing else.
 ///      Rates: dKe = dl_n/dt = dA, dKp = m_n dA (1/(L - Delta) + 1/Delta).
+///   D  attached:  D = -F_n - adhesion                                (let go: tension past the
+///                                                                     adhesion limit)
+///   Fr attached:  Fr = min(F_n, F_n (|v_n.x| - mu v_n.y) / l_n)      (let go: compressed and its
+///                                                                     load outside the friction
+///                                                                     cone, tangential > mu normal)
+///      detached:  D = Fr = -1. F_n is the foot's load along v_n (> 0 compression, < 0 tension).
+///      With a finite limit a detached foot's A also holds min(..., hold - 2 tol): it plants
+///      only where the new foot would hold (`landing_hold` > 0), so a foot that cannot hold
+///      does not plant and let go again and again. D and Fr are evaluated only when some lane
+///      has a finite limit (LaneParams::grip), so the default passes none of this.
 /// with rates dA = dl_n/dt = v_n . dP_n/dt / l_n and dB = -m_n e (dP_n.x - v_n.x dA / l_n) / l_n.
 ///
 /// Location: from g at the sub-step's ends (g0, g1) and, for A and B of an attached foot, their
@@ -37,7 +47,47 @@ template <class T>
 struct FootEvents {
   T A, B, C, dA, dB;
   T Ke, Kp;  ///< the kink functions (their rates follow from dA)
+  T D, Fr;   ///< the grip functions (adhesion, friction), when LaneParams::grip
 };
+
+/// The margin grip checks keep (a landing must hold by `grip_tol`, its A fires at 2 tol): well
+/// above the rounding between a landing's load and the new foot's.
+template <class T>
+PODIA_HDI inline T grip_tol() {
+  using S = lane::scalar_t<T>;
+  return T(S(sizeof(S) == 4 ? 1e-5 : 1e-9));
+}
+
+/// The grip functions of an attached foot with load F along v = (vx, vy) (1 / l_n = inv_l):
+/// D = -F - adhesion and Fr = min(F, F (|vx| - mu vy) / l_n). A lane without a limit has
+/// D = Fr = -inf (never fires; and `landing_hold` is +inf there, so min() leaves A's bits).
+template <class T>
+PODIA_HDI inline void grip_functions(const LaneParams<T>& p, const T& F, const T& vx, const T& vy,
+                                     const T& inv_l, T& D, T& Fr) {
+  using S = lane::scalar_t<T>;
+  const T minus_inf = T(-std::numeric_limits<S>::infinity());
+  D = lane::select(lane::finite(p.adhesion), -F - p.adhesion, minus_inf);
+  const T cone = lane::fnma(p.friction, vy, lane::abs(vx)) * inv_l;
+  Fr = lane::select(lane::finite(p.friction), lane::min(F, F * cone), minus_inf);
+}
+
+/// Foot n's load along v_n (compression > 0) on its held piece: the force `foot_load` applies.
+template <class T, class G>
+PODIA_HDI inline T foot_force(const LaneParams<T>& p, int n, const Feet<T>& f, const G& g) {
+  const T fa = f.amp[n] * held_profile(g.l, f.mode[n], f.seg[n], p);
+  return lane::fnma(f.akp[n], g.l - p.l_o, fa);
+}
+
+/// How far a foot planted by a swing ray of length s (pulling, l = s, at Delta_theta) would be
+/// from letting go at once: -max(D, Fr) of the new foot (> 0: it holds); -1 where s is not finite.
+template <class T>
+PODIA_HDI inline T landing_hold(const LaneParams<T>& p, const T& fmax, const T& s) {
+  const T m = T(-1);
+  const T F = lane::fnma(p.kp, s - p.l_o, active_force(s, m, peak_force(fmax, m, p), p));
+  T D, Fr;
+  grip_functions(p, F, p.sin_dtheta, p.cos_dtheta, T(1), D, Fr);
+  return lane::select(lane::finite(s), -lane::max(D, Fr), T(-1));
+}
 
 /// The reattachment ray of a foot at body point (px, py): distance to the terrain along
 /// u = (e sin Delta_theta, -cos Delta_theta).
@@ -63,7 +113,8 @@ PODIA_HDI inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, const 
   ev.dB = minus_me * lane::fnma(g.vx * dl, inv_l, dpx) * inv_l;
   if (!lane::all(attached)) {  // only lanes with this foot detached pay for the ray
     const T reach = swing_ray(p, terrain, g.px, g.py);
-    const T attach = lane::min(t - f.ready[n], p.l_max - reach);
+    T attach = lane::min(t - f.ready[n], p.l_max - reach);
+    if (p.grip) attach = lane::min(attach, landing_hold(p, f.fmax[n], reach) - T(2) * grip_tol<T>());
     ev.A = lane::select(attached, ev.A, attach);
     ev.dA = lane::select(attached, ev.dA, T(0));
     ev.B = lane::select(attached, ev.B, T(-1));
@@ -76,6 +127,13 @@ PODIA_HDI inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, const 
     if (!lane::all(attached)) {
       ev.Ke = lane::select(attached, ev.Ke, T(-1));
       ev.Kp = lane::select(attached, ev.Kp, T(-1));
+    }
+  }
+  if (p.grip) {  // adhesion and friction
+    grip_functions(p, foot_force(p, n, f, g), g.vx, g.vy, inv_l, ev.D, ev.Fr);
+    if (!lane::all(attached)) {
+      ev.D = lane::select(attached, ev.D, T(-1));
+      ev.Fr = lane::select(attached, ev.Fr, T(-1));
     }
   }
   ev.C = terrain.height(g.px) - g.py;
@@ -141,6 +199,10 @@ PODIA_HD inline void event_values(const LaneParams<T>& p, int feet, const Feet<T
     ev.gC[n] = e.C;
     ev.dA[n] = e.dA;
     ev.dB[n] = e.dB;
+    if (p.grip) {
+      ev.gD[n] = e.D;
+      ev.gF[n] = e.Fr;
+    }
   }
   if (rates) *rates = rates_from(p, s, sum);
 }
@@ -164,6 +226,10 @@ PODIA_HD inline void event_values_where(const LaneParams<T>& p, int feet, const 
     ev.dB[n] = lane::select(where, e.dB, ev.dB[n]);
     ev.gKe[n] = lane::select(where, e.Ke, ev.gKe[n]);
     ev.gKp[n] = lane::select(where, e.Kp, ev.gKp[n]);
+    if (p.grip) {
+      ev.gD[n] = lane::select(where, e.D, ev.gD[n]);
+      ev.gF[n] = lane::select(where, e.Fr, ev.gF[n]);
+    }
   }
 }
 
@@ -261,6 +327,15 @@ PODIA_HD inline T locate_events(const LaneParams<T>& p, int feet, const Feet<T>&
     } else {
       ev.fracKe[n] = T(no_event);
       ev.fracKp[n] = T(no_event);
+    }
+    if (p.grip) {  // let go (secant roots, as touch)
+      const T fd = fire_fraction(ev.gD[n], e.D, T(0), T(0), false);
+      const T ff = fire_fraction(ev.gF[n], e.Fr, T(0), T(0), false);
+      ev.fracD[n] = fd;
+      ev.fracF[n] = ff;
+      earliest = lane::min(earliest, lane::min(fd, ff));
+      ev.gD[n] = e.D;
+      ev.gF[n] = e.Fr;
     }
     ev.gA[n] = e.A;
     ev.gB[n] = e.B;

@@ -36,4 +36,9 @@
     "push/pull bias b: peak forces F_push = F_max (1 + b), F_pull = F_max (1 - b)")                  \
   X(incline, double, 0.0, open(-180, 180), lane, "deg", "",                                          \
     "substrate angle alpha (0 level, 90 a wall, > 90 an overhang; < 0 downhill for e = +1)")         \
+  X(adhesion, double, 0.0, ge(0), lane, "F", "",                                                     \
+    "adhesion limit: an attached foot in tension beyond it lets go (0: no limit)")                   \
+  X(friction, double, 0.0, ge(0), lane, "-", "",                                                     \
+    "friction coefficient mu: a compressed foot whose tangential load exceeds mu times its "         \
+    "compression lets go (0: no limit)")                                                             \
   X(body_length, double, 10.0, ge(0), lane, "L", "N d", "body length D; the inertia is I = 0.04 mu D^2")

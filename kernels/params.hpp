@@ -11,6 +11,7 @@
 /// count and the terrain are shared by a batch.
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <numbers>
 
 #include "kernels/lane.hpp"
@@ -70,8 +71,11 @@ struct LaneParams {
   T inv_rise, inv_fall;      ///< 1 / (L - Delta), 1 / Delta: slopes of Phi
   T sin_dtheta, cos_dtheta;  ///< of the step angle
   T e, tau, spacing;
-  T bias;        ///< push/pull bias b: peak forces F_max (1 + m b), m = +1 push / -1 pull
-  T mg_x, mg_y;  ///< gravity's along- and normal-substrate magnitudes, mg sin / cos alpha
+  T bias;             ///< push/pull bias b: peak forces F_max (1 + m b), m = +1 push / -1 pull
+  T mg_x, mg_y;       ///< gravity's along- and normal-substrate magnitudes, mg sin / cos alpha
+  T adhesion;         ///< largest tension an attached foot holds (+inf: no limit, the key's 0)
+  T friction;         ///< friction coefficient mu (+inf: no limit, the key's 0)
+  bool grip = false;  ///< some lane has a finite limit: the grip events are evaluated at all
 };
 
 /// Fills lane params from W models (pointer to W consecutive models, or one for a scalar).
@@ -112,6 +116,10 @@ LaneParams<T> load_params(const Model* const* models) {
   p.bias = gather([](const Model& m) { return m.bias; });
   p.mg_x = gather([](const Model& m) { return gravity_along(m); });
   p.mg_y = gather([](const Model& m) { return gravity_normal(m); });
+  constexpr double off = std::numeric_limits<double>::infinity();
+  p.adhesion = gather([](const Model& m) { return m.adhesion > 0 ? m.adhesion : off; });
+  p.friction = gather([](const Model& m) { return m.friction > 0 ? m.friction : off; });
+  for (std::size_t i = 0; i < W; ++i) p.grip = p.grip || models[i]->adhesion > 0 || models[i]->friction > 0;
   return p;
 }
 

@@ -70,10 +70,13 @@ struct Lanes {
 ///   C: the body point's depth below the terrain (touch)
 ///   Ke: attached -> l - l_min; Kp: attached -> s / (L - Delta) - (L - s) / Delta (Phi's peak);
 ///       detached -> -1 (their rates follow from dA: dl and m dl (1/(L - Delta) + 1/Delta))
+///   D, F: attached -> the grip functions (adhesion, friction; kernels/events.hpp), detached -> -1;
+///       read and written only when LaneParams::grip
 template <class T>
 struct EventScratch {
   Strided<T> gA, gB, gC, dA, dB, fracA, fracB, fracC;
   Strided<T> gKe, gKp, fracKe, fracKp;
+  Strided<T> gD, gF, fracD, fracF;
 };
 
 /// Owning storage for one CPU batch of W instances with `feet` feet.
@@ -83,12 +86,14 @@ struct BatchStorage {
   Lanes<T> lanes{};
   std::vector<T> gx, gy, mode, att, ready, fmax, amp, akp, seg;
   std::vector<T> gA, gB, gC, dA, dB, fracA, fracB, fracC, gKe, gKp, fracKe, fracKp;
+  std::vector<T> gD, gF, fracD, fracF;
 
   explicit BatchStorage(int n = 0) { resize(n); }
   void resize(int n) {
     feet = n;
-    for (auto* v : {&gx, &gy, &mode, &att,   &ready, &fmax,  &amp, &akp, &seg,    &gA,    &gB,
-                    &gC, &dA, &dB,   &fracA, &fracB, &fracC, &gKe, &gKp, &fracKe, &fracKp})
+    for (auto* v :
+         {&gx, &gy,    &mode,  &att,   &ready, &fmax, &amp,    &akp,    &seg, &gA, &gB,    &gC,   &dA,
+          &dB, &fracA, &fracB, &fracC, &gKe,   &gKp,  &fracKe, &fracKp, &gD,  &gF, &fracD, &fracF})
       v->assign(std::size_t(n), T(0));
   }
   Feet<T> view() {
@@ -96,8 +101,9 @@ struct BatchStorage {
             {fmax.data()}, {amp.data()}, {akp.data()},  {seg.data()}};
   }
   EventScratch<T> scratch() {
-    return {{gA.data()},    {gB.data()},    {gC.data()},  {dA.data()},  {dB.data()},     {fracA.data()},
-            {fracB.data()}, {fracC.data()}, {gKe.data()}, {gKp.data()}, {fracKe.data()}, {fracKp.data()}};
+    return {{gA.data()},    {gB.data()},    {gC.data()},    {dA.data()},   {dB.data()},     {fracA.data()},
+            {fracB.data()}, {fracC.data()}, {gKe.data()},   {gKp.data()},  {fracKe.data()}, {fracKp.data()},
+            {gD.data()},    {gF.data()},    {fracD.data()}, {fracF.data()}};
   }
 };
 

@@ -67,7 +67,10 @@ PODIA_HD inline void apply_located(const LaneParams<T>& p, int feet, const Feet<
                    lanes.t);
     const auto a = live && (ev.fracA[n] == earliest), b = live && (ev.fracB[n] == earliest),
                c = live && (ev.fracC[n] == earliest);
-    if (lane::any(a || b || c)) apply_foot_events(p, n, feet, f, terrain, lanes, cb, sb, a, b, c, obs);
+    const auto d = p.grip ? live && (ev.fracD[n] == earliest) : live && !live,
+               g = p.grip ? live && (ev.fracF[n] == earliest) : live && !live;
+    if (lane::any(a || b || c || d || g))
+      apply_foot_events(p, n, feet, f, terrain, lanes, cb, sb, a, b, c, d, g, obs);
   }
 }
 
@@ -83,9 +86,11 @@ PODIA_HD inline bool apply_pending(const LaneParams<T>& p, int feet, const Feet<
     const auto a = lanes_mask && (ev.gA[n] > T(0));
     const auto b = lanes_mask && (ev.gB[n] > T(0));
     const auto c = lanes_mask && (ev.gC[n] > T(0));
-    if (lane::any(a || b || c)) {
+    const auto d = p.grip ? lanes_mask && (ev.gD[n] > T(0)) : lanes_mask && !lanes_mask;
+    const auto g = p.grip ? lanes_mask && (ev.gF[n] > T(0)) : lanes_mask && !lanes_mask;
+    if (lane::any(a || b || c || d || g)) {
       any_fired = true;
-      apply_foot_events(p, n, feet, f, terrain, lanes, cb, sb, a, b, c, obs);
+      apply_foot_events(p, n, feet, f, terrain, lanes, cb, sb, a, b, c, d, g, obs);
     }
   }
   return any_fired;

@@ -42,7 +42,7 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 8> kRuns = {
 // Sweeps (MODEL.md §3). The phase planes run K = 8 initial states per cell, because crawl and
 // bounce are both stable and which one a run reaches depends on its start (MODEL.md §5). Their
 // default grids are coarse enough for the README's main job; `--set` refines them.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 7> kSweeps = {{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 9> kSweeps = {{
     {"robust-ic",
      "# Robustness to the initial state: the crawl start, theta_n(0) perturbed with std\n"
      "# 0 .. 0.5 theta_max, 20 runs a level, t = 100.\n"
@@ -73,6 +73,19 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 7> kSweeps =
      "# crawl (F_max = 1) and the bounce (F_max = 1.35) start, 8 starts a cell.\n"
      "[model]\npreset = \"crawl\"\nterrain = \"rough\"\nrough_length = 1.0\n[sweep]\n"
      "rough_rms = [0.0, 0.05, 0.1, 0.15, 0.2]\nfmax = [1.0, 1.35]\ninitial_states = 8\n"},
+    {"adhesion",
+     "# Beyond the paper: the crawl start on a vertical wall (incline = 90) with the bias that climbs\n"
+     "# walls best in incline-bias (b = -0.45), adhesion limit x F_max, 8 starts a cell: the smallest\n"
+     "# adhesion that lets it climb at each F_max (docs/model.md §7). Friction stays off.\n"
+     "[model]\npreset = \"crawl\"\nincline = 90.0\nbias = -0.45\n[sweep]\n"
+     "adhesion = [0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0]\nfmax = [1.5, 2.0, 2.5, 3.0]\ninitial_states = 8\n"},
+    {"many-feet",
+     "# Beyond the paper: many feet under the asterias scaling rule (F_max = mg / (0.1 N), k_p = 10 / N,\n"
+     "# d = 10 / N, D = 10), random starts of the crawl's seed, t = 100. The foot count is one value per\n"
+     "# sweep, so this is N = 10; podia reproduce runs N = 10, 30, 100, 300, 1000 with\n"
+     "# --set feet=N --set spacing=10/N --set kp=10/N (4 starts each).\n"
+     "[model]\npreset = \"crawl\"\nfeet = 10\nspacing = 1.0\nbody_length = 10.0\nkp = 1.0\nfmax_share = 0.1\n"
+     "[sweep]\ninitial_states = 4\n"},
 }};
 
 // Boundaries (podia boundary) of the three phase planes: the inner axis's steps are the coarse

@@ -97,6 +97,20 @@ TEST(ReproduceCli, QuickReportHasEveryClaimOfTheTableWithAVerdict) {
   // how long and on what
   EXPECT_NE(report.find("The report took "), std::string::npos);
   EXPECT_NE(report.find("hardware threads"), std::string::npos);
+  // podia's own studies past the paper: their section after the claims, each study in it (tiny
+  // in a quick report, which says so), none of them a claim row
+  const std::size_t beyond = report.find("## Beyond the paper");
+  ASSERT_NE(beyond, std::string::npos);
+  EXPECT_GT(beyond, podia_section);
+  for (const char* study :
+       {"### Push/pull bias on slopes and walls (`incline-bias`)", "### Adhesion on a wall (`adhesion`)",
+        "### Rough ground (`rough`)", "### Many feet (`many-feet`)"})
+    EXPECT_NE(report.find(study, beyond), std::string::npos) << study;
+  EXPECT_NE(report.find("Quick report: each study is a tiny version", beyond), std::string::npos);
+  for (const auto& [id, where] : at) EXPECT_LT(where, beyond) << id;
+  for (const char* folder : {"incline-bias", "adhesion", "rough", "many-feet-N10", "many-feet-N30"})
+    EXPECT_TRUE(fs::exists(dir / folder / "results.csv")) << folder;
+  EXPECT_NE(report.find("| 90 | ", beyond), std::string::npos);  // the wall's row of incline-bias
   // the standing foot ran
   EXPECT_TRUE(fs::exists(dir / "runs" / "stand" / "cycles.csv"));
   EXPECT_EQ(rows["stand.extension_slower"][7], "agrees");

@@ -339,6 +339,34 @@ TEST(Simd, WavyLanesAreBitIdenticalToScalar) {
   expect_identical(run_lanes<FloatDefault>(c, order), run_lanes<float>(c, order), "wavy batch<float>");
 }
 
+TEST(Simd, LanesWithFiniteGripLimitsAreBitIdenticalToScalar) {
+  // Adhesion and friction limits mixed lane by lane (some lanes without either): the let-go
+  // events, the landing check and the lanes without limits are each lane's own.
+  Case c = make_case("crawl", 11, 20.0);
+  for (std::size_t i = 0; i < c.models.size(); ++i) {
+    c.models[i].adhesion = i % 3 == 0 ? 0.0 : 0.55 + 0.05 * double(i);
+    c.models[i].friction = i % 4 == 1 ? 0.0 : 0.4 + 0.05 * double(i);
+  }
+  const std::vector<int> order = identity(11);
+  const std::vector<LaneRecord> scalar = run_lanes<double>(c, order);
+  int adhesion = 0, friction = 0;
+  for (const LaneRecord& r : scalar)
+    for (const auto& e : r.events) {
+      adhesion += e.kind == EventKind::adhesion;
+      friction += e.kind == EventKind::friction;
+    }
+  std::printf("11 crawl instances with grip limits to t = 20: %d adhesion, %d friction let-go's\n", adhesion,
+              friction);
+  EXPECT_GT(adhesion, 0);
+  EXPECT_GT(friction, 0);
+  expect_identical(run_lanes<DoubleDefault>(c, order), scalar, "grip batch<double>");
+  expect_identical(run_lanes<DoubleSse2>(c, order), scalar, "grip batch<double, sse2>");
+  const std::vector<LaneRecord> fscalar = run_lanes<float>(c, order);
+  expect_identical(run_lanes<FloatDefault>(c, order), fscalar, "grip batch<float>");
+  expect_identical(run_lanes<FloatSse2>(c, order), fscalar, "grip batch<float, sse2>");
+  expect_identical(run_lanes<DoubleDefault>(c, {5, 2, 9, 0, 10, 1, 7, 3, 8, 4, 6}), scalar, "grip shuffled");
+}
+
 TEST(Simd, ResultsDoNotDependOnLanePosition) {
   const Case c = make_case("crawl", 7, 10.0);
   const std::vector<LaneRecord> base = run_lanes<DoubleDefault>(c, identity(7));

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/run_measures.hpp"
 #include "ensemble/driver.hpp"
 #include "ensemble/sampler.hpp"
 #include "support.hpp"
@@ -241,6 +242,42 @@ TEST(Stiffness, RefinedRunMatchesAFineReferenceAndTheUnrefinedDoesNot) {
   EXPECT_LT(e_etd, 3 * e_off);
 }
 
+TEST(Simulate, AWallWithLimitsNeverReachedIsTheWallWithoutLimits) {
+  // a wall with no limits is the level model with gravity turned (the test above); limits
+  // too large to reach change no bit of it
+  const SimulateResult off = simulate(preset_config("crawl", {"t_end = 10", "incline = 90.0"}));
+  const SimulateResult far =
+      simulate(preset_config("crawl", {"t_end = 10", "incline = 90.0", "adhesion = 1e9", "friction = 1e9"}));
+  EXPECT_EQ(std::memcmp(&off.final.body, &far.final.body, sizeof off.final.body), 0);
+  ASSERT_EQ(off.samples.size(), far.samples.size());
+  EXPECT_EQ(std::memcmp(off.samples.data(), far.samples.data(), off.samples.size() * sizeof(double)), 0);
+  ASSERT_EQ(off.events.size(), far.events.size());
+  for (std::size_t i = 0; i < off.events.size(); ++i) {
+    EXPECT_EQ(off.events[i].t, far.events[i].t);
+    EXPECT_EQ(off.events[i].kind, far.events[i].kind);
+  }
+}
+
+TEST(Simulate, LetGoEventsAreCountedApartFromSteps) {
+  const RunConfig c = preset_config("crawl", {"t_end = 20", "adhesion = 0.7", "friction = 0.5"});
+  const SimulateResult r = simulate(c);
+  int adhesion = 0, friction = 0, detach = 0;
+  for (const EventRecord& e : r.events) {
+    adhesion += e.kind == EventKind::adhesion;
+    friction += e.kind == EventKind::friction;
+    detach += e.kind == EventKind::detach;
+  }
+  std::printf("crawl, adhesion 0.7, friction 0.5, t = 20: %d steps, %d adhesion, %d friction\n", detach,
+              adhesion, friction);
+  EXPECT_GT(adhesion + friction, 0);
+  // the reducer counts them apart from the steps
+  analysis::RunAccumulator acc(c.model.feet, c.model.direction, analysis::Windows{});
+  for (const EventRecord& e : r.events) acc.event(e.t, e.foot, e.kind);
+  EXPECT_EQ(acc.totals().adhesion_detachments, adhesion);
+  EXPECT_EQ(acc.totals().friction_detachments, friction);
+  EXPECT_EQ(acc.totals().steps, detach);
+}
+
 }  // namespace
 }  // namespace podia
 
@@ -328,6 +365,42 @@ TEST(Simulate, ALevelInclineIsTheFlatGroundAndAWallPullsTheBodyDown) {
   // on a wall the same start climbs less far than on the level ground
   const SimulateResult wall = simulate(preset_config("crawl", {"t_end = 10", "incline = 90.0"}));
   EXPECT_LT(wall.final.body.x, flat.final.body.x);
+}
+
+TEST(Simulate, AWallWithLimitsNeverReachedIsTheWallWithoutLimits) {
+  // a wall with no limits is the level model with gravity turned (the test above); limits
+  // too large to reach change no bit of it
+  const SimulateResult off = simulate(preset_config("crawl", {"t_end = 10", "incline = 90.0"}));
+  const SimulateResult far =
+      simulate(preset_config("crawl", {"t_end = 10", "incline = 90.0", "adhesion = 1e9", "friction = 1e9"}));
+  EXPECT_EQ(std::memcmp(&off.final.body, &far.final.body, sizeof off.final.body), 0);
+  ASSERT_EQ(off.samples.size(), far.samples.size());
+  EXPECT_EQ(std::memcmp(off.samples.data(), far.samples.data(), off.samples.size() * sizeof(double)), 0);
+  ASSERT_EQ(off.events.size(), far.events.size());
+  for (std::size_t i = 0; i < off.events.size(); ++i) {
+    EXPECT_EQ(off.events[i].t, far.events[i].t);
+    EXPECT_EQ(off.events[i].kind, far.events[i].kind);
+  }
+}
+
+TEST(Simulate, LetGoEventsAreCountedApartFromSteps) {
+  const RunConfig c = preset_config("crawl", {"t_end = 20", "adhesion = 0.7", "friction = 0.5"});
+  const SimulateResult r = simulate(c);
+  int adhesion = 0, friction = 0, detach = 0;
+  for (const EventRecord& e : r.events) {
+    adhesion += e.kind == EventKind::adhesion;
+    friction += e.kind == EventKind::friction;
+    detach += e.kind == EventKind::detach;
+  }
+  std::printf("crawl, adhesion 0.7, friction 0.5, t = 20: %d steps, %d adhesion, %d friction\n", detach,
+              adhesion, friction);
+  EXPECT_GT(adhesion + friction, 0);
+  // the reducer counts them apart from the steps
+  analysis::RunAccumulator acc(c.model.feet, c.model.direction, analysis::Windows{});
+  for (const EventRecord& e : r.events) acc.event(e.t, e.foot, e.kind);
+  EXPECT_EQ(acc.totals().adhesion_detachments, adhesion);
+  EXPECT_EQ(acc.totals().friction_detachments, friction);
+  EXPECT_EQ(acc.totals().steps, detach);
 }
 
 }  // namespace

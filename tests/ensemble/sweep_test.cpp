@@ -55,7 +55,8 @@ bool same(const RunMeasures& a, const RunMeasures& b) {
          eq(a.y_std, b.y_std) && eq(a.cost_of_locomotion, b.cost_of_locomotion) &&
          eq(a.cost_of_transport, b.cost_of_transport) && eq(a.mean_stroke, b.mean_stroke) &&
          a.steps == b.steps && a.strokes == b.strokes && eq(a.push_work, b.push_work) &&
-         eq(a.pull_work, b.pull_work) && eq(a.pull_fraction, b.pull_fraction);
+         eq(a.pull_work, b.pull_work) && eq(a.pull_fraction, b.pull_fraction) &&
+         a.adhesion_detachments == b.adhesion_detachments && a.friction_detachments == b.friction_detachments;
 }
 
 TEST(Sweep, ExpandsGridCellMajorWithAxesInWrittenOrder) {

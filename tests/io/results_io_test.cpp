@@ -35,6 +35,8 @@ RunMeasures sample_measures(int k) {
   m.cost_of_transport = 1e300 * k;
   m.steps = 100 + k;
   m.strokes = 7 * k;
+  m.adhesion_detachments = 3 * k;
+  m.friction_detachments = k + 1;
   return m;
 }
 
@@ -77,7 +79,10 @@ std::string error_of(const std::string& name, const std::string& text) {
 TEST(ResultsIo, HeaderHasOneColumnPerField) {
   const std::string h = results_header(two_by_two());
   EXPECT_EQ(h.rfind("run,cell,mg,fmax,state,status,failure,failure_time,gait,x_displacement,", 0), 0u) << h;
-  EXPECT_NE(h.find(",mean_stroke,steps,strokes,push_work,pull_work,pull_fraction\n"), std::string::npos) << h;
+  EXPECT_NE(h.find(",mean_stroke,steps,strokes,push_work,pull_work,pull_fraction,adhesion_detachments,"
+                   "friction_detachments\n"),
+            std::string::npos)
+      << h;
   EXPECT_EQ(std::count(h.begin(), h.end(), ','), 5 + analysis::run_measure_fields) << h;
 }
 
@@ -117,8 +122,8 @@ TEST(ResultsIo, RejectsABadRowNamingFileAndLine) {
       {"blank", head + "\n", "partial row"},
       {"not_number", head + replace_cell(9, "1.5x"), "x_displacement '1.5x' is not a number"},
       {"empty_cell", head + replace_cell(10, ""), "mean_speed '' is not a number"},
-      // strokes: the last integer column, before push_work, pull_work, pull_fraction
-      {"not_int", head + replace_cell(int(std::count(row.begin(), row.end(), ',')) - 3, "3.5"),
+      // strokes: before push_work, pull_work, pull_fraction and the two detachment counts
+      {"not_int", head + replace_cell(int(std::count(row.begin(), row.end(), ',')) - 5, "3.5"),
        "strokes '3.5'"},
       {"failure", head + replace_cell(6, "wobble"), "unknown failure 'wobble'"},
       {"run_id", head + replace_cell(0, "5"), "run 5 where run 2 belongs"},
