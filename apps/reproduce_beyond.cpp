@@ -1,5 +1,6 @@
 #include "apps/reproduce_beyond.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -219,34 +220,38 @@ class Beyond {
 
   void adhesion() {
     const Grid g = sweep("adhesion", "adhesion",
-                         quick_ ? std::vector<std::string>{"sweep.adhesion=[0.5, 2.0]", "sweep.fmax=[2.0]",
+                         quick_ ? std::vector<std::string>{"sweep.adhesion=[2.0, 8.0]", "sweep.fmax=[2.0]",
                                                            "sweep.initial_states=1"}
                                 : std::vector<std::string>{});
     auto climbs = [](const RunMeasures& m) { return stable(m) && m.mean_speed > 0; };
     md_ << "### Adhesion on a wall (`adhesion`)\n\n"
         << g.o.runs.size()
-        << " runs: the crawl start on a vertical wall (alpha = 90, b = -0.45), adhesion limit x "
+        << " runs: the crawl start on a vertical wall (alpha = 90, b = -0.45), adhesion limit A x "
         << "F_max, " << g.K()
-        << " starts a cell. A run climbs when it is stable and moves up the wall. Climbing "
-        << "runs per cell, and the smallest adhesion at which at least half the runs climb (with that cell's "
-           "fraction):\n\n| F_max |";
+        << " starts a cell. A run climbs when it is stable and moves up the wall. Climbing runs "
+        << "per cell, the smallest A at which any run climbs (with that cell's climbing fraction and "
+           "let-go's a "
+           "run), and the pull peak F_pull = F_max (1 - b) beside it:\n\n| F_max | F_pull |";
     for (std::size_t i = 0; i < g.n0(); ++i) md_ << " A = " << num(g.v0(i)) << " |";
-    md_ << " smallest A that climbs | let-go's a run there |\n|---|";
+    md_ << " smallest A that climbs | let-go's a run there |\n|---|---|";
     for (std::size_t i = 0; i < g.n0(); ++i) md_ << "---|";
     md_ << "---|---|\n";
+    std::vector<double> ratio;  // smallest A / F_pull
     for (std::size_t j = 0; j < g.n1(); ++j) {
-      md_ << "| " << num(g.v1(j)) << " |";
+      const double pull = g.v1(j) * (1 + 0.45);
+      md_ << "| " << num(g.v1(j)) << " | " << num(pull) << " |";
       int found = -1;
       for (std::size_t i = 0; i < g.n0(); ++i) {
         const auto c = g.cell(i, j);
         const int k = count(c, climbs);
         md_ << " " << k << "/" << c.size() << " |";
-        if (found < 0 && 2 * k >= int(c.size()) && k > 0) found = int(i);
+        if (found < 0 && k > 0) found = int(i);
       }
       if (found < 0) {
         md_ << " none up to " << num(g.v0(g.n0() - 1)) << " | - |\n";
       } else {
         const auto c = g.cell(std::size_t(found), j);
+        ratio.push_back(g.v0(std::size_t(found)) / pull);
         md_ << " " << num(g.v0(std::size_t(found))) << " (" << st_.frac(count(c, climbs), int(c.size()))
             << ") | "
             << st_.mean(of(
@@ -255,8 +260,17 @@ class Beyond {
             << " |\n";
       }
     }
-    md_ << "\nA foot lets go when its tension passes the limit (docs/model.md §7, attachment that can fail); "
-           "`adhesion_detachments` in results.csv counts them.\n\n";
+    md_ << "\nA foot lets go when its tension passes A (docs/model.md §7, attachment that can fail; "
+           "`adhesion_detachments` in results.csv counts them) and plants again where its swing ray lands. "
+           "The "
+           "largest A is far above any foot's tension: the wall with no limit.";
+    if (!ratio.empty()) {
+      const auto [lo, hi] = std::minmax_element(ratio.begin(), ratio.end());
+      md_ << " The smallest A that climbs is " << num(*lo, 2) << " to " << num(*hi, 2)
+          << " times the pull peak over these F_max (on the grid's steps)"
+          << (*lo >= 0.7 && *hi <= 1.5 ? ": a foot must hold about its own peak pull." : ".");
+    }
+    md_ << "\n\n";
     figures("adhesion");
   }
 

@@ -71,10 +71,12 @@ PODIA_HDI inline void grip_functions(const LaneParams<T>& p, const T& F, const T
   Fr = lane::select(lane::finite(p.friction), lane::min(F, F * cone), minus_inf);
 }
 
-/// Foot n's load along v_n (compression > 0) on its held piece: the force `foot_load` applies.
+/// Foot n's load along v_n (compression > 0), with Phi as written (not the held piece, Feet::seg,
+/// which is bookkeeping of the trial: on its piece the two agree, and so D and Fr are functions
+/// of the state alone, whatever round or lane computes them).
 template <class T, class G>
 PODIA_HDI inline T foot_force(const LaneParams<T>& p, int n, const Feet<T>& f, const G& g) {
-  const T fa = f.amp[n] * held_profile(g.l, f.mode[n], f.seg[n], p);
+  const T fa = f.amp[n] * active_profile(g.l, f.mode[n], p);
   return lane::fnma(f.akp[n], g.l - p.l_o, fa);
 }
 

@@ -76,9 +76,10 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 9> kSweeps =
     {"adhesion",
      "# Beyond the paper: the crawl start on a vertical wall (incline = 90) with the bias that climbs\n"
      "# walls best in incline-bias (b = -0.45), adhesion limit x F_max, 8 starts a cell: the smallest\n"
-     "# adhesion that lets it climb at each F_max (docs/model.md §7). Friction stays off.\n"
+     "# adhesion that lets it climb at each F_max (docs/model.md §7). F_max 2 .. 2.6: where the wall\n"
+     "# is climbed with no limit (3-5 of 8 starts; below 2 at most 1 of 8). Friction stays off.\n"
      "[model]\npreset = \"crawl\"\nincline = 90.0\nbias = -0.45\n[sweep]\n"
-     "adhesion = [0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0]\nfmax = [1.5, 2.0, 2.5, 3.0]\ninitial_states = 8\n"},
+     "adhesion = [2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 8.0]\nfmax = [2.0, 2.2, 2.4, 2.6]\ninitial_states = 8\n"},
     {"many-feet",
      "# Beyond the paper: many feet under the asterias scaling rule (F_max = mg / (0.1 N), k_p = 10 / N,\n"
      "# d = 10 / N, D = 10), random starts of the crawl's seed, t = 100. The foot count is one value per\n"

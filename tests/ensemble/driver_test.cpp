@@ -344,8 +344,8 @@ TEST(Simd, LanesWithFiniteGripLimitsAreBitIdenticalToScalar) {
   // events, the landing check and the lanes without limits are each lane's own.
   Case c = make_case("crawl", 11, 20.0);
   for (std::size_t i = 0; i < c.models.size(); ++i) {
-    c.models[i].adhesion = i % 3 == 0 ? 0.0 : 0.55 + 0.05 * double(i);
-    c.models[i].friction = i % 4 == 1 ? 0.0 : 0.4 + 0.05 * double(i);
+    c.models[i].adhesion = i % 3 == 0 ? 0.0 : 0.3 + 0.02 * double(i);
+    c.models[i].friction = i % 4 == 1 ? 0.0 : 0.8 + 0.05 * double(i);
   }
   const std::vector<int> order = identity(11);
   const std::vector<LaneRecord> scalar = run_lanes<double>(c, order);

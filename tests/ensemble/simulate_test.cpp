@@ -242,42 +242,6 @@ TEST(Stiffness, RefinedRunMatchesAFineReferenceAndTheUnrefinedDoesNot) {
   EXPECT_LT(e_etd, 3 * e_off);
 }
 
-TEST(Simulate, AWallWithLimitsNeverReachedIsTheWallWithoutLimits) {
-  // a wall with no limits is the level model with gravity turned (the test above); limits
-  // too large to reach change no bit of it
-  const SimulateResult off = simulate(preset_config("crawl", {"t_end = 10", "incline = 90.0"}));
-  const SimulateResult far =
-      simulate(preset_config("crawl", {"t_end = 10", "incline = 90.0", "adhesion = 1e9", "friction = 1e9"}));
-  EXPECT_EQ(std::memcmp(&off.final.body, &far.final.body, sizeof off.final.body), 0);
-  ASSERT_EQ(off.samples.size(), far.samples.size());
-  EXPECT_EQ(std::memcmp(off.samples.data(), far.samples.data(), off.samples.size() * sizeof(double)), 0);
-  ASSERT_EQ(off.events.size(), far.events.size());
-  for (std::size_t i = 0; i < off.events.size(); ++i) {
-    EXPECT_EQ(off.events[i].t, far.events[i].t);
-    EXPECT_EQ(off.events[i].kind, far.events[i].kind);
-  }
-}
-
-TEST(Simulate, LetGoEventsAreCountedApartFromSteps) {
-  const RunConfig c = preset_config("crawl", {"t_end = 20", "adhesion = 0.7", "friction = 0.5"});
-  const SimulateResult r = simulate(c);
-  int adhesion = 0, friction = 0, detach = 0;
-  for (const EventRecord& e : r.events) {
-    adhesion += e.kind == EventKind::adhesion;
-    friction += e.kind == EventKind::friction;
-    detach += e.kind == EventKind::detach;
-  }
-  std::printf("crawl, adhesion 0.7, friction 0.5, t = 20: %d steps, %d adhesion, %d friction\n", detach,
-              adhesion, friction);
-  EXPECT_GT(adhesion + friction, 0);
-  // the reducer counts them apart from the steps
-  analysis::RunAccumulator acc(c.model.feet, c.model.direction, analysis::Windows{});
-  for (const EventRecord& e : r.events) acc.event(e.t, e.foot, e.kind);
-  EXPECT_EQ(acc.totals().adhesion_detachments, adhesion);
-  EXPECT_EQ(acc.totals().friction_detachments, friction);
-  EXPECT_EQ(acc.totals().steps, detach);
-}
-
 }  // namespace
 }  // namespace podia
 
@@ -384,7 +348,7 @@ TEST(Simulate, AWallWithLimitsNeverReachedIsTheWallWithoutLimits) {
 }
 
 TEST(Simulate, LetGoEventsAreCountedApartFromSteps) {
-  const RunConfig c = preset_config("crawl", {"t_end = 20", "adhesion = 0.7", "friction = 0.5"});
+  const RunConfig c = preset_config("crawl", {"t_end = 20", "adhesion = 0.4", "friction = 1.0"});
   const SimulateResult r = simulate(c);
   int adhesion = 0, friction = 0, detach = 0;
   for (const EventRecord& e : r.events) {
@@ -392,9 +356,10 @@ TEST(Simulate, LetGoEventsAreCountedApartFromSteps) {
     friction += e.kind == EventKind::friction;
     detach += e.kind == EventKind::detach;
   }
-  std::printf("crawl, adhesion 0.7, friction 0.5, t = 20: %d steps, %d adhesion, %d friction\n", detach,
+  std::printf("crawl, adhesion 0.4, friction 1.0, t = 20: %d steps, %d adhesion, %d friction\n", detach,
               adhesion, friction);
-  EXPECT_GT(adhesion + friction, 0);
+  EXPECT_GT(adhesion, 0);
+  EXPECT_GT(friction, 0);  // (at 0.4 every foot lets go before l_max: no step is a detach)
   // the reducer counts them apart from the steps
   analysis::RunAccumulator acc(c.model.feet, c.model.direction, analysis::Windows{});
   for (const EventRecord& e : r.events) acc.event(e.t, e.foot, e.kind);

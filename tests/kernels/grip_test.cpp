@@ -70,7 +70,16 @@ TEST(Grip, AFootWhoseTensionPassesTheAdhesionLimitLetsGoAtTheLocatedTime) {
     std::printf("adhesion %.2f: let go at t = %.8f, closed form %.8f\n", limit, e.t, want);
     EXPECT_NEAR(e.t, want, 2e-5) << limit;  // the secant root of a smooth function in a step of 0.01
     for (const test::Event& x : r.rec.events) EXPECT_NE(x.kind, EventKind::detach);
-    EXPECT_EQ(r.state.att[0], 0.0);  // it let go; its ray (down, from below G) finds the ground
+    // it let go, and planted again where its swing ray meets the ground below: at once (tau = 0)
+    // where that landing holds, later where it would not (A = 0.1: the ray's landing at
+    // l = y / cos(pi/6) > l_o would be stretched past the limit until the body falls further)
+    ASSERT_GE(r.rec.events.size(), 2u);
+    EXPECT_EQ(r.rec.events[1].kind, EventKind::attach);
+    if (limit > 0.2)
+      EXPECT_EQ(r.rec.events[1].t, e.t);
+    else
+      EXPECT_GT(r.rec.events[1].t, e.t + 0.01);
+    EXPECT_NE(r.state.gy[0], 3.0);
   }
   // the hanging foot's tension never reaches 0.45: it holds, and nothing else happens
   test::ScalarRun r = hanging(0.45);
@@ -135,7 +144,7 @@ TEST(Grip, ACompressedFootLetsGoWhereItsLoadLeavesTheFrictionCone) {
   const double F = -(l - 1.5);  // the passive spring alone (F_max = 0): compression > 0
   std::printf("friction mu = tan 0.3: let go at t = %.8f, angle there %.8f\n", e.t, std::atan2(vx, vy));
   EXPECT_GT(F, 0.0);
-  EXPECT_NEAR(std::atan2(std::abs(vx), vy), cone, 1e-5);
+  EXPECT_NEAR(std::atan2(std::abs(vx), vy), cone, 1e-4);  // the secant root: O(dt^2) in a fast lean
   EXPECT_GT(e.t, 0.0);
   // a coefficient above tan of every angle it reaches holds
   test::ScalarRun hold = leaning(10.0, 0.2, 2.0);
