@@ -370,7 +370,6 @@ int run_reproduce(const ReproduceArgs& a) {
     return o;
   };
   auto is = [](Gait g) { return [g](const RunMeasures& m) { return m.gait == g; }; };
-  auto all = [](std::size_t, const RunMeasures&) { return true; };
   auto diff_means = [](const std::vector<std::vector<double>>& g) {
     return analysis::mean(g[0]) - analysis::mean(g[1]);
   };

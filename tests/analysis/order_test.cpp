@@ -96,11 +96,12 @@ TEST(OrderParameter, StridedInPlaceFormMatchesTheDefinition) {
       for (int n = 0; n < N; ++n) col[2 * std::size_t(n)] = th[std::size_t(n)];
       const Strided<double> v{col.data(), 2};
       const double got = order_parameter(Strided<const double>{col.data(), 2}, N, v, eps);
-      if (std::isnan(expect))
+      if (std::isnan(expect)) {
         EXPECT_TRUE(std::isnan(got)) << "N " << N;
-      else
+      } else {
         EXPECT_EQ(got, expect) << "N " << N << " trial " << trial;
-      if (!std::isnan(expect)) EXPECT_EQ(order_parameter(th, eps), expect) << "the span form";
+        EXPECT_EQ(order_parameter(th, eps), expect) << "the span form";
+      }
       for (int n = 0; n < N; ++n) EXPECT_EQ(col[2 * std::size_t(n) + 1], 9.0) << "wrote outside its column";
     }
   }

@@ -124,9 +124,11 @@ TEST(Sweep, DenseSamplesAreBitIdenticalForAnyThreadsChunkAndInstructionSet) {
   // sampled every 0.02 instead
   const auto ends =
       run_all(small_grid({"model.dt=0.02", "model.sample_dt=0.02", "model.t_end=30.01"}), EngineOptions{});
-  for (std::size_t i = 0; i < base.size(); ++i)
-    if (base[i].failure == analysis::Failure::none && ends[i].failure == analysis::Failure::none)
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    if (base[i].failure == analysis::Failure::none && ends[i].failure == analysis::Failure::none) {
       EXPECT_NEAR(base[i].mean_height, ends[i].mean_height, 0.02) << "run " << i;
+    }
+  }
 }
 
 TEST(Sweep, FloatLanesAgreeAcrossInstructionSets) {
