@@ -145,6 +145,7 @@ RunMeasures finish_run(const RunTotals& r, std::span<const double> spectrum_y, d
     m.gait = Gait::unstable;
   } else {
     m.gait = m.mean_p >= rule.bounce_p ? Gait::bounce : Gait::crawl;
+    m.x_total = r.last_x - r.first_x;
   }
   return m;
 }

@@ -18,6 +18,8 @@
 //                        W(t1) - W(t0) to the sampling error: the power jumps at events)
 //   pull_fraction      = mean over the metric window of (feet attached and pulling) / N
 //   adhesion_detachments, friction_detachments: let-go events by each limit, whole run
+//   x_total            = x(last sample) - x(first sample) of a stable run (NaN if it failed,
+//                        a stall included): the displacement over the whole run
 // Failure clauses (a)-(d) and the gait rule: see rule.hpp.
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -59,7 +61,8 @@ namespace podia::analysis {
   X(double, pull_work, nan, "active work of the pulling feet over the metric window (sampled)")        \
   X(double, pull_fraction, nan, "time-mean share of the feet attached and pulling, metric window")     \
   X(int, adhesion_detachments, 0, "feet that let go by the adhesion limit, whole run (no steps)")      \
-  X(int, friction_detachments, 0, "feet that let go by the friction limit, whole run (no steps)")
+  X(int, friction_detachments, 0, "feet that let go by the friction limit, whole run (no steps)")      \
+  X(double, x_total, nan, "x(t_end) - x(0), the whole run (the paper's displacement); NaN if failed")
 
 /// Everything one run reports (fields: PODIA_RUN_MEASURES). A measure that needs a window is
 /// NaN when the run failed before that window ended (or never covered it).

@@ -72,7 +72,9 @@ struct ReduceConfig {
   X(int, spec_n, 0, "samples inside the spectrum window (stored: at most spectrum_cap)")      \
   X(int, strokes, 0, "strokes counted in stroke_sum")                                         \
   X(int, adhesion_detachments, 0, "let-go events by the adhesion limit")                      \
-  X(int, friction_detachments, 0, "let-go events by the friction limit")
+  X(int, friction_detachments, 0, "let-go events by the friction limit")                      \
+  X(double, first_x, nan_value(), "x at the first finite sample (t = 0)")                     \
+  X(double, last_x, nan_value(), "x at the last finite sample")
 
 /// What the reducer keeps of one run (fields: PODIA_RUN_TOTALS). Trivially copyable: a
 /// device's totals come back as they are.
@@ -112,6 +114,8 @@ PODIA_HD inline void reduce_sample(RunTotals& r, const ReduceConfig& w, double t
     if (is_nan(r.tilt_time) && ab > w.beta_max) r.tilt_time = t;
   }
   if (is_nan(r.min_clearance) || clearance < r.min_clearance) r.min_clearance = clearance;
+  if (is_nan(r.first_x)) r.first_x = x;
+  r.last_x = x;
   if (clearance <= 0 && is_nan(r.touch_time)) r.touch_time = t;
 
   if (inside(t, w.metric_from, w.metric_to)) {

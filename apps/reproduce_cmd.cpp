@@ -966,9 +966,9 @@ int run_reproduce(const ReproduceArgs& a) {
   md << "\nThe phase maps: the gait (unstable where at least half a cell's runs fail, else the majority of "
         "its "
         "stable runs), the bounce fraction, the mean p, the failure fraction, and the cost of locomotion. "
-        "`cost_transport.png` beside them is the same map times the metric window's length (20 at t = 100): "
-        "cost of transport = W / distance, cost of locomotion = (W / window) / distance, so it is not shown "
-        "twice.\n";
+        "The cost of transport (results.csv) is the same map times the metric window's length (20 at "
+        "t = 100): cost of transport = W / distance, cost of locomotion = (W / window) / distance, so only "
+        "one is drawn.\n";
   {
     // the paper's supplemental movies beside podia's
     md << "\n## Movies\n\n";

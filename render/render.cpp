@@ -27,8 +27,9 @@ std::vector<std::string> render_sweep_dir(const std::string& dir) {
   } else if (s.kind == "grid") {
     if (s.axes.size() == 2) {
       if (!s.cells) throw std::runtime_error((fs::path(dir) / "cells.csv").string() + ": missing");
-      for (GridQuantity q : {GridQuantity::p, GridQuantity::bounce, GridQuantity::cost_locomotion,
-                             GridQuantity::cost_transport})
+      // (cost of transport is the cost of locomotion times the metric window's length: the same
+      // map, so it is not drawn; GridQuantity::cost_transport still draws it on request)
+      for (GridQuantity q : {GridQuantity::p, GridQuantity::bounce, GridQuantity::cost_locomotion})
         save(draw_grid_map(grid_map_spec(s, q)), grid_map_file(q));
     } else if (s.axes.size() == 1) {
       save(line_sweep_figure(s), "sweep_1d.png");

@@ -9,7 +9,7 @@
 namespace podia::render {
 
 /// A `podia sweep` folder (results.csv, cells.csv, sweep.json). Writes what applies:
-///  - grid, two axes: phase_p.png, phase_bounce.png, cost_locomotion.png, cost_transport.png;
+///  - grid, two axes: phase_p.png, phase_bounce.png, cost_locomotion.png;
 ///  - grid, one axis: sweep_1d.png (gait fractions, p, speed, costs vs the axis);
 ///  - montecarlo: robustness.png (failure rate, p, x-displacement, mean height vs noise).
 /// A grid of three or more axes gets nothing (an empty list).

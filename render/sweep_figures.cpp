@@ -88,7 +88,11 @@ cv::Mat robustness_figure(const Sweep& s) {
   const Metric metrics[] = {
       {"", "failure rate (95% Wilson interval; k / n above each level)", "fraction of runs failed"},
       {"mean_p", "order parameter $p$, mean over " + window, "$p$"},
-      {"x_displacement", "$x$-displacement over " + window, "$Delta x$"},
+      // the whole run's displacement, as the paper reports it (a folder written before x_total
+      // existed: the metric window's)
+      t.has("x_total")
+          ? Metric{"x_total", "$x$-displacement over the whole run, $x(t_{end}) - x(0)$", "$Delta x$"}
+          : Metric{"x_displacement", "$x$-displacement over " + window, "$Delta x$"},
       {"mean_height", "mean height over " + window, "mean $y$"}};
   const PanelLayout probe = panel_layout(4, 2, {460, 290}, 1);
   const auto title = figure_title(

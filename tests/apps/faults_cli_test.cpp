@@ -242,7 +242,8 @@ TEST_F(Faults, RenderEnospcAtEveryWriteLeavesNoTemporaryImage) {
     const Result r = run("render " + q(dir), s.root, strace("write:error=ENOSPC:when=" + std::to_string(n)));
     if (r.rc == 0) {
       finished = true;
-      EXPECT_TRUE(fs::exists(dir / "cost_transport.png"));
+      EXPECT_TRUE(fs::exists(dir / "cost_locomotion.png"));  // the last map drawn
+      EXPECT_FALSE(fs::exists(dir / "cost_transport.png"));  // the same map x 20: not drawn
       continue;
     }
     EXPECT_EQ(r.rc, 1) << r.err;

@@ -57,7 +57,8 @@ bool same(const RunMeasures& a, const RunMeasures& b) {
          eq(a.cost_of_transport, b.cost_of_transport) && eq(a.mean_stroke, b.mean_stroke) &&
          a.steps == b.steps && a.strokes == b.strokes && eq(a.push_work, b.push_work) &&
          eq(a.pull_work, b.pull_work) && eq(a.pull_fraction, b.pull_fraction) &&
-         a.adhesion_detachments == b.adhesion_detachments && a.friction_detachments == b.friction_detachments;
+         a.adhesion_detachments == b.adhesion_detachments &&
+         a.friction_detachments == b.friction_detachments && eq(a.x_total, b.x_total);
 }
 
 TEST(Sweep, ExpandsGridCellMajorWithAxesInWrittenOrder) {
@@ -187,6 +188,11 @@ TEST(Sweep, PaperCasesGetTheirVerdicts) {
   EXPECT_GT(bounce.y_std, 1.5 * crawl.y_std);        // large vertical oscillation
   EXPECT_GT(bounce.peak_share, crawl.peak_share);    // a dominant frequency
   EXPECT_LT(bounce.mean_stroke, crawl.mean_stroke);  // shorter power stroke (paper: ~35%)
+  // the whole run's displacement: x(100) - x(0) of the crawl preset's trajectory (podia simulate:
+  // x(0) = 0, x(100) = 215.96845...); none for a failed run
+  EXPECT_NEAR(crawl.x_total, 215.96845127775677, 1e-9);
+  EXPECT_GT(crawl.x_total, 4 * crawl.x_displacement);  // the metric window is a fifth of the run
+  EXPECT_TRUE(std::isnan(stall.x_total));
   EXPECT_EQ(stall.failure, analysis::Failure::stall);
   EXPECT_EQ(stall.gait, analysis::Gait::unstable);
   EXPECT_LT(std::abs(stall.mean_speed), 0.05);

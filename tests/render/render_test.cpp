@@ -206,11 +206,15 @@ TEST(Table, OrderParameterByHand) {
 TEST(GridMap, ThreeByThree) {
   const fs::path d = grid_sweep("grid3x3", 3, 3);
   const auto files = render_sweep_dir(d.string());
-  ASSERT_EQ(files.size(), 4u);
+  ASSERT_EQ(files.size(), 3u);  // cost_transport.png is the cost map x the window: not drawn
   for (const auto& f : files) EXPECT_TRUE(fs::exists(f)) << f;
-  for (GridQuantity q :
-       {GridQuantity::p, GridQuantity::bounce, GridQuantity::cost_locomotion, GridQuantity::cost_transport})
+  EXPECT_FALSE(fs::exists(d / "cost_transport.png"));
+  for (GridQuantity q : {GridQuantity::p, GridQuantity::bounce, GridQuantity::cost_locomotion})
     check_grid_map(d, q);
+  // drawn on request, it is a map of its own
+  save_png(draw_grid_map(grid_map_spec(read_sweep(d.string()), GridQuantity::cost_transport)),
+           (d / grid_map_file(GridQuantity::cost_transport)).string());
+  check_grid_map(d, GridQuantity::cost_transport);
 }
 
 TEST(GridMap, SizesFollowTheGrid) {
@@ -219,7 +223,7 @@ TEST(GridMap, SizesFollowTheGrid) {
   render_sweep_dir(big.string());
   const GridLayout a = check_grid_map(small, GridQuantity::p), b = check_grid_map(big, GridQuantity::p);
   check_grid_map(big, GridQuantity::bounce);
-  check_grid_map(big, GridQuantity::cost_transport);
+  check_grid_map(big, GridQuantity::cost_locomotion);
   EXPECT_GT(a.cw, b.cw);                  // cells shrink as the grid grows ...
   EXPECT_GE(b.plot.width, a.plot.width);  // ... while the plot does not
   EXPECT_GT(b.xstep, 1);                  // 40 columns: not every column labelled
