@@ -15,6 +15,19 @@
 namespace podia {
 namespace {
 
+/// A point mass of weight mg on one foot, gamma = 10, c_x = c_y = 1.
+test::ScalarRun one_foot(double mg) {
+  test::ScalarRun r;
+  Model& m = r.model;
+  m.feet = 1;
+  m.spacing = 0;
+  m.body_length = 0;
+  m.mg = mg;
+  m.gamma = 10;
+  m.cx = m.cy = 1;
+  return r;
+}
+
 /// A point mass hanging from one foot planted above it, only the passive spring acting
 /// (F_max = 0): G = (0, 3), the body at rest at (0, 1.5) (l = l_o, no load), mg = 0.4,
 /// gamma = 10 (mu = 0.04), c_y = k_p = 1. With u = l - l_o the stretch,
@@ -22,14 +35,8 @@ namespace {
 ///   u(t) = (mg / k_p) (1 - (r2 e^{r1 t} - r1 e^{r2 t}) / (r2 - r1)),  mu r^2 + c_y r + k_p = 0,
 /// and the foot's tension is k_p u (it rises to mg = 0.4 < k_p (l_max - l_o) = 0.5: no detach).
 test::ScalarRun hanging(double adhesion) {
-  test::ScalarRun r;
+  test::ScalarRun r = one_foot(0.4);
   Model& m = r.model;
-  m.feet = 1;
-  m.spacing = 0;
-  m.body_length = 0;
-  m.mg = 0.4;
-  m.gamma = 10;
-  m.cx = m.cy = 1;
   m.adhesion = adhesion;
   r.state.body = {0.0, 1.5, 0.0, 0.0, 0.0, 0.0, 0.0};
   r.state.gx = {0.0};
@@ -103,14 +110,8 @@ TEST(Grip, NoLimitIsTheDefaultBitForBit) {
 /// the body sliding forward at speed v: the foot leans further, and with mu below tan(phi) the
 /// compressed foot's load leaves the friction cone.
 test::ScalarRun leaning(double mu, double phi, double v) {
-  test::ScalarRun r;
+  test::ScalarRun r = one_foot(1.0);
   Model& m = r.model;
-  m.feet = 1;
-  m.spacing = 0;
-  m.body_length = 0;
-  m.mg = 1.0;
-  m.gamma = 10;
-  m.cx = m.cy = 1;
   m.kp = 1;
   m.friction = mu;
   const double l = 1.2;  // < l_o: the passive spring pushes (compression)
