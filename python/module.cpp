@@ -163,6 +163,26 @@ auto interruptible(podia::api::SweepOptions& o, const std::optional<py::function
   return r;
 }
 
+/// Binds a search over a grid (`podia.sweep`, `podia.boundary`): the same arguments, run with
+/// the GIL released and Ctrl-C honoured; `to_dict` turns its result into a dict.
+template <class Result>
+void def_search(py::module_& m, const char* name, Result (*run)(const podia::api::SweepOptions&),
+                py::dict (*to_dict)(const Result&)) {
+  m.def(
+      name,
+      [run, to_dict](const std::string& preset, const std::string& config, const std::string& config_text,
+                     const std::vector<std::string>& sets, int threads, int chunk,
+                     const std::string& precision, const std::string& isa, const std::string& backend,
+                     std::optional<py::function> progress, bool allow_large) {
+        podia::api::SweepOptions o =
+            options(preset, config, config_text, sets, threads, chunk, precision, isa, backend, allow_large);
+        return to_dict(interruptible(o, progress, run));
+      },
+      py::arg("preset"), py::arg("config"), py::arg("config_text"), py::arg("sets"), py::arg("threads"),
+      py::arg("chunk"), py::arg("precision"), py::arg("isa"), py::arg("backend"), py::arg("progress"),
+      py::arg("allow_large") = false);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_podia, m) {
@@ -200,32 +220,6 @@ PYBIND11_MODULE(_podia, m) {
         return run_dict(r);
       },
       py::arg("preset"), py::arg("config"), py::arg("sets"), py::arg("allow_large") = false);
-  m.def(
-      "sweep",
-      [](const std::string& preset, const std::string& config, const std::string& config_text,
-         const std::vector<std::string>& sets, int threads, int chunk, const std::string& precision,
-         const std::string& isa, const std::string& backend, std::optional<py::function> progress,
-         bool allow_large) {
-        podia::api::SweepOptions o =
-            options(preset, config, config_text, sets, threads, chunk, precision, isa, backend, allow_large);
-        return sweep_dict(interruptible(
-            o, progress, [](const podia::api::SweepOptions& x) { return podia::api::sweep(x); }));
-      },
-      py::arg("preset"), py::arg("config"), py::arg("config_text"), py::arg("sets"), py::arg("threads"),
-      py::arg("chunk"), py::arg("precision"), py::arg("isa"), py::arg("backend"), py::arg("progress"),
-      py::arg("allow_large") = false);
-  m.def(
-      "boundary",
-      [](const std::string& preset, const std::string& config, const std::string& config_text,
-         const std::vector<std::string>& sets, int threads, int chunk, const std::string& precision,
-         const std::string& isa, const std::string& backend, std::optional<py::function> progress,
-         bool allow_large) {
-        podia::api::SweepOptions o =
-            options(preset, config, config_text, sets, threads, chunk, precision, isa, backend, allow_large);
-        return boundary_dict(interruptible(
-            o, progress, [](const podia::api::SweepOptions& x) { return podia::api::boundary(x); }));
-      },
-      py::arg("preset"), py::arg("config"), py::arg("config_text"), py::arg("sets"), py::arg("threads"),
-      py::arg("chunk"), py::arg("precision"), py::arg("isa"), py::arg("backend"), py::arg("progress"),
-      py::arg("allow_large") = false);
+  def_search(m, "sweep", &podia::api::sweep, &sweep_dict);
+  def_search(m, "boundary", &podia::api::boundary, &boundary_dict);
 }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/stats.hpp"
 #include "ensemble/simulate.hpp"
 #include "support.hpp"
 
@@ -38,28 +39,30 @@ std::vector<double> walker_xy(double dt, const std::string& events) {
   return xy;
 }
 
+/// max over samples of |dx| + |dy| (xy: x and y of each sample in turn).
+double xy_error(const std::vector<double>& xy, const std::vector<double>& ref) {
+  double err = 0;
+  for (std::size_t i = 0; i + 1 < xy.size(); i += 2)
+    err = std::max(err, std::abs(xy[i] - ref[i]) + std::abs(xy[i + 1] - ref[i + 1]));
+  return err;
+}
+
+/// Least-squares slope of ly against lx (analysis/stats.hpp's line fit).
+double ls_slope(const std::vector<double>& lx, const std::vector<double>& ly) {
+  return analysis::regression_slope(lx, ly, 0.95).value;
+}
+
 /// Least-squares slope of log(error) against log(dt), error = max over samples of |dx| + |dy|.
 double convergence_slope(const std::string& events, const std::vector<double>& ref) {
   const std::vector<double> dts = {0.02, 0.01, 0.005, 0.0025};
   std::vector<double> lx, ly;
   for (double dt : dts) {
-    const std::vector<double> xy = walker_xy(dt, events);
-    double err = 0;
-    for (std::size_t i = 0; i + 1 < xy.size(); i += 2)
-      err = std::max(err, std::abs(xy[i] - ref[i]) + std::abs(xy[i + 1] - ref[i + 1]));
+    const double err = xy_error(walker_xy(dt, events), ref);
     std::printf("  %-9s dt = %-7g error = %.4g\n", events.c_str(), dt, err);
     lx.push_back(std::log(dt));
     ly.push_back(std::log(err));
   }
-  const double n = double(lx.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < lx.size(); ++i) {
-    sx += lx[i];
-    sy += ly[i];
-    sxx += lx[i] * lx[i];
-    sxy += lx[i] * ly[i];
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  return ls_slope(lx, ly);
 }
 
 TEST(Convergence, LocatedEventsBeatStepEndWhichIsFirstOrder) {
@@ -105,24 +108,13 @@ TEST(Convergence, Etd4WithKinksLocatedIsFourthOrderOnTheWalker) {
     std::vector<double> lx, ly;
     *monotone = true;
     for (double dt : dts) {
-      const std::vector<double> xy = walker_xy10(dt, keys);
-      double err = 0;
-      for (std::size_t i = 0; i + 1 < xy.size(); i += 2)
-        err = std::max(err, std::abs(xy[i] - ref[i]) + std::abs(xy[i + 1] - ref[i + 1]));
+      const double err = xy_error(walker_xy10(dt, keys), ref);
       std::printf("  %s %s dt = %-7g error = %.4g\n", keys[0].c_str(), keys[1].c_str(), dt, err);
       if (!ly.empty() && !(std::log(err) < ly.back())) *monotone = false;
       lx.push_back(std::log(dt));
       ly.push_back(std::log(err));
     }
-    const double n = double(lx.size());
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (std::size_t i = 0; i < lx.size(); ++i) {
-      sx += lx[i];
-      sy += ly[i];
-      sxx += lx[i] * lx[i];
-      sxy += lx[i] * ly[i];
-    }
-    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    return ls_slope(lx, ly);
   };
   bool mono = false, mono_rk4 = false;
   const double located = slope({"scheme=\"etd4\"", "kinks=\"located\""}, &mono);

@@ -80,35 +80,9 @@ TEST(Sweep, ExpandsGridCellMajorWithAxesInWrittenOrder) {
   EXPECT_NE(s.make(0).initial.gx, a.initial.gx);
 }
 
-TEST(Sweep, BitIdenticalForAnyThreadsChunkAndInstructionSet) {
-  const SweepSpec s = small_grid();
-  EngineOptions ref;
-  ref.isa = Isa::scalar;
-  ref.threads = 1;
-  ref.chunk = 64;
-  const auto base = run_all(s, ref);
-  ASSERT_EQ(base.size(), std::size_t(s.runs()));
-  std::vector<Isa> isas = {Isa::scalar, Isa::sse2};
-  if (best_isa() == Isa::avx512 || best_isa() == Isa::avx2) isas.push_back(Isa::avx2);
-  if (best_isa() == Isa::avx512) isas.push_back(Isa::avx512);
-  for (Isa isa : isas)
-    for (int threads : {1, 2})
-      for (int chunk : {1, 5, 64}) {
-        EngineOptions o{isa, Precision::f64, threads, chunk};
-        const auto got = run_all(s, o);
-        ASSERT_EQ(got.size(), base.size());
-        for (std::size_t i = 0; i < got.size(); ++i)
-          EXPECT_TRUE(same(got[i], base[i]))
-              << "run " << i << " isa " << to_string(isa) << " threads " << threads << " chunk " << chunk;
-      }
-}
-
-TEST(Sweep, DenseSamplesAreBitIdenticalForAnyThreadsChunkAndInstructionSet) {
-  // dt = 0.02 (mg = 1 refines it), sample_dt = 0.03 and t_end = 30.01: no multiples of dt
-  const SweepSpec s = small_grid({"model.dt=0.02", "model.sample_dt=0.03", "model.t_end=30.01"});
-  ASSERT_EQ(engine_clock(s.engine()).sample_every, 0);
-  const auto base = run_all(s, EngineOptions{});
-  ASSERT_EQ(base.size(), std::size_t(s.runs()));
+/// Every instruction set this CPU has, 1 and 2 threads, chunks of 1, 5 and 64: the sweep's runs
+/// bit for bit equal to `base`.
+void expect_same_on_every_engine(const SweepSpec& s, const std::vector<RunMeasures>& base) {
   std::vector<Isa> isas = {Isa::scalar, Isa::sse2};
   if (best_isa() == Isa::avx512 || best_isa() == Isa::avx2) isas.push_back(Isa::avx2);
   if (best_isa() == Isa::avx512) isas.push_back(Isa::avx512);
@@ -121,6 +95,26 @@ TEST(Sweep, DenseSamplesAreBitIdenticalForAnyThreadsChunkAndInstructionSet) {
           EXPECT_TRUE(same(got[i], base[i]))
               << "run " << i << " isa " << to_string(isa) << " threads " << threads << " chunk " << chunk;
       }
+}
+
+TEST(Sweep, BitIdenticalForAnyThreadsChunkAndInstructionSet) {
+  const SweepSpec s = small_grid();
+  EngineOptions ref;
+  ref.isa = Isa::scalar;
+  ref.threads = 1;
+  ref.chunk = 64;
+  const auto base = run_all(s, ref);
+  ASSERT_EQ(base.size(), std::size_t(s.runs()));
+  expect_same_on_every_engine(s, base);
+}
+
+TEST(Sweep, DenseSamplesAreBitIdenticalForAnyThreadsChunkAndInstructionSet) {
+  // dt = 0.02 (mg = 1 refines it), sample_dt = 0.03 and t_end = 30.01: no multiples of dt
+  const SweepSpec s = small_grid({"model.dt=0.02", "model.sample_dt=0.03", "model.t_end=30.01"});
+  ASSERT_EQ(engine_clock(s.engine()).sample_every, 0);
+  const auto base = run_all(s, EngineOptions{});
+  ASSERT_EQ(base.size(), std::size_t(s.runs()));
+  expect_same_on_every_engine(s, base);
   // and the dense measures are the step-end ones to the integrator's accuracy: the same grid
   // sampled every 0.02 instead
   const auto ends =
