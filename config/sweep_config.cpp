@@ -161,13 +161,37 @@ std::vector<std::vector<double>> read_initial_states(const std::string& path, in
   return rows;
 }
 
+namespace {
+
+/// A run's model keys may also be written as they are named everywhere else (`podia keys`,
+/// a sweep file): `model.mg` or a `[model]` table. They are moved to the top level, where a
+/// run keeps them, as each source is applied, so a later source still overrides an earlier one.
+void hoist_model(toml::table& t) {
+  const toml::node* m = t.get("model");
+  if (!m) return;
+  const toml::table* sub = m->as_table();
+  if (!sub) throw ConfigError("key 'model': must be a table of model keys (model.mg = 1.5, or [model])");
+  const toml::table moved = *sub;
+  t.erase("model");
+  for (auto&& [k, v] : moved) t.insert_or_assign(k, v);
+}
+
+}  // namespace
+
 toml::table run_table(const std::string& preset, const std::string& file,
                       const std::vector<std::string>& sets) {
   toml::table t;
   if (!preset.empty())
     t = preset_table(preset, presets::run_preset(preset), presets::run_preset_names(), "run");
-  if (!file.empty()) merge_into(t, parse_toml_file(file));
-  for (const auto& s : sets) apply_set(t, s);
+  if (!file.empty()) {
+    toml::table f = parse_toml_file(file);
+    hoist_model(f);
+    merge_into(t, f);
+  }
+  for (const auto& s : sets) {
+    apply_set(t, s);
+    hoist_model(t);
+  }
   return t;
 }
 

@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <numbers>
 #include <string>
 #include <variant>
 
+#include "config/sweep_config.hpp"
 #include "presets/presets.hpp"
 
 namespace podia {
@@ -206,6 +208,37 @@ TEST(Layering, PresetThenFileThenSet) {
   merge_into(a, b);
   EXPECT_EQ(a["x"]["p"].value<std::int64_t>(), 1);
   EXPECT_EQ(a["x"]["q"].value<std::int64_t>(), 3);
+}
+
+TEST(Layering, ModelKeysMayBeWrittenAsPodiaKeysNamesThem) {
+  // `podia keys` names a run's keys model.KEY; `podia simulate --set model.mg=2` and a file's
+  // [model] table mean what the bare keys mean, and the later source still wins.
+  EXPECT_EQ(resolve_run(run_table("crawl", "", {"model.mg=2.5"})).model.mg, 2.5);
+  EXPECT_EQ(resolve_run(run_table("crawl", "", {"model.mg=2.5", "mg=0.75"})).model.mg, 0.75);
+  EXPECT_EQ(resolve_run(run_table("crawl", "", {"mg=0.75", "model.mg=2.5"})).model.mg, 2.5);
+  const std::string path = testing::TempDir() + "podia_model_table.toml";
+  {
+    std::ofstream(path) << "[model]\nmg = 2.0\ngamma = 20.0\n";
+  }
+  const RunConfig c = resolve_run(run_table("walker2", path, {"model.t_end=5"}));
+  EXPECT_EQ(c.model.mg, 2.0);
+  EXPECT_EQ(c.model.gamma, 20.0);
+  EXPECT_EQ(c.t_end, 5.0);
+  EXPECT_EQ(c.model.feet, 2);  // the preset's, untouched
+  std::remove(path.c_str());
+  // an unknown key under model. is named as such; model itself must be a table
+  try {
+    (void)resolve_run(run_table("crawl", "", {"model.mgg=1"}));
+    ADD_FAILURE() << "model.mgg was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("mgg"), std::string::npos) << e.what();
+  }
+  try {
+    (void)run_table("crawl", "", {"model=3"});
+    ADD_FAILURE() << "model = 3 was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("'model'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Parse, SyntaxErrorNamesOriginAndLine) {
