@@ -271,9 +271,35 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
       if ((slope > 0) == br.rising && slope != 0 && std::isfinite(spread))
         half = 1.96 * spread / std::abs(slope);
     }
-    const double A_ = spec.inner_value(br.A), B_ = spec.inner_value(br.B);
-    x.lo = std::isfinite(half) ? std::max(A_, std::min(xa, x.estimate - half)) : A_;
-    x.hi = std::isfinite(half) ? std::min(B_, std::max(xb, x.estimate + half)) : B_;
+    // The interval holds every probe next to the bracket whose statistic does not differ from
+    // the level (|value - L| <= 1.96 spread: a flat stretch, a few stable runs), up to the first
+    // that does or is undefined, and reaches no further than the scan bracket widened over them
+    // (a differing probe inside the scan bracket bounds it more tightly).
+    struct Reach {
+      double held, bound;  // the farthest probe that does not differ; how far the interval may go
+    };
+    auto reach = [&](int from_i, int step, int scan_end) {
+      Reach r{spec.inner_value(from_i), spec.inner_value(scan_end)};
+      for (int i = from_i + step; i >= 0 && i < spec.inner_points(); i += step) {
+        if (!R.probes.count(cell_of(br.column, i))) continue;
+        const ProbeValue v = value(br.stat, br.column, i);
+        const bool differs =
+            !std::isfinite(v.value) || !std::isfinite(v.spread) || std::abs(v.value - L) > 1.96 * v.spread;
+        const bool inside = step < 0 ? i >= scan_end : i <= scan_end;
+        if (differs) {
+          if (inside) r.bound = spec.inner_value(i);
+          return r;
+        }
+        r.held = spec.inner_value(i);
+        if (!inside) r.bound = r.held;
+      }
+      return r;
+    };
+    const Reach down = reach(br.a, -1, br.A), up = reach(br.b, +1, br.B);
+    const double lo = std::isfinite(half) ? std::min(xa, x.estimate - half) : down.bound;
+    const double hi = std::isfinite(half) ? std::max(xb, x.estimate + half) : up.bound;
+    x.lo = std::max(down.bound, std::min(lo, down.held));
+    x.hi = std::min(up.bound, std::max(hi, up.held));
     return x;
   };
 

@@ -32,7 +32,11 @@
 ///             sqrt(L (1 - L) / K) for a fraction, over the runs it counts; the standard error
 ///             of the mean for a measure), the slope a least-squares line (Eigen) through the
 ///             column's probes within 4 grid steps (or a quarter of the scan bracket) of the final
-///             bracket; never narrower than the bracket, never wider than the scan bracket.
+///             bracket; never narrower than the bracket. It also holds every probe of the
+///             column next to the bracket whose statistic does not differ from the level
+///             (|value - L| <= 1.96 spread, its own spread: a flat stretch, a few stable runs) up
+///             to the first that does or is undefined, and reaches no further than the scan
+///             bracket widened over those (a differing probe inside the scan bracket bounds it).
 /// Statistics (measure = "limits"): the failure fraction (falling through the level: "lower",
 /// rising: "upper") and the bounce fraction among stable runs (rising: "transition", falling:
 /// "transition_back"; undefined where no run is stable, and a bracket that meets such a probe

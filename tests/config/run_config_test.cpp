@@ -217,9 +217,7 @@ TEST(Layering, ModelKeysMayBeWrittenAsPodiaKeysNamesThem) {
   EXPECT_EQ(resolve_run(run_table("crawl", "", {"model.mg=2.5", "mg=0.75"})).model.mg, 0.75);
   EXPECT_EQ(resolve_run(run_table("crawl", "", {"mg=0.75", "model.mg=2.5"})).model.mg, 2.5);
   const std::string path = testing::TempDir() + "podia_model_table.toml";
-  {
-    std::ofstream(path) << "[model]\nmg = 2.0\ngamma = 20.0\n";
-  }
+  { std::ofstream(path) << "[model]\nmg = 2.0\ngamma = 20.0\n"; }
   const RunConfig c = resolve_run(run_table("walker2", path, {"model.t_end=5"}));
   EXPECT_EQ(c.model.mg, 2.0);
   EXPECT_EQ(c.model.gamma, 20.0);

@@ -103,6 +103,30 @@ TEST(Boundary, BisectsAGradedFractionAndInterpolatesTheLevel) {
   EXPECT_NEAR(R.crossings[0].hi, 0.6 + 1.96 * 0.25 / 1.5, 0.02);
 }
 
+TEST(Boundary, TheIntervalReachesOverProbesThatDoNotDifferFromTheLevel) {
+  // Starts fail from 0.15, 0.43, 0.65, 0.95 (K = 4, so a fraction differs from 0.5 only at 0 or
+  // 1: |f - 0.5| > 1.96 sqrt(0.25 / 4) = 0.49). Scan 0, 0.3, 0.5, 0.8, 1 (0.25 and 0.75 snapped):
+  // f = 0, 1/4, 2/4, 3/4, 1 -> bracket (0.3, 0.5); midpoint 0.4 (1/4) -> (0.4, 0.5), estimate 0.5.
+  // The slope through 0.3, 0.4, 0.5 is 1.25, so the half-width is 1.96 * 0.25 / 1.25 = 0.392.
+  // Below, the scan bracket's end 0.3 holds (0 at x = 0 differs). Above, the probe at 0.8
+  // (f = 3/4) does not differ from the level: the interval reaches it, past the scan bracket,
+  // and stops there because f(1) = 1 does.
+  const BoundarySpec s = spec_of(
+      "[model]\npreset = \"crawl\"\n[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 5}\n"
+      "initial_states = 4\n[boundary]\nresolution = 0.1\n");
+  ASSERT_EQ(s.scan, (std::vector<int>{0, 3, 5, 8, 10}));
+  const double thr[4] = {0.15, 0.43, 0.65, 0.95};
+  const BoundaryResult R = find_boundaries(s, synthetic(s, [&](int k, double) { return thr[k]; }));
+  ASSERT_GE(R.crossings.size(), 1u);
+  const Crossing& up = R.crossings[0];
+  EXPECT_EQ(up.kind, "upper");
+  EXPECT_DOUBLE_EQ(up.bracket_lo, 0.4);
+  EXPECT_DOUBLE_EQ(up.bracket_hi, 0.5);
+  EXPECT_NEAR(up.estimate, 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(up.lo, 0.3);  // the scan bracket's end: 0.5 - 0.392 lies below it
+  EXPECT_DOUBLE_EQ(up.hi, 0.8);  // was 0.5, the scan bracket's end, before the reach
+}
+
 TEST(Boundary, FindsSeveralCrossingsInOneColumnAndAMeasuresMean) {
   // mean_p is the inner value: it rises through 0.62 once, between 0.6 and 0.7
   BoundarySpec s = spec_of(std::string(kOneAxis) + "measure = \"mean_p\"\nlevel = 0.62\n");
