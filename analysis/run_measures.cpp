@@ -57,7 +57,7 @@ void RunAccumulator::sample(double t, double x, double y, double beta, double W,
 }
 
 void RunAccumulator::event(double t, int foot, podia::EventKind kind) {
-  assert(foot >= 0 && foot < feet_);
+  assert((foot >= 0 && foot < feet_) || kind == podia::EventKind::capped);
   reduce_event(r_, rc_, {attach_t_.data(), 1}, t, foot, kind);
 }
 
@@ -78,6 +78,7 @@ RunMeasures finish_run(const RunTotals& r, std::span<const double> spectrum_y, d
   m.steps = r.steps;
   m.adhesion_detachments = r.adhesion_detachments;
   m.friction_detachments = r.friction_detachments;
+  m.capped_steps = r.capped_steps;
 
   // Earliest failure: the kernel's first, so it wins ties; then the samples' backstops.
   if (kernel_failure != Failure::none) {

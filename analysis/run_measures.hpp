@@ -20,6 +20,10 @@
 //   adhesion_detachments, friction_detachments: let-go events by each limit, whole run
 //   x_total            = x(last sample) - x(first sample) of a stable run (NaN if it failed,
 //                        a stall included): the displacement over the whole run
+//   capped_steps       = steps that used their max_events located rounds with events still
+//                        pending: those were applied at the step's end (first order). Nonzero
+//                        means dt is too long for the event density (many feet): lower dt or
+//                        raise model.max_events
 // Failure clauses (a)-(d) and the gait rule: see rule.hpp.
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -62,7 +66,9 @@ namespace podia::analysis {
   X(double, pull_fraction, nan, "time-mean share of the feet attached and pulling, metric window")     \
   X(int, adhesion_detachments, 0, "feet that let go by the adhesion limit, whole run (no steps)")      \
   X(int, friction_detachments, 0, "feet that let go by the friction limit, whole run (no steps)")      \
-  X(double, x_total, nan, "x(t_end) - x(0), the whole run (the paper's displacement); NaN if failed")
+  X(double, x_total, nan, "x(t_end) - x(0), the whole run (the paper's displacement); NaN if failed")  \
+  X(int, capped_steps, 0,                                                                              \
+    "steps whose events outran model.max_events: applied at the step's end (first order)")
 
 /// Everything one run reports (fields: PODIA_RUN_MEASURES). A measure that needs a window is
 /// NaN when the run failed before that window ended (or never covered it).

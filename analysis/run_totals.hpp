@@ -73,6 +73,7 @@ struct ReduceConfig {
   X(int, strokes, 0, "strokes counted in stroke_sum")                                         \
   X(int, adhesion_detachments, 0, "let-go events by the adhesion limit")                      \
   X(int, friction_detachments, 0, "let-go events by the friction limit")                      \
+  X(int, capped_steps, 0, "steps whose events outran max_events (applied at the step's end)") \
   X(double, first_x, nan_value(), "x at the first finite sample (t = 0)")                     \
   X(double, last_x, nan_value(), "x at the last finite sample")
 
@@ -179,6 +180,9 @@ PODIA_HD inline void reduce_event(RunTotals& r, const ReduceConfig& w, Strided<d
       else
         ++r.friction_detachments;
       attach_t[foot] = nan_value();
+      break;
+    case EventKind::capped:  // foot = -1: the lane's step, not a foot
+      ++r.capped_steps;
       break;
     case EventKind::push:
     case EventKind::pull:

@@ -261,8 +261,13 @@ SweepFindings analyse_sweep(const SweepSpec& spec, std::span<const analysis::Run
     failed += m.failure != analysis::Failure::none;
     bounced += m.gait == analysis::Gait::bounce;
   }
-  f.summary = {
-      {"failed", failed}, {"bounce", bounced}, {"crawl", std::int64_t(runs.size()) - failed - bounced}};
+  std::int64_t capped_runs = 0, capped_steps = 0;
+  for (const auto& m : runs) capped_runs += m.capped_steps > 0, capped_steps += m.capped_steps;
+  f.summary = {{"failed", failed},
+               {"bounce", bounced},
+               {"crawl", std::int64_t(runs.size()) - failed - bounced},
+               {"capped_runs", capped_runs},
+               {"capped_steps", capped_steps}};
   if (spec.perturb == Perturb::none && spec.axes.size() == 2) {
     const analysis::Limits L = analysis::stability_limits(spec.axes[0].values, spec.axes[1].values, f.cells);
     f.curves = L;

@@ -115,6 +115,12 @@ int run_simulate(const SimulateArgs& a, driver::RunOutput* outcome) {
     std::printf("podia simulate: %s t = %g, x = %.4f, y = %.4f, %zu events, %s (%.3f s) -> %s\n",
                 preset.empty() ? "config" : preset.c_str(), r.final.t, r.final.body.x, r.final.body.y,
                 r.events.size(), status.c_str(), wall, out.c_str());
+  if (v.capped_steps > 0)
+    std::fprintf(stderr,
+                 "podia simulate: warning: %d steps had more events than model.max_events = %d: those "
+                 "events were applied at the step's end, first order; lower model.dt or raise "
+                 "model.max_events\n",
+                 v.capped_steps, cfg.max_events);
   if (outcome) *outcome = run;
   return 0;
 }

@@ -234,6 +234,12 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
                     up["r2"].is_null() ? 0.0 : up["r2"].get<double>(), up["points"].get<int>());
     }
   }
+  if (const std::int64_t capped = findings.summary["capped_runs"]; capped > 0)
+    std::fprintf(stderr,
+                 "podia sweep: warning: %lld runs had steps with more events than model.max_events (%lld "
+                 "steps): those events were applied at the step's end, first order (results.csv "
+                 "capped_steps); lower model.dt or raise model.max_events\n",
+                 (long long)capped, (long long)findings.summary["capped_steps"].get<std::int64_t>());
   if (outcome) {
     outcome->axes = spec.axes;
     outcome->limits = findings.curves;

@@ -79,15 +79,16 @@ PODIA_HD inline void sample_lanes(const LaneParams<T>& p, int feet, const Ter& t
            double(ppull[k]), double(npull[k]));
 }
 
-/// The observer `run_lanes` gets: forwards each lane's attach, detach and let-go (adhesion,
-/// friction) events to `to(k, t, foot, kind)` (the reducers read no other kind from the kernel).
+/// The observer `run_lanes` gets: forwards each lane's attach, detach, let-go (adhesion,
+/// friction) and capped-step events to `to(k, t, foot, kind)` (the reducers read no other kind from the
+/// kernel).
 template <class T, class To>
 struct LaneEvents {
   To to;
   template <class M>
   PODIA_HD void on_event(const M& m, int foot, EventKind kind, const T& t) {
     if (kind != EventKind::attach && kind != EventKind::detach && kind != EventKind::adhesion &&
-        kind != EventKind::friction)
+        kind != EventKind::friction && kind != EventKind::capped)
       return;
     if (!lane::any(m)) return;
     using S = lane::scalar_t<T>;

@@ -51,10 +51,10 @@ void sample_row(const Model& m, const Instance& s, double t, std::vector<double>
 }
 
 namespace {
-struct Recorder {
+struct Recorder {  // events.csv's events (a capped step is counted by the run's measures instead)
   std::vector<EventRecord>* events;
   void on_event(bool m, int n, EventKind k, double t) {
-    if (m) events->push_back({t, n, k});
+    if (m && k != EventKind::capped) events->push_back({t, n, k});
   }
 };
 }  // namespace

@@ -17,6 +17,9 @@ enum class EventKind : int {
                  ///< (StepConfig::report_kinks), so events.csv and the analysis never see it
   adhesion = 6,  ///< an attached foot let go: its tension passed the adhesion limit (not a step)
   friction = 7,  ///< an attached foot let go: its tangential load passed mu times its compression
+  capped = 8,    ///< a step used its max_events located rounds and events were still pending at
+                 ///< its end: they were applied there (first order). Raised once per such step
+                 ///< with foot = -1; runs count it (`capped_steps`), events.csv does not list it
 };
 
 constexpr std::string_view to_string(EventKind k) {
@@ -37,6 +40,8 @@ constexpr std::string_view to_string(EventKind k) {
       return "adhesion";
     case EventKind::friction:
       return "friction";
+    case EventKind::capped:
+      return "capped";
   }
   return "?";
 }

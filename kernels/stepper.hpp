@@ -74,14 +74,14 @@ PODIA_HD inline void apply_located(const LaneParams<T>& p, int feet, const Feet<
   }
 }
 
-/// Applies every event whose function is positive at the current state (step-end handling).
+/// Applies every event whose function is positive at the current state (step-end handling);
+/// returns the lanes that had one.
 template <class T, class M, class Ter, class Obs>
-PODIA_HD inline bool apply_pending(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
-                                   Lanes<T>& lanes, const EventScratch<T>& ev, const M& lanes_mask,
-                                   Obs& obs) {
+PODIA_HD inline M apply_pending(const LaneParams<T>& p, int feet, const Feet<T>& f, const Ter& terrain,
+                                Lanes<T>& lanes, const EventScratch<T>& ev, const M& lanes_mask, Obs& obs) {
   T cb, sb;
   sincos(lanes.body.beta, sb, cb);
-  bool any_fired = false;
+  M fired = lanes_mask && !lanes_mask;
   for (int n = 0; n < feet; ++n) {
     const auto a = lanes_mask && (ev.gA[n] > T(0));
     const auto b = lanes_mask && (ev.gB[n] > T(0));
@@ -89,11 +89,11 @@ PODIA_HD inline bool apply_pending(const LaneParams<T>& p, int feet, const Feet<
     const auto d = p.grip ? lanes_mask && (ev.gD[n] > T(0)) : lanes_mask && !lanes_mask;
     const auto g = p.grip ? lanes_mask && (ev.gF[n] > T(0)) : lanes_mask && !lanes_mask;
     if (lane::any(a || b || c || d || g)) {
-      any_fired = true;
+      fired = fired || a || b || c || d || g;
       apply_foot_events(p, n, feet, f, terrain, lanes, cb, sb, a, b, c, d, g, obs);
     }
   }
-  return any_fired;
+  return fired;
 }
 
 /// Where each lane is inside its current step: what is left of it, how many located event
@@ -251,7 +251,10 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
   if (lane::any(exhausted)) {  // step-end handling for lanes out of located rounds
     // (with pieces, an exhausted lane may have crossed a kink unlocated: its pieces, and so
     // the rates handed on, are refreshed then too; a located kink keeps its far side)
-    if (apply_pending(p, feet, f, terrain, lanes, ev, exhausted && (lanes.alive > T(0.5)), obs) || pieces) {
+    const M late = apply_pending(p, feet, f, terrain, lanes, ev, exhausted && (lanes.alive > T(0.5)), obs);
+    // with located events, a step whose events outran max_events: counted (first order there)
+    if (cfg.locate && lane::any(late)) obs.on_event(late, -1, EventKind::capped, lanes.t);
+    if (lane::any(late) || pieces) {
       event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates, no_tilt,
                    pieces ? &kink_at : no_kink, pieces);
       prog.rates_known = true;

@@ -34,7 +34,9 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 8> kRuns = {
      "# force per foot weight / (0.1 N), passive stiffness scaled by 10 / N (docs/model.md §7).\n"
      "feet = 1000\nspacing = 0.01\nbody_length = 10.0\nmg = 1.5\ngamma = 50.0\ncx = 1.0\ncy = 1.0\ncb = "
      "10.0\n"
-     "kp = 0.01\nfmax_share = 0.1\ny0 = 1.0\nseed = 14\nt_end = 100.0\ndt = 0.01\nsample_dt = 0.05\n"},
+     "# A thousand feet have tens of events a step at dt = 0.01: every one located (max_events).\n"
+     "kp = 0.01\nfmax_share = 0.1\ny0 = 1.0\nseed = 14\nt_end = 100.0\ndt = 0.01\nsample_dt = 0.05\n"
+     "max_events = 1000\n"},
 }};
 
 #undef PODIA_TEN_FEET
@@ -85,7 +87,9 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 9> kSweeps =
      "# d = 10 / N, D = 10), random starts of the crawl's seed, t = 100. The foot count is one value per\n"
      "# sweep, so this is N = 10; podia reproduce runs N = 10, 30, 100, 300, 1000 with\n"
      "# --set feet=N --set spacing=10/N --set kp=10/N (4 starts each).\n"
+     "# Many feet have many events a step: every one located (max_events = 1000).\n"
      "[model]\npreset = \"crawl\"\nfeet = 10\nspacing = 1.0\nbody_length = 10.0\nkp = 1.0\nfmax_share = 0.1\n"
+     "max_events = 1000\n"
      "[sweep]\ninitial_states = 4\n"},
 }};
 

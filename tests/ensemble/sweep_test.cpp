@@ -192,6 +192,37 @@ TEST(Sweep, PaperCasesGetTheirVerdicts) {
   EXPECT_LT(std::abs(stall.mean_speed), 0.05);
 }
 
+TEST(Sweep, StepsWhoseEventsOutrunMaxEventsAreCounted) {
+  // A step ends with events still pending only once it has used max_events located rounds; its
+  // run counts it (capped_steps; those events were applied at the step's end, first order).
+  // The crawl needs at most a few rounds a step: none at the default cap, some at a cap of 1.
+  // A thousand feet (the asterias rule) have tens of events a step at dt = 0.01: at the old
+  // cap of 16 every step is capped, and the preset's cap of 1000 locates them all.
+  auto runs = [](const std::vector<std::string>& sets, int states, double t_end) {
+    std::vector<std::string> all = sets;
+    all.push_back("sweep.initial_states=" + std::to_string(states));
+    all.push_back("model.t_end=" + std::to_string(t_end));
+    const SweepSpec s = parse_sweep(sweep_table("", "", all));
+    std::vector<RunMeasures> out;
+    run_ensemble(
+        s.engine(), {best_isa(), Precision::f64, 1, 8}, 0, s.runs(),
+        [&](std::int64_t r) { return s.make(r); },
+        [&](std::int64_t, std::span<const RunMeasures> b) { out.insert(out.end(), b.begin(), b.end()); });
+    return out;
+  };
+  for (const RunMeasures& m : runs({"model.preset=\"crawl\""}, 4, 20.0)) EXPECT_EQ(m.capped_steps, 0);
+  int capped = 0;
+  for (const RunMeasures& m : runs({"model.preset=\"crawl\"", "model.max_events=1"}, 4, 20.0)) {
+    EXPECT_LE(m.capped_steps, 2000);  // at most once a step
+    capped += m.capped_steps;
+  }
+  EXPECT_GT(capped, 0);
+  const std::vector<std::string> many = {"model.preset=\"asterias\""};
+  for (const RunMeasures& m : runs({"model.preset=\"asterias\"", "model.max_events=16"}, 1, 0.2))
+    EXPECT_EQ(m.capped_steps, 20);  // every one of the 20 steps
+  for (const RunMeasures& m : runs(many, 1, 0.2)) EXPECT_EQ(m.capped_steps, 0);
+}
+
 TEST(Sweep, TheWideMapAtTheDefaultStepHasTheConvergedCellFractions) {
   // The wide (mg, F_max) map of issue 18 on a coarse grid: light (mg = 0.25) to heavy stars,
   // weak to strong feet, 8 starts a cell, t = 100. etd4 at the default dt = 0.01 (no

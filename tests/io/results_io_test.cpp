@@ -38,6 +38,7 @@ RunMeasures sample_measures(int k) {
   m.adhesion_detachments = 3 * k;
   m.friction_detachments = k + 1;
   m.x_total = k == 1 ? RunMeasures::nan : 200.0 / 3.0 + k;
+  m.capped_steps = 5 * k;
   return m;
 }
 
@@ -81,7 +82,7 @@ TEST(ResultsIo, HeaderHasOneColumnPerField) {
   const std::string h = results_header(two_by_two());
   EXPECT_EQ(h.rfind("run,cell,mg,fmax,state,status,failure,failure_time,gait,x_displacement,", 0), 0u) << h;
   EXPECT_NE(h.find(",mean_stroke,steps,strokes,push_work,pull_work,pull_fraction,adhesion_detachments,"
-                   "friction_detachments,x_total\n"),
+                   "friction_detachments,x_total,capped_steps\n"),
             std::string::npos)
       << h;
   EXPECT_EQ(std::count(h.begin(), h.end(), ','), 5 + analysis::run_measure_fields) << h;
@@ -123,8 +124,9 @@ TEST(ResultsIo, RejectsABadRowNamingFileAndLine) {
       {"blank", head + "\n", "partial row"},
       {"not_number", head + replace_cell(9, "1.5x"), "x_displacement '1.5x' is not a number"},
       {"empty_cell", head + replace_cell(10, ""), "mean_speed '' is not a number"},
-      // strokes: before push_work, pull_work, pull_fraction, the two detachment counts and x_total
-      {"not_int", head + replace_cell(int(std::count(row.begin(), row.end(), ',')) - 6, "3.5"),
+      // strokes: before push_work, pull_work, pull_fraction, the two detachment counts, x_total
+      // and capped_steps
+      {"not_int", head + replace_cell(int(std::count(row.begin(), row.end(), ',')) - 7, "3.5"),
        "strokes '3.5'"},
       {"failure", head + replace_cell(6, "wobble"), "unknown failure 'wobble'"},
       {"run_id", head + replace_cell(0, "5"), "run 5 where run 2 belongs"},
