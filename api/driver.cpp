@@ -57,8 +57,9 @@ std::string num(double v) {
 }  // namespace
 
 std::string describe(const Estimate& e) {
-  return sci(e.run_steps) + " integrator steps (about " + human_time(e.run_steps / kRunStepsPerCoreSecond) +
-         " on one core) and " + human_bytes(e.bytes) + " of memory";
+  return sci(e.run_steps) + " integrator steps (about " +
+         human_time(e.run_steps * e.step_cost / kRunStepsPerCoreSecond) + " on one core) and " +
+         human_bytes(e.bytes) + " of memory";
 }
 
 void check_estimate(const std::string& what, const Estimate& e, double max_steps, double max_bytes,
@@ -73,7 +74,7 @@ void check_estimate(const std::string& what, const Estimate& e, double max_steps
 Estimate sweep_estimate(const SweepSpec& spec) {
   const double runs = double(spec.runs());
   const double steps = std::ldexp(spec.base.t_end / spec.base.dt, spec.runs() > 0 ? spec.make(0).refine : 0);
-  return {runs * steps, runs * double(sizeof(analysis::RunMeasures))};
+  return {runs * steps, runs * double(sizeof(analysis::RunMeasures)), step_cost(spec.base.model.feet)};
 }
 
 void check_sweep_caps(const SweepSpec& spec, bool allow_large) {
@@ -88,7 +89,8 @@ void check_run_caps(const RunConfig& cfg, bool allow_large) {
   const double bytes = rows * double(5 + 3 * cfg.model.feet) * 8.0;
   char t_end[32];
   std::snprintf(t_end, sizeof t_end, "%.17g", cfg.t_end);
-  check_estimate(std::string("simulate of t_end = ") + t_end, {2 * steps, bytes}, 2e9, 4e9, allow_large);
+  check_estimate(std::string("simulate of t_end = ") + t_end, {2 * steps, bytes, step_cost(cfg.model.feet)},
+                 2e9, 4e9, allow_large);
 }
 
 void check_boundary_caps(const BoundarySpec& spec, bool allow_large) {
@@ -101,7 +103,9 @@ void check_boundary_caps(const BoundarySpec& spec, bool allow_large) {
   const double steps = std::ldexp(spec.grid.base.t_end / spec.grid.base.dt,
                                   spec.grid.runs() > 0 ? spec.grid.make(0).refine : 0);
   check_estimate("boundary search of about " + sci(runs) + " runs",
-                 {runs * steps, runs * 2.0 * double(sizeof(analysis::RunMeasures))}, 1e11, 8e9, allow_large);
+                 {runs * steps, runs * 2.0 * double(sizeof(analysis::RunMeasures)),
+                  step_cost(spec.grid.base.model.feet)},
+                 1e11, 8e9, allow_large);
 }
 
 namespace {

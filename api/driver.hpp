@@ -29,7 +29,19 @@ namespace podia::driver {
 struct Estimate {
   double run_steps = 0;  ///< integrator steps over every run
   double bytes = 0;      ///< memory kept (samples, results)
+  double step_cost = 1;  ///< one step's work in ten-foot steps (`step_cost`), for the time
 };
+
+/// The work of one step of N feet in ten-foot steps: N / 10 feet, each dearer as N grows,
+/// because the events a step grow like N and each located one is a pass over all the feet:
+/// (N / 10) (1 + (N - 10) / 6) for N >= 10: 13, 160, 1480 and 16600 at N = 30, 100, 300 and
+/// 1000. The `many-feet` sweeps (4 starts, t = 100, one thread, half the lanes empty, Dec 20)
+/// took 8.3 us, 30 us, 230 us and 2.4 ms an instance-step there: 83, 305, 2300 and 24000
+/// ten-foot steps of 1e-7 s. An estimate within a few times, as the rest of this one.
+inline double step_cost(int feet) {
+  const double n = double(feet);
+  return n / 10.0 * (n > 10 ? 1.0 + (n - 10.0) / 6.0 : 1.0);
+}
 /// "5.6e+07 integrator steps (about 5.6 s on one core) and 191 KB of memory".
 std::string describe(const Estimate& e);
 /// Throws ConfigError naming the estimate and `--allow-large` when it is over the caps:

@@ -68,6 +68,26 @@ TEST(SweepCli, WritesTablesAndIsIdenticalForAnyThreadsAndChunk) {
   EXPECT_EQ(names, (std::set<std::string>{".podia-sweep.json", "cells.csv", "results.csv", "sweep.json"}));
 }
 
+TEST(SweepCli, TheTimeEstimateWeighsTheFeet) {
+  // A dry run prints the estimate: 4 runs x 1e4 steps at 1e7 ten-foot steps a second, times a
+  // step's cost in ten-foot steps (api/driver.hpp step_cost): 1 at N = 10 (0.004 s), and
+  // (1000 / 10) (1 + 990 / 6) = 16600 at N = 1000 (66.4 s; the run takes about 96 CPU-s).
+  Scratch s("estimate");
+  const std::string many = "sweep --preset many-feet --dry-run --out '" + (s.root / "o").string() + "'";
+  ASSERT_EQ(run_podia(many, s.root / "ten", s.root / "err"), 0) << slurp(s.root / "err");
+  ASSERT_EQ(run_podia(many + " --set feet=1000 --set spacing=0.01 --set kp=0.01", s.root / "thousand",
+                      s.root / "err"),
+            0)
+      << slurp(s.root / "err");
+  EXPECT_NE(slurp(s.root / "ten").find("4e+04 integrator steps (about 0.004 s on one core)"),
+            std::string::npos)
+      << slurp(s.root / "ten");
+  EXPECT_NE(slurp(s.root / "thousand").find("4e+04 integrator steps (about 66.4 s on one core)"),
+            std::string::npos)
+      << slurp(s.root / "thousand");
+  EXPECT_FALSE(fs::exists(s.root / "o"));
+}
+
 TEST(SweepCli, ResumeAfterACutCheckpointGivesTheSameResults) {
   Scratch s("resume");
   const fs::path full = s.root / "full", cut = s.root / "cut";
