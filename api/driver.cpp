@@ -95,7 +95,7 @@ void check_run_caps(const RunConfig& cfg, bool allow_large) {
 
 void check_boundary_caps(const BoundarySpec& spec, bool allow_large) {
   // the scan's probes, and bisection's: a few crossings a column, log2(grid points) probes each
-  const double per_probe = double(spec.grid.states);
+  const double per_probe = double(spec.starts);
   const double probes =
       double(spec.columns()) *
       (double(spec.scan.size()) + 4.0 * std::ceil(std::log2(double(spec.inner_points()) + 1)));
@@ -160,12 +160,13 @@ PreparedBoundary prepare_boundary(const BoundaryRequest& r) {
 
 BoundaryTables boundary_tables(const BoundarySpec& spec, const BoundaryResult& R) {
   const SweepSpec& g = spec.grid;
-  const int K = g.states;
+  const int K = spec.starts;
   BoundaryTables t;
   t.results_csv = results_header(g);
   t.probes_csv = cells_header(g);
   for (const auto& [cell, runs] : R.probes) {
-    for (int k = 0; k < K; ++k) append_result(t.results_csv, g, cell * K + k, runs[std::size_t(k)]);
+    for (std::size_t k = 0; k < runs.size(); ++k)
+      append_result(t.results_csv, g, cell * g.states + std::int64_t(k), runs[k]);
     append_cell(t.probes_csv, g, cell, analysis::cell_stats(runs));
   }
   const std::string outer = spec.has_outer() ? g.axes.front().name : "";
@@ -178,7 +179,7 @@ BoundaryTables boundary_tables(const BoundarySpec& spec, const BoundaryResult& R
     if (!outer.empty()) t.boundary_csv += num(ov) + ",";
     t.boundary_csv += x.kind + "," + num(x.estimate) + "," + num(x.lo) + "," + num(x.hi) + "," +
                       num(x.bracket_lo) + "," + num(x.bracket_hi) + "," + std::to_string(x.probes) + "," +
-                      std::to_string(std::int64_t(x.probes) * K) + "," + x.note + "\n";
+                      std::to_string(std::int64_t(x.probes) * K + x.extra_runs) + "," + x.note + "\n";
     nlohmann::json c = {{"kind", x.kind},
                         {"estimate", jnum(x.estimate)},
                         {"interval", {jnum(x.lo), jnum(x.hi)}},

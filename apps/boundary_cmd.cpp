@@ -83,14 +83,13 @@ int run_boundary(const BoundaryArgs& a, BoundaryResult* out) {
       backend->run(0, std::int64_t(current.size()), make, {});
     }
   }
-  const std::int64_t scan_runs =
-      std::int64_t(spec.columns()) * std::int64_t(spec.scan.size()) * spec.grid.states;
+  const std::int64_t scan_runs = std::int64_t(spec.columns()) * std::int64_t(spec.scan.size()) * spec.starts;
   if (a.dry_run) {
     std::printf(
         "podia boundary: %d column(s), at most %zu scan probes x %d starts each (%lld runs; seeded columns "
         "skip "
         "theirs), then bisection to %s (the grid would be %lld runs): checked; nothing written\n",
-        spec.columns(), spec.scan.size(), spec.grid.states, (long long)scan_runs,
+        spec.columns(), spec.scan.size(), spec.starts, (long long)scan_runs,
         shown(spec.settings.resolution).c_str(), (long long)spec.grid_runs());
     return 0;
   }
@@ -153,7 +152,7 @@ int run_boundary(const BoundaryArgs& a, BoundaryResult* out) {
   if (!a.quiet)
     std::fprintf(stderr,
                  "podia boundary: %d column(s), scan of %zu probes x %d starts, bisection to %s on %s (%s)\n",
-                 spec.columns(), spec.scan.size(), spec.grid.states, shown(spec.settings.resolution).c_str(),
+                 spec.columns(), spec.scan.size(), spec.starts, shown(spec.settings.resolution).c_str(),
                  spec.inner().name.c_str(), backend->summary().c_str());
   const auto t0 = std::chrono::steady_clock::now();
   std::int64_t sequence = 0;  // rows in the checkpoint so far
@@ -186,7 +185,7 @@ int run_boundary(const BoundaryArgs& a, BoundaryResult* out) {
     sequence += std::int64_t(runs.size());
     if (!a.quiet)
       std::fprintf(stderr, "podia boundary: round %d: %lld runs (%lld probes)%s\n", round,
-                   (long long)runs.size(), (long long)(runs.size() / std::size_t(spec.grid.states)),
+                   (long long)runs.size(), (long long)(runs.size() / std::size_t(spec.starts)),
                    reuse ? ", some from the checkpoint" : "");
     ++round;
     return out;

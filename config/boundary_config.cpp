@@ -17,6 +17,13 @@ void read(const toml::node& n, const keys::Key& k, double& out) {
   keys::require_value(k.dotted(), k.check, out);
 }
 
+void read(const toml::node& n, const keys::Key& k, int& out) {
+  if (!n.is_integer()) fail(std::string(k.name), "must be a whole number");
+  const double v = double(*n.value<std::int64_t>());
+  keys::require_value(k.dotted(), k.check, v);
+  out = int(v);
+}
+
 template <class E>
 requires std::is_enum_v<E>
 void read(const toml::node& n, const keys::Key& k, E& out) {
@@ -48,7 +55,10 @@ BoundarySettings resolve_boundary(const toml::table* table) {
 }
 
 nlohmann::json to_json(const BoundarySettings& s) {
-  return {{"measure", to_string(s.measure)}, {"level", s.level}, {"resolution", s.resolution}};
+  return {{"measure", to_string(s.measure)},
+          {"level", s.level},
+          {"resolution", s.resolution},
+          {"max_starts", s.max_starts}};
 }
 
 toml::table boundary_table(const std::string& preset, const std::string& file,

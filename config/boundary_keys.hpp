@@ -35,6 +35,9 @@ enum class BoundaryMeasure {
   X(level, double, 0.5, finite(), fixed, "-", "",                                                         \
     "the level the statistic crosses (for limits, a fraction: in [0, 1])")                                \
   X(resolution, double, 0.01, gt(0), fixed, "inner axis", "",                                             \
-    "bisection ends when a bracket is this narrow on the inner axis (the inner axis's grid step)")
+    "bisection ends when a bracket is this narrow on the inner axis (the inner axis's grid step)")        \
+  X(max_starts, int, 0, between(0, 1000000), fixed, "-", "0 (off)",                                       \
+    "more starts near a crossing: the probes that hold a crossing's interval open double their starts, "  \
+    "up to this many, while it is wider than 2 resolutions (0: the sweep's initial_states only)")
 
 }  // namespace podia

@@ -54,8 +54,9 @@ struct Bracket {
   int A, B;     ///< the scan bracket it started as
   bool rising;  ///< side(b) (the statistic at b is >= the level)
   int probes = 2;
-  std::string dead;  ///< why it stopped unresolved
-  int moves = 0;     ///< a seed's moves so far
+  std::string dead;             ///< why it stopped unresolved
+  int moves = 0;                ///< a seed's moves so far
+  std::int64_t extra_runs = 0;  ///< runs added to its probes beyond K (max_starts)
 };
 
 /// A seed's half width beyond the interpolated crossing, in grid steps, and how often a seed
@@ -97,6 +98,7 @@ std::string stat_name(Statistic s, BoundaryMeasure m) {
 
 nlohmann::json BoundarySpec::to_json() const {
   nlohmann::json j = grid.to_json();
+  j["states_per_cell"] = starts;  // the starts a probe takes first; grid.states may be max_starts
   j["kind"] = "boundary";
   j["boundary"] = podia::to_json(settings);
   j["boundary"]["inner"] = inner().name;
@@ -117,6 +119,16 @@ BoundarySpec parse_boundary(const toml::table& doc, const std::string& base_dir)
   const toml::table rest = sweep_part(doc);
   b.grid = parse_sweep(rest, base_dir);
   SweepSpec& g = b.grid;
+  b.starts = g.states;
+  if (const int M = b.settings.max_starts; M > 0) {
+    if (M < g.states)
+      fail("boundary.max_starts", "must be 0 (off) or at least sweep.initial_states = " +
+                                      std::to_string(g.states) + " (got " + std::to_string(M) + ")");
+    if (!g.state_theta.empty() && M > g.states)
+      fail("boundary.max_starts", "needs drawn starts: sweep.initial_states_file holds only " +
+                                      std::to_string(g.states) + " (got " + std::to_string(M) + ")");
+    g.states = M;  // runs are numbered for M starts a probe; probes take K of them first
+  }
   if (g.perturb != Perturb::none)
     fail("perturb", "a boundary searches a grid; a Monte Carlo [perturb] table has none");
   if (g.axes.empty() || g.axes.size() > 2)
@@ -198,7 +210,7 @@ ProbeValue probe_value(Statistic stat, BoundaryMeasure measure, std::span<const 
 }
 
 BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_round) {
-  const int C = spec.columns(), K = spec.grid.states;
+  const int C = spec.columns(), K = spec.starts, M = spec.grid.states;
   const double L = spec.settings.level;
   const BoundaryMeasure bm = spec.settings.measure;
   std::vector<Statistic> stats;
@@ -246,6 +258,7 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
     x.probes = br.probes;
     x.bracket_lo = spec.inner_value(br.a);
     x.bracket_hi = spec.inner_value(br.b);
+    x.extra_runs = br.extra_runs;
     if (!br.dead.empty()) {
       x.note = br.dead;
       return x;
@@ -496,6 +509,77 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
     }
     seeding = std::move(moving);
     open = std::move(still);
+  }
+
+  // More starts near crossings (max_starts M > K): while a crossing's interval is wider than 2
+  // grid steps, the probes inside it (its final bracket's ends among them) double their starts,
+  // up to M, all such probes of all columns in one round. A bracket whose ends then agree in
+  // side takes the nearest probed pair that differs within the interval it had, or ends
+  // unresolved; no new point is probed.
+  for (int growth = 0; M > K && growth < 64; ++growth) {
+    std::map<std::int64_t, std::pair<int, int>> grow;  // cell -> (column, inner index)
+    std::vector<std::pair<Bracket*, Crossing>> wide;
+    for (Bracket& br : done) {
+      if (!br.dead.empty()) continue;
+      const Crossing x = estimate(br);
+      if (!x.resolved() || !(x.hi - x.lo > 2 * grid_step * (1 + 1e-9))) continue;
+      bool grows = false;
+      for (int i = 0; i < n; ++i)
+        if (const double v = spec.inner_value(i); v >= x.lo && v <= x.hi)
+          if (const auto it = R.probes.find(cell_of(br.column, i));
+              it != R.probes.end() && int(it->second.size()) < M)
+            grow[it->first] = {br.column, i}, grows = true;
+      if (grows) wide.push_back({&br, x});
+    }
+    if (grow.empty()) break;
+    std::vector<std::int64_t> runs;
+    std::vector<std::pair<std::int64_t, int>> added;  // cell, how many
+    for (const auto& [cell, ci] : grow) {
+      const int have = int(R.probes.at(cell).size()), want = std::min(M, 2 * have);
+      for (int k = have; k < want; ++k) runs.push_back(spec.grid_run(ci.first, ci.second, k));
+      added.push_back({cell, want - have});
+    }
+    const std::vector<analysis::RunMeasures> got = run_round(runs);
+    if (got.size() != runs.size())
+      throw std::logic_error("boundary: a round returned the wrong number of runs");
+    std::size_t at = 0;
+    for (const auto& [cell, count] : added) {
+      auto& v = R.probes[cell];
+      v.insert(v.end(), got.begin() + std::ptrdiff_t(at),
+               got.begin() + std::ptrdiff_t(at + std::size_t(count)));
+      at += std::size_t(count);
+      R.column_runs[std::size_t(cell / spec.inner_points())] += count;
+    }
+    R.runs += std::int64_t(runs.size());
+    ++R.rounds;
+    for (auto& [brp, x] : wide) {
+      Bracket& br = *brp;
+      for (int i = 0; i < n; ++i)
+        if (const double v = spec.inner_value(i); v >= x.lo && v <= x.hi)
+          for (const auto& [cell, count] : added)
+            if (cell == cell_of(br.column, i)) br.extra_runs += count;
+      if (side(br, br.a) == int(!br.rising) && side(br, br.b) == int(br.rising)) continue;
+      // the nearest probed pair within the old interval whose sides differ the bracket's way
+      std::vector<int> probed;
+      for (int i = 0; i < n; ++i)
+        if (const double v = spec.inner_value(i);
+            v >= x.lo && v <= x.hi && R.probes.count(cell_of(br.column, i)) && side(br, i) >= 0)
+          probed.push_back(i);
+      int best = -1;
+      double best_d = 0;
+      for (std::size_t j = 0; j + 1 < probed.size(); ++j) {
+        const int p = probed[j], q = probed[j + 1];
+        if (side(br, p) != int(!br.rising) || side(br, q) != int(br.rising)) continue;
+        const double d = std::abs(0.5 * (spec.inner_value(p) + spec.inner_value(q)) - x.estimate);
+        if (best < 0 || d < best_d) best = int(j), best_d = d;
+      }
+      if (best < 0) {
+        br.dead = "with more starts no probed pair brackets the level";
+        continue;
+      }
+      br.a = probed[std::size_t(best)], br.b = probed[std::size_t(best) + 1];
+      br.A = std::min(br.A, br.a), br.B = std::max(br.B, br.b);
+    }
   }
 
   std::vector<std::vector<Crossing>> by_column(static_cast<std::size_t>(C));

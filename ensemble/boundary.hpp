@@ -28,6 +28,12 @@
 ///             neither parent is taken to cross nowhere in between: a seeded column can miss a
 ///             crossing that neither parent has (a narrow band);
 ///   estimate  the level's linear interpolation between the final bracket's two probes;
+///   starts    with `max_starts` M > K, once every column is done: while a crossing's interval
+///             is wider than 2 resolutions, the probes that hold it open (its final bracket's
+///             ends and the probes its interval reaches over) double their starts, up to M, in
+///             rounds of all such probes. A crossing whose bracket's ends then agree in side
+///             takes the nearest probed pair that differs, within its interval's reach (a
+///             bracket that may be wider than the resolution); no new points are probed;
 ///   interval  estimate -+ 1.96 s / |slope|: s the statistic's spread at the level (binomial
 ///             sqrt(L (1 - L) / K) for a fraction, over the runs it counts; the standard error
 ///             of the mean for a measure), the slope a least-squares line (Eigen) through the
@@ -60,20 +66,23 @@ namespace podia {
 
 /// A boundary search, resolved and checked.
 struct BoundarySpec {
-  SweepSpec grid;  ///< the probes' grid sweep: [outer,] inner refined to the resolution
+  SweepSpec grid;  ///< the probes' grid sweep: [outer,] inner refined to the resolution; its
+                   ///< `states` is the most starts a probe may take (max_starts, else K)
   BoundarySettings settings;
+  int starts = 1;         ///< K: the starts a probe takes first (the document's initial_states)
   std::vector<int> scan;  ///< grid indices of the coarse scan, ascending
   int columns() const { return has_outer() ? int(grid.axes.front().values.size()) : 1; }
   int inner_points() const { return int(grid.axes.back().values.size()); }
   bool has_outer() const { return grid.axes.size() == 2; }
   const Axis& inner() const { return grid.axes.back(); }
   double inner_value(int i) const { return inner().values[std::size_t(i)]; }
-  /// The grid sweep's run of start k of probe (column, i).
+  /// The grid sweep's run of start k of probe (column, i): start k is the sweep's draw k, so
+  /// the first K of a probe are a K-start grid sweep's cell, bit for bit.
   std::int64_t grid_run(int column, int i, int k) const {
     return (std::int64_t(column) * inner_points() + i) * grid.states + k;
   }
-  /// The grid sweep's runs a full grid at this resolution would take.
-  std::int64_t grid_runs() const { return grid.runs(); }
+  /// The runs a full grid of K starts a cell at this resolution would take.
+  std::int64_t grid_runs() const { return grid.cells() * starts; }
   nlohmann::json to_json() const;
 };
 
@@ -102,8 +111,9 @@ struct Crossing {
   std::string kind;  ///< lower, upper, transition, transition_back, rise, fall; or no_*
   double estimate = analysis::RunMeasures::nan, lo = estimate, hi = estimate;  ///< NaN for no_*
   double bracket_lo = estimate, bracket_hi = estimate;  ///< the final bracket's inner values
-  int probes = 0;    ///< probes of this bracket (its scan ends and midpoints)
-  std::string note;  ///< why it is unresolved, if it is
+  int probes = 0;               ///< probes of this bracket (its scan ends and midpoints)
+  std::int64_t extra_runs = 0;  ///< starts added to the probes in its interval (max_starts)
+  std::string note;             ///< why it is unresolved, if it is
   bool resolved() const { return estimate == estimate; }
 };
 

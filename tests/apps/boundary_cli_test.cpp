@@ -114,6 +114,48 @@ TEST(BoundaryCli, ResumesAfterAKillToTheSameBytes) {
   EXPECT_EQ(run_podia("boundary " + small + " --out '" + b.string() + "'", s.root / "err"), 2);
 }
 
+TEST(BoundaryCli, MoreStartsAreTheRowsOfAGridOfThatManyAndResumeToTheSameBytes) {
+  // With max_starts = 16 a probe's runs are numbered as a 16-start grid's: every row of the
+  // search is that grid sweep's row of the same run number, bit for bit; a kill and --resume
+  // give the same bytes.
+  Scratch s("more");
+  const std::string more = small + " --set boundary.max_starts=16";
+  const fs::path a = s.root / "a", b = s.root / "b", g = s.root / "g";
+  ASSERT_EQ(run_podia("boundary " + more + " --out '" + a.string() + "'", s.root / "err"), 0)
+      << slurp(s.root / "err");
+  const auto j = nlohmann::json::parse(slurp(a / "boundary.json"));
+  EXPECT_EQ(j["grid_runs"], 31 * 4);  // measured against the grid of the document's 4 starts
+  EXPECT_EQ(j["boundary"]["max_starts"], 16);
+  ASSERT_EQ(run_podia("sweep --preset phase-mg-fmax --set 'sweep.mg=[1.5]' --set "
+                      "'sweep.fmax={from=0.2,to=3.2,steps=31}' --set model.gamma=50 " +
+                          windows + " --set sweep.initial_states=16 --out '" + g.string() + "'",
+                      s.root / "err"),
+            0)
+      << slurp(s.root / "err");
+  std::map<std::string, std::string> grid;
+  for (const auto& l : lines(slurp(g / "results.csv"))) {
+    const auto c1 = l.find(','), c2 = l.find(',', c1 + 1), c3 = l.find(',', c2 + 1);
+    grid[l.substr(0, c1)] = l.substr(c1 + 1, c2 - c1) + l.substr(c3 + 1);
+  }
+  const auto rows = lines(slurp(a / "results.csv"));
+  int beyond = 0;  // rows of starts 4..15: the extra starts
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto c1 = rows[i].find(',');
+    const std::string run = rows[i].substr(0, c1);
+    ASSERT_TRUE(grid.count(run)) << rows[i];
+    EXPECT_EQ(rows[i].substr(c1 + 1), grid[run]) << "run " << run;
+    beyond += std::stoll(run) % 16 >= 4;
+  }
+  EXPECT_GT(beyond, 0);
+  const std::string cmd = "timeout -s KILL 0.4 '" + podia_bin + "' boundary " + more +
+                          " --threads 1 --out '" + b.string() + "' >/dev/null 2>&1";
+  (void)std::system(cmd.c_str());
+  ASSERT_EQ(run_podia("boundary " + more + " --resume --out '" + b.string() + "'", s.root / "err"), 0)
+      << slurp(s.root / "err");
+  EXPECT_EQ(slurp(a / "results.csv"), slurp(b / "results.csv"));
+  EXPECT_EQ(slurp(a / "boundary.csv"), slurp(b / "boundary.csv"));
+}
+
 void expect_refused(const std::string& sets, const std::string& names) {
   Scratch s("bad");
   const fs::path out = s.root / "out";

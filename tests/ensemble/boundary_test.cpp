@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "config/boundary_config.hpp"
 #include "config/run_config.hpp"
@@ -125,6 +126,52 @@ TEST(Boundary, TheIntervalReachesOverProbesThatDoNotDifferFromTheLevel) {
   EXPECT_NEAR(up.estimate, 0.5, 1e-12);
   EXPECT_DOUBLE_EQ(up.lo, 0.3);  // the scan bracket's end: 0.5 - 0.392 lies below it
   EXPECT_DOUBLE_EQ(up.hi, 0.8);  // was 0.5, the scan bracket's end, before the reach
+}
+
+TEST(Boundary, ProbesInAWideIntervalTakeMoreStartsUpToMaxStarts) {
+  // Start k fails from 0.205 + 0.04 ((7 k) mod 16): 16 starts spread evenly over 0.205..0.805.
+  // With K = 4 (0.205, 0.485, 0.765, 0.405): scan 0, 0.5, 1 -> f = 0, 3/4, 1; midpoints 0.2 (0),
+  // 0.3 (1/4), 0.4 (1/4) -> bracket (0.4, 0.5), estimate 0.45, interval [0.2, 0.5] (0 at 0.2
+  // differs from the level, 1 at 1.0 bounds the scan bracket): wider than 2 steps. So the
+  // probes at 0.2 .. 0.5 take 8 starts (f(0.4) = 3/8, f(0.5) = 5/8: still [0.2, 0.5]), then 16:
+  // f(0.3) = 3/16, f(0.4) = 5/16, f(0.5) = 8/16. The estimate is then 0.4 + (0.5 - 5/16) /
+  // (3/16) 0.1 = 0.5, the 16-start grid's; 3/16 at 0.3 differs, so the interval is [0.3, 0.5].
+  const std::string doc =
+      "[model]\npreset = \"crawl\"\n[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n"
+      "initial_states = 4\n[boundary]\nresolution = 0.1\n";
+  auto thr = [](int k, double) { return 0.205 + 0.04 * double((7 * k) % 16); };
+  const BoundarySpec plain = spec_of(doc);
+  const BoundaryResult P = find_boundaries(plain, synthetic(plain, thr));
+  ASSERT_GE(P.crossings.size(), 1u);
+  EXPECT_NEAR(P.crossings[0].estimate, 0.45, 1e-12);
+  EXPECT_DOUBLE_EQ(P.crossings[0].lo, 0.2);
+  EXPECT_DOUBLE_EQ(P.crossings[0].hi, 0.5);
+
+  const BoundarySpec s = spec_of(doc + "max_starts = 16\n");
+  EXPECT_EQ(s.starts, 4);
+  EXPECT_EQ(s.grid.states, 16);      // runs are numbered for 16 starts a probe
+  EXPECT_EQ(s.grid_runs(), 11 * 4);  // the grid it is measured against: 4 starts a cell
+  std::vector<std::int64_t> seen;
+  const BoundaryResult R = find_boundaries(s, synthetic(s, thr, &seen));
+  ASSERT_GE(R.crossings.size(), 1u);
+  const Crossing& up = R.crossings[0];
+  EXPECT_EQ(up.kind, "upper");
+  EXPECT_DOUBLE_EQ(up.bracket_lo, 0.4);
+  EXPECT_DOUBLE_EQ(up.bracket_hi, 0.5);
+  EXPECT_NEAR(up.estimate, 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(up.lo, 0.3);
+  EXPECT_DOUBLE_EQ(up.hi, 0.5);
+  EXPECT_EQ(up.extra_runs, 4 * 12);
+  for (int i : {2, 3, 4, 5}) EXPECT_EQ(R.probes.at(i).size(), 16u) << "probe " << i;
+  for (int i : {0, 10}) EXPECT_EQ(R.probes.at(i).size(), 4u) << "probe " << i;
+  EXPECT_EQ(R.runs, 6 * 4 + 4 * 12);
+  EXPECT_EQ(R.rounds, 4 + 2);  // the search's, then two doublings
+  // every run once; a probe's first 4 are the 4-start search's (start k, the same draw)
+  EXPECT_EQ(std::set<std::int64_t>(seen.begin(), seen.end()).size(), seen.size());
+  for (std::size_t r = 0; r < 24; ++r) EXPECT_LT(seen[r] % 16, 4) << "run " << seen[r];
+  // off by default, and refused below initial_states
+  EXPECT_EQ(spec_of(doc).grid.states, 4);
+  EXPECT_THROW(spec_of(doc + "max_starts = 2\n"), ConfigError);
 }
 
 TEST(Boundary, FindsSeveralCrossingsInOneColumnAndAMeasuresMean) {
