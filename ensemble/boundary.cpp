@@ -514,13 +514,28 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
   // More starts near crossings (max_starts M > K): while a crossing's interval is wider than 2
   // grid steps, the probes inside it (its final bracket's ends among them) double their starts,
   // up to M, all such probes of all columns in one round. A bracket whose ends then agree in
-  // side takes the nearest probed pair that differs within the interval it had, or ends
-  // unresolved; no new point is probed.
+  // side takes the column's probed pair nearest its estimate that differs (or ends unresolved),
+  // and is bisected again in the same rounds, a new probe taking as many starts as its
+  // bracket's ends have.
   for (int growth = 0; M > K && growth < 64; ++growth) {
     std::map<std::int64_t, std::pair<int, int>> grow;  // cell -> (column, inner index)
     std::vector<std::pair<Bracket*, Crossing>> wide;
+    std::vector<Bracket*> halve;  // re-found brackets wider than a grid step: bisected again
+    std::map<std::int64_t, std::pair<int, int>> mids;  // a new probe takes its bracket's ends' starts
+    std::map<std::int64_t, int> mid_starts;
+    for (Bracket& br : done)
+      if (br.dead.empty() && br.b - br.a > 1) {
+        const int m = (br.a + br.b) / 2;
+        halve.push_back(&br);
+        const std::int64_t cell = cell_of(br.column, m);
+        if (R.probes.count(cell)) continue;
+        mids[cell] = {br.column, m};
+        const int ends = int(std::max(R.probes.at(cell_of(br.column, br.a)).size(),
+                                      R.probes.at(cell_of(br.column, br.b)).size()));
+        mid_starts[cell] = std::max(mid_starts[cell], ends);
+      }
     for (Bracket& br : done) {
-      if (!br.dead.empty()) continue;
+      if (!br.dead.empty() || br.b - br.a > 1) continue;
       const Crossing x = estimate(br);
       if (!x.resolved() || !(x.hi - x.lo > 2 * grid_step * (1 + 1e-9))) continue;
       bool grows = false;
@@ -531,13 +546,19 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
             grow[it->first] = {br.column, i}, grows = true;
       if (grows) wide.push_back({&br, x});
     }
-    if (grow.empty()) break;
+    if (grow.empty() && halve.empty()) break;
     std::vector<std::int64_t> runs;
     std::vector<std::pair<std::int64_t, int>> added;  // cell, how many
     for (const auto& [cell, ci] : grow) {
       const int have = int(R.probes.at(cell).size()), want = std::min(M, 2 * have);
       for (int k = have; k < want; ++k) runs.push_back(spec.grid_run(ci.first, ci.second, k));
       added.push_back({cell, want - have});
+    }
+    for (const auto& [cell, ci] : mids) {
+      const int starts = mid_starts.at(cell);
+      for (int k = 0; k < starts; ++k) runs.push_back(spec.grid_run(ci.first, ci.second, k));
+      added.push_back({cell, starts});
+      ++R.column_probes[std::size_t(ci.first)];
     }
     const std::vector<analysis::RunMeasures> got = run_round(runs);
     if (got.size() != runs.size())
@@ -552,6 +573,20 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
     }
     R.runs += std::int64_t(runs.size());
     ++R.rounds;
+    for (Bracket* brp : halve) {  // keep the half whose ends differ in side
+      Bracket& br = *brp;
+      const int m = (br.a + br.b) / 2;
+      ++br.probes;
+      if (const auto it = mid_starts.find(cell_of(br.column, m)); it != mid_starts.end())
+        br.extra_runs += it->second - K;  // a probe is counted as K starts in `probes`
+      const int sm = side(br, m);
+      if (sm < 0) {
+        br.dead = stat_name(br.stat, bm) + " undefined at " + spec.inner().name + " = " +
+                  keys::number_text(spec.inner_value(m));
+        continue;
+      }
+      (sm == int(br.rising) ? br.b : br.a) = m;
+    }
     for (auto& [brp, x] : wide) {
       Bracket& br = *brp;
       for (int i = 0; i < n; ++i)
@@ -559,12 +594,10 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
           for (const auto& [cell, count] : added)
             if (cell == cell_of(br.column, i)) br.extra_runs += count;
       if (side(br, br.a) == int(!br.rising) && side(br, br.b) == int(br.rising)) continue;
-      // the nearest probed pair within the old interval whose sides differ the bracket's way
+      // the probed pair of the column nearest the old estimate whose sides differ the bracket's way
       std::vector<int> probed;
       for (int i = 0; i < n; ++i)
-        if (const double v = spec.inner_value(i);
-            v >= x.lo && v <= x.hi && R.probes.count(cell_of(br.column, i)) && side(br, i) >= 0)
-          probed.push_back(i);
+        if (R.probes.count(cell_of(br.column, i)) && side(br, i) >= 0) probed.push_back(i);
       int best = -1;
       double best_d = 0;
       for (std::size_t j = 0; j + 1 < probed.size(); ++j) {
@@ -574,7 +607,7 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
         if (best < 0 || d < best_d) best = int(j), best_d = d;
       }
       if (best < 0) {
-        br.dead = "with more starts no probed pair brackets the level";
+        br.dead = "with more starts no probed pair of the column brackets the level";
         continue;
       }
       br.a = probed[std::size_t(best)], br.b = probed[std::size_t(best) + 1];

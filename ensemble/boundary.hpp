@@ -32,8 +32,8 @@
 ///             is wider than 2 resolutions, the probes that hold it open (its final bracket's
 ///             ends and the probes its interval reaches over) double their starts, up to M, in
 ///             rounds of all such probes. A crossing whose bracket's ends then agree in side
-///             takes the nearest probed pair that differs, within its interval's reach (a
-///             bracket that may be wider than the resolution); no new points are probed;
+///             takes the column's probed pair nearest its estimate that differs, and is
+///             bisected again (a new probe takes as many starts as the bracket's ends);
 ///   interval  estimate -+ 1.96 s / |slope|: s the statistic's spread at the level (binomial
 ///             sqrt(L (1 - L) / K) for a fraction, over the runs it counts; the standard error
 ///             of the mean for a measure), the slope a least-squares line (Eigen) through the

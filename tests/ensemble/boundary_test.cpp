@@ -174,6 +174,37 @@ TEST(Boundary, ProbesInAWideIntervalTakeMoreStartsUpToMaxStarts) {
   EXPECT_THROW(spec_of(doc + "max_starts = 2\n"), ConfigError);
 }
 
+TEST(Boundary, ABracketThatMoreStartsOverturnIsFoundAgainAndBisected) {
+  // Starts fail from 0.15, 0.45, 0.95, 0.35 (K = 4), then 0.65, 0.75, 0.85, 0.95 (max_starts 8).
+  // With 4: scan 0, 0.5, 1 -> f = 0, 3/4, 1; midpoints 0.2 (1/4), 0.3 (1/4), 0.4 (2/4) ->
+  // bracket (0.3, 0.4), estimate 0.4, interval [0.0547, 0.5]. The probes at 0.2 .. 0.5 take 8:
+  // f = 1/8, 1/8, 2/8, 3/8: the bracket's ends agree. The column's pair that differs nearest the
+  // estimate is (0.5, 1.0); bisected with 8-start probes: 0.7 (4/8 -> hi), 0.6 (3/8 -> lo) ->
+  // (0.6, 0.7), estimate 0.7, where the 8-start fraction crosses. Its interval reaches 1.0, whose
+  // probe then takes 8 starts too (f = 1). Rounds: 4 + 4; runs: 6 x 4 + 4 x 4 + 8 + 8 + 4.
+  const BoundarySpec s = spec_of(
+      "[model]\npreset = \"crawl\"\n[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n"
+      "initial_states = 4\n[boundary]\nresolution = 0.1\nmax_starts = 8\n");
+  const double thr[8] = {0.15, 0.45, 0.95, 0.35, 0.65, 0.75, 0.85, 0.95};
+  const BoundaryResult R = find_boundaries(s, synthetic(s, [&](int k, double) { return thr[k]; }));
+  ASSERT_GE(R.crossings.size(), 1u);
+  const Crossing& up = R.crossings[0];
+  EXPECT_EQ(up.kind, "upper");
+  EXPECT_DOUBLE_EQ(up.bracket_lo, 0.6);
+  EXPECT_DOUBLE_EQ(up.bracket_hi, 0.7);
+  EXPECT_NEAR(up.estimate, 0.7, 1e-12);
+  EXPECT_DOUBLE_EQ(up.hi, 1.0);
+  // lo: 0.7 - 1.96 sqrt(0.25 / 8) / 1.0855 (the slope through the probes at 0.2 .. 0.7 and 1.0)
+  EXPECT_NEAR(up.lo, 0.3808, 2e-4);
+  EXPECT_EQ(up.probes, 7);
+  EXPECT_EQ(std::int64_t(up.probes) * 4 + up.extra_runs,
+            56);  // every run but the scan probe at 1.0's first 4
+  EXPECT_EQ(R.runs, 60);
+  EXPECT_EQ(R.rounds, 8);
+  for (int i : {2, 3, 4, 5, 6, 7, 10}) EXPECT_EQ(R.probes.at(i).size(), 8u) << "probe " << i;
+  EXPECT_EQ(R.probes.at(0).size(), 4u);
+}
+
 TEST(Boundary, FindsSeveralCrossingsInOneColumnAndAMeasuresMean) {
   // mean_p is the inner value: it rises through 0.62 once, between 0.6 and 0.7
   BoundarySpec s = spec_of(std::string(kOneAxis) + "measure = \"mean_p\"\nlevel = 0.62\n");
