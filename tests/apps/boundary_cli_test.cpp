@@ -44,6 +44,15 @@ std::vector<std::string> lines(const std::string& s) {
   return v;
 }
 
+/// `podia boundary ARGS` into `out`, killed after `seconds` (anywhere: before, inside or after
+/// the rounds), then resumed; the resume's exit code.
+int kill_and_resume(const std::string& args, const fs::path& out, const fs::path& err, const char* seconds) {
+  const std::string cmd = std::string("timeout -s KILL ") + seconds + " '" + podia_bin + "' boundary " +
+                          args + " --threads 1 --out '" + out.string() + "' >/dev/null 2>&1";
+  (void)std::system(cmd.c_str());
+  return run_podia("boundary " + args + " --resume --out '" + out.string() + "'", err);
+}
+
 TEST(BoundaryCli, WritesItsTablesAndItsRowsAreTheGridSweeps) {
   Scratch s("tables");
   const fs::path a = s.root / "a";
@@ -96,12 +105,7 @@ TEST(BoundaryCli, ResumesAfterAKillToTheSameBytes) {
   Scratch s("resume");
   const fs::path a = s.root / "a", b = s.root / "b";
   ASSERT_EQ(run_podia("boundary " + small + " --out '" + a.string() + "'", s.root / "err"), 0);
-  // killed after a moment (anywhere: before, inside or after the rounds), then resumed
-  const std::string cmd = "timeout -s KILL 0.3 '" + podia_bin + "' boundary " + small +
-                          " --threads 1 --out '" + b.string() + "' >/dev/null 2>&1";
-  (void)std::system(cmd.c_str());
-  ASSERT_EQ(run_podia("boundary " + small + " --resume --out '" + b.string() + "'", s.root / "err"), 0)
-      << slurp(s.root / "err");
+  ASSERT_EQ(kill_and_resume(small, b, s.root / "err", "0.3"), 0) << slurp(s.root / "err");
   EXPECT_EQ(slurp(a / "results.csv"), slurp(b / "results.csv"));
   EXPECT_EQ(slurp(a / "boundary.csv"), slurp(b / "boundary.csv"));
   // a different search in that folder is refused, naming what differs
@@ -147,11 +151,7 @@ TEST(BoundaryCli, MoreStartsAreTheRowsOfAGridOfThatManyAndResumeToTheSameBytes) 
     beyond += std::stoll(run) % 16 >= 4;
   }
   EXPECT_GT(beyond, 0);
-  const std::string cmd = "timeout -s KILL 0.4 '" + podia_bin + "' boundary " + more +
-                          " --threads 1 --out '" + b.string() + "' >/dev/null 2>&1";
-  (void)std::system(cmd.c_str());
-  ASSERT_EQ(run_podia("boundary " + more + " --resume --out '" + b.string() + "'", s.root / "err"), 0)
-      << slurp(s.root / "err");
+  ASSERT_EQ(kill_and_resume(more, b, s.root / "err", "0.4"), 0) << slurp(s.root / "err");
   EXPECT_EQ(slurp(a / "results.csv"), slurp(b / "results.csv"));
   EXPECT_EQ(slurp(a / "boundary.csv"), slurp(b / "boundary.csv"));
 }

@@ -51,6 +51,18 @@ const char* kOneAxis =
     "[model]\npreset = \"crawl\"\n[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n"
     "initial_states = 4\n[boundary]\nresolution = 0.1\n";
 
+/// A one-axis search, F_max 0..1 scanned in `steps` values, to 0.1, K = 4 (`extra` appended to
+/// its [boundary] table), of starts that fail from thr[k]; its first crossing is an upper limit.
+BoundaryResult upper_search(int steps, const std::string& extra, const std::vector<double>& thr) {
+  const BoundarySpec s = spec_of(
+      "[model]\npreset = \"crawl\"\n[sweep]\nfmax = {from = 0.0, to = 1.0, steps = " + std::to_string(steps) +
+      "}\ninitial_states = 4\n[boundary]\nresolution = 0.1\n" + extra);
+  BoundaryResult R = find_boundaries(s, synthetic(s, [thr](int k, double) { return thr[std::size_t(k)]; }));
+  EXPECT_GE(R.crossings.size(), 1u);
+  if (!R.crossings.empty()) EXPECT_EQ(R.crossings[0].kind, "upper");
+  return R;
+}
+
 TEST(Boundary, GridIsTheSweepsAtTheResolutionAndTheScanIsSnappedToIt) {
   const BoundarySpec s = spec_of(kOneAxis);
   ASSERT_EQ(s.inner_points(), 11);
@@ -112,15 +124,13 @@ TEST(Boundary, TheIntervalReachesOverProbesThatDoNotDifferFromTheLevel) {
   // Below, the scan bracket's end 0.3 holds (0 at x = 0 differs). Above, the probe at 0.8
   // (f = 3/4) does not differ from the level: the interval reaches it, past the scan bracket,
   // and stops there because f(1) = 1 does.
-  const BoundarySpec s = spec_of(
-      "[model]\npreset = \"crawl\"\n[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 5}\n"
-      "initial_states = 4\n[boundary]\nresolution = 0.1\n");
-  ASSERT_EQ(s.scan, (std::vector<int>{0, 3, 5, 8, 10}));
-  const double thr[4] = {0.15, 0.43, 0.65, 0.95};
-  const BoundaryResult R = find_boundaries(s, synthetic(s, [&](int k, double) { return thr[k]; }));
+  ASSERT_EQ(spec_of("[model]\npreset = \"crawl\"\n[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 5}\n"
+                    "[boundary]\nresolution = 0.1\n")
+                .scan,
+            (std::vector<int>{0, 3, 5, 8, 10}));
+  const BoundaryResult R = upper_search(5, "", {0.15, 0.43, 0.65, 0.95});
   ASSERT_GE(R.crossings.size(), 1u);
   const Crossing& up = R.crossings[0];
-  EXPECT_EQ(up.kind, "upper");
   EXPECT_DOUBLE_EQ(up.bracket_lo, 0.4);
   EXPECT_DOUBLE_EQ(up.bracket_hi, 0.5);
   EXPECT_NEAR(up.estimate, 0.5, 1e-12);
@@ -182,14 +192,10 @@ TEST(Boundary, ABracketThatMoreStartsOverturnIsFoundAgainAndBisected) {
   // estimate is (0.5, 1.0); bisected with 8-start probes: 0.7 (4/8 -> hi), 0.6 (3/8 -> lo) ->
   // (0.6, 0.7), estimate 0.7, where the 8-start fraction crosses. Its interval reaches 1.0, whose
   // probe then takes 8 starts too (f = 1). Rounds: 4 + 4; runs: 6 x 4 + 4 x 4 + 8 + 8 + 4.
-  const BoundarySpec s = spec_of(
-      "[model]\npreset = \"crawl\"\n[sweep]\nfmax = {from = 0.0, to = 1.0, steps = 3}\n"
-      "initial_states = 4\n[boundary]\nresolution = 0.1\nmax_starts = 8\n");
-  const double thr[8] = {0.15, 0.45, 0.95, 0.35, 0.65, 0.75, 0.85, 0.95};
-  const BoundaryResult R = find_boundaries(s, synthetic(s, [&](int k, double) { return thr[k]; }));
+  const BoundaryResult R =
+      upper_search(3, "max_starts = 8\n", {0.15, 0.45, 0.95, 0.35, 0.65, 0.75, 0.85, 0.95});
   ASSERT_GE(R.crossings.size(), 1u);
   const Crossing& up = R.crossings[0];
-  EXPECT_EQ(up.kind, "upper");
   EXPECT_DOUBLE_EQ(up.bracket_lo, 0.6);
   EXPECT_DOUBLE_EQ(up.bracket_hi, 0.7);
   EXPECT_NEAR(up.estimate, 0.7, 1e-12);
