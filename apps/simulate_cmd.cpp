@@ -118,8 +118,9 @@ int run_simulate(const SimulateArgs& a, driver::RunOutput* outcome) {
   if (v.capped_steps > 0)
     std::fprintf(stderr,
                  "podia simulate: warning: %d steps had more events than model.max_events = %d: those "
-                 "events were applied at the step's end, first order; lower model.dt or raise "
-                 "model.max_events\n",
+                 "events were applied at the step's end, first order. Many feet: lower model.dt or "
+                 "raise model.max_events; a foot sliding on its push/pull switch reaches any cap "
+                 "(docs/model.md, section 6)\n",
                  v.capped_steps, cfg.max_events);
   if (outcome) *outcome = run;
   return 0;

@@ -238,7 +238,8 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
     std::fprintf(stderr,
                  "podia sweep: warning: %lld runs had steps with more events than model.max_events (%lld "
                  "steps): those events were applied at the step's end, first order (results.csv "
-                 "capped_steps); lower model.dt or raise model.max_events\n",
+                 "capped_steps). Many feet: lower model.dt or raise model.max_events; a foot sliding on "
+                 "its push/pull switch reaches any cap (docs/model.md, section 6)\n",
                  (long long)capped, (long long)findings.summary["capped_steps"].get<std::int64_t>());
   if (outcome) {
     outcome->axes = spec.axes;
