@@ -226,28 +226,40 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
     const auto& runs = R.probes.at(cell_of(c, i));
     return probe_value(s, bm, runs, L);
   };
-  // one round: every requested probe not yet integrated, all columns in one call
-  auto integrate = [&](std::set<std::pair<int, int>> want) {
+  // one round: each probe (column, i) taken to `starts` runs (start k the grid's draw k), all
+  // columns in one call; returns how many runs each probe's cell gained
+  auto take = [&](const std::map<std::pair<int, int>, int>& starts) {
     std::vector<std::int64_t> runs;
-    std::vector<std::pair<int, int>> fresh;
-    for (auto [c, i] : want)
-      if (!R.probes.count(cell_of(c, i))) {
-        fresh.push_back({c, i});
-        for (int k = 0; k < K; ++k) runs.push_back(spec.grid_run(c, i, k));
-      }
-    if (runs.empty()) return;
+    std::map<std::int64_t, int> added;
+    for (const auto& [ci, want] : starts) {
+      const auto [c, i] = ci;
+      const auto it = R.probes.find(cell_of(c, i));
+      const int have = it == R.probes.end() ? 0 : int(it->second.size());
+      if (want <= have) continue;
+      for (int k = have; k < want; ++k) runs.push_back(spec.grid_run(c, i, k));
+      added[cell_of(c, i)] = want - have;
+      if (have == 0) ++R.column_probes[std::size_t(c)];
+      R.column_runs[std::size_t(c)] += want - have;
+    }
+    if (runs.empty()) return added;
     const std::vector<analysis::RunMeasures> got = run_round(runs);
     if (got.size() != runs.size())
       throw std::logic_error("boundary: a round returned the wrong number of runs");
-    for (std::size_t p = 0; p < fresh.size(); ++p) {
-      auto [c, i] = fresh[p];
-      R.probes[cell_of(c, i)].assign(got.begin() + std::ptrdiff_t(p * std::size_t(K)),
-                                     got.begin() + std::ptrdiff_t((p + 1) * std::size_t(K)));
-      R.column_runs[std::size_t(c)] += K;
-      ++R.column_probes[std::size_t(c)];
+    auto from = got.begin();
+    for (const auto& [cell, count] : added) {  // in the order the runs were listed: by cell
+      auto& v = R.probes[cell];
+      v.insert(v.end(), from, from + count);
+      from += count;
     }
     R.runs += std::int64_t(runs.size());
     ++R.rounds;
+    return added;
+  };
+  // the search's round: every requested probe not yet integrated, K starts each
+  auto integrate = [&](const std::set<std::pair<int, int>>& want) {
+    std::map<std::pair<int, int>, int> starts;
+    for (const auto& ci : want) starts[ci] = K;
+    take(starts);
   };
 
   // the final bracket's estimate and interval
@@ -518,22 +530,21 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
   // and is bisected again in the same rounds, a new probe taking as many starts as its
   // bracket's ends have.
   for (int growth = 0; M > K && growth < 64; ++growth) {
-    std::map<std::int64_t, std::pair<int, int>> grow;  // cell -> (column, inner index)
-    std::vector<std::pair<Bracket*, Crossing>> wide;
-    std::vector<Bracket*> halve;  // re-found brackets wider than a grid step: bisected again
-    std::map<std::int64_t, std::pair<int, int>> mids;  // a new probe takes its bracket's ends' starts
-    std::map<std::int64_t, int> mid_starts;
+    std::map<std::pair<int, int>, int> starts;  // (column, i) -> the starts it is taken to
+    std::vector<Bracket*> halve;                // re-found brackets wider than a grid step: bisected again
+    std::set<std::int64_t> fresh;               // their new midpoints
     for (Bracket& br : done)
       if (br.dead.empty() && br.b - br.a > 1) {
         const int m = (br.a + br.b) / 2;
         halve.push_back(&br);
-        const std::int64_t cell = cell_of(br.column, m);
-        if (R.probes.count(cell)) continue;
-        mids[cell] = {br.column, m};
+        if (R.probes.count(cell_of(br.column, m))) continue;
+        fresh.insert(cell_of(br.column, m));
         const int ends = int(std::max(R.probes.at(cell_of(br.column, br.a)).size(),
                                       R.probes.at(cell_of(br.column, br.b)).size()));
-        mid_starts[cell] = std::max(mid_starts[cell], ends);
+        int& want = starts[{br.column, m}];
+        want = std::max(want, ends);
       }
+    std::vector<std::pair<Bracket*, Crossing>> wide;
     for (Bracket& br : done) {
       if (!br.dead.empty() || br.b - br.a > 1) continue;
       const Crossing x = estimate(br);
@@ -543,42 +554,17 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
         if (const double v = spec.inner_value(i); v >= x.lo && v <= x.hi)
           if (const auto it = R.probes.find(cell_of(br.column, i));
               it != R.probes.end() && int(it->second.size()) < M)
-            grow[it->first] = {br.column, i}, grows = true;
+            starts[{br.column, i}] = std::min(M, 2 * int(it->second.size())), grows = true;
       if (grows) wide.push_back({&br, x});
     }
-    if (grow.empty() && halve.empty()) break;
-    std::vector<std::int64_t> runs;
-    std::vector<std::pair<std::int64_t, int>> added;  // cell, how many
-    for (const auto& [cell, ci] : grow) {
-      const int have = int(R.probes.at(cell).size()), want = std::min(M, 2 * have);
-      for (int k = have; k < want; ++k) runs.push_back(spec.grid_run(ci.first, ci.second, k));
-      added.push_back({cell, want - have});
-    }
-    for (const auto& [cell, ci] : mids) {
-      const int starts = mid_starts.at(cell);
-      for (int k = 0; k < starts; ++k) runs.push_back(spec.grid_run(ci.first, ci.second, k));
-      added.push_back({cell, starts});
-      ++R.column_probes[std::size_t(ci.first)];
-    }
-    const std::vector<analysis::RunMeasures> got = run_round(runs);
-    if (got.size() != runs.size())
-      throw std::logic_error("boundary: a round returned the wrong number of runs");
-    std::size_t at = 0;
-    for (const auto& [cell, count] : added) {
-      auto& v = R.probes[cell];
-      v.insert(v.end(), got.begin() + std::ptrdiff_t(at),
-               got.begin() + std::ptrdiff_t(at + std::size_t(count)));
-      at += std::size_t(count);
-      R.column_runs[std::size_t(cell / spec.inner_points())] += count;
-    }
-    R.runs += std::int64_t(runs.size());
-    ++R.rounds;
+    if (starts.empty() && halve.empty()) break;
+    const std::map<std::int64_t, int> added = take(starts);
     for (Bracket* brp : halve) {  // keep the half whose ends differ in side
       Bracket& br = *brp;
       const int m = (br.a + br.b) / 2;
       ++br.probes;
-      if (const auto it = mid_starts.find(cell_of(br.column, m)); it != mid_starts.end())
-        br.extra_runs += it->second - K;  // a probe is counted as K starts in `probes`
+      if (fresh.count(cell_of(br.column, m)))  // a probe is counted as K starts in `probes`
+        br.extra_runs += std::int64_t(R.probes.at(cell_of(br.column, m)).size()) - K;
       const int sm = side(br, m);
       if (sm < 0) {
         br.dead = stat_name(br.stat, bm) + " undefined at " + spec.inner().name + " = " +
@@ -591,8 +577,8 @@ BoundaryResult find_boundaries(const BoundarySpec& spec, const RoundRunner& run_
       Bracket& br = *brp;
       for (int i = 0; i < n; ++i)
         if (const double v = spec.inner_value(i); v >= x.lo && v <= x.hi)
-          for (const auto& [cell, count] : added)
-            if (cell == cell_of(br.column, i)) br.extra_runs += count;
+          if (const auto it = added.find(cell_of(br.column, i)); it != added.end())
+            br.extra_runs += it->second;
       if (side(br, br.a) == int(!br.rising) && side(br, br.b) == int(br.rising)) continue;
       // the probed pair of the column nearest the old estimate whose sides differ the bracket's way
       std::vector<int> probed;
