@@ -21,9 +21,9 @@
 //   x_total            = x(last sample) - x(first sample) of a stable run (NaN if it failed,
 //                        a stall included): the displacement over the whole run
 //   capped_steps       = steps that used their max_events located rounds with events still
-//                        pending: those were applied at the step's end (first order). Nonzero
-//                        means dt is too long for the event density (many feet): lower dt or
-//                        raise model.max_events
+//                        pending: those were applied at the step's end (first order). Many
+//                        feet: dt too long for the events (lower it or raise max_events); or a
+//                        foot sliding on its push/pull switch, which reaches any cap
 // Failure clauses (a)-(d) and the gait rule: see rule.hpp.
 #include <limits>
 #include <nlohmann/json.hpp>

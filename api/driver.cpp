@@ -62,6 +62,16 @@ std::string describe(const Estimate& e) {
          human_bytes(e.bytes) + " of memory";
 }
 
+std::string capped_warning(const std::string& who, std::int64_t runs, std::int64_t steps,
+                           const std::string& where) {
+  return who + ": warning: " + std::to_string(runs) + " run(s) had " + std::to_string(steps) +
+         " step(s) with more events than model.max_events: those events were applied at the step's end, "
+         "first order (" +
+         where +
+         "). Many feet: lower model.dt or raise model.max_events; a "
+         "foot sliding on its push/pull switch reaches any cap (docs/model.md, section 6)";
+}
+
 void check_estimate(const std::string& what, const Estimate& e, double max_steps, double max_bytes,
                     bool allow_large) {
   if (allow_large) return;

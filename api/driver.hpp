@@ -44,6 +44,11 @@ inline double step_cost(int feet) {
 }
 /// "5.6e+07 integrator steps (about 5.6 s on one core) and 191 KB of memory".
 std::string describe(const Estimate& e);
+
+/// The warning `podia sweep` and `podia simulate` print when `runs` runs (`steps` steps in all)
+/// outran model.max_events; `who` names the command, `where` the count's place in its output.
+std::string capped_warning(const std::string& who, std::int64_t runs, std::int64_t steps,
+                           const std::string& where);
 /// Throws ConfigError naming the estimate and `--allow-large` when it is over the caps:
 /// `max_steps` steps or `max_bytes` bytes. `what` says what is estimated ("sweep of 36 runs").
 void check_estimate(const std::string& what, const Estimate& e, double max_steps, double max_bytes,

@@ -116,12 +116,9 @@ int run_simulate(const SimulateArgs& a, driver::RunOutput* outcome) {
                 preset.empty() ? "config" : preset.c_str(), r.final.t, r.final.body.x, r.final.body.y,
                 r.events.size(), status.c_str(), wall, out.c_str());
   if (v.capped_steps > 0)
-    std::fprintf(stderr,
-                 "podia simulate: warning: %d steps had more events than model.max_events = %d: those "
-                 "events were applied at the step's end, first order. Many feet: lower model.dt or "
-                 "raise model.max_events; a foot sliding on its push/pull switch reaches any cap "
-                 "(docs/model.md, section 6)\n",
-                 v.capped_steps, cfg.max_events);
+    std::fprintf(stderr, "%s\n",
+                 driver::capped_warning("podia simulate", 1, v.capped_steps, "run.json measures.capped_steps")
+                     .c_str());
   if (outcome) *outcome = run;
   return 0;
 }

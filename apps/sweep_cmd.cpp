@@ -235,12 +235,10 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
     }
   }
   if (const std::int64_t capped = findings.summary["capped_runs"]; capped > 0)
-    std::fprintf(stderr,
-                 "podia sweep: warning: %lld runs had steps with more events than model.max_events (%lld "
-                 "steps): those events were applied at the step's end, first order (results.csv "
-                 "capped_steps). Many feet: lower model.dt or raise model.max_events; a foot sliding on "
-                 "its push/pull switch reaches any cap (docs/model.md, section 6)\n",
-                 (long long)capped, (long long)findings.summary["capped_steps"].get<std::int64_t>());
+    std::fprintf(stderr, "%s\n",
+                 driver::capped_warning("podia sweep", capped, findings.summary["capped_steps"],
+                                        "results.csv capped_steps")
+                     .c_str());
   if (outcome) {
     outcome->axes = spec.axes;
     outcome->limits = findings.curves;
