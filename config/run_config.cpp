@@ -446,6 +446,7 @@ StepConfig step_config(const RunConfig& c, const analysis::Rule& rule) {
   s.beta_max = rule.beta_max;
   s.scheme = c.scheme;
   s.kinks = c.kinks == KinksMode::located;
+  s.restart = c.after_event == AfterEvent::restart;
   return s;
 }
 

@@ -31,6 +31,8 @@ enum class EventsMode { located, step_end };
 enum class StiffnessPolicy { refine, refuse, off };
 /// Whether the kinks of the force profile Phi end sub-steps (docs/model.md "Scheme").
 enum class KinksMode { located, ignored };
+/// Where the step after a located event starts (docs/model.md "Scheme").
+enum class AfterEvent { restart, grid };
 // The trial's integrator is podia::Scheme (kernels/stepper.hpp): etd4 | rk4.
 
 using PerFoot = std::vector<double>;                    ///< (feet); one value is every foot's
@@ -78,6 +80,9 @@ using FootAngles = std::optional<std::vector<double>>;  ///< (feet); unset: draw
     "comparison)")                                                                                           \
   X(kinks, KinksMode, KinksMode::located, choice("located|ignored"), fixed, "-", "",                         \
     "located: sub-steps end where a foot's force profile kinks (l_min, the peak); ignored: stepped across")  \
+  X(after_event, AfterEvent, AfterEvent::restart, choice("restart|grid"), fixed, "-", "",                    \
+    "restart: a located event ends its step and a full dt starts there; grid: steps stay on k dt, the "      \
+    "rest of a step after an event a sub-step of its own (the previous scheme, for comparison)")             \
   X(stiffness, StiffnessPolicy, StiffnessPolicy::refine, choice("refine|refuse|off"), fixed, "-", "",        \
     "when dt breaks the stiffness bound: refine (dt / 2^j), refuse, or off")                                 \
   X(stiffness_factor, double, 1.0, gt(0), lane, "-", "",                                                     \

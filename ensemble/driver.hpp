@@ -120,10 +120,15 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
   alignas(64) S last_rest[W] = {}, t_end_s[W] = {};
   // A dense clock: lane k's next sample is number next_k[k], at next_t[k] = next_k[k] sample_dt
   // (infinity when none is left), also as the lane value `next_v` the hook compares.
-  const bool dense = clock.sample_every == 0;
+  // With cfg.restart (and located events), a step that ends at an event is followed by a full
+  // step from there: lane k's steps lie on the grid anchor_k + c dt_lane, re-anchored at each
+  // such event, its last step ends at end_s[k], and its samples are dense.
+  const bool restart = cfg.restart && cfg.locate;
+  const bool dense = clock.sample_every == 0 || restart;
   std::int64_t next_k[W] = {};
   double next_t[W] = {};
   alignas(64) S next_s[W] = {}, t_now[W] = {};
+  alignas(64) S end_s[W] = {};  // restart: each lane's end time (its grid's, or t_end)
   // Lane sets as bits (lane k is bit k), visited in increasing k: a round's bookkeeping costs
   // one pass over the lanes whose step ended, not over all W.
   using Bits = unsigned;
@@ -155,6 +160,7 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
       last_rest[k] = S(clock.t_end - double(full) * dt_lane[k]);
       t_end_s[k] = S(clock.t_end);
     }
+    end_s[k] = (tail >> k) & 1u ? S(clock.t_end) : S(double(steps_lane[k]) * dt_lane[k]);
     if (dense) set_next(k, 1);
   };
   for (std::size_t k = 0; k < W; ++k) enter(k);
@@ -166,6 +172,27 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
   alignas(64) S done0[W];
   for (std::size_t k = 0; k < W; ++k) done0[k] = S(sched.done[k]);
   T done_v = load(done0);
+  // restart: each lane's grid anchor and full steps since it, and the end its step was planned
+  // to reach (a step that ended elsewhere ended at an event)
+  T anchor = L.t, count = T(0), planned = T(0);
+  // restart: begins the next step of each lane in `fresh` at anchor + (count + 1) dt_lane, or
+  // at its end when that is within 1e-3 dt_lane; `renew` lanes (new runs, and lanes past their
+  // window) get max_events located rounds again, for the dt_lane that follows.
+  auto begin_restart = [&](Bits fresh, Bits renew) {
+    const auto mask = lane::from_bits<T>(fresh);
+    const T dt_v = load(dt_step), end_v = load(end_s);
+    T next = lane::fma(count + T(1), dt_v, anchor);
+    const auto last = next >= lane::fnma(T(S(1e-3)), dt_v, end_v);
+    next = lane::select(last, end_v, next);
+    const T h = lane::select(last, end_v - L.t, dt_v);
+    prog.rest = lane::select(mask, lane::select(lane::from_bits<T>(active), h, T(0)), prog.rest);
+    prog.t_next = lane::select(mask, next, prog.t_next);
+    planned = lane::select(mask, next, planned);
+    const auto again = mask && (lane::from_bits<T>(renew) || (L.t >= prog.window));
+    prog.rounds = lane::select(again, T(0), prog.rounds);
+    prog.window = lane::select(again, L.t + dt_v, prog.window);
+    prog.start = select_body(mask, L.body, prog.start);
+  };
   // Begins the next step of each lane in `fresh` (new runs: their first).
   auto begin_steps = [&](Bits fresh) {
     const auto mask = lane::from_bits<T>(fresh);
@@ -215,16 +242,29 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
   };
   prog = {T(0), T(0), T(0), L.body};
   static_assert(W < 32, "lane sets are bits of an unsigned");
-  begin_steps((Bits(1) << W) - 1);
+  if (restart)
+    begin_restart((Bits(1) << W) - 1, (Bits(1) << W) - 1);
+  else
+    begin_steps((Bits(1) << W) - 1);
   prime_events(p, feet, f, terrain, L, ev);
   while (active != 0) {
     const Bits ended = lane::bits(step_round(p, feet, f, terrain, cfg, L, ev, prog, obs, hook)) & active;
-    if constexpr (done_as_lanes) done_v = done_v + lane::select(lane::from_bits<T>(ended), T(1), T(0));
+    Bits finished = 0;  // restart: lanes whose step ended at their run's end
+    if (restart) {
+      const auto end_mask = lane::from_bits<T>(ended);
+      const auto cut = end_mask && (L.t != planned);  // ended at an event: the grid moves there
+      anchor = lane::select(cut, L.t, anchor);
+      count = lane::select(cut, T(0), lane::select(end_mask, count + T(1), count));
+      finished = lane::bits(end_mask && (L.t >= load(end_s))) & ended;
+    } else if constexpr (done_as_lanes) {
+      done_v = done_v + lane::select(lane::from_bits<T>(ended), T(1), T(0));
+    }
     // Most rounds end some lanes' steps and nothing else; samples, finished and failed runs
     // get their own passes only when a lane has one.
-    Bits sampled = 0, stop = lane::bits(L.alive < T(0.5)) & active;
+    Bits sampled = 0, stop = (lane::bits(L.alive < T(0.5)) & active) | finished;
     each(ended, [&](std::size_t k) {
       ++sched.done[k];
+      if (restart) return;
       if (--to_sample[k] == 0) sampled |= Bits(1) << k;
       if (sched.done[k] >= steps_lane[k]) stop |= Bits(1) << k;
     });
@@ -243,8 +283,8 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
       for (;;) {
         Bits due = 0;
         each(ended, [&](std::size_t k) {
-          if (next_s[k] <= t_now[k] || (next_k[k] <= clock.samples && sched.done[k] >= steps_lane[k]))
-            due |= Bits(1) << k;
+          const bool at_end = restart ? ((finished >> k) & 1u) != 0 : sched.done[k] >= steps_lane[k];
+          if (next_s[k] <= t_now[k] || (next_k[k] <= clock.samples && at_end)) due |= Bits(1) << k;
         });
         if (due == 0) break;
         take(due);
@@ -266,7 +306,17 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
     if constexpr (done_as_lanes)
       if (refilled != 0) done_v = lane::select(lane::from_bits<T>(refilled), T(0), done_v);
     fresh |= refilled;
-    if (fresh != 0) begin_steps(fresh);
+    if (restart && refilled != 0) {  // a new run's grid starts at its own start
+      const auto m = lane::from_bits<T>(refilled);
+      anchor = lane::select(m, L.t, anchor);
+      count = lane::select(m, T(0), count);
+    }
+    if (fresh != 0) {
+      if (restart)
+        begin_restart(fresh, refilled);
+      else
+        begin_steps(fresh);
+    }
     if (refilled != 0) {  // the new runs' event values; the other lanes keep theirs
       if (dense) next_v = load(next_s);
       prog.rates_known = false;

@@ -41,6 +41,10 @@ struct StepConfig {
   Scheme scheme = Scheme::etd4;  ///< the trial's integrator
   bool kinks = true;             ///< locate Phi's kinks (with `locate`): sub-steps end there
   bool report_kinks = false;     ///< hand located kinks to the observer (EventKind::kink)
+  /// With `locate`: a step that reaches a located event ends there, and the driver starts the
+  /// next full step at the event (ensemble/driver.hpp); false: steps stay on the grid k dt, the
+  /// rest of a step after an event a sub-step of its own (`step` always does this).
+  bool restart = false;
 };
 
 /// Sets up the event stage at the lane's current state: call once after the initial state is
@@ -113,6 +117,9 @@ struct StepProgress {
   EtdCoeffs<T> coeffs{};
   T coeffs_h = T(-1);
   Damping<T> coeffs_lambda{T(-1), T(-1), T(-1)};
+  /// With `StepConfig::restart`: the time at which the lane's budget of located rounds is
+  /// renewed (a full dt after the last renewal; the driver keeps it).
+  T window = T(0);
 };
 
 /// What a round hands a sampling hook (`step_round`'s `smp`): the trial's dense output over
@@ -209,7 +216,10 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
     lanes.body = select_body(moving, trial, lanes.body);
     lanes.t = lanes.t + lane::select(moving, prog.rest, T(0));
     prog.rest = lane::select(moving, T(0), prog.rest);
-    event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates, no_tilt, no_kink, pieces);
+    // on the trial's pieces, as the event stage of a locating round leaves an exhausted lane: its
+    // dense samples must not depend on whether a neighbour locates (the step-end handling
+    // below moves the feet to their new pieces either way)
+    event_values(p, feet, f, terrain, lanes.body, lanes.t, ev, &prog.rates);
     prog.rates_known = true;
     smp(lanes, DenseSpan<T, M>{y0, rates0, trial, prog.rates, h, t0, prog.t_next, moving});
   } else {
@@ -234,6 +244,11 @@ PODIA_HD inline auto step_round(const LaneParams<T>& p, int feet, const Feet<T>&
       lanes.t = lanes.t + sub;
       prog.rest = prog.rest - sub;
       prog.rounds = prog.rounds + lane::select(has, T(1), T(0));
+      if (cfg.restart) {  // the step ends at its event: the driver starts the next one there
+        const auto cut = has && (prog.rest > T(0));
+        prog.t_next = lane::select(cut, lanes.t, prog.t_next);
+        prog.rest = lane::select(cut, T(0), prog.rest);
+      }
       // samples inside the sub-step, before its events
       smp(lanes, DenseSpan<T, M>{y0, rates0, trial, rates1, h, t0,
                                  lane::select(prog.rest == T(0), prog.t_next, lanes.t), moving});
@@ -292,9 +307,11 @@ PODIA_HD inline void step(const LaneParams<T>& p, int feet, const Feet<T>& f, co
                           const T& t_next, Obs& obs) {
   const auto stepping = (lanes.alive > T(0.5)) && (h > T(0));
   if (!lane::any(stepping)) return;
+  StepConfig grid = cfg;
+  grid.restart = false;  // the whole step, whatever its events
   StepProgress<T> prog{lane::select(stepping, h, T(0)), T(0), t_next, lanes.body};
   while (lane::any((lanes.alive > T(0.5)) && (prog.rest > T(0))))
-    step_round(p, feet, f, terrain, cfg, lanes, ev, prog, obs);
+    step_round(p, feet, f, terrain, grid, lanes, ev, prog, obs);
 }
 
 }  // namespace podia

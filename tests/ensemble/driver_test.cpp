@@ -444,8 +444,10 @@ TEST(Dense, ASampleInsideAStepIsTheStepsHermiteInterpolant) {
   // walker2 at dt = 0.02 sampled every 0.005 (a quarter step): the samples inside a step without
   // events are the cubic Hermite of the step's two ends and their rates; the same run sampled
   // at every step's end gives those ends (sampling does not move the step grid).
-  // kinks ignored: a located kink (not an events.csv event) would split the step in two
-  const std::initializer_list<std::string> base = {"t_end=6", "dt=0.02", "kinks=\"ignored\""};
+  // kinks ignored: a located kink (not an events.csv event) would split the step in two; steps
+  // on the grid (after_event = grid), so that the steps are the samples' k 0.02
+  const std::initializer_list<std::string> base = {"t_end=6", "dt=0.02", "kinks=\"ignored\"",
+                                                   "after_event=\"grid\""};
   RunConfig ends_cfg = preset_config("walker2", base), dense_cfg = ends_cfg;
   ends_cfg.sample_dt = 0.02;
   dense_cfg.sample_dt = 0.005;

@@ -183,8 +183,8 @@ TEST(Sweep, PaperCasesGetTheirVerdicts) {
   EXPECT_GT(bounce.peak_share, crawl.peak_share);    // a dominant frequency
   EXPECT_LT(bounce.mean_stroke, crawl.mean_stroke);  // shorter power stroke (paper: ~35%)
   // the whole run's displacement: x(100) - x(0) of the crawl preset's trajectory (podia simulate:
-  // x(0) = 0, x(100) = 215.96845...); none for a failed run
-  EXPECT_NEAR(crawl.x_total, 215.96845127775677, 1e-9);
+  // x(0) = 0, x(100) = 215.96779...; 215.9699 at dt = 1e-3); none for a failed run
+  EXPECT_NEAR(crawl.x_total, 215.96779119953777, 1e-9);
   EXPECT_GT(crawl.x_total, 4 * crawl.x_displacement);  // the metric window is a fifth of the run
   EXPECT_TRUE(std::isnan(stall.x_total));
   EXPECT_EQ(stall.failure, analysis::Failure::stall);
@@ -218,8 +218,17 @@ TEST(Sweep, StepsWhoseEventsOutrunMaxEventsAreCounted) {
   }
   EXPECT_GT(capped, 0);
   const std::vector<std::string> many = {"model.preset=\"asterias\""};
-  for (const RunMeasures& m : runs({"model.preset=\"asterias\"", "model.max_events=16"}, 1, 0.2))
-    EXPECT_EQ(m.capped_steps, 20);  // every one of the 20 steps
+  // steps on the grid: every one of the 20 steps
+  for (const RunMeasures& m :
+       runs({"model.preset=\"asterias\"", "model.max_events=16", "model.after_event=\"grid\""}, 1, 0.2))
+    EXPECT_EQ(m.capped_steps, 20);
+  // restarted at events: the 16 located rounds are renewed once a full dt has passed since the
+  // last renewal, so a capped step (a full dt of step-end events) ends each window: 0.2 / 0.01
+  // windows at most, at least one in two (a window is at most 2 dt long: dt after a cut step)
+  for (const RunMeasures& m : runs({"model.preset=\"asterias\"", "model.max_events=16"}, 1, 0.2)) {
+    EXPECT_LE(m.capped_steps, 20);
+    EXPECT_GE(m.capped_steps, 10);
+  }
   for (const RunMeasures& m : runs(many, 1, 0.2)) EXPECT_EQ(m.capped_steps, 0);
 }
 
