@@ -5,7 +5,8 @@
 /// same step: a lane whose step ended starts its next one at once instead of idling while a
 /// neighbour works through its events (STYLE.md §5: a lane's progress is data). Each lane takes
 /// steps of dt_lane = dt / 2^j, j its stiffness refinement (MODEL.md §6), and is sampled every
-/// sample_dt of its own time. A lane that finishes or fails may be refilled with a new run.
+/// sample_dt of its own time. With StepConfig::restart a step that ends at a located event is
+/// followed by a full dt_lane from there (docs/model.md "Where the next step starts"). A lane that finishes or fails may be refilled with a new run.
 /// Every lane follows exactly the operations it would follow alone, so results never depend
 /// on lane neighbours, their refinement, or when they were refilled.
 ///
@@ -25,7 +26,9 @@
 namespace podia {
 
 /// When a run's lanes step, end and are sampled. Steps lie on the grid j dt_lane whatever
-/// the sampling (dt_lane = dt / 2^j), so sampling never changes a trajectory.
+/// the sampling (dt_lane = dt / 2^j), so sampling never changes a trajectory. (With
+/// StepConfig::restart the grid moves to each step-ending event, samples are always dense, and
+/// the run ends at the grid's end below.)
 ///   - t_end a whole number of steps (`whole_end`): the run is `steps` steps; else a last,
 ///     shorter step ends exactly at t_end.
 ///   - sample_dt and t_end whole numbers of steps (`sample_every` >= 1): samples are step
