@@ -6,9 +6,9 @@
 /// neighbour works through its events (STYLE.md §5: a lane's progress is data). Each lane takes
 /// steps of dt_lane = dt / 2^j, j its stiffness refinement (MODEL.md §6), and is sampled every
 /// sample_dt of its own time. With StepConfig::restart a step that ends at a located event is
-/// followed by a full dt_lane from there (docs/model.md "Where the next step starts"). A lane that finishes or fails may be refilled with a new run.
-/// Every lane follows exactly the operations it would follow alone, so results never depend
-/// on lane neighbours, their refinement, or when they were refilled.
+/// followed by a full dt_lane from there (docs/model.md "Where the next step starts"). A lane that finishes
+/// or fails may be refilled with a new run. Every lane follows exactly the operations it would follow alone,
+/// so results never depend on lane neighbours, their refinement, or when they were refilled.
 ///
 /// The one driver of every backend: CPU batches run it with lane vectors (W = 1 on the scalar
 /// path), and a CUDA thread runs it with W = 1 over its columns of the block's state

@@ -232,43 +232,52 @@ TEST(Sweep, StepsWhoseEventsOutrunMaxEventsAreCounted) {
   for (const RunMeasures& m : runs(many, 1, 0.2)) EXPECT_EQ(m.capped_steps, 0);
 }
 
-TEST(Sweep, TheWideMapAtTheDefaultStepHasTheConvergedCellFractions) {
+TEST(Sweep, TheWideMapHasTheConvergedCellFractionsAtDt001And002InDoubleAndFloat) {
   // The wide (mg, F_max) map of issue 18 on a coarse grid: light (mg = 0.25) to heavy stars,
-  // weak to strong feet, 8 starts a cell, t = 100. etd4 at the default dt = 0.01 (no
-  // refinement for the damping) against the same runs at dt = 0.0025: every cell's failure and
-  // bounce fractions agree within binomial noise (the 95% Newcombe interval of the difference
-  // holds 0), and almost every run keeps its gait label. (It fails for step-end events at
-  // dt = 0.01, and for dt = 0.05 with the stiffness refinement off.)
+  // weak to strong feet, 8 starts a cell, t = 100. etd4 (no refinement for the damping) at the
+  // default dt = 0.01 and at dt = 0.02 (podia_accuracy's equal-accuracy step for the crawl and
+  // the bounce), in double and in float, against the same runs at dt = 0.0025 in double: every
+  // cell's failure and bounce fractions agree within binomial noise (the 95% Newcombe interval
+  // of the difference holds 0), and almost every run keeps its gait label. (Step-end events at
+  // dt = 0.01 fail this, and dt = 0.05 with the stiffness refinement off.)
   auto grid = [](const std::string& dt) {
     return parse_sweep(sweep_table("phase-mg-fmax", "",
                                    {"sweep.mg=[0.25,1.0,2.0,3.5]", "sweep.fmax=[0.4,1.0,1.6,2.4]",
                                     "sweep.initial_states=8", "model.dt=" + dt}));
   };
-  const SweepSpec s = grid("0.01"), ref = grid("0.0025");
-  const EngineOptions opt{best_isa(), Precision::f64, 1, 64};
-  const std::vector<RunMeasures> a = run_all(s, opt), b = run_all(ref, opt);
-  ASSERT_EQ(a.size(), 128u);
-  ASSERT_EQ(b.size(), 128u);
-  int same_gait = 0, failing = 0, bouncing = 0;
-  for (int cell = 0; cell < 16; ++cell) {
-    int fa = 0, fb = 0, ba = 0, bb = 0;
-    for (int k = 0; k < 8; ++k) {
-      const RunMeasures &x = a[std::size_t(cell * 8 + k)], &y = b[std::size_t(cell * 8 + k)];
-      fa += x.failure != analysis::Failure::none, fb += y.failure != analysis::Failure::none;
-      ba += x.gait == analysis::Gait::bounce, bb += y.gait == analysis::Gait::bounce;
-      same_gait += x.gait == y.gait;
+  const std::vector<RunMeasures> ref = run_all(grid("0.0025"), {best_isa(), Precision::f64, 1, 64});
+  ASSERT_EQ(ref.size(), 128u);
+  struct Case {
+    std::string dt;
+    Precision precision;
+    int same_gait;  // at least, of 128 (measured: 126 and 124 at 0.01, 119 and 119 at 0.02)
+  };
+  for (const Case& k : {Case{"0.01", Precision::f64, 120}, Case{"0.01", Precision::f32, 120},
+                        Case{"0.02", Precision::f64, 114}, Case{"0.02", Precision::f32, 114}}) {
+    SCOPED_TRACE("dt " + k.dt + (k.precision == Precision::f32 ? " float" : " double"));
+    const std::vector<RunMeasures> a = run_all(grid(k.dt), {best_isa(), k.precision, 1, 64});
+    ASSERT_EQ(a.size(), 128u);
+    int same_gait = 0, failing = 0, bouncing = 0;
+    for (int cell = 0; cell < 16; ++cell) {
+      int fa = 0, fb = 0, ba = 0, bb = 0;
+      for (int j = 0; j < 8; ++j) {
+        const RunMeasures &x = a[std::size_t(cell * 8 + j)], &y = ref[std::size_t(cell * 8 + j)];
+        fa += x.failure != analysis::Failure::none, fb += y.failure != analysis::Failure::none;
+        ba += x.gait == analysis::Gait::bounce, bb += y.gait == analysis::Gait::bounce;
+        same_gait += x.gait == y.gait;
+      }
+      const analysis::Estimate df = analysis::newcombe(fa, 8, fb, 8, 0.95),
+                               db = analysis::newcombe(ba, 8, bb, 8, 0.95);
+      EXPECT_TRUE(df.lo <= 0 && 0 <= df.hi) << "cell " << cell << ": failing " << fa << " vs " << fb;
+      EXPECT_TRUE(db.lo <= 0 && 0 <= db.hi) << "cell " << cell << ": bouncing " << ba << " vs " << bb;
+      failing += fb, bouncing += bb;
     }
-    const analysis::Estimate df = analysis::newcombe(fa, 8, fb, 8, 0.95),
-                             db = analysis::newcombe(ba, 8, bb, 8, 0.95);
-    EXPECT_TRUE(df.lo <= 0 && 0 <= df.hi) << "cell " << cell << ": failing " << fa << " vs " << fb;
-    EXPECT_TRUE(db.lo <= 0 && 0 <= db.hi) << "cell " << cell << ": bouncing " << ba << " vs " << bb;
-    failing += fb, bouncing += bb;
+    EXPECT_GE(same_gait, k.same_gait);
+    // the grid spans the map's regimes: some runs fail, some bounce, some crawl
+    EXPECT_GT(failing, 16);
+    EXPECT_GT(bouncing, 4);
+    EXPECT_GT(128 - failing - bouncing, 16);
   }
-  EXPECT_GE(same_gait, 120);  // of 128 (125 measured; step-end events at dt = 0.01: 108)
-  // the grid spans the map's regimes: some runs fail, some bounce, some crawl
-  EXPECT_GT(failing, 16);
-  EXPECT_GT(bouncing, 4);
-  EXPECT_GT(128 - failing - bouncing, 16);
 }
 
 /// The ConfigError of the phase-mg-fmax preset with `sets`, or "no error".
