@@ -255,7 +255,9 @@ PODIA_HD void run_lanes(LaneParams<T>& p, Lanes<T>& L, int feet, const Feet<T>& 
     Bits finished = 0;  // restart: lanes whose step ended at their run's end
     if (restart) {
       const auto end_mask = lane::from_bits<T>(ended);
-      const auto cut = end_mask && (L.t != planned);  // ended at an event: the grid moves there
+      // ended at an event: the grid moves there; and every 2^20 full steps, so that a float
+      // lane's count stays exact (a count of 2^24 would no longer move its clock)
+      const auto cut = end_mask && ((L.t != planned) || (count + T(1) >= T(S(1 << 20))));
       anchor = lane::select(cut, L.t, anchor);
       count = lane::select(cut, T(0), lane::select(end_mask, count + T(1), count));
       finished = lane::bits(end_mask && (L.t >= load(end_s))) & ended;
