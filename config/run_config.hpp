@@ -31,7 +31,7 @@ enum class EventsMode { located, step_end };
 enum class StiffnessPolicy { refine, refuse, off };
 /// Whether the kinks of the force profile Phi end sub-steps (docs/model.md "Scheme").
 enum class KinksMode { located, ignored };
-/// Where the step after a located event starts (docs/model.md "Scheme").
+/// Where the step after a located event starts (docs/model.md, "Where the next step starts").
 enum class AfterEvent { restart, grid };
 // The trial's integrator is podia::Scheme (kernels/stepper.hpp): etd4 | rk4.
 
