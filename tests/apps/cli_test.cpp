@@ -13,8 +13,10 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "presets/presets.hpp"
 #include "tests/apps/support.hpp"
 
 namespace {
@@ -184,6 +186,31 @@ TEST(Cli, UnknownPresetExitsTwo) {
   ASSERT_EQ(err.size(), 1u);
   EXPECT_NE(err[0].find("nosuch"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir) && !fs::is_empty(dir));
+}
+
+// Each subcommand's --help lists every preset of its family, read from the preset table: a preset
+// added there appears in the help without a second list to keep.
+TEST(Cli, HelpListsEveryPreset) {
+  Scratch s("help");
+  const struct {
+    const char* command;
+    std::vector<std::string_view> names;
+  } families[] = {{"simulate", podia::presets::run_preset_names()},
+                  {"converge", podia::presets::run_preset_names()},
+                  {"sweep", podia::presets::sweep_preset_names()},
+                  {"boundary", podia::presets::boundary_preset_names()}};
+  for (const auto& f : families) {
+    ASSERT_EQ(run_podia(std::string(f.command) + " --help", s.root / "stdout", s.root / "stderr"), 0)
+        << f.command;
+    std::string help = slurp(s.root / "stdout");
+    for (char& c : help)
+      if (c == '\n' || c == ',') c = ' ';
+    help += ' ';
+    EXPECT_GE(f.names.size(), 4u) << f.command;
+    for (const std::string_view n : f.names)
+      EXPECT_NE(help.find(" " + std::string(n) + " "), std::string::npos)
+          << f.command << " --help lacks " << n;
+  }
 }
 
 }  // namespace
