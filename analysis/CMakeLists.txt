@@ -1,4 +1,4 @@
-# podia::analysis — measures of a run (MODEL.md §4) and of a phase diagram, on plain doubles.
+# podia::analysis — measures of a run (docs/model.md §4) and of a phase diagram, on plain doubles.
 foreach(dep IN ITEMS opencv_core Eigen3::Eigen nlohmann_json::nlohmann_json)
   if(NOT TARGET ${dep})
     set(podia_analysis_missing_deps ON)

@@ -1,5 +1,5 @@
 #pragma once
-// Per-cell statistics of a phase diagram and its stability limits (MODEL.md §3-§5).
+// Per-cell statistics of a phase diagram and its stability limits (docs/model.md §3-§5).
 // A cell holds R runs (initial states) at one parameter point:
 //   fail_fraction = #{unstable} / R, crawl_fraction = #{crawl} / R, bounce_fraction = #{bounce} / R
 //   p_mean, p_std, speed_mean, speed_std, cost_mean, cot_mean: over the S stable runs

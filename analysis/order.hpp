@@ -1,5 +1,5 @@
 #pragma once
-// Order parameter (MODEL.md §4):
+// Order parameter (docs/model.md §4):
 //   sort the N foot angles theta_n; a new cluster starts wherever the gap to the previous
 //   sorted angle exceeds eps (default pi/50); p = 2 / N_c, capped at 1.
 // Two anti-phase clusters give p = 1 (a bounce); N spread-out feet give 2 / N (a crawl).

@@ -1,4 +1,4 @@
-// Serialisation of the windows and the failure rule (MODEL.md §4), so results record them:
+// Serialisation of the windows and the failure rule (docs/model.md §4), so results record them:
 // one JSON key per key of the lists in rule.hpp (sample_dt, the run's, is recorded with the
 // windows too).
 #include "analysis/rule.hpp"

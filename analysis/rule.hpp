@@ -1,5 +1,5 @@
 #pragma once
-// Failure rule, gait rule and measure windows (MODEL.md §4). Every threshold is a parameter
+// Failure rule, gait rule and measure windows (docs/model.md §4). Every threshold is a parameter
 // with the paper-run default, and both structs serialise so each result can record them.
 //   a run fails when (a) its state stops being finite            -> Failure::nonfinite
 //                    (b) a body point's height above terrain <= 0  -> Failure::touch

@@ -1,4 +1,4 @@
-// Streaming per-run measures and the failure / gait verdict (MODEL.md §4; see run_measures.hpp).
+// Streaming per-run measures and the failure / gait verdict (docs/model.md §4; see run_measures.hpp).
 #include "analysis/run_measures.hpp"
 
 #include <algorithm>
@@ -112,7 +112,7 @@ RunMeasures finish_run(const RunTotals& r, std::span<const double> spectrum_y, d
     m.mean_speed = direction * dx / dt;
     m.mean_height = r.y_sum / r.metric_n;
     m.mean_p = r.p_n > 0 ? r.p_sum / r.p_n : nan;
-    // Reading of MODEL.md §4: "x-distance travelled" is |x(t1) - x(t0)|, and the mean of
+    // Reading of docs/model.md §4: "x-distance travelled" is |x(t1) - x(t0)|, and the mean of
     // P_a over the window is (W(t1) - W(t0)) / (t1 - t0) since W integrates P_a.
     m.cost_of_locomotion = (dW / dt) / std::fabs(dx);
     m.cost_of_transport = dW / std::fabs(dx);

@@ -1,5 +1,5 @@
 #pragma once
-// Per-run measures (MODEL.md §4), reduced while the run integrates. With e the direction and
+// Per-run measures (docs/model.md §4), reduced while the run integrates. With e the direction and
 // samples (t_i, x_i, y_i, beta_i, W_i, theta_i) taken every sample_dt, and [t0, t1] the first
 // and last sample times inside the metric window [metric_from, metric_to]:
 //   x_displacement     = x(t1) - x(t0)

@@ -1,5 +1,5 @@
 #pragma once
-/// The per-run reducer (MODEL.md §4), one code for every backend: the CPU engine's
+/// The per-run reducer (docs/model.md §4), one code for every backend: the CPU engine's
 /// RunAccumulator owns its storage on the host, a CUDA thread runs it on the device. It keeps
 ///   whole run      last_t, max |beta|, min clearance, first non-finite sample, first sample
 ///                  with clearance <= 0, first sample with |beta| > beta_max, steps (detaches)

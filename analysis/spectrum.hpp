@@ -1,5 +1,5 @@
 #pragma once
-// Vertical spectrum (MODEL.md §4): FFT of y(t) over the spectrum window, mean removed.
+// Vertical spectrum (docs/model.md §4): FFT of y(t) over the spectrum window, mean removed.
 //   y~_i = y_i - mean(y),  X_k = sum_i y~_i exp(-2 pi i k i / n),  f_k = k / (n dt)
 //   one-sided power P_k = c_k |X_k|^2 / n^2, c_k = 2 except k = 0 and k = n/2 (c = 1),
 //   so that sum_k P_k = var(y) (Parseval).

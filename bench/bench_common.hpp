@@ -1,5 +1,5 @@
 #pragma once
-/// What every benchmark shares: the crawl preset at any foot count (presets/, STYLE.md §9) and
+/// What every benchmark shares: the crawl preset at any foot count (presets/, docs/design.md, rule 5) and
 /// a cache of warmed-up, verified-stable starting states, so that timed stepping sees a
 /// mid-run gait (feet detaching and reattaching) instead of the start-up transient.
 ///
@@ -19,7 +19,7 @@ inline constexpr double kDt = 1e-2;
 /// Lanes per batch at most (AVX-512 float); each batch lane gets its own start.
 inline constexpr int kMaxLanes = 16;
 
-/// The crawl preset (MODEL.md §3) with `feet` feet (d = 1, D = N d, the preset's seed);
+/// The crawl preset (docs/model.md §3) with `feet` feet (d = 1, D = N d, the preset's seed);
 /// N = 2 gives the walker2 preset (two crawl-weight feet cannot stand).
 RunConfig crawl_config(int feet, const char* preset = "crawl");
 

@@ -2,8 +2,8 @@
 /// The Odeint peer: the same model as podia, written the way a user of Boost.Odeint would
 /// write it -- one instance at a time, a per-instance right-hand side in plain doubles,
 /// boost::numeric::odeint::runge_kutta4 for the step, and every mode change and detachment
-/// handled at step ends only (MODEL.md §6: the first-order scheme). It is the one separate
-/// implementation of the physics podia allows (STYLE.md §1): a comparison, never a source.
+/// handled at step ends only (docs/model.md §6: the first-order scheme). It is the one separate
+/// implementation of the physics podia allows (docs/design.md, rule 1): a comparison, never a source.
 /// It reuses podia's Model, the flat terrain and the initial state (initial_instance).
 ///
 ///   state s = (x, y, beta, x', y', beta', W)

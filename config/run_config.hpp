@@ -25,9 +25,9 @@ namespace podia {
 
 /// The ground's shape (its parameters are keys of their own).
 enum class TerrainKind { flat, wavy, stairs, profile, rough };
-/// How events are handled inside a step (MODEL.md §6).
+/// How events are handled inside a step (docs/model.md §6).
 enum class EventsMode { located, step_end };
-/// What to do with a run whose dt breaks the stiffness bound (MODEL.md §6).
+/// What to do with a run whose dt breaks the stiffness bound (docs/model.md §6).
 enum class StiffnessPolicy { refine, refuse, off };
 /// Whether the kinks of the force profile Phi end sub-steps (docs/model.md "Scheme").
 enum class KinksMode { located, ignored };
@@ -143,7 +143,7 @@ SimulateConfig resolve_simulate(const toml::table& doc);
 int stiffness_refinement(const Model& m, double dt, StiffnessPolicy policy, double factor);
 /// The same for a run, under its scheme's bound (`stiff_time(c)`): what the engine uses.
 int stiffness_refinement(const RunConfig& c);
-/// The damping time scale min(mu/c_x, mu/c_y, I/c_b) of MODEL.md §6: what limits an explicit
+/// The damping time scale min(mu/c_x, mu/c_y, I/c_b) of docs/model.md §6: what limits an explicit
 /// scheme (rk4).
 double stiff_time(const Model& m);
 /// The feet's time scale sqrt(mu / (N k_p)): what still limits etd4, which integrates the

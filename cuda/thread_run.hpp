@@ -1,8 +1,8 @@
 #pragma once
 /// One instance integrated to t_end by one GPU thread (T = double), reducing its measures as it
 /// goes: the body of the CUDA kernel (device.cu), and, compiled as host code, of the emulator
-/// the CPU-only tests run. Nothing here is the GPU's own: the physics is kernels/ (STYLE.md
-/// §1), the loop is ensemble/driver.hpp's run_lanes with W = 1, the samples and events are
+/// the CPU-only tests run. Nothing here is the GPU's own: the physics is kernels/ (docs/design.md,
+/// rule 1), the loop is ensemble/driver.hpp's run_lanes with W = 1, the samples and events are
 /// ensemble/sampler.hpp's and the reducer is analysis/run_totals.hpp, as on the CPU. This
 /// file only points them at the thread's columns of the block (cuda/job.hpp).
 #include "analysis/run_totals.hpp"

@@ -3,8 +3,8 @@
 ///
 /// A round advances every lane through the same instructions, but lanes need not be in the
 /// same step: a lane whose step ended starts its next one at once instead of idling while a
-/// neighbour works through its events (STYLE.md §5: a lane's progress is data). Each lane takes
-/// steps of dt_lane = dt / 2^j, j its stiffness refinement (MODEL.md §6), and is sampled every
+/// neighbour works through its events (docs/design.md, rule 3: a lane's progress is data). Each lane takes
+/// steps of dt_lane = dt / 2^j, j its stiffness refinement (docs/model.md §6), and is sampled every
 /// sample_dt of its own time. With StepConfig::restart a step that ends at a located event is
 /// followed by a full dt_lane from there (docs/model.md "Where the next step starts"). A lane that finishes
 /// or fails may be refilled with a new run. Every lane follows exactly the operations it would follow alone,

@@ -8,7 +8,7 @@
 /// Chunks go to TBB threads; every run's result depends only on the run, never on its
 /// neighbours, the chunk size or the thread count.
 ///
-/// The instruction set is chosen once (`best_isa`), at the top (STYLE.md §6): each SIMD width
+/// The instruction set is chosen once (`best_isa`), at the top (docs/design.md, rule 4): each SIMD width
 /// is compiled in its own translation unit with its own flags, and only lane-vector code lives
 /// there; everything in plain doubles is built here, for the baseline target.
 #include <algorithm>

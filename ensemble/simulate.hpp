@@ -29,7 +29,7 @@ struct SimulateResult {
 };
 
 /// The initial foot angles of run `run`: the configured list, or a uniform draw in
-/// [-pi/3, pi/3] from (seed, run) (MODEL.md §2).
+/// [-pi/3, pi/3] from (seed, run) (docs/model.md §2).
 std::vector<double> initial_angles(const RunConfig& c, std::uint64_t run);
 
 /// The initial state of run `run`.

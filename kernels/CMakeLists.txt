@@ -1,4 +1,4 @@
-# The physics, once, as header templates over a lane type (STYLE.md §1).
+# The physics, once, as header templates over a lane type (docs/design.md, rule 1).
 add_library(podia_kernels INTERFACE)
 add_library(podia::kernels ALIAS podia_kernels)
 target_include_directories(podia_kernels INTERFACE ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,5 @@
 #pragma once
-/// Equations of motion of the rigid body (MODEL.md §1), in vector form:
+/// Equations of motion of the rigid body (docs/model.md §1), in vector form:
 ///
 ///   mu x''   = -c_x x'    + sum_n F_n v_n.x / l_n - mg sin alpha
 ///   mu y''   = -c_y y'    + sum_n F_n v_n.y / l_n - mg cos alpha

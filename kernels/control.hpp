@@ -1,5 +1,5 @@
 #pragma once
-/// Hierarchical control (MODEL.md §1): one global direction e, each foot deciding alone.
+/// Hierarchical control (docs/model.md §1): one global direction e, each foot deciding alone.
 ///
 ///   attached, l_n <= l_max:  pull when e sin theta_n > 0 (foot ahead), push when < 0
 ///   l_n > l_max:             detach; after tau, reattach where the ray from P_n along

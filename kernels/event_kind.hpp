@@ -1,5 +1,5 @@
 #pragma once
-/// The kinds of event the stepper locates and applies (MODEL.md §1, §6).
+/// The kinds of event the stepper locates and applies (docs/model.md §1, §6).
 /// Shared by the kernels (which raise them), analysis (which reduces them) and the CLI
 /// (which writes them to events.csv by name).
 #include <string_view>
@@ -11,7 +11,7 @@ enum class EventKind : int {
   attach = 1,    ///< a foot planted a new ground point (start of a power stroke)
   push = 2,      ///< an attached foot switched to pushing (foot behind the body point)
   pull = 3,      ///< an attached foot switched to pulling (foot ahead of the body point)
-  touch = 4,     ///< a body point reached the terrain: the run fails (MODEL.md §4 clause b)
+  touch = 4,     ///< a body point reached the terrain: the run fails (docs/model.md §4 clause b)
   kink = 5,      ///< an attached foot crossed a kink of Phi (l = l_min or the peak): it changes no
                  ///< state, only ends the sub-step; the stepper reports it only when asked
                  ///< (StepConfig::report_kinks), so events.csv and the analysis never see it

@@ -1,5 +1,5 @@
 #pragma once
-/// Event functions and their location inside a step (MODEL.md §6).
+/// Event functions and their location inside a step (docs/model.md §6).
 ///
 /// Per foot n, each function is oriented so that its event is the crossing to g > 0:
 ///   A  attached:  g = l_n - l_max                                   (detach)

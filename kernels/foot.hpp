@@ -1,5 +1,5 @@
 #pragma once
-/// One tube foot: geometry, active force and total force (MODEL.md §1 "Forces").
+/// One tube foot: geometry, active force and total force (docs/model.md §1 "Forces").
 ///
 ///   P_n = (x + d_n cos beta, y + d_n sin beta),  v_n = P_n - G_n,  l_n = |v_n|
 ///   sin theta_n = -v_n.x / l_n,  cos theta_n = v_n.y / l_n

@@ -1,5 +1,5 @@
 #pragma once
-/// The foot angle that the order parameter reads (MODEL.md §4): with body point
+/// The foot angle that the order parameter reads (docs/model.md §4): with body point
 /// P_n = (x + d_n cos beta, y + d_n sin beta) and ground point G_n, v = P_n - G_n and
 ///   theta_n = atan2(-v_x, v_y)          (0: the foot straight below its body point)
 /// in podia::atan2 (kernels/trig.hpp), never std::atan2, so every lane type and the GPU

@@ -1,6 +1,6 @@
 #pragma once
 /// One sea star's whole state in plain doubles (initial states, output, packing into lanes),
-/// and the initial state of MODEL.md §2: body at rest at (0, y_t(0) + y0) tilted beta0, each
+/// and the initial state of docs/model.md §2: body at rest at (0, y_t(0) + y0) tilted beta0, each
 /// foot planted where the ray from its body point along its initial angle theta_n(0) meets the
 /// terrain; a foot whose ray meets no terrain within l_max starts detached, in recovery.
 #include <cmath>
@@ -23,7 +23,7 @@ struct Instance {
   std::vector<double> gx, gy, mode, att, ready, fmax;  ///< (feet)
 };
 
-/// The initial state of one instance (MODEL.md §2 [choice]).
+/// The initial state of one instance (docs/model.md §2 [choice]).
 inline Instance initial_instance(const Model& m, const Terrain& terrain, double y0, double beta0,
                                  std::span<const double> theta0, std::span<const double> fmax) {
   const int N = m.feet;

@@ -4,7 +4,7 @@
 ///   xsimd::batch<double|float, Arch>   -- W instances in lockstep on SIMD lanes.
 /// Everything a kernel needs beyond + - * / and comparisons is here, with one overload per
 /// kind of lane, so the kernels never branch on data: per-lane differences are masks and
-/// `select`, not `if` (STYLE.md §5).
+/// `select`, not `if` (docs/design.md, rule 3).
 ///
 /// min/max are written as selects so NaN behaves the same on every lane type, and no libm
 /// function appears except fma: sqrt, division, floor and fma (a b + c with one rounding)

@@ -1,5 +1,5 @@
 #pragma once
-/// Constants of one sea star (MODEL.md §1-2), kept apart from its state (STYLE.md §2).
+/// Constants of one sea star (docs/model.md §1-2), kept apart from its state (docs/design.md, rule 2).
 ///
 ///   mu = mg / gamma,  I = 0.04 mu D^2 (D = body length, default N d),
 ///   L = l_max - l_min,  Delta = l_max - l_c,

@@ -1,5 +1,5 @@
 #pragma once
-/// State of W instances in lockstep, structure of arrays (STYLE.md §2).
+/// State of W instances in lockstep, structure of arrays (docs/design.md, rule 2).
 ///
 ///   Body<T>:  x, y, beta (tilt), vx, vy, w (= beta'), W (active work)      one T each
 ///   Feet<T>:  foot_gx, foot_gy   ground point G_n                         (feet) x T
@@ -25,7 +25,7 @@ struct Body {
   T x, y, beta, vx, vy, w, W;
 };
 
-/// Failure clauses the integrator detects (MODEL.md §4); the stall clause is the analysis'.
+/// Failure clauses the integrator detects (docs/model.md §4); the stall clause is the analysis'.
 enum FailBits : int { fail_none = 0, fail_nonfinite = 1, fail_touch = 2, fail_tilt = 4 };
 
 template <class T>

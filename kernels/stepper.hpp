@@ -1,5 +1,5 @@
 #pragma once
-/// One fixed step of length h for W lanes in lockstep (MODEL.md §6), as stages:
+/// One fixed step of length h for W lanes in lockstep (docs/model.md §6), as stages:
 ///
 ///   trial    ETDRK4 (or classical RK4) over what is left of the step, feet held fixed
 ///   events   the event functions at the trial's end; each lane's earliest firing fraction
@@ -17,7 +17,7 @@
 /// end, which the next trial takes as its first RK4 stage.
 ///
 /// With locate = false every event is handled at the step's end (first order; kept only to
-/// compare against, MODEL.md §6). Lanes without an event take the whole step through the same
+/// compare against, docs/model.md §6). Lanes without an event take the whole step through the same
 /// instructions; a fast path skips a stage only when no lane needs it.
 #include <type_traits>
 

@@ -1,5 +1,5 @@
 #pragma once
-/// Terrain profiles (MODEL.md §1 "Terrain"). A profile is a small type with two members,
+/// Terrain profiles (docs/model.md §1 "Terrain"). A profile is a small type with two members,
 /// each a template over the lane type:
 ///
 ///   T height(x)                        terrain height y_t(x) under the point x

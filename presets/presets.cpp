@@ -6,7 +6,7 @@
 namespace podia::presets {
 namespace {
 
-// The ten-foot cases share mg = 1.5, gamma = 50 and one seeded random start (MODEL.md §3);
+// The ten-foot cases share mg = 1.5, gamma = 50 and one seeded random start (docs/model.md §3);
 // the seed is one whose start crawls at F_max = 1 and bounces at F_max = 1.35.
 #define PODIA_TEN_FEET                                                                \
   "feet = 10\nspacing = 1.0\nmg = 1.5\ngamma = 50.0\ncx = 1.0\ncy = 1.0\ncb = 10.0\n" \
@@ -14,12 +14,13 @@ namespace {
 
 constexpr std::array<std::pair<std::string_view, std::string_view>, 8> kRuns = {{
     {"walker2",
-     "# Two-foot walker (MODEL.md §3): a point mass on two feet, one pushing, one pulling.\n"
+     "# Two-foot walker (docs/model.md §3): a point mass on two feet, one pushing, one pulling.\n"
      "feet = 2\nspacing = 0.0\nfmax = 2.0\nmg = 1.0\ngamma = 10.0\ncx = 1.0\ncy = 1.0\n"
      "theta0 = [0.5235987755982988, -0.5235987755982988]\ny0 = 1.0\nt_end = 50.0\ndt = 0.01\n"
      "sample_dt = 0.05\n"},
-    {"crawl", "# Crawl (MODEL.md §3): ten random feet, F_max = 1.\n" PODIA_TEN_FEET "fmax = 1.0\n"},
-    {"bounce", "# Bounce (MODEL.md §3): the crawl's start, F_max = 1.35.\n" PODIA_TEN_FEET "fmax = 1.35\n"},
+    {"crawl", "# Crawl (docs/model.md §3): ten random feet, F_max = 1.\n" PODIA_TEN_FEET "fmax = 1.0\n"},
+    {"bounce",
+     "# Bounce (docs/model.md §3): the crawl's start, F_max = 1.35.\n" PODIA_TEN_FEET "fmax = 1.35\n"},
     {"wavy-fine", "# Crawl on y = 0.2 sin(2 pi x).\n" PODIA_TEN_FEET
                   "fmax = 1.0\nterrain = \"wavy\"\nwave_amplitude = 0.2\nwave_length = 1.0\n"},
     {"wavy-long", "# Crawl on y = 0.3 sin(2 pi x / 5).\n" PODIA_TEN_FEET
@@ -41,8 +42,8 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 8> kRuns = {
 
 #undef PODIA_TEN_FEET
 
-// Sweeps (MODEL.md §3). The phase planes run K = 8 initial states per cell, because crawl and
-// bounce are both stable and which one a run reaches depends on its start (MODEL.md §5). Their
+// Sweeps (docs/model.md §3). The phase planes run K = 8 initial states per cell, because crawl and
+// bounce are both stable and which one a run reaches depends on its start (docs/model.md §5). Their
 // default grids are coarse enough for the README's main job; `--set` refines them.
 constexpr std::array<std::pair<std::string_view, std::string_view>, 9> kSweeps = {{
     {"robust-ic",

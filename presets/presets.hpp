@@ -1,6 +1,6 @@
 #pragma once
-/// The paper's cases (MODEL.md §2-3), written once as TOML and shared by the CLI, the tests
-/// and the benchmarks (STYLE.md §9). A preset is the model table a `--config` file or `--set`
+/// The paper's cases (docs/model.md §2-3), written once as TOML and shared by the CLI, the tests
+/// and the benchmarks (docs/design.md, rule 5). A preset is the model table a `--config` file or `--set`
 /// then overrides.
 #include <optional>
 #include <string_view>
@@ -8,14 +8,13 @@
 
 namespace podia::presets {
 
-/// The TOML text of a run preset (walker2, crawl, bounce, wavy-fine, wavy-long, stairs-wide,
-/// stairs-narrow), or nothing for an unknown name.
+/// The TOML text of a run preset (`podia simulate --preset`), or nothing for an unknown name.
 std::optional<std::string_view> run_preset(std::string_view name);
-/// The names of every run preset, in the paper's order.
+/// The names of every run preset, in the paper's order (then the cases beyond it); the commands'
+/// --help lists are these.
 std::vector<std::string_view> run_preset_names();
 
-/// The TOML text of a sweep preset (robust-ic, robust-fmax, phase-mg-fmax, phase-gamma-fmax,
-/// phase-gamma-mg), or nothing for an unknown name.
+/// The TOML text of a sweep preset (`podia sweep --preset`), or nothing for an unknown name.
 std::optional<std::string_view> sweep_preset(std::string_view name);
 /// The names of every sweep preset.
 std::vector<std::string_view> sweep_preset_names();

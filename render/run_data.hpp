@@ -1,6 +1,6 @@
 #pragma once
 /// One `podia simulate` folder: trajectory.csv, events.csv (optional), run.json (optional),
-/// plus the geometry a picture needs (MODEL.md §1): body points, ground points, terrain.
+/// plus the geometry a picture needs (docs/model.md §1): body points, ground points, terrain.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -58,7 +58,7 @@ RunData in_units(const RunData& r, const Units& u);
 /// Reads DIR; throws std::runtime_error on a missing or malformed trajectory.csv.
 RunData read_run(const std::string& dir);
 
-/// Order parameter of one set of angles (MODEL.md §4): sort, a new cluster wherever the gap
+/// Order parameter of one set of angles (docs/model.md §4): sort, a new cluster wherever the gap
 /// to the previous angle exceeds eps, p = min(1, 2 / N_c). NaN angles are skipped.
 double order_parameter(std::vector<double> angles, double eps);
 

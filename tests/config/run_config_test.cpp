@@ -149,7 +149,7 @@ TEST(RunConfig, TerrainsAndTheStairsTilt) {
   const RunConfig s =
       resolve_run(parse_toml("terrain = \"stairs\"\nstair_width = 1\nstair_height = 0.25", "t"));
   ASSERT_TRUE(std::holds_alternative<StairsTerrain>(make_terrain(s)));
-  EXPECT_NEAR(s.beta0, std::atan(0.25), 1e-15);  // starts tilted to the slope (MODEL.md §2)
+  EXPECT_NEAR(s.beta0, std::atan(0.25), 1e-15);  // starts tilted to the slope (docs/model.md §2)
 }
 
 TEST(ApplySet, DottedKeysAndTomlValues) {

@@ -1,5 +1,5 @@
 // ensemble/driver.hpp: run_batch. Convergence order of the fixed step with located and with
-// step-end events (MODEL.md §6); SIMD lanes bit-identical to the scalar path, independent of
+// step-end events (docs/model.md §6); SIMD lanes bit-identical to the scalar path, independent of
 // lane position and of neighbours' stiffness refinement.
 #include "ensemble/driver.hpp"
 

@@ -1,6 +1,6 @@
 // ensemble/simulate.hpp: whole runs of the paper's cases through resolve_run and simulate():
 // the walker's gait and its mirror image, the crawl, the recovery duration, a touch that fails
-// the run, and the stiffness policy (MODEL.md §6).
+// the run, and the stiffness policy (docs/model.md §6).
 #include "ensemble/simulate.hpp"
 
 #include <gtest/gtest.h>
@@ -36,7 +36,7 @@ TEST(Simulate, WalkerWalksForwardWithAntiPhaseFeet) {
               r.events.size());
   EXPECT_EQ(r.final.fail, 0.0);
   EXPECT_EQ(r.final.t, 50.0);
-  EXPECT_GE(r.final.body.x, 32.0);  // about 0.68 per time unit (MODEL.md §5)
+  EXPECT_GE(r.final.body.x, 32.0);  // about 0.68 per time unit (docs/model.md §5)
   EXPECT_LE(r.final.body.x, 36.0);
   EXPECT_EQ(r.rows(), std::size_t(50 / 0.05) + 1);
   // x is nondecreasing over each stride on average: it moves forward in every 5-unit window
@@ -160,7 +160,7 @@ TEST(Simulate, FallingBodyFailsWithATouchEvent) {
   EXPECT_LT(r.rows(), std::size_t(5 / 0.05));
 }
 
-// ---- stiffness (MODEL.md §6) ----------------------------------------------------------
+// ---- stiffness (docs/model.md §6) ----------------------------------------------------------
 
 /// max over the samples of |x - x_ref| + |y - y_ref| (both sampled at the same times).
 double state_error(const SimulateResult& a, const SimulateResult& ref) {

@@ -175,7 +175,7 @@ TEST(Sweep, PaperCasesGetTheirVerdicts) {
   const RunMeasures crawl = one("1.0"), bounce = one("1.35"), stall = one("0.3");
   EXPECT_EQ(crawl.gait, analysis::Gait::crawl);
   EXPECT_GT(crawl.mean_p, 0.2);
-  EXPECT_LT(crawl.mean_p, 0.5);  // MODEL.md §3: order parameter about 0.3
+  EXPECT_LT(crawl.mean_p, 0.5);  // docs/model.md §3: order parameter about 0.3
   EXPECT_GT(crawl.mean_speed, 0.5);
   EXPECT_EQ(bounce.gait, analysis::Gait::bounce);
   EXPECT_GT(bounce.mean_p, 0.95);
