@@ -113,7 +113,7 @@ static int podia_main(int argc, char** argv) {
   bool keys_markdown = false;
   auto* keys_cmd = app.add_subcommand(
       "keys", "list every parameter key: table, type, default, range, unit, whether a sweep may vary it");
-  keys_cmd->add_flag("--markdown", keys_markdown, "as a Markdown table (the README's)");
+  keys_cmd->add_flag("--markdown", keys_markdown, "as a Markdown table (docs/keys.md's)");
 
   podia::SweepArgs sw;
   auto* sweep = app.add_subcommand(

@@ -89,7 +89,7 @@ std::vector<const Key*> of(std::string_view table);
 
 /// The range column of a key: its check in words, its choices ("a | b"), or "a file".
 std::string range_text(const Key& k);
-/// The table as aligned text (`podia keys`) or as a Markdown table (the README's).
+/// The table as aligned text (`podia keys`) or as a Markdown table (docs/keys.md's).
 std::string format_text();
 std::string format_markdown();
 

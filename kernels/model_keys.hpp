@@ -11,7 +11,7 @@
 ///
 /// Only config/ expands `check` and the columns after it; here they are tokens that are never
 /// compiled, so kernels/ stays free of config/. Adding a key: one line here, then its use in
-/// the kernel. Everything else (reading, checks, JSON, `podia keys`, sweep axes, the README's
+/// the kernel. Everything else (reading, checks, JSON, `podia keys`, sweep axes, docs/keys.md's
 /// table) follows from the list.
 #include <numbers>
 

@@ -204,15 +204,15 @@ TEST(Keys, EverySweepableKeyIsAnAxisAndEveryOtherIsRefusedByName) {
   EXPECT_GT(axes, 30);
 }
 
-TEST(Keys, ReadmeKeyTableIsTheGeneratedOne) {
-  std::ifstream in(std::string(PODIA_SOURCE_DIR) + "/README.md");
+TEST(Keys, KeyTableDocIsTheGeneratedOne) {
+  std::ifstream in(std::string(PODIA_SOURCE_DIR) + "/docs/keys.md");
   ASSERT_TRUE(in);
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string text = ss.str();
   const std::string begin = "<!-- keys:begin (podia keys --markdown) -->\n", end = "<!-- keys:end -->";
   const auto a = text.find(begin), b = text.find(end);
-  ASSERT_NE(a, std::string::npos) << "README.md has no generated key table";
+  ASSERT_NE(a, std::string::npos) << "docs/keys.md has no generated key table";
   ASSERT_NE(b, std::string::npos);
   EXPECT_EQ(text.substr(a + begin.size(), b - a - begin.size()), keys::format_markdown())
       << "regenerate it: podia keys --markdown";
