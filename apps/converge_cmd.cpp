@@ -79,9 +79,8 @@ std::string cell(double v) { return std::isfinite(v) ? exact(v) : std::string("n
 int run_converge(const ConvergeArgs& a) {
   if (a.preset.empty()) throw ConfigError("converge: give --preset NAME (a simulate preset)");
   if (!presets::run_preset(a.preset)) {
-    std::string names;
-    for (auto n : presets::run_preset_names()) names += (names.empty() ? "" : ", ") + std::string(n);
-    throw ConfigError("--preset '" + a.preset + "': not a simulate preset (" + names + ")");
+    throw ConfigError("--preset '" + a.preset + "': not a simulate preset (" +
+                      presets::joined(presets::run_preset_names()) + ")");
   }
   if (!(std::isfinite(a.tol) && a.tol > 0)) throw ConfigError("--tol: must be a number > 0");
   if (!a.out.empty()) check_out(a.out);

@@ -45,14 +45,6 @@ static CLI::Validator at_least_one(const std::string& hint) {
       "INT>=1");
 }
 
-/// A preset family's names, comma-separated, read from the preset table (presets/) so that the
-/// help lists every preset there is.
-static std::string preset_list(const std::vector<std::string_view>& names) {
-  std::string out;
-  for (const std::string_view n : names) out += (out.empty() ? "" : ", ") + std::string(n);
-  return out;
-}
-
 static int podia_main(int argc, char** argv) {
   CLI::App app{"podia: ensemble simulator of sea-star locomotion (Heydari et al.)"};
   app.set_version_flag("--version", PODIA_VERSION);
@@ -60,7 +52,8 @@ static int podia_main(int argc, char** argv) {
 
   podia::SimulateArgs sa;
   auto* sim = app.add_subcommand("simulate", "integrate one run; write trajectory.csv, events.csv, run.json");
-  sim->add_option("--preset", sa.preset, "a run preset: " + preset_list(podia::presets::run_preset_names()));
+  sim->add_option("--preset", sa.preset,
+                  "a run preset: " + podia::presets::joined(podia::presets::run_preset_names()));
   sim->add_option("--config", sa.config, "a TOML file of parameter keys")->check(CLI::ExistingFile);
   sim->add_option("--set", sa.sets, "key=value (TOML value), applied last; repeatable");
   sim->add_option("--out", sa.out, "output folder")->required();
@@ -120,7 +113,7 @@ static int podia_main(int argc, char** argv) {
       "sweep", "integrate a parameter sweep or Monte Carlo study; write results.csv, cells.csv, sweep.json");
   sweep->add_option("config", sw.config, "sweep TOML file")->check(CLI::ExistingFile);
   sweep->add_option("--preset", sw.preset,
-                    "a sweep preset: " + preset_list(podia::presets::sweep_preset_names()));
+                    "a sweep preset: " + podia::presets::joined(podia::presets::sweep_preset_names()));
   sweep->add_option("--set", sw.sets,
                     "table.key=value (TOML value; a bare key means model.key), applied last; repeatable");
   sweep->add_option("--out", sw.out, "output folder")->required();
@@ -145,7 +138,7 @@ static int podia_main(int argc, char** argv) {
   bnd->add_option("config", bd.config, "boundary TOML file (a sweep's tables plus [boundary])")
       ->check(CLI::ExistingFile);
   bnd->add_option("--preset", bd.preset,
-                  "a boundary preset: " + preset_list(podia::presets::boundary_preset_names()));
+                  "a boundary preset: " + podia::presets::joined(podia::presets::boundary_preset_names()));
   bnd->add_option("--set", bd.sets,
                   "table.key=value (TOML value; a bare key means model.key), applied last; repeatable");
   bnd->add_option("--out", bd.out, "output folder")->required();
@@ -169,7 +162,8 @@ static int podia_main(int argc, char** argv) {
       "converge",
       "run a simulate preset at a ladder of dt against a fine reference: errors, observed orders, the dt for "
       "a tolerance; write convergence.csv, convergence.json, convergence.png");
-  conv->add_option("--preset", cv.preset, "a run preset: " + preset_list(podia::presets::run_preset_names()))
+  conv->add_option("--preset", cv.preset,
+                   "a run preset: " + podia::presets::joined(podia::presets::run_preset_names()))
       ->required();
   conv->add_option("--set", cv.sets, "key=value (TOML value), applied last; repeatable");
   conv->add_option("--out", cv.out, "output folder (without it: print the table only)");

@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "ensemble/random.hpp"  // header only: the counter-based draws of the rough ground
+#include "presets/presets.hpp"  // presets::joined
 
 namespace podia {
 namespace {
@@ -191,10 +192,8 @@ toml::table parse_toml_file(const std::string& path) {
 toml::table preset_table(std::string_view name, std::optional<std::string_view> text,
                          const std::vector<std::string_view>& known, std::string_view kind) {
   if (!text) {
-    std::string names;
-    for (auto n : known) names += (names.empty() ? "" : ", ") + std::string(n);
     throw ConfigError("--preset '" + std::string(name) + "': unknown " + std::string(kind) +
-                      " preset (known: " + names + ")");
+                      " preset (known: " + presets::joined(known) + ")");
   }
   return parse_toml(*text, "preset " + std::string(name));
 }

@@ -153,4 +153,10 @@ std::vector<std::string_view> run_preset_names() {
   return out;
 }
 
+std::string joined(const std::vector<std::string_view>& names) {
+  std::string out;
+  for (const std::string_view n : names) out += (out.empty() ? "" : ", ") + std::string(n);
+  return out;
+}
+
 }  // namespace podia::presets

@@ -3,6 +3,7 @@
 /// and the benchmarks (docs/design.md, rule 5). A preset is the model table a `--config` file or `--set`
 /// then overrides.
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -21,5 +22,8 @@ std::vector<std::string_view> sweep_preset_names();
 /// The TOML text of a boundary preset (podia boundary), or nothing.
 std::optional<std::string_view> boundary_preset(std::string_view name);
 std::vector<std::string_view> boundary_preset_names();
+
+/// A family's names joined with ", ": what the commands' --help and the unknown-preset errors list.
+std::string joined(const std::vector<std::string_view>& names);
 
 }  // namespace podia::presets

@@ -207,9 +207,11 @@ TEST(Cli, HelpListsEveryPreset) {
       if (c == '\n' || c == ',') c = ' ';
     help += ' ';
     EXPECT_GE(f.names.size(), 4u) << f.command;
-    for (const std::string_view n : f.names)
-      EXPECT_NE(help.find(" " + std::string(n) + " "), std::string::npos)
-          << f.command << " --help lacks " << n;
+    for (const std::string_view n : f.names) {
+      std::string word(1, ' ');  // the name as a whole word of the list
+      word.append(n).push_back(' ');
+      EXPECT_NE(help.find(word), std::string::npos) << f.command << " --help lacks " << n;
+    }
   }
 }
 
