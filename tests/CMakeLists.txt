@@ -67,6 +67,20 @@ if(PODIA_DPKG_DEB)
 endif()
 endif()
 
+# The documents cannot drift: every `sh` block of README.md and docs/*.md runs against this
+# build's podia, each in a scratch folder; blocks marked `<!-- not run: why -->` are skipped and
+# counted (tests/docs/run_blocks.py). Not in a sanitizer build: it checks the documents, and the
+# instrumented podia would make its examples slow.
+if(NOT PODIA_SANITIZE AND Python_EXECUTABLE)
+  set(PODIA_DOCS_ARGS --source ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINARY_DIR})
+  if(NOT TARGET podia_python)
+    list(APPEND PODIA_DOCS_ARGS --no-python)
+  endif()
+  add_test(NAME docs.blocks COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_blocks.py
+                                    ${PODIA_DOCS_ARGS})
+  set_tests_properties(docs.blocks PROPERTIES TIMEOUT 300)
+endif()
+
 # The whole tree follows .clang-format (scripts/check_format.sh --fix rewrites what does not).
 find_program(PODIA_CLANG_FORMAT clang-format)
 if(PODIA_CLANG_FORMAT)
