@@ -206,7 +206,8 @@ class Boundary:
 def simulate(preset="crawl", config=None, set=None, allow_large=False, **keys):
     """One run on the scalar reference path, as ``podia simulate --preset PRESET``.
 
-    ``preset``: a run preset (``podia simulate --help`` lists every one) or None; ``config``: a TOML file; ``set``: a dict of dotted keys as
+    ``preset``: a run preset (``podia simulate --help`` lists every one) or None; ``config``:
+    a TOML file; ``set``: a dict of dotted keys as
     ``--set`` takes them (``{"rule.beta_max": 0.3}``); ``**keys``: model keys
     (``mg=2.0, theta0=[...]``), applied last. Returns a :class:`Run`.
     Raises ValueError naming the key and its range on a bad key or value.
