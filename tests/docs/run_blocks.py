@@ -14,6 +14,9 @@ are skipped, and counted, only when this build has no module (`--no-python`). Bl
 languages (`text`, `toml`, `python`, ...) are shown, not run. Every relative link must name a
 file of the repository.
 
+A block may show what it prints: after a comment line `# prints:`, each comment line `#   TEXT`
+is a line the block's output must hold (spaces collapsed), so quoted figures cannot drift.
+
 Usage: run_blocks.py --source SRC --build BUILD [--no-python] [--timeout S] [--list]
 """
 import argparse
@@ -53,6 +56,20 @@ def blocks(path):
         out.append((start, lang, "\n".join(body) + "\n", mark.group(1) if mark else None))
         last = None
     return out
+
+
+def expected_lines(text):
+    """The `#   TEXT` lines after a `# prints:` line of a block, spaces collapsed."""
+    out, on = [], False
+    for line in text.splitlines():
+        st = line.strip()
+        if st == "# prints:":
+            on = True
+        elif on and st.startswith("#"):
+            out.append(" ".join(st[1:].split()))
+        else:
+            on = False
+    return [l for l in out if l]
 
 
 def stray_markers(path):
@@ -138,6 +155,10 @@ def main():
                     out = e.stdout
                     rc, log = "timeout", out.decode(errors="replace") if isinstance(out, bytes) else (out or "")
                 dt = time.monotonic() - t0
+            missing = [l for l in expected_lines(text) if l not in " ".join(log.split())] if rc == 0 else []
+            if rc == 0 and missing:
+                rc = "output differs from the block's '# prints:' lines"
+                log += "\nmissing: " + "\nmissing: ".join(missing)
             if rc == 0:
                 ran.append(where)
                 print(f"{where}: ok ({dt:.1f} s)")
