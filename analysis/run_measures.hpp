@@ -38,7 +38,7 @@ namespace podia::analysis {
 
 /// The fields of RunMeasures, each once: X(type, name, initial value, meaning). This list
 /// drives the struct, its JSON, the results.csv columns and their parsing
-/// (ensemble/results_io.cpp) and the MPI wire format (ensemble/distributed.cpp): adding a
+/// (io/results_io.cpp) and the MPI wire format (ensemble/distributed.cpp): adding a
 /// measure is one line here (and computing it in finish_run). Types are double, int, Failure
 /// or Gait (spelled in full, so the list expands in any namespace); a window's measure starts
 /// NaN (see RunMeasures).
