@@ -466,6 +466,7 @@ RunConfig resolve_run(const toml::table& table, std::string_view where) {
   if (!r.has("body_length")) m.body_length = m.feet * m.spacing;
   if (!r.has("beta0") && c.terrain == TerrainKind::stairs)
     c.beta0 = std::atan(c.stair_height / c.stair_width);
+  if (!r.has("switch_band") && c.switch_rule == SwitchRule::step) m.switch_band = 0;
   if (!r.has("sample_dt")) c.sample_dt = std::max(c.sample_dt, c.dt);
   if (c.fmax_share > 0) {  // Table 1: the force per foot is weight / (share N)
     c.fmax.assign(1, m.mg / (c.fmax_share * m.feet));
@@ -487,6 +488,8 @@ RunConfig resolve_run(const toml::table& table, std::string_view where) {
   require(std::isfinite(I) && (I == 0 || std::isfinite(1 / I)), where, "body_length",
           "makes the inertia I = 0.04 mu D^2 = " + fmt_num(I) + ", which is not a usable number");
   require(c.dt <= c.t_end, where, "dt", "must be <= t_end");
+  require(m.switch_band == 0 || c.switch_rule == SwitchRule::hysteresis, where, "switch_band",
+          "needs switch_rule = \"hysteresis\" (the step rule switches on the sign: band 0)");
   if (c.terrain == TerrainKind::rough) {
     const double points = 2 * c.rough_extent / (c.rough_length / 16);
     require(points <= 1e7, where, "rough_extent",

@@ -33,6 +33,10 @@ enum class StiffnessPolicy { refine, refuse, off };
 enum class KinksMode { located, ignored };
 /// Where the step after a located event starts (docs/model.md, "Where the next step starts").
 enum class AfterEvent { restart, grid };
+/// When an attached foot switches between push and pull (docs/model.md, "The push/pull switch"):
+/// hysteresis keeps its mode until e sin theta_n is model.switch_band past 0 the other way; step
+/// switches on the sign itself (band 0), where a foot held on sin theta_n = 0 switches once a step.
+enum class SwitchRule { hysteresis, step };
 // The trial's integrator is podia::Scheme (kernels/stepper.hpp): etd4 | rk4.
 
 using PerFoot = std::vector<double>;                    ///< (feet); one value is every foot's
@@ -73,7 +77,7 @@ using FootAngles = std::optional<std::vector<double>>;  ///< (feet); unset: draw
   X(events, EventsMode, EventsMode::located, choice("located|step-end"), fixed, "-", "",                     \
     "located: events found inside each step (second order); step-end: at step ends (first order, for "       \
     "comparison)")                                                                                           \
-  X(max_events, int, 16, between(1, 1000), group, "-", "",                                                   \
+  X(max_events, int, 100, between(1, 1000), group, "-", "",                                                  \
     "located events per lane per step before step-end handling")                                             \
   X(scheme, Scheme, Scheme::etd4, choice("etd4|rk4"), fixed, "-", "",                                        \
     "etd4: exponential RK4, the damping exact (no damping step limit); rk4: classical RK4 (for "             \
@@ -83,6 +87,10 @@ using FootAngles = std::optional<std::vector<double>>;  ///< (feet); unset: draw
   X(after_event, AfterEvent, AfterEvent::restart, choice("restart|grid"), fixed, "-", "",                    \
     "restart: a located event ends its step and a full dt starts there; grid: steps stay on k dt, the "      \
     "rest of a step after an event a sub-step of its own (the previous scheme, for comparison)")             \
+  X(switch_rule, SwitchRule, SwitchRule::hysteresis, choice("hysteresis|step"), fixed, "-", "",              \
+    "the push/pull switch: hysteresis (a foot keeps its mode until e sin theta is model.switch_band past "   \
+    "0 the other way), step (on the sign: a foot held on sin theta = 0 switches once a step; for "           \
+    "comparison)")                                                                                           \
   X(stiffness, StiffnessPolicy, StiffnessPolicy::refine, choice("refine|refuse|off"), fixed, "-", "",        \
     "when dt breaks the stiffness bound: refine (dt / 2^j), refuse, or off")                                 \
   X(stiffness_factor, double, 1.0, gt(0), lane, "-", "",                                                     \

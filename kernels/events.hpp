@@ -5,7 +5,8 @@
 ///   A  attached:  g = l_n - l_max                                   (detach)
 ///      detached:  g = min(t - ready_n, l_max - s_ray(P_n))          (reattach: recovery over and
 ///                 the swing ray from P_n at theta+ = e Delta_theta lands within l_max)
-///   B  attached:  g = m_n e sin(theta_n) = -m_n e v_n.x / l_n        (wrong mode: switch push/pull)
+///   B  attached:  g = m_n e sin(theta_n) - eps = -m_n e v_n.x / l_n - eps
+///                 (wrong mode by more than the hysteresis band eps: switch push/pull)
 ///   C             g = y_t(P_n.x) - P_n.y                             (body point touches terrain)
 ///   Ke attached:  Ke = l_n - l_min                                   (Phi's kink at s = 0 pushing,
 ///                                                                     s = L pulling)
@@ -111,7 +112,7 @@ PODIA_HDI inline FootEvents<T> foot_events(const LaneParams<T>& p, int n, const 
   FootEvents<T> ev;
   ev.A = g.l - p.l_max;
   ev.dA = dl;
-  ev.B = minus_me * g.vx * inv_l;
+  ev.B = minus_me * g.vx * inv_l - p.switch_band;
   ev.dB = minus_me * lane::fnma(g.vx * dl, inv_l, dpx) * inv_l;
   if (!lane::all(attached)) {  // only lanes with this foot detached pay for the ray
     const T reach = swing_ray(p, terrain, g.px, g.py);

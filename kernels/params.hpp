@@ -75,6 +75,7 @@ struct LaneParams {
   T mg_x, mg_y;       ///< gravity's along- and normal-substrate magnitudes, mg sin / cos alpha
   T adhesion;         ///< largest tension an attached foot holds (+inf: no limit, the key's 0)
   T friction;         ///< friction coefficient mu (+inf: no limit, the key's 0)
+  T switch_band;      ///< hysteresis band eps: a foot switches once m e sin theta passes eps
   bool grip = false;  ///< some lane has a finite limit: the grip events are evaluated at all
 };
 
@@ -116,6 +117,7 @@ LaneParams<T> load_params(const Model* const* models) {
   p.bias = gather([](const Model& m) { return m.bias; });
   p.mg_x = gather([](const Model& m) { return gravity_along(m); });
   p.mg_y = gather([](const Model& m) { return gravity_normal(m); });
+  p.switch_band = gather([](const Model& m) { return m.switch_band; });
   constexpr double off = std::numeric_limits<double>::infinity();
   p.adhesion = gather([](const Model& m) { return m.adhesion > 0 ? m.adhesion : off; });
   p.friction = gather([](const Model& m) { return m.friction > 0 ? m.friction : off; });

@@ -55,6 +55,21 @@ TEST(RunConfig, DefaultsAreTheCrawlModel) {
   EXPECT_FALSE(step_config(old, analysis::Rule{}).kinks);
 }
 
+TEST(RunConfig, TheSwitchRuleIsHysteresisWithItsBandAndStepHasNone) {
+  const RunConfig c = resolve_run(toml::table{});
+  EXPECT_EQ(c.switch_rule, SwitchRule::hysteresis);
+  EXPECT_EQ(c.model.switch_band, 1e-3);
+  EXPECT_EQ(c.max_events, 100);
+  const RunConfig step = resolve_run(parse_toml("switch_rule = \"step\"\n", "test"));
+  EXPECT_EQ(step.model.switch_band, 0.0);  // the sign itself
+  EXPECT_EQ(resolve_run(parse_toml("switch_band = 0.01\n", "test")).model.switch_band, 0.01);
+  // a band is the hysteresis rule's; the step rule has none to give
+  EXPECT_ERROR_NAMES("switch_rule = \"step\"\nswitch_band = 0.01\n", "switch_band");
+  EXPECT_EQ(error_of("switch_rule = \"step\"\nswitch_band = 0.0\n"), "");
+  EXPECT_ERROR_NAMES("switch_band = -0.01\n", "switch_band");
+  EXPECT_ERROR_NAMES("switch_rule = \"filippov\"\n", "switch_rule");
+}
+
 TEST(RunConfig, UnknownKeyIsNamed) {
   EXPECT_ERROR_NAMES("feet = 2\nfmaxx = 1.0\n", "fmaxx");
   EXPECT_ERROR_NAMES("colour = \"red\"\n", "colour");

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <tuple>
 #include <vector>
 
 #include "support.hpp"
@@ -242,6 +243,78 @@ KinkProbe walker_kinks(double dt, int steps, bool kinks) {
   for (int i = 0; i < steps; ++i) step(p, 2, f, ter, cfg, b.lanes, ev, dt, double(i + 1) * dt, probe);
   EXPECT_EQ(b.lanes.alive, 1.0);
   return probe;
+}
+
+/// A point mass on one or two feet that exert no force (F_max = 0, k_p = 0), gliding forward from
+/// (0, 1.5) at vx = v0 while it falls (mu = 0.1, c_x = c_y = 1, so both damp at rate 10):
+///   x(t) = 0.1 v0 (1 - exp(-10 t)),  y(t) = fall_y(1.5, t).
+/// Foot n is planted ahead at (gx_n, 0): it pulls (e sin theta > 0) until the body point passes
+/// over it. Then e sin theta_n = -(x - gx_n) / l_n falls through 0, and the foot switches to push
+/// where it reaches -eps (hysteresis), or 0 (step).
+test::ScalarRun glider(double v0, const std::vector<double>& gx, double band) {
+  test::ScalarRun r;
+  r.model = walker_model();
+  r.model.feet = int(gx.size());
+  r.model.kp = 0;
+  r.model.switch_band = band;
+  std::vector<double> theta0;
+  for (const double g : gx) theta0.push_back(std::atan(g / 1.5));  // the ray from (0, 1.5) lands at g
+  r.state = initial_instance(r.model, r.terrain, 1.5, 0.0, theta0, std::vector<double>(gx.size(), 0.0));
+  r.state.body.vx = v0;
+  return r;
+}
+
+/// The time at which -(x(t) - gx) / l(t) reaches -eps, by bisection on the closed forms above.
+double switch_time(double v0, double gx, double eps) {
+  auto tilt = [&](double t) {
+    const double x = 0.1 * v0 * (1 - std::exp(-10 * t)) - gx, y = fall_y(1.5, t);
+    return x / std::hypot(x, y) - eps;  // rises through 0 at the switch
+  };
+  double a = 0, b = 0.4;
+  for (int i = 0; i < 200; ++i) (tilt(0.5 * (a + b)) > 0 ? b : a) = 0.5 * (a + b);
+  return 0.5 * (a + b);
+}
+
+TEST(Stepper, HysteresisSwitchesWhereTheTiltIsTheBandPastZero) {
+  for (const double dt : {0.01, 0.001}) {
+    SCOPED_TRACE(dt);
+    test::ScalarRun r = glider(1.0, {0.05, 0.03}, 1e-3);
+    ASSERT_EQ(r.state.mode, (std::vector<double>{-1, -1}));  // both ahead: pulling
+    r.run(dt, std::int64_t(std::llround(0.3 / dt)));
+    ASSERT_EQ(r.rec.events.size(), 2u);
+    // foot 1 (gx = 0.03) is passed first; each switches where its own tilt is eps past 0
+    for (const auto& [k, foot, gx] : {std::tuple{0, 1, 0.03}, std::tuple{1, 0, 0.05}}) {
+      const test::Event& e = r.rec.events[std::size_t(k)];
+      EXPECT_EQ(e.foot, foot);
+      EXPECT_EQ(e.kind, EventKind::push);
+      EXPECT_NEAR(e.t, switch_time(1.0, gx, 1e-3), 1e-8);
+    }
+    EXPECT_EQ(r.state.mode, (std::vector<double>{1, 1}));
+  }
+  // the band's meaning: at x(inf) = 0.1, foot 0 switches 1.5e-3 past x = gx, about 1.6e-3 later
+  // in time than on the sign (t = ln 2 / 10 at v0 = 1, where x = 0.05 exactly)
+  EXPECT_NEAR(switch_time(1.0, 0.05, 1e-3) - std::log(2.0) / 10, 1.6e-3, 2e-4);
+}
+
+TEST(Stepper, StepSwitchesOnTheSign) {
+  test::ScalarRun r = glider(1.0, {0.05}, 0.0);
+  r.run(0.01, 30);
+  ASSERT_EQ(r.rec.events.size(), 1u);
+  EXPECT_EQ(r.rec.events[0].kind, EventKind::push);
+  EXPECT_NEAR(r.rec.events[0].t, std::log(2.0) / 10, 1e-8);  // x(t) = 0.05 exactly there
+}
+
+TEST(Stepper, AFootTiltedLessThanTheBandKeepsItsMode) {
+  // x(inf) = 0.1 v0 = 0.05004: by t = 1 the body point is 3.8e-5 past the ground point (x passes
+  // it at t = 0.71), a tilt of 6e-5 (l = y = 0.6), inside the band of 1e-3; the sign rule switches
+  test::ScalarRun held = glider(0.5004, {0.05}, 1e-3);
+  held.run(0.01, 100);
+  EXPECT_TRUE(held.rec.events.empty());
+  EXPECT_EQ(held.state.mode[0], -1.0);
+  test::ScalarRun sign = glider(0.5004, {0.05}, 0.0);
+  sign.run(0.01, 100);
+  ASSERT_EQ(sign.rec.events.size(), 1u);
+  EXPECT_EQ(sign.state.mode[0], 1.0);
 }
 
 TEST(Stepper, KinkEventsFireWherePhiBreaks) {
