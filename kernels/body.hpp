@@ -22,18 +22,6 @@ struct FootLoad {
   T fx, fy, torque, power;
 };
 
-/// Phi(m (l - l_mid) + L/2) on the piece `seg` (Feet::seg): with seg = 0 `active_profile`
-/// (the same operations, so the same bits); else the rising or falling line, or 0, extended
-/// beyond its piece. A trial holds each foot on one piece, so its right-hand side is smooth;
-/// the kink functions (kernels/events.hpp) end the sub-step where a foot leaves its piece.
-template <class T>
-PODIA_HDI inline T held_profile(const T& l, const T& m, const T& seg, const LaneParams<T>& p) {
-  const T s = lane::fma(m, l - p.l_mid, p.half_L);
-  const T rise = s * p.inv_rise, fall = (p.L - s) * p.inv_fall;
-  const T held = lane::select(seg > T(2.5), fall, lane::select(seg > T(1.5), rise, T(0)));
-  return lane::select(seg < T(0.5), lane::max(T(0), lane::min(rise, fall)), held);
-}
-
 /// Foot n's load, from its geometry g (a FootGeometry or a FootPose) and 1 / l_n.
 template <class T, class G>
 PODIA_HDI inline FootLoad<T> foot_load(const LaneParams<T>& p, int n, const Feet<T>& f, const Body<T>& s,

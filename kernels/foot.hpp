@@ -16,10 +16,29 @@
 
 namespace podia {
 
+/// Phi's two lines at s: rising s / (L - Delta) and falling (L - s) / Delta (inv_rise = 1 / (L -
+/// Delta), inv_fall = 1 / Delta). Every form of Phi below, the one the body moves under and the one
+/// the outputs report, is made of these, so there is one source of the profile.
+template <class T>
+struct PhiLines {
+  T rise, fall;
+};
+
+template <class T>
+PODIA_HDI inline PhiLines<T> phi_lines(const T& s, const T& L, const T& inv_rise, const T& inv_fall) {
+  return {s * inv_rise, (L - s) * inv_fall};
+}
+
+/// Phi from its lines: max(0, min(rise, fall)).
+template <class T>
+PODIA_HDI inline T phi_of(const PhiLines<T>& k) {
+  return lane::max(T(0), lane::min(k.rise, k.fall));
+}
+
 /// Phi(s): the Hill-type force-length profile, peak 1 at s = L - Delta.
 template <class T>
 PODIA_HDI inline T phi(const T& s, const LaneParams<T>& p) {
-  return lane::max(T(0), lane::min(s * p.inv_rise, (p.L - s) * p.inv_fall));
+  return phi_of(phi_lines(s, p.L, p.inv_rise, p.inv_fall));
 }
 
 /// Phi(m (l - l_mid) + L/2): the profile factor of the active force of a foot of length l in
@@ -27,6 +46,17 @@ PODIA_HDI inline T phi(const T& s, const LaneParams<T>& p) {
 template <class T>
 PODIA_HDI inline T active_profile(const T& l, const T& m, const LaneParams<T>& p) {
   return phi(lane::fma(m, l - p.l_mid, p.half_L), p);
+}
+
+/// Phi(m (l - l_mid) + L/2) on the piece `seg` (Feet::seg): with seg = 0 `active_profile`
+/// (the same operations, so the same bits); else the rising or falling line, or 0, extended
+/// beyond its piece. A trial holds each foot on one piece, so its right-hand side is smooth;
+/// the kink functions (kernels/events.hpp) end the sub-step where a foot leaves its piece.
+template <class T>
+PODIA_HDI inline T held_profile(const T& l, const T& m, const T& seg, const LaneParams<T>& p) {
+  const PhiLines<T> k = phi_lines(lane::fma(m, l - p.l_mid, p.half_L), p.L, p.inv_rise, p.inv_fall);
+  const T held = lane::select(seg > T(2.5), k.fall, lane::select(seg > T(1.5), k.rise, T(0)));
+  return lane::select(seg < T(0.5), phi_of(k), held);
 }
 
 /// Active force F_a of a foot of length l in mode m.

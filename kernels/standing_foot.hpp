@@ -21,6 +21,8 @@
 #include <limits>
 #include <vector>
 
+#include "kernels/foot.hpp"
+
 namespace podia::standing {
 
 template <class T>
@@ -39,17 +41,14 @@ struct State {
 };
 
 /// Phi(l) in the given mode (the active-force profile, signed: > 0 pushes).
+/// The lattice foot's Phi (kernels/foot.hpp, `phi_lines`) at s = l - l_min pushing and
+/// s = l_max - l pulling: the pieces above.
 template <class T>
 T phi(const Params<T>& p, T l, bool push) {
-  if (push) {
-    if (l > p.l_min && l < p.l_c) return (l - p.l_min) / (p.l_c - p.l_min);
-    if (l >= p.l_c && l < p.l_max) return (l - p.l_max) / (p.l_c - p.l_max);
-    return T(0);
-  }
   const T D = p.delta(), L = p.l_max - p.l_min;
-  if (l > p.l_min && l < p.l_min + D) return -(l - p.l_min) / D;
-  if (l >= p.l_min + D && l < p.l_max) return -(p.l_max - l) / (L - D);
-  return T(0);
+  const T s = push ? l - p.l_min : p.l_max - l;
+  const T shape = phi_of(phi_lines(s, L, T(1) / (L - D), T(1) / D));
+  return push ? shape : -shape;
 }
 
 /// l'' from the vertical equation.

@@ -183,8 +183,9 @@ TEST(Sweep, PaperCasesGetTheirVerdicts) {
   EXPECT_GT(bounce.peak_share, crawl.peak_share);    // a dominant frequency
   EXPECT_LT(bounce.mean_stroke, crawl.mean_stroke);  // shorter power stroke (paper: ~35%)
   // the whole run's displacement: x(100) - x(0) of the crawl preset's trajectory (podia simulate:
-  // x(0) = 0, x(100) = 215.96779...; 215.9699 at dt = 1e-3); none for a failed run
-  EXPECT_NEAR(crawl.x_total, 215.96779119953777, 1e-9);
+  // x(0) = 0, x(100) = 216.36143...; 216.36263 at dt = 1e-3; 215.96779 under switch_rule = "step",
+  // whose feet switch eps = 1e-3 earlier in sin theta); none for a failed run
+  EXPECT_NEAR(crawl.x_total, 216.3614307942116, 1e-9);
   EXPECT_GT(crawl.x_total, 4 * crawl.x_displacement);  // the metric window is a fifth of the run
   EXPECT_TRUE(std::isnan(stall.x_total));
   EXPECT_EQ(stall.failure, analysis::Failure::stall);

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "kernels/body.hpp"
+#include "kernels/events.hpp"
 
 namespace podia {
 namespace {
@@ -35,6 +36,34 @@ TEST(Foot, PhiHasItsThreePieces) {
   EXPECT_EQ(phi(-0.2, p), 0.0);
   EXPECT_EQ(phi(1.3, p), 0.0);
   EXPECT_EQ(phi(-1e-9, p), 0.0);
+}
+
+/// Phi of a foot of length l in mode m, from docs/model.md's pieces written out in the lengths:
+/// pushing (l - l_min) / (l_c - l_min) up to l_c, then (l_max - l) / (l_max - l_c); pulling
+/// (l - l_min) / Delta up to l_min + Delta, then (l_max - l) / (L - Delta); 0 outside (l_min, l_max).
+double phi_by_hand(double l, double m) {
+  if (l <= 1.0 || l >= 2.0) return 0.0;
+  if (m > 0) return l < 1.9 ? (l - 1.0) / 0.9 : (2.0 - l) / 0.1;
+  return l < 1.1 ? (l - 1.0) / 0.1 : (2.0 - l) / 0.9;
+}
+
+TEST(Foot, HeldPiecesAreTheLinesOfPhiAndAgreeWithItOnTheirOwnPiece) {
+  // held_profile is what moves the body (foot_load); active_profile is what the outputs report
+  // (trajectory.csv's fa_n, the grip loads): one source, the same bits on a foot's own piece
+  const LaneParams<double> p = params_of(Model{});
+  for (const double m : {1.0, -1.0})
+    for (int i = 0; i <= 280; ++i) {
+      const double l = 0.6 + i * 0.005, s = m * (l - 1.5) + 0.5;
+      SCOPED_TRACE(testing::Message() << "m " << m << " l " << l);
+      EXPECT_NEAR(active_profile(l, m, p), phi_by_hand(l, m), tol);
+      EXPECT_EQ(held_profile(l, m, 0.0, p), active_profile(l, m, p));  // seg 0: Phi as written
+      EXPECT_EQ(held_profile(l, m, 1.0, p), 0.0);                      // the zero piece
+      EXPECT_NEAR(held_profile(l, m, 2.0, p), s / 0.9, tol);           // the rising line, extended
+      EXPECT_NEAR(held_profile(l, m, 3.0, p), (1.0 - s) / 0.1, tol);   // the falling line, extended
+      // the piece the stepper holds the foot on (its kink functions' signs: kernels/events.hpp)
+      const double piece = kink_piece(l - p.l_min, lane::fms(s, p.inv_rise, (p.L - s) * p.inv_fall));
+      if (s < 1.0) EXPECT_EQ(held_profile(l, m, piece, p), active_profile(l, m, p));
+    }
 }
 
 TEST(Foot, PushForcePeaksAtLcAndRampsLinearly) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <numbers>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "support.hpp"
@@ -276,7 +277,8 @@ double switch_time(double v0, double gx, double eps) {
 }
 
 TEST(Stepper, HysteresisSwitchesWhereTheTiltIsTheBandPastZero) {
-  for (const double dt : {0.01, 0.001}) {
+  // the located time's error is the dense output's, O(dt^4): 3e-8 at dt 0.01
+  for (const auto& [dt, tol] : {std::pair{0.01, 1e-7}, std::pair{0.001, 1e-11}}) {
     SCOPED_TRACE(dt);
     test::ScalarRun r = glider(1.0, {0.05, 0.03}, 1e-3);
     ASSERT_EQ(r.state.mode, (std::vector<double>{-1, -1}));  // both ahead: pulling
@@ -287,13 +289,13 @@ TEST(Stepper, HysteresisSwitchesWhereTheTiltIsTheBandPastZero) {
       const test::Event& e = r.rec.events[std::size_t(k)];
       EXPECT_EQ(e.foot, foot);
       EXPECT_EQ(e.kind, EventKind::push);
-      EXPECT_NEAR(e.t, switch_time(1.0, gx, 1e-3), 1e-8);
+      EXPECT_NEAR(e.t, switch_time(1.0, gx, 1e-3), tol);
     }
     EXPECT_EQ(r.state.mode, (std::vector<double>{1, 1}));
   }
-  // the band's meaning: at x(inf) = 0.1, foot 0 switches 1.5e-3 past x = gx, about 1.6e-3 later
-  // in time than on the sign (t = ln 2 / 10 at v0 = 1, where x = 0.05 exactly)
-  EXPECT_NEAR(switch_time(1.0, 0.05, 1e-3) - std::log(2.0) / 10, 1.6e-3, 2e-4);
+  // the band's meaning: foot 0 switches eps l = 1.48e-3 past x = gx, where x' = exp(-10 t) = 0.5, so
+  // about 3.0e-3 later than on the sign (t = ln 2 / 10 at v0 = 1, where x = 0.05 exactly)
+  EXPECT_NEAR(switch_time(1.0, 0.05, 1e-3) - std::log(2.0) / 10, 3.0e-3, 1e-4);
 }
 
 TEST(Stepper, StepSwitchesOnTheSign) {
