@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "ensemble/random.hpp"  // header only: the counter-based draws of the rough ground
+#include "io/io.hpp"
 
 namespace podia {
 namespace {
@@ -181,11 +182,7 @@ toml::table parse_toml(std::string_view text, std::string_view origin) {
 }
 
 toml::table parse_toml_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError("config '" + path + "': cannot be read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_toml(ss.str(), path);
+  return parse_toml(io::read_input(path, "the config", io::kConfigBytes), path);
 }
 
 toml::table preset_table(std::string_view name, std::optional<std::string_view> text,
@@ -233,6 +230,9 @@ void apply_set(toml::table& into, std::string_view assignment) {
     if (!word) throw ConfigError("key '" + key + "': value '" + value + "' is not valid TOML");
     parsed.insert_or_assign("v", value);
   }
+  // exactly one value: "4\nseed = 3" would set a second key behind the first one's back
+  if (parsed.size() != 1)
+    throw ConfigError("key '" + key + "': value '" + value + "' is more than one TOML value (give exactly one)");
   // the dotted path; a "quoted" part may hold dots (sweep."rule.beta_max")
   std::vector<std::string> parts;
   std::string part;
@@ -322,8 +322,9 @@ namespace {
 
 using Table = std::shared_ptr<const std::vector<double>>;
 
-/// Tables already made, by what made them (a file's path, a rough ground's parameters): a
-/// sweep resolves a config per cell and makes a terrain per run, and they share one table.
+/// Rough-ground tables already made, by the parameters that made them (never by a file's
+/// path: a file is read again by every resolve_run): a sweep resolves a config per cell and
+/// makes a terrain per run, and they share one table.
 std::pair<Table, Table> cached(const std::string& key, const std::function<std::pair<Table, Table>()>& make) {
   static std::mutex m;
   static std::map<std::string, std::pair<Table, Table>> tables;
@@ -334,18 +335,19 @@ std::pair<Table, Table> cached(const std::string& key, const std::function<std::
   return made;
 }
 
-/// Reads a profile file: rows "x,y" (blank lines and lines starting with '#' skipped, and one
-/// header line "x,y"), finite numbers, x strictly increasing, at least 2 rows. Every problem is
+/// Reads a profile file (once, through io::read_input): rows "x,y" (blank lines and lines
+/// starting with '#' skipped, and one header line "x,y"), finite numbers, x strictly
+/// increasing, at least 2 rows. A read error is an io::IoError; every problem with the content
 /// a ConfigError naming the key, the file and the line.
-std::pair<Table, Table> read_profile(const std::string& path, std::string_view where) {
+GroundProfile read_profile(const std::string& path, std::string_view where) {
   const std::string key = std::string(where) + "profile_file";
   auto bad = [&](std::size_t line, const std::string& what) {
     throw ConfigError("key '" + key + "': " + path +
                       (line ? " line " + std::to_string(line) : std::string()) + ": " + what);
   };
   if (path.empty()) throw ConfigError("key '" + key + "': terrain \"profile\" needs a profile_file");
-  std::ifstream in(path);
-  if (!in) bad(0, "cannot be read");
+  const std::string bytes = io::read_input(path, key, io::kDataBytes);
+  std::istringstream in(bytes);
   auto xs = std::make_shared<std::vector<double>>(), ys = std::make_shared<std::vector<double>>();
   std::string text;
   std::size_t line = 0;
@@ -383,7 +385,7 @@ std::pair<Table, Table> read_profile(const std::string& path, std::string_view w
     ys->push_back(v[1]);
   }
   if (xs->size() < 2) bad(0, "needs at least 2 rows x,y (got " + std::to_string(xs->size()) + ")");
-  return {xs, ys};
+  return {xs, ys, io::fnv1a64_hex(bytes)};
 }
 
 /// The seeded rough ground: a Gaussian random height with RMS h and correlation
@@ -412,9 +414,8 @@ std::pair<Table, Table> make_rough(const RunConfig& c) {
   return {xs, ys};
 }
 
-std::pair<Table, Table> ground_table(const RunConfig& c, std::string_view where = "") {
-  if (c.terrain == TerrainKind::profile)
-    return cached("file:" + c.profile_file, [&] { return read_profile(c.profile_file, where); });
+/// The rough ground's table (profile grounds are read once into RunConfig::profile).
+std::pair<Table, Table> rough_table(const RunConfig& c) {
   const std::string key = "rough:" + fmt_num(c.rough_rms) + ":" + fmt_num(c.rough_length) + ":" +
                           fmt_num(c.rough_extent) + ":" + std::to_string(c.rough_seed);
   return cached(key, [&] { return make_rough(c); });
@@ -424,9 +425,12 @@ std::pair<Table, Table> ground_table(const RunConfig& c, std::string_view where 
 
 Terrain make_terrain(const RunConfig& c) {
   switch (c.terrain) {
-    case TerrainKind::profile:
+    case TerrainKind::profile: {
+      if (!c.profile.x) throw std::logic_error("make_terrain: a profile ground that resolve_run did not read");
+      return ProfileTerrain{c.profile.x, c.profile.y};
+    }
     case TerrainKind::rough: {
-      const auto t = ground_table(c);
+      const auto t = rough_table(c);
       return ProfileTerrain{t.first, t.second};
     }
     case TerrainKind::flat:
@@ -450,7 +454,7 @@ StepConfig step_config(const RunConfig& c, const analysis::Rule& rule) {
   return s;
 }
 
-RunConfig resolve_run(const toml::table& table, std::string_view where) {
+RunConfig resolve_run(const toml::table& table, std::string_view where, const RunConfig* same_ground) {
   Reader r(table, where);
   r.reject_unknown(keys::of("model"));
   RunConfig c;
@@ -493,8 +497,12 @@ RunConfig resolve_run(const toml::table& table, std::string_view where) {
     require(points <= 1e7, where, "rough_extent",
             "makes a table of " + fmt_num(points) + " points (extent / length must be <= 3e5)");
   }
-  if (c.terrain == TerrainKind::profile || c.terrain == TerrainKind::rough)
-    ground_table(c, where);  // checked here
+  if (c.terrain == TerrainKind::profile)  // read here, once: every run stands on these bytes
+    c.profile = same_ground && same_ground->terrain == TerrainKind::profile &&
+                        same_ground->profile_file == c.profile_file && same_ground->profile.x
+                    ? same_ground->profile
+                    : read_profile(c.profile_file, where);
+  if (c.terrain == TerrainKind::rough) rough_table(c);  // checked here
   // t_end and sample_dt need not be multiples of dt: the last step ends at t_end and samples
   // come from the steps' dense output (ensemble/driver.hpp)
   run_steps(c.t_end, c.dt, std::string(where) + "t_end");

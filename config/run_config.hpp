@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -89,6 +90,12 @@ using FootAngles = std::optional<std::vector<double>>;  ///< (feet); unset: draw
     "the stiffness bound: dt <= factor * min(mu/c_x, mu/c_y, I/c_b) (rk4), factor * sqrt(mu / (N k_p)) "     \
     "(etd4)")
 
+/// A ground profile as read from its file: the x and y columns, and the file's content hash.
+struct GroundProfile {
+  std::shared_ptr<const std::vector<double>> x, y;
+  std::string fnv1a64;  ///< io::fnv1a64_hex of the file's bytes (a sweep's identity records it)
+};
+
 /// Everything that fixes one run (its initial angles may still be drawn from the seed): the
 /// model, then one member per run key.
 struct RunConfig {
@@ -96,6 +103,7 @@ struct RunConfig {
 #define PODIA_RUN_MEMBER(key, type, def, ...) type key = def;
   PODIA_RUN_KEYS(PODIA_RUN_MEMBER)
 #undef PODIA_RUN_MEMBER
+  GroundProfile profile;  ///< terrain "profile": profile_file's rows, read once by resolve_run (copies share them)
 };
 
 /// The terrain the run's terrain keys describe.
@@ -118,8 +126,11 @@ void apply_set(toml::table& into, std::string_view assignment);
 
 /// Resolves and checks a model table into a RunConfig (an unknown key, a value outside its
 /// range, a wrong list length, l_min >= l_max, ... are ConfigErrors). `where` prefixes key
-/// names in messages (e.g. "model.").
-RunConfig resolve_run(const toml::table& model, std::string_view where = "");
+/// names in messages (e.g. "model."). A "profile" ground's file is read here (io::read_input);
+/// `same_ground`, a config resolved from the same document, lends its rows instead when its
+/// profile_file is the same (a sweep's cells share the base's, never a stale read).
+RunConfig resolve_run(const toml::table& model, std::string_view where = "",
+                      const RunConfig* same_ground = nullptr);
 
 /// The measure windows of a run ending at t_end: the paper's for t_end = 100 ([80, 100];
 /// [50, 100] for the spectrum and the strokes), scaled to another end time (the last fifth,

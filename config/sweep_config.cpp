@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "config/sweep_keys.hpp"
+#include "io/io.hpp"
 #include "presets/presets.hpp"
 
 namespace podia {
@@ -95,10 +96,11 @@ std::atomic<std::uint64_t> next_sweep_id{1};
 }  // namespace
 
 std::vector<std::vector<double>> read_initial_states(const std::string& path, int feet,
-                                                     std::vector<double>& y0) {
+                                                     std::vector<double>& y0, std::string* fnv1a64) {
   const std::string key = "sweep.initial_states_file";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(key, "cannot read '" + path + "'");
+  const std::string bytes = io::read_input(path, key, io::kDataBytes);
+  if (fnv1a64) *fnv1a64 = io::fnv1a64_hex(bytes);
+  std::istringstream in(bytes);
   std::string line;
   if (!std::getline(in, line)) fail(key, "'" + path + "' is empty");
   if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
@@ -330,7 +332,7 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
           if (table == "model") {
             toml::table probe = s.model_table;
             probe.insert_or_assign(name, x);
-            const RunConfig rc = resolve_run(probe, "model.");
+            const RunConfig rc = resolve_run(probe, "model.", &s.base);
             resolve_windows(&s.measure_table, rc.t_end, rc.sample_dt);
           } else if (table == "measure") {
             toml::table probe = s.measure_table;
@@ -350,9 +352,13 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
   }
   if (!s.states_file.empty()) {
     // a file of starts overrides a count (e.g. a preset's initial_states)
-    s.state_theta = read_initial_states(s.states_file, N, s.state_y0);
+    std::string hash;
+    s.state_theta = read_initial_states(s.states_file, N, s.state_y0, &hash);
     s.states = int(s.state_theta.size());
+    s.inputs["sweep.initial_states_file"] = {{"file", s.states_file}, {"fnv1a64", hash}};
   }
+  if (s.base.terrain == TerrainKind::profile)
+    s.inputs["model.profile_file"] = {{"file", s.base.profile_file}, {"fnv1a64", s.base.profile.fnv1a64}};
 
   // [perturb]
   if (const toml::table* pt = doc.get_as<toml::table>("perturb")) {
@@ -438,7 +444,7 @@ CellConfig SweepConfig::cell(std::int64_t c) const {
     }
   }
   try {
-    out.run = model_changed ? resolve_run(model, "model.") : base;
+    out.run = model_changed ? resolve_run(model, "model.", &base) : base;
     out.windows = model_changed || measure_changed
                       ? resolve_windows(&measure, out.run.t_end, out.run.sample_dt)
                       : windows;

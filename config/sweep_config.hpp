@@ -56,6 +56,10 @@ struct SweepConfig {
   std::vector<std::vector<double>> state_theta;  ///< from initial_states_file (K x N), else empty
   std::vector<double> state_y0;                  ///< optional y0 per state
   std::string states_file;
+  /// The files the runs depend on, by content: {"KEY": {"file": PATH, "fnv1a64": HEX}} for
+  /// the config file ("config", set by the caller that read it), initial_states_file and
+  /// profile_file. A sweep's identity records it; --resume refuses a file whose hash changed.
+  nlohmann::json inputs = nlohmann::json::object();
   analysis::Windows windows;  ///< the base's (every cell's unless an axis changes them)
   analysis::Rule rule;
   std::uint64_t id = 0;  ///< names this resolved sweep (its copies share it)
@@ -98,7 +102,10 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
 
 /// Reads an initial-states CSV for `feet` feet: columns theta_0..theta_{N-1} in any order and
 /// an optional y0; every cell a finite number (a UTF-8 BOM and CRLF line ends are accepted).
+/// Read through io::read_input (a read error is an io::IoError); `fnv1a64`, if given, gets the
+/// file's content hash.
 std::vector<std::vector<double>> read_initial_states(const std::string& path, int feet,
-                                                     std::vector<double>& y0);
+                                                     std::vector<double>& y0,
+                                                     std::string* fnv1a64 = nullptr);
 
 }  // namespace podia

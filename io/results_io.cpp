@@ -4,9 +4,10 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <sstream>
+
+#include "io/io.hpp"
 
 namespace podia {
 namespace {
@@ -105,9 +106,7 @@ void append_result(std::string& out, const SweepConfig& s, std::int64_t run, con
 
 std::vector<analysis::RunMeasures> read_results(const std::string& path, const SweepConfig& s) {
   std::vector<analysis::RunMeasures> rows;
-  std::ifstream in(path);
-  if (!in) return rows;
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = io::read_input(path, "the checkpoint", io::kTableBytes);
   const std::size_t last = text.rfind('\n');
   if (last == std::string::npos) return rows;
   text.resize(last + 1);  // the last line, cut by a kill before its newline, is dropped

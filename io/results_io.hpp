@@ -18,7 +18,8 @@ void append_result(std::string& out, const SweepConfig& s, std::int64_t run, con
 /// Reads the rows of a results file whose last line may be cut (what a kill mid-write leaves:
 /// it is dropped). Every other row must be whole: a ConfigError naming file and line for a
 /// header that differs (another sweep), a row with too few or too many columns, a cell that is
-/// not entirely a number (or a known failure / gait name), or a run number out of place.
+/// not entirely a number (or a known failure / gait name), or a run number out of place. The
+/// file is read whole through io::read_input (a read error is an io::IoError, never fewer rows).
 std::vector<analysis::RunMeasures> read_results(const std::string& path, const SweepConfig& s);
 
 std::string cells_header(const SweepConfig& s);

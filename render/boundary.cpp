@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
@@ -44,14 +43,7 @@ const std::vector<std::pair<std::string, cv::Scalar>>& kinds() {
 
 std::vector<std::string> render_boundary_dir(const std::string& dir, const std::string& over) {
   const fs::path d(dir);
-  std::ifstream jin(d / "boundary.json");
-  if (!jin) throw std::runtime_error((d / "boundary.json").string() + ": missing");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(jin);
-  } catch (const nlohmann::json::exception&) {
-    throw std::runtime_error((d / "boundary.json").string() + ": not JSON");
-  }
+  const nlohmann::json j = read_json((d / "boundary.json").string());
   const std::string outer = j["boundary"].value("outer", ""), inner = j["boundary"].value("inner", "");
   if (outer.empty()) return {};  // one column: nothing to draw against
   const Table t = Table::read((d / "boundary.csv").string());

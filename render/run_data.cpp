@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -56,14 +55,7 @@ RunData read_run(const std::string& dir) {
   r.dir = dir;
   r.run = nlohmann::json::object();
   const fs::path jpath = fs::path(dir) / "run.json";
-  if (fs::exists(jpath)) {
-    std::ifstream in(jpath);
-    try {
-      in >> r.run;
-    } catch (const std::exception&) {
-      throw std::runtime_error(jpath.string() + ": not valid JSON");
-    }
-  }
+  if (fs::exists(jpath)) r.run = read_json(jpath.string());
   const Table t = Table::read((fs::path(dir) / "trajectory.csv").string());
   r.t = t.numbers("t");
   r.x = t.numbers("x");

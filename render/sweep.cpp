@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <stdexcept>
 
@@ -17,14 +16,7 @@ Sweep read_sweep(const std::string& dir) {
   Sweep s;
   s.dir = dir;
   const std::string jpath = (fs::path(dir) / "sweep.json").string();
-  std::ifstream in(jpath);
-  if (!in) throw std::runtime_error(jpath + ": cannot open");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const std::exception& e) {
-    throw std::runtime_error(jpath + ": not valid JSON");
-  }
+  const nlohmann::json j = read_json(jpath);
   s.kind = j.value("kind", std::string("grid"));
   if (j.contains("model") && j["model"].is_object()) s.model = j["model"];
   if (j.contains("measure") && j["measure"].is_object()) s.measure = j["measure"];

@@ -3,10 +3,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+
+#include "io/io.hpp"
 
 namespace podia::render {
 
@@ -41,12 +42,15 @@ double parse_number(const std::string& cell) {
   return v;
 }
 
-Table Table::read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), path);
+Table Table::read(const std::string& path) { return parse(io::read_input(path, "the table", io::kTableBytes), path); }
+
+nlohmann::json read_json(const std::string& path) {
+  const std::string text = io::read_input(path, "the metadata", io::kConfigBytes);
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception&) {
+    throw std::runtime_error(path + ": not valid JSON");
+  }
 }
 
 Table Table::parse(const std::string& text, const std::string& source) {

@@ -6,6 +6,7 @@
 /// (OpenCV's cv::ml::TrainData::loadFromCSV would need the ml module, which podia does not
 /// link, and it drops the text columns we need; this reader is small enough to own.)
 #include <cstddef>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -42,5 +43,10 @@ class Table {
 
 /// One cell as a number: NaN for empty, `nan` or non-numeric text.
 double parse_number(const std::string& cell);
+
+/// A JSON file podia wrote (sweep.json, run.json, boundary.json), read through io::read_input
+/// (a read error or a special file is an io::IoError); one that is not JSON is a
+/// std::runtime_error naming it.
+nlohmann::json read_json(const std::string& path);
 
 }  // namespace podia::render
