@@ -1,5 +1,7 @@
 #include "api/driver.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,6 +13,7 @@
 #include "config/boundary_config.hpp"
 #include "config/sweep_config.hpp"
 #include "ensemble/distributed.hpp"
+#include "io/io.hpp"
 #include "io/results_io.hpp"
 #include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 
@@ -81,6 +84,13 @@ void check_estimate(const std::string& what, const Estimate& e, double max_steps
                     " steps and " + human_bytes(max_bytes) + "; pass --allow-large to run it anyway");
 }
 
+void check_fits_memory(const std::string& what, const Estimate& e) {
+  const double have = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGESIZE));
+  if (have > 0 && !(e.bytes <= have))  // NaN is over
+    throw ConfigError(what + ": needs about " + human_bytes(e.bytes) + " of memory, more than this machine has (" +
+                      human_bytes(have) + "); --allow-large lifts the caps, not the memory");
+}
+
 Estimate sweep_estimate(const SweepSpec& spec) {
   const double runs = double(spec.runs());
   const double steps = std::ldexp(spec.base.t_end / spec.base.dt, spec.runs() > 0 ? spec.make(0).refine : 0);
@@ -88,8 +98,9 @@ Estimate sweep_estimate(const SweepSpec& spec) {
 }
 
 void check_sweep_caps(const SweepSpec& spec, bool allow_large) {
-  check_estimate("sweep of " + std::to_string(spec.runs()) + " runs", sweep_estimate(spec), 1e11, 8e9,
-                 allow_large);
+  const std::string what = "sweep of " + std::to_string(spec.runs()) + " runs";
+  check_estimate(what, sweep_estimate(spec), 1e11, 8e9, allow_large);
+  check_fits_memory(what, sweep_estimate(spec));
 }
 
 void check_run_caps(const RunConfig& cfg, bool allow_large) {
@@ -99,8 +110,9 @@ void check_run_caps(const RunConfig& cfg, bool allow_large) {
   const double bytes = rows * double(5 + 3 * cfg.model.feet) * 8.0;
   char t_end[32];
   std::snprintf(t_end, sizeof t_end, "%.17g", cfg.t_end);
-  check_estimate(std::string("simulate of t_end = ") + t_end, {2 * steps, bytes, step_cost(cfg.model.feet)},
-                 2e9, 4e9, allow_large);
+  const Estimate e{2 * steps, bytes, step_cost(cfg.model.feet)};
+  check_estimate(std::string("simulate of t_end = ") + t_end, e, 2e9, 4e9, allow_large);
+  check_fits_memory(std::string("simulate of t_end = ") + t_end, e);
 }
 
 void check_boundary_caps(const BoundarySpec& spec, bool allow_large) {
@@ -112,10 +124,10 @@ void check_boundary_caps(const BoundarySpec& spec, bool allow_large) {
   const double runs = probes * per_probe;
   const double steps = std::ldexp(spec.grid.base.t_end / spec.grid.base.dt,
                                   spec.grid.runs() > 0 ? spec.grid.make(0).refine : 0);
-  check_estimate("boundary search of about " + sci(runs) + " runs",
-                 {runs * steps, runs * 2.0 * double(sizeof(analysis::RunMeasures)),
-                  step_cost(spec.grid.base.model.feet)},
-                 1e11, 8e9, allow_large);
+  const Estimate e{runs * steps, runs * 2.0 * double(sizeof(analysis::RunMeasures)),
+                   step_cost(spec.grid.base.model.feet)};
+  check_estimate("boundary search of about " + sci(runs) + " runs", e, 1e11, 8e9, allow_large);
+  check_fits_memory("boundary search of about " + sci(runs) + " runs", e);
 }
 
 namespace {
@@ -134,9 +146,12 @@ EngineOptions engine_options(const SweepRequest& r) {
     opt.precision = Precision::f32;
   else
     throw ConfigError("--precision '" + r.precision + "': must be double or float");
-  if (r.threads < 0) throw ConfigError("--threads: must be >= 1");
-  opt.threads = r.threads > 0 ? r.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-  if (r.chunk < 1) throw ConfigError("--chunk: must be >= 1");
+  if (r.threads < 0 || r.threads > max_threads)
+    throw ConfigError("--threads " + std::to_string(r.threads) + ": must be 1 to " + std::to_string(max_threads));
+  opt.threads = r.threads > 0 ? r.threads
+                              : int(std::clamp(std::thread::hardware_concurrency(), 1u, unsigned(max_threads)));
+  if (r.chunk < 1 || r.chunk > max_chunk)
+    throw ConfigError("--chunk " + std::to_string(r.chunk) + ": must be 1 to " + std::to_string(max_chunk));
   opt.chunk = r.chunk;
   return opt;
 }
@@ -147,24 +162,39 @@ std::string base_dir_of(const SweepRequest& r) {
   return d.empty() ? "." : d;
 }
 
+/// The request's config as TOML text: its file read once (io::read_input), or the text it
+/// gave; `origin` names it in messages. A file is recorded by content in `inputs["config"]`.
+struct ConfigText {
+  std::string text, origin;
+  bool given = false;
+};
+ConfigText config_text(const SweepRequest& r) {
+  if (!r.config.empty()) return {io::read_input(r.config, "the config", io::kConfigBytes), r.config, true};
+  return {r.config_text, "config", !r.config_text.empty()};
+}
+void record_config(const SweepRequest& r, const ConfigText& c, SweepSpec& spec) {
+  if (!r.config.empty()) spec.inputs["config"] = {{"file", r.config}, {"fnv1a64", io::fnv1a64_hex(c.text)}};
+}
+
 }  // namespace
 
 PreparedSweep prepare_sweep(const SweepRequest& r) {
-  const std::vector<std::string>& sets = r.sets;
-  const toml::table doc = !r.config.empty() || r.config_text.empty()
-                              ? sweep_table(r.preset, r.config, sets)
-                              : sweep_table_text(r.preset, r.config_text, "config", sets);
-  PreparedSweep p{parse_sweep(doc, base_dir_of(r)), {}};
-  p.opt = engine_options(r);
+  EngineOptions opt = engine_options(r);  // the flags first: nothing is read for a refused one
+  const ConfigText c = config_text(r);
+  const toml::table doc = c.given ? sweep_table_text(r.preset, c.text, c.origin, r.sets)
+                                  : sweep_table(r.preset, "", r.sets);
+  PreparedSweep p{parse_sweep(doc, base_dir_of(r)), opt};
+  record_config(r, c, p.spec);
   return p;
 }
 
 PreparedBoundary prepare_boundary(const BoundaryRequest& r) {
-  const toml::table doc = !r.config.empty() || r.config_text.empty()
-                              ? boundary_table(r.preset, r.config, r.sets)
-                              : boundary_table_text(r.preset, r.config_text, "config", r.sets);
-  PreparedBoundary p{parse_boundary(doc, base_dir_of(r)), {}};
-  p.opt = engine_options(r);
+  EngineOptions opt = engine_options(r);
+  const ConfigText c = config_text(r);
+  const toml::table doc = c.given ? boundary_table_text(r.preset, c.text, c.origin, r.sets)
+                                  : boundary_table(r.preset, "", r.sets);
+  PreparedBoundary p{parse_boundary(doc, base_dir_of(r)), opt};
+  record_config(r, c, p.spec.grid);
   return p;
 }
 

@@ -60,12 +60,20 @@ inline constexpr double kRunStepsPerCoreSecond = 1e7;
 /// The caps of a sweep (1e11 steps is hours on a workstation; 8 GB of results is rank 0's whole
 /// memory) and of a run (2e9 steps is minutes on one core; 4 GB of samples): ConfigError over them.
 void check_sweep_caps(const SweepSpec& spec, bool allow_large);
+/// Throws ConfigError when `e.bytes` is more than this machine's physical memory: checked by
+/// every caps check above, `--allow-large` or not (it lifts the caps, not the memory).
+void check_fits_memory(const std::string& what, const Estimate& e);
 void check_run_caps(const RunConfig& cfg, bool allow_large);
 /// A sweep's estimate: every run's steps, and rank 0's results in memory.
 Estimate sweep_estimate(const SweepSpec& spec);
 
 /// What a sweep is made of, as `podia sweep` takes it: the layers (preset < config < sets) and
 /// where to run it. None of threads, chunk, isa and backend changes a result.
+/// The most worker threads and the largest chunk a sweep may ask for (more is refused, not
+/// clamped: a typo of 65537 threads is named, not obeyed).
+inline constexpr int max_threads = 1024;
+inline constexpr int max_chunk = 1 << 20;
+
 struct SweepRequest {
   std::string preset;             ///< a sweep preset, or empty
   std::string config;             ///< a TOML file, or empty

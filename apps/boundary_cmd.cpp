@@ -5,13 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "analysis/cells.hpp"
 #include "api/driver.hpp"
 #include "apps/files.hpp"
+#include "apps/identity.hpp"
 #include "apps/out_folder.hpp"
 #include "backend/backend.hpp"
 #include "config/boundary_config.hpp"
@@ -19,7 +19,6 @@
 #include "ensemble/distributed.hpp"
 #include "io/io.hpp"
 #include "io/results_io.hpp"
-#include "podia_version.hpp"
 #if PODIA_HAVE_RENDER
 #include "render/boundary.hpp"
 #endif
@@ -29,17 +28,6 @@ namespace podia {
 namespace fs = std::filesystem;
 
 namespace {
-
-/// Everything that can change a result (as sweep_identity in sweep_cmd.cpp): threads, chunk,
-/// ISA, ranks, backend, quiet and images do not.
-nlohmann::json boundary_identity(const BoundarySpec& spec, const std::string& precision) {
-  nlohmann::json s = spec.to_json();
-  s.erase("initial_states_file");
-  nlohmann::json j = {{"podia_version", PODIA_VERSION}, {"precision", precision}, {"boundary", s}};
-  if (!spec.grid.state_theta.empty())
-    j["initial_states"] = {{"theta", spec.grid.state_theta}, {"y0", spec.grid.state_y0}};
-  return j;
-}
 
 /// The checkpoint's rows are numbered in the order the probes were integrated (the search is
 /// a pure function of the results, so the same order comes again on --resume); this spec
@@ -61,7 +49,7 @@ std::string shown(double v) {
 
 int run_boundary(const BoundaryArgs& a, BoundaryResult* out) {
   const Distributed world = Distributed::world();
-  if (world.root()) check_out(a.out);
+  if (world.root() && !(a.dry_run && a.out.empty())) check_out(a.out);
   const driver::BoundaryRequest request{a.preset,    a.config,  "",        a.sets, a.isa,
                                         a.precision, a.backend, a.threads, a.chunk};
   const driver::PreparedBoundary prepared = driver::prepare_boundary(request);  // preset < file < --set
@@ -102,30 +90,15 @@ int run_boundary(const BoundaryArgs& a, BoundaryResult* out) {
     throw ConfigError("--out '" + a.out + "': holds a podia simulate run; a boundary needs its own folder");
   if (fs::exists(dir / ".podia-sweep.json"))
     throw ConfigError("--out '" + a.out + "': holds a podia sweep; a boundary needs its own folder");
-  const nlohmann::json identity = boundary_identity(spec, a.precision);
+  const nlohmann::json identity = work_identity("boundary", spec.to_json(), spec.grid, a.precision);
   const SweepSpec seq = sequence_spec(spec.grid);
   std::vector<analysis::RunMeasures> kept;
   if (a.resume) {
     if (fs::exists(identity_file)) {
-      std::ifstream in(identity_file);
-      nlohmann::json was;
-      try {
-        was = nlohmann::json::parse(in);
-      } catch (const nlohmann::json::exception&) {
-        throw ConfigError("--resume: " + identity_file.string() + " is damaged; cannot check the search");
-      }
-      if (was != identity) {
-        std::string key = "the configuration";
-        for (const char* k : {"podia_version", "precision", "initial_states"})
-          if (was.value(k, nlohmann::json()) != identity.value(k, nlohmann::json())) key = k;
-        for (auto it = identity["boundary"].begin(); it != identity["boundary"].end(); ++it)
-          if (was["boundary"].value(it.key(), nlohmann::json()) != it.value()) {
-            key = it.key();
-            break;
-          }
-        throw ConfigError("--resume: " + a.out + " holds a different boundary search (" + key +
-                          " differs); rerun with the same configuration, or use another folder");
-      }
+      const std::string d = identity_difference(read_identity(identity_file, "the search"), identity);
+      if (!d.empty())
+        throw ConfigError("--resume: " + a.out + " holds a different boundary search (" + d +
+                          "); rerun with the same configuration, or use another folder");
     } else if (fs::exists(partial) || fs::exists(dir / "results.csv")) {
       throw ConfigError("--resume: " + a.out + " has no " + kBoundaryIdentityFile +
                         ", so it cannot be checked to be this search");

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -12,6 +11,7 @@
 #include "analysis/cells.hpp"
 #include "api/driver.hpp"
 #include "apps/files.hpp"
+#include "apps/identity.hpp"
 #include "apps/out_folder.hpp"
 #include "apps/progress.hpp"
 #include "backend/backend.hpp"
@@ -19,7 +19,6 @@
 #include "ensemble/sweep.hpp"
 #include "io/io.hpp"
 #include "io/results_io.hpp"
-#include "podia_version.hpp"  // PODIA_VERSION, written at build time (apps/CMakeLists.txt)
 #if PODIA_HAVE_RENDER
 #include "render/render.hpp"
 #endif
@@ -28,98 +27,10 @@ namespace podia {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-/// Everything that can change a result: the resolved sweep (model, axes, states, windows,
-/// rule), the initial states themselves when they came from a file, the precision and the
-/// podia version. Threads, chunk, ISA, ranks, backend, quiet and images are left out: results
-/// are bit-identical across them (the tests check it).
-nlohmann::json sweep_identity(const SweepSpec& spec, const std::string& precision) {
-  nlohmann::json s = spec.to_json();
-  s.erase("initial_states_file");  // where the states were read from does not matter, what they are does
-  nlohmann::json j = {{"podia_version", PODIA_VERSION}, {"precision", precision}, {"sweep", s}};
-  if (!spec.state_theta.empty()) j["initial_states"] = {{"theta", spec.state_theta}, {"y0", spec.state_y0}};
-  return j;
-}
-
-std::string shorten(const nlohmann::json& v) {
-  std::string s = v.is_null() ? "(absent)" : v.dump();
-  if (s.size() > 120) s = s.substr(0, 117) + "...";
-  return s;
-}
-
-/// How a key of the identity reads to a user: the TOML key or flag that sets it.
-std::string display_key(const std::string& path) {
-  std::string p = path.rfind("sweep.", 0) == 0 ? path.substr(6) : path;
-  if (p.rfind("axes[", 0) == 0) {  // axes[mg].values -> sweep.mg
-    const auto close = p.find(']');
-    return "sweep." + p.substr(5, close - 5);
-  }
-  if (p == "states_per_cell") return "sweep.initial_states";
-  if (p.rfind("initial_states", 0) == 0) return "sweep.initial_states_file (the states in it)";
-  if (p == "precision") return "--precision";
-  return p;
-}
-
-/// Keys compared first, so the message names what the user changed, not what follows from it
-/// (more initial states also change `runs` and `cells`).
-const std::vector<std::string>& key_order() {
-  static const std::vector<std::string> order = {
-      "sweep",           "initial_states", "precision", "podia_version", "model", "axes",
-      "states_per_cell", "perturb",        "kind",      "measure",       "rule"};
-  return order;
-}
-
-/// The first key where `now` differs from `was`, as "key: was X, now Y"; empty when they are
-/// the same. Arrays of objects (the axes) are compared element by element, named by their
-/// "name"; other arrays as a whole.
-std::string first_difference(const nlohmann::json& was, const nlohmann::json& now, const std::string& at) {
-  if (was.is_object() && now.is_object()) {
-    std::vector<std::string> keys;
-    for (const auto& k : key_order())
-      if (was.contains(k) || now.contains(k)) keys.push_back(k);
-    for (const auto* j : {&was, &now})
-      for (auto it = j->begin(); it != j->end(); ++it)
-        if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) keys.push_back(it.key());
-    for (const auto& k : keys) {
-      const nlohmann::json a = was.contains(k) ? was[k] : nlohmann::json(),
-                           b = now.contains(k) ? now[k] : nlohmann::json();
-      const std::string d = first_difference(a, b, at.empty() ? k : at + "." + k);
-      if (!d.empty()) return d;
-    }
-    return "";
-  }
-  if (was.is_array() && now.is_array() && was.size() == now.size() && !was.empty() && was[0].is_object()) {
-    for (std::size_t i = 0; i < was.size(); ++i) {
-      const auto& n = now[i];
-      const std::string name =
-          n.contains("name") && n["name"].is_string() ? n["name"].get<std::string>() : std::to_string(i);
-      const std::string d = first_difference(was[i], now[i], at + "[" + name + "]");
-      if (!d.empty()) return d;
-    }
-    return "";
-  }
-  if (was == now) return "";
-  return display_key(at) + ": was " + shorten(was) + ", now " + shorten(now);
-}
-
-nlohmann::json read_identity(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) throw io::IoError(p, "cannot read", errno);
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception&) {
-    throw ConfigError("--resume: " + p.string() +
-                      " is not a podia sweep identity (damaged?); cannot check the sweep");
-  }
-}
-
-}  // namespace
-
 int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
   // before any work: a file in the way is named now, not after the run (rank 0 writes, and
   // --out only has to be reachable from rank 0)
-  if (Distributed::world().root()) check_out(a.out);
+  if (Distributed::world().root() && !(a.dry_run && a.out.empty())) check_out(a.out);
   const driver::SweepRequest request{a.preset,    a.config,  "",        a.sets, a.isa,
                                      a.precision, a.backend, a.threads, a.chunk};
   const driver::PreparedSweep prepared = driver::prepare_sweep(request);  // preset < file < --set, checked
@@ -146,6 +57,14 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
     std::fprintf(stderr, "podia sweep: %lld runs, estimated %s\n", (long long)total,
                  driver::describe(driver::sweep_estimate(spec)).c_str());
 
+  // the results are held in memory to the end: reserved now, before anything is written
+  // (check_sweep_caps refused a sweep bigger than the machine's memory)
+  std::vector<analysis::RunMeasures> all;
+  try {
+    all.reserve(std::size_t(total));
+  } catch (const std::exception&) {  // std::bad_alloc, std::length_error
+    throw ConfigError("sweep of " + std::to_string(total) + " runs: its results do not fit in memory");
+  }
   const fs::path dir(a.out);
   const fs::path partial = dir / ".results.csv.partial";
   const fs::path final_results = dir / "results.csv";
@@ -153,11 +72,10 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
   const auto lock = claim_out(dir);  // one podia per folder, from here to the end
   if (holds_run(dir))
     throw ConfigError("--out '" + a.out + "': holds a podia simulate run; a sweep needs its own folder");
-  const nlohmann::json identity = sweep_identity(spec, a.precision);
-  std::vector<analysis::RunMeasures> all;
+  const nlohmann::json identity = work_identity("sweep", spec.to_json(), spec, a.precision);
   if (a.resume) {
     if (fs::exists(identity_file)) {
-      const std::string d = first_difference(read_identity(identity_file), identity, "");
+      const std::string d = identity_difference(read_identity(identity_file, "the sweep"), identity);
       if (!d.empty())
         throw ConfigError("--resume: " + a.out + " holds a different sweep (" + d +
                           "); rerun with the same configuration, or use another folder");
@@ -168,7 +86,8 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
     const fs::path kept = fs::exists(partial) ? partial : final_results;
     if (fs::exists(kept)) {
       try {
-        all = read_results(kept.string(), spec);
+        const std::vector<analysis::RunMeasures> rows = read_results(kept.string(), spec);
+        all.assign(rows.begin(), rows.end());
       } catch (const std::logic_error& e) {  // std::stod/stoll on a damaged row
         throw ConfigError("--resume: " + kept.string() +
                           " is damaged (a cell that is not a number); it cannot be resumed");
@@ -188,7 +107,6 @@ int run_sweep(const SweepArgs& a, SweepOutcome* outcome) {
     for (std::int64_t r = 0; r < skip; ++r) append_result(text, spec, r, all[std::size_t(r)]);
     io::write_atomic(partial, text);
   }
-  all.reserve(std::size_t(total));
   Progress progress(total, a.quiet, skip);
   io::AppendFile checkpoint(partial, false);
   const auto on_block = [&](std::int64_t first, std::span<const analysis::RunMeasures> block) {
