@@ -10,7 +10,7 @@ namespace podia {
 namespace fs = std::filesystem;
 
 void check_out(const std::string& dir) {
-  if (dir.empty()) throw ConfigError("--out: must name a folder");
+  if (dir.empty()) throw ConfigError("--out: required (the folder to write into)");
   const std::string why = io::out_problem(dir);
   if (!why.empty()) throw ConfigError("--out '" + dir + "': " + why);
 }

@@ -16,6 +16,7 @@
 #include "apps/simulate_cmd.hpp"
 #include "apps/stand_cmd.hpp"
 #include "apps/sweep_cmd.hpp"
+#include "api/driver.hpp"
 #if PODIA_HAVE_RENDER
 #include "render/boundary.hpp"
 #include "render/render.hpp"
@@ -28,25 +29,35 @@
 
 using podia::ConfigError;
 
-/// --threads and --chunk: a whole number >= 1 (0 and negatives are refused, not read as "all cores").
-static CLI::Validator at_least_one(const std::string& hint) {
+/// --threads and --chunk: a whole number from 1 to `most` (0 and negatives are refused, not
+/// read as "all cores"; more than `most` is refused, not obeyed).
+static CLI::Validator count_of(long most, const std::string& hint) {
   return CLI::Validator(
-      [hint](std::string& v) {
+      [most, hint](std::string& v) {
         try {
           std::size_t used = 0;
           const long n = std::stol(v, &used);
-          if (used == v.size() && n >= 1) return std::string();
+          if (used == v.size() && n >= 1 && n <= most) return std::string();
         } catch (const std::exception&) {
         }
-        return "'" + v + "' must be a whole number >= 1" + hint;
+        return "'" + podia::io::printable(v, 40) + "' must be a whole number from 1 to " + std::to_string(most) +
+               hint;
       },
-      "INT>=1");
+      "INT in [1, " + std::to_string(most) + "]");
+}
+
+/// An error as podia prints every one: a single line, its bytes made printable.
+static void print_error(const char* what) {
+  std::fprintf(stderr, "podia: error: %s\n", podia::io::printable(what).c_str());
 }
 
 static int podia_main(int argc, char** argv) {
   CLI::App app{"podia: ensemble simulator of sea-star locomotion (Heydari et al.)"};
   app.set_version_flag("--version", PODIA_VERSION);
   app.require_subcommand(1);
+
+  const CLI::Validator threads_check = count_of(podia::driver::max_threads, " (leave --threads out for every core)");
+  const CLI::Validator chunk_check = count_of(podia::driver::max_chunk, "");
 
   podia::SimulateArgs sa;
   auto* sim = app.add_subcommand("simulate", "integrate one run; write trajectory.csv, events.csv, run.json");
@@ -84,7 +95,7 @@ static int podia_main(int argc, char** argv) {
   repro->add_option("--out", ra.out, "output folder")->required();
   repro->add_flag("--quick", ra.quick, "coarse grids and few runs (minutes)");
   repro->add_option("--threads", ra.threads, "worker threads (default: every core)")
-      ->check(at_least_one(" (leave --threads out for every core)"));
+      ->check(threads_check);
   repro
       ->add_option("--units", ra.units,
                    "label the runs' figures in model units or in the paper's Table 1 units (asterias: mm, "
@@ -114,10 +125,10 @@ static int podia_main(int argc, char** argv) {
                     "robust-ic, robust-fmax, phase-mg-fmax, phase-gamma-fmax, phase-gamma-mg");
   sweep->add_option("--set", sw.sets,
                     "table.key=value (TOML value; a bare key means model.key), applied last; repeatable");
-  sweep->add_option("--out", sw.out, "output folder")->required();
+  sweep->add_option("--out", sw.out, "output folder (not needed with --dry-run)");
   sweep->add_option("--threads", sw.threads, "worker threads (default: every core)")
-      ->check(at_least_one(" (leave --threads out for every core)"));
-  sweep->add_option("--chunk", sw.chunk, "runs per chunk handed to a thread")->check(at_least_one(""));
+      ->check(threads_check);
+  sweep->add_option("--chunk", sw.chunk, "runs per chunk handed to a thread")->check(chunk_check);
   sweep->add_option("--isa", sw.isa, "auto, scalar, sse2, avx2, avx512");
   sweep->add_option("--precision", sw.precision, "double or float");
   sweep->add_option("--backend", sw.backend, "cpu, cuda, or auto (cuda when a usable GPU is present)");
@@ -139,12 +150,12 @@ static int podia_main(int argc, char** argv) {
                   "boundary-fmax, boundary-mg-fmax, boundary-gamma-fmax, boundary-gamma-mg");
   bnd->add_option("--set", bd.sets,
                   "table.key=value (TOML value; a bare key means model.key), applied last; repeatable");
-  bnd->add_option("--out", bd.out, "output folder")->required();
+  bnd->add_option("--out", bd.out, "output folder (not needed with --dry-run)");
   bnd->add_option("--over", bd.over,
                   "a podia sweep folder of the same plane: draw boundary.png over its phase map");
   bnd->add_option("--threads", bd.threads, "worker threads (default: every core)")
-      ->check(at_least_one(" (leave --threads out for every core)"));
-  bnd->add_option("--chunk", bd.chunk, "runs per chunk handed to a thread")->check(at_least_one(""));
+      ->check(threads_check);
+  bnd->add_option("--chunk", bd.chunk, "runs per chunk handed to a thread")->check(chunk_check);
   bnd->add_option("--isa", bd.isa, "auto, scalar, sse2, avx2, avx512");
   bnd->add_option("--precision", bd.precision, "double or float");
   bnd->add_option("--backend", bd.backend, "cpu, cuda, or auto");
@@ -175,8 +186,15 @@ static int podia_main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {  // one line, as every other error: what, then where to look
+    print_error((std::string(e.what()) + " (podia --help lists the options)").c_str());
+    return 2;
   }
   // only sweeps are spread over MPI ranks: the other ranks leave everything else to rank 0
   if (!*sweep && !*bnd && !podia::Distributed::world().root()) return 0;
@@ -228,10 +246,10 @@ static int podia_main(int argc, char** argv) {
       return podia::run_sweep(sw);
     }
   } catch (const ConfigError& e) {
-    std::fprintf(stderr, "podia: error: %s\n", e.what());
+    print_error(e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "podia: error: %s\n", e.what());
+    print_error(e.what());
     return 1;
   }
   return 0;

@@ -133,7 +133,7 @@ class Beyond {
     SweepArgs s;
     s.preset = preset;
     s.sets = std::move(sets);
-    s.out = (dir_ / folder).string();
+    s.out = io::create_subfolders(dir_, folder).string();  // a link there is refused
     s.quiet = true;
     s.threads = threads_;
     for (const char* f :

@@ -231,7 +231,7 @@ int run_reproduce(const ReproduceArgs& a) {
     say("run " + r);
     SimulateArgs s;
     s.preset = r;
-    s.out = (dir / "runs" / r).string();
+    s.out = io::create_subfolders(dir, fs::path("runs") / r).string();  // a link there is refused
     s.movie = !a.quick &&
               (r == "walker2" || r == "crawl" || r == "bounce" || r == "wavy-fine" || r == "stairs-wide");
     s.quiet = true;
@@ -243,7 +243,7 @@ int run_reproduce(const ReproduceArgs& a) {
   {
     say("stand");
     StandArgs s;
-    s.out = (dir / "runs" / "stand").string();
+    s.out = io::create_subfolders(dir, "runs/stand").string();
     s.quiet = true;
     StandOutcome so;
     run_stand(s, &so);
@@ -360,7 +360,7 @@ int run_reproduce(const ReproduceArgs& a) {
     SweepArgs s;
     s.preset = preset;
     s.sets = std::move(sets);
-    s.out = (dir / folder).string();
+    s.out = io::create_subfolders(dir, folder).string();
     s.quiet = true;
     s.threads = a.threads;
     clear_sweep_outputs(s.out);
@@ -603,7 +603,7 @@ int run_reproduce(const ReproduceArgs& a) {
       SimulateArgs sa;
       sa.preset = "bounce";
       sa.sets = p.sets;
-      sa.out = (dir / "runs" / p.folder).string();
+      sa.out = io::create_subfolders(dir, fs::path("runs") / p.folder).string();
       sa.movie = true;
       sa.quiet = true;
       driver::RunOutput out;
@@ -681,7 +681,7 @@ int run_reproduce(const ReproduceArgs& a) {
     b.preset = "boundary-mg-fmax";
     if (a.quick)
       b.sets = {"sweep.mg={from=0.5,to=3.0,steps=9}", "sweep.initial_states=8", "boundary.resolution=0.05"};
-    b.out = (dir / "boundary-mg-fmax").string();
+    b.out = io::create_subfolders(dir, "boundary-mg-fmax").string();
     b.over = (dir / "phase-mg-fmax").string();  // boundary.png over that plane's phase map
     b.quiet = true;
     b.threads = a.threads;

@@ -1,5 +1,7 @@
 #include "render/movie.hpp"
 
+#include <stdlib.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -192,22 +194,14 @@ cv::Mat movie_frame(const RunData& r, std::size_t i, const MovieOptions& o) {
 
 namespace {
 
-/// Writes the frames to `tmp` with `fourcc`; true when it opened and reads back with every frame.
-bool try_write(const RunData& r, const MovieOptions& o, const std::vector<std::size_t>& idx,
-               const std::string& tmp, int fourcc, int api) {
-  cv::VideoWriter w;
-  if (!w.open(tmp, api, fourcc, o.fps, o.size, true) || !w.isOpened()) return false;
-  for (std::size_t k : idx) w.write(movie_frame(r, k, o));
-  w.release();
-  cv::VideoCapture cap(tmp, api);
-  if (!cap.isOpened()) return false;
+/// How many frames of `size` a movie file reads back with (0 when it does not open).
+std::size_t frames_in(const std::string& path, int api, cv::Size size) {
+  cv::VideoCapture cap(path, api);
+  if (!cap.isOpened()) return 0;
   std::size_t frames = 0;
   cv::Mat f;
-  while (cap.read(f)) {
-    if (f.size() != o.size) return false;
-    ++frames;
-  }
-  return frames == idx.size();
+  while (cap.read(f) && f.size() == size) ++frames;
+  return frames;
 }
 
 }  // namespace
@@ -222,21 +216,38 @@ std::string write_movie(const RunData& r, const MovieOptions& o) {
   const fs::path dir(r.dir);
   struct Try {
     const char* name;
-    const char* tmp;
     int fourcc;
   };
-  const Try tries[] = {{"run.mp4", ".run.podia.tmp.mp4", cv::VideoWriter::fourcc('a', 'v', 'c', '1')},
-                       {"run.avi", ".run.podia.tmp.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G')}};
+  // MJPG .avi only where this OpenCV has no H.264 encoder (its writer does not open): never
+  // after a write that failed, which is an error like any other output's
+  const Try tries[] = {{"run.mp4", cv::VideoWriter::fourcc('a', 'v', 'c', '1')},
+                       {"run.avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G')}};
+  ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);  // FFmpeg quiet (AV_LOG_QUIET): podia reports failures itself
   for (const auto& t : tries) {
-    const std::string tmp = (dir / t.tmp).string();
-    io::TempGuard guard(tmp);  // removed on any way out, SIGINT/SIGTERM included, unless renamed
-    if (try_write(r, o, idx, tmp, t.fourcc, cv::CAP_FFMPEG)) {
-      io::rename_into_place(tmp, dir / t.name);  // checked: a failure here is an error, not a retry
-      guard.release();
-      // the other container is a stale movie of an earlier run of this folder
-      io::remove_file(dir / (std::string(t.name) == "run.mp4" ? "run.avi" : "run.mp4"));
-      return (dir / t.name).string();
+    const fs::path final_path = dir / t.name;
+    io::ForeignFile tmp(final_path);  // OpenCV writes it by name, inside podia's own new folder
+    cv::VideoWriter w;
+    if (!w.open(tmp.path().string(), cv::CAP_FFMPEG, t.fourcc, o.fps, o.size, true) || !w.isOpened()) {
+      // a missing codec fails before the file is made; a writer that made it and then failed
+      // is a failed write (a full disk), never a reason to try another format
+      if (tmp.was_created())
+        throw io::IoError(final_path, "writing the movie failed (the encoder could not write the start of " +
+                                          tmp.path().string() + "; OpenCV gives no OS error); the old movie is kept");
+      continue;
     }
+    for (std::size_t k : idx) w.write(movie_frame(r, k, o));
+    w.release();
+    // OpenCV does not report a failed write: what reached the file is read back instead
+    const std::size_t back = frames_in(tmp.path().string(), cv::CAP_FFMPEG, o.size);
+    if (back != idx.size())
+      throw io::IoError(final_path, "writing the movie failed (the encoder's writes did not all reach " +
+                                        tmp.path().string() + ": " + std::to_string(tmp.size()) +
+                                        " bytes, reading back " + std::to_string(back) + " of " +
+                                        std::to_string(idx.size()) + " frames); the old movie is kept");
+    tmp.commit();  // fsync, rename, fsync of the folder: each checked
+    // the other container is a stale movie of an earlier run of this folder
+    io::remove_file(dir / (std::string(t.name) == "run.mp4" ? "run.avi" : "run.mp4"));
+    return final_path.string();
   }
   throw std::runtime_error((dir / "run.mp4").string() +
                            ": no video writer could be opened (avc1 .mp4 nor MJPG .avi)");

@@ -9,6 +9,7 @@ without a suffix writes every format in ``formats``. pyplot is not used, so no d
 """
 
 import os as _os
+import tempfile as _tempfile
 
 import numpy as _np
 from matplotlib.colors import ListedColormap as _ListedColormap
@@ -23,7 +24,9 @@ _GAIT_COLOURS = ("#9e9e9e", "#3b75af", "#ef8636")
 
 def save(fig, path, formats=("png", "pdf", "svg"), dpi=150):
     """Writes ``fig`` to ``path``; a path without a suffix gets one file per format. Returns
-    the paths written.
+    the paths written. Each file is written as podia writes its own: under a new hidden
+    temporary beside it (``.NAME.*.podia.tmp``), fsynced, then renamed over ``path``, so a
+    failure leaves the old file whole and a link at the temporary's name is never followed.
 
     >>> podia.plot.save(fig, "out/run", formats=("png", "svg"))  # doctest: +SKIP
     ['out/run.png', 'out/run.svg']
@@ -35,7 +38,23 @@ def save(fig, path, formats=("png", "pdf", "svg"), dpi=150):
         folder = _os.path.dirname(p)
         if folder:
             _os.makedirs(folder, exist_ok=True)
-        fig.savefig(p, dpi=dpi)
+        # mkstemp: O_CREAT | O_EXCL, a fresh name (nothing planted there is opened)
+        fd, tmp = _tempfile.mkstemp(
+            prefix="." + _os.path.basename(p) + ".", suffix=".podia.tmp", dir=folder or "."
+        )
+        try:
+            with _os.fdopen(fd, "wb") as f:
+                umask = _os.umask(0)
+                _os.umask(umask)
+                _os.fchmod(f.fileno(), 0o666 & ~umask)  # as an ordinary new file (mkstemp makes 0600)
+                fig.savefig(f, dpi=dpi, format=_os.path.splitext(p)[1][1:])
+                f.flush()
+                _os.fsync(f.fileno())
+            _os.replace(tmp, p)
+        except BaseException:
+            if _os.path.lexists(tmp):
+                _os.unlink(tmp)
+            raise
     return paths
 
 
