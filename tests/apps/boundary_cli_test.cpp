@@ -113,7 +113,9 @@ TEST(BoundaryCli, ResumesAfterAKillToTheSameBytes) {
       run_podia("boundary " + small + " --set boundary.resolution=0.2 --resume --out '" + b.string() + "'",
                 s.root / "err"),
       2);
-  EXPECT_NE(slurp(s.root / "err").find("boundary"), std::string::npos);
+  // as a sweep's refusal: the key, and both its values
+  EXPECT_NE(slurp(s.root / "err").find("boundary.resolution: was 0.1, now 0.2"), std::string::npos)
+      << slurp(s.root / "err");
   // and without --resume, a finished search is not overwritten
   EXPECT_EQ(run_podia("boundary " + small + " --out '" + b.string() + "'", s.root / "err"), 2);
 }

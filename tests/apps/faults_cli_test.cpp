@@ -7,11 +7,16 @@
 //    threads, chunk, ISA) gives byte-identical tables;
 //  - two writers into one folder; `--resume` with each class of config change; `reproduce`
 //    into a folder it did not make; `simulate` over an earlier run; bad flags checked first;
+//  - a read error (strace: EIO on the first read of one file, `-P`) at every kind of input, and
+//    special files (FIFO, folder, device) given as inputs: exit 1, one line, nothing written;
+//  - an input edited between a sweep and its --resume (refused naming the file); links planted
+//    where podia writes (refused, targets untouched); counts over their maximum; movies;
 //  - a seeded, bounded fuzz of the sweep TOML, initial_states_file and checkpoint readers.
 // Every podia case is small (t_end 4, 12 runs) so the suite stays fast.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -99,6 +104,15 @@ std::string strace(const std::string& inject) {
          "trace=" +
          inject.substr(0, inject.find(':')) + " -e inject=" + inject;
 }
+
+/// strace that fails one system call on one file only (`-P FILE`: the calls on its fds), its
+/// trace in `log`, where the call it failed is marked "(INJECTED)" (see injected()).
+std::string strace_on(const fs::path& file, const std::string& inject, const fs::path& log) {
+  return "env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 strace -f -qq -o " + q(log) + " -P " +
+         q(fs::weakly_canonical(file)) + " -e trace=" + inject.substr(0, inject.find(':')) + " -e inject=" + inject;
+}
+/// Whether the trace shows the fault was injected (a test of a fault that never happened proves nothing).
+bool injected(const fs::path& log) { return slurp(log).find("(INJECTED)") != std::string::npos; }
 
 int lines_of(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
@@ -544,6 +558,281 @@ TEST_F(Faults, BadOutThreadsAndHugeRunsAreRefusedFirstNamingTheFlag) {
   EXPECT_EQ(r.rc, 0) << r.err;
   EXPECT_FALSE(fs::exists(s.root / "o"));
 }
+
+// ---- every read is checked ------------------------------------------------------------------------
+
+const std::string states_rows =
+    "theta_0,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9\n"
+    "0,0.1,0.2,0.3,0.4,0.5,-0.1,-0.2,-0.3,-0.4\n0.3,0.2,0.1,0,-0.1,-0.2,-0.3,0.4,0.5,0.1\n";
+const std::string profile_rows = "x,y\n-100,0\n0,0.05\n100,0\n";
+
+TEST_F(Faults, AReadErrorAtEveryKindOfInputIsExitOneBeforeAnyWork) {
+  Scratch s("read_eio");
+  const fs::path sweep_toml = s.root / "sweep.toml", sim_toml = s.root / "sim.toml", states = s.root / "states.csv",
+                 ground = s.root / "ground.csv";
+  spit(sweep_toml, "[model]\npreset = \"crawl\"\nt_end = 2\n[sweep]\nfmax = [0.8, 1.2]\n");
+  spit(sim_toml, "preset = \"walker2\"\nt_end = 2\n");
+  spit(states, states_rows);
+  spit(ground, profile_rows);
+  struct Input {
+    const char* kind;
+    fs::path file;
+    std::string args;  // before --out
+  };
+  const std::vector<Input> inputs = {
+      {"sweep config", sweep_toml, "sweep " + q(sweep_toml) + " --quiet --no-images"},
+      {"simulate config", sim_toml, "simulate --config " + q(sim_toml) + " --no-images"},
+      {"initial_states_file", states,
+       "sweep " + tiny + " --set 'sweep.initial_states_file=\"" + states.string() + "\"'"},
+      {"profile_file", ground,
+       "sweep " + tiny + " --set 'model.terrain=\"profile\"' --set 'model.profile_file=\"" + ground.string() +
+           "\"'"},
+      {"simulate profile_file", ground,
+       "simulate --preset walker2 --set t_end=2 --no-images --set 'terrain=\"profile\"' --set 'profile_file=\"" +
+           ground.string() + "\"'"}};
+  for (const auto& in : inputs) {
+    const fs::path dir = s.root / "out", log = s.root / "trace";
+    const Result r = run(in.args + " --out " + q(dir), s.root, strace_on(in.file, "read:error=EIO:when=1", log));
+    EXPECT_TRUE(injected(log)) << in.kind << ": no read of " << in.file << " was failed";
+    EXPECT_EQ(r.rc, 1) << in.kind << ": " << r.err;
+    EXPECT_EQ(lines_of(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("podia: error: " + in.file.string() + ": cannot read"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("Input/output error"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir)) << in.kind << ": wrote " << dir;
+    fs::remove_all(dir);
+  }
+}
+
+TEST_F(Faults, AReadErrorOnResumeOrRenderKeepsEveryFile) {
+  Scratch s("read_eio_resume");
+  const fs::path dir = s.root / "out", partial = dir / ".results.csv.partial", log = s.root / "trace";
+  ASSERT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:signal=KILL:when=5")).rc, 137);
+  const std::string kept = slurp(partial);
+  for (const fs::path& file : {dir / ".podia-sweep.json", partial}) {
+    const Result r =
+        run("sweep " + tiny + " --resume --out " + q(dir), s.root, strace_on(file, "read:error=EIO:when=1", log));
+    EXPECT_TRUE(injected(log)) << file;
+    EXPECT_EQ(r.rc, 1) << file << ": " << r.err;
+    EXPECT_EQ(lines_of(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(file.string() + ": cannot read"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("Input/output error"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(partial), kept) << "a failed read must not shorten the checkpoint";
+    EXPECT_FALSE(fs::exists(dir / "results.csv"));
+  }
+#if PODIA_HAVE_RENDER
+  // render reads results.csv, cells.csv and sweep.json; a failed read draws nothing
+  const fs::path done = s.root / "done";
+  ASSERT_EQ(run("sweep " + tiny + " --out " + q(done), s.root).rc, 0);
+  for (const char* file : {"results.csv", "cells.csv", "sweep.json"}) {
+    const Result r = run("render " + q(done), s.root, strace_on(done / file, "read:error=EIO:when=1", log));
+    EXPECT_TRUE(injected(log)) << file;
+    EXPECT_EQ(r.rc, 1) << file << ": " << r.err;
+    EXPECT_NE(r.err.find((done / file).string() + ": cannot read"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(done / "phase_p.png")) << file;
+  }
+#endif
+}
+
+TEST_F(Faults, SpecialFilesGivenAsInputsAreRefusedByKindAndNothingHangs) {
+  Scratch s("special");
+  const fs::path fifo = s.root / "fifo", folder = s.root / "folder";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);  // a read would wait for a writer forever
+  fs::create_directories(folder);
+  const auto states = [&](const fs::path& p) {
+    return "sweep " + tiny + " --set 'sweep.initial_states_file=\"" + p.string() + "\"' --dry-run";
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"sweep " + q(fifo) + " --dry-run", "the config is a FIFO"},
+      {"simulate --config " + q(fifo) + " --out " + q(s.root / "o"), "the config is a FIFO"},
+      {states(fifo), "sweep.initial_states_file is a FIFO"},
+      {states(folder), "sweep.initial_states_file is a folder"},
+      {states("/dev/zero"), "sweep.initial_states_file is a character device"},
+      {"simulate --preset walker2 --set 'terrain=\"profile\"' --set 'profile_file=\"/dev/zero\"' --out " +
+           q(s.root / "o"),
+       "profile_file is a character device"}};
+  for (const auto& [args, says] : cases) {
+    const Result r = run(args, s.root);
+    EXPECT_EQ(r.rc, 1) << args << ": " << r.err;
+    EXPECT_EQ(lines_of(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << ": " << r.err;
+    EXPECT_FALSE(fs::exists(s.root / "o"));
+  }
+#if PODIA_HAVE_RENDER
+  // a results.csv that is a link to /dev/zero is refused, not read until memory runs out
+  const fs::path dir = s.root / "sweep";
+  ASSERT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root).rc, 0);
+  fs::remove(dir / "results.csv");
+  fs::create_symlink("/dev/zero", dir / "results.csv");
+  const Result r = run("render " + q(dir), s.root);
+  EXPECT_EQ(r.rc, 1) << r.err;
+  EXPECT_NE(r.err.find("results.csv: the table is a character device"), std::string::npos) << r.err;
+#endif
+}
+
+// ---- inputs by content ---------------------------------------------------------------------------
+
+TEST_F(Faults, ResumeAfterEditingTheProfileOrTheConfigFileIsRefusedNamingIt) {
+  Scratch s("edited_inputs");
+  const fs::path ground = s.root / "ground.csv", dir = s.root / "out";
+  spit(ground, profile_rows);
+  const std::string args = "sweep " + tiny + " --set 'model.terrain=\"profile\"' --set 'model.profile_file=\"" +
+                           ground.string() + "\"' --out " + q(dir);
+  ASSERT_EQ(run(args, s.root, strace("write:signal=KILL:when=5")).rc, 137);
+  spit(ground, "x,y\n-100,0\n0,0.06\n100,0\n");  // the same path, another ground
+  Result r = run(args + " --resume", s.root);
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_EQ(lines_of(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("model.profile_file '" + ground.string() + "': its content changed"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "results.csv"));
+  spit(ground, profile_rows);  // back as it was: the sweep goes on
+  r = run(args + " --resume", s.root);
+  EXPECT_EQ(r.rc, 0) << r.err;
+  // a config file: a comment changes no key, yet the file is not the one the sweep began with
+  const fs::path toml = s.root / "sweep.toml", dir2 = s.root / "out2";
+  const std::string text =
+      "[model]\npreset = \"crawl\"\nt_end = 4\n[sweep]\nfmax = [0.8, 1.2]\ninitial_states = 3\n"
+      "[measure]\nmetric_from = 3\nmetric_to = 4\nspectrum_from = 2\nspectrum_to = 4\nstroke_from = 2\n"
+      "stroke_to = 4\n";
+  spit(toml, text);
+  const std::string cfg = "sweep " + q(toml) + " --quiet --no-images --threads 1 --chunk 2 --out " + q(dir2);
+  ASSERT_EQ(run(cfg, s.root, strace("write:signal=KILL:when=4")).rc, 137);
+  spit(toml, text + "# edited\n");
+  r = run(cfg + " --resume", s.root);
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("config '" + toml.string() + "': its content changed"), std::string::npos) << r.err;
+  spit(toml, text);
+  r = run(cfg + " --resume", s.root);
+  EXPECT_EQ(r.rc, 0) << r.err;
+}
+
+// ---- podia writes only what it made --------------------------------------------------------------
+
+TEST_F(Faults, LinksWherePodiaWritesAreRefusedAndTheirTargetsUntouched) {
+  Scratch s("links");
+  const fs::path target = s.root / "target";
+  spit(target, "precious\n");
+  auto plant = [&](const fs::path& link) {
+    fs::create_directories(link.parent_path());
+    fs::create_symlink(target, link);
+  };
+  struct Case {
+    std::string args;
+    fs::path link;
+  };
+  const std::vector<Case> cases = {
+      {"sweep " + tiny + " --out " + q(s.root / "a"), s.root / "a" / "cells.csv"},
+      {"sweep " + tiny + " --out " + q(s.root / "b"), s.root / "b" / ".podia.lock"},
+      {"simulate --preset walker2 --set t_end=2 --no-images --out " + q(s.root / "c"), s.root / "c" / "events.csv"}};
+  for (const auto& c : cases) {
+    plant(c.link);
+    const Result r = run(c.args, s.root);
+    EXPECT_EQ(r.rc, 1) << c.args << ": " << r.err;
+    EXPECT_EQ(lines_of(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(c.link.string()), std::string::npos) << "names the link: " << r.err;
+    EXPECT_EQ(slurp(target), "precious\n") << c.link;
+    EXPECT_TRUE(fs::is_symlink(c.link)) << c.link << " was replaced";
+    EXPECT_FALSE(fs::exists(c.link.parent_path() / "results.csv"));
+  }
+  // a link to a folder elsewhere, where a report puts one of its runs
+  const fs::path report = s.root / "report", elsewhere = s.root / "elsewhere";
+  fs::create_directories(report);
+  fs::create_directories(elsewhere);
+  spit(report / ".podia-reproduce", "podia reproduce writes here\n");
+  fs::create_directory_symlink(elsewhere, report / "runs");
+  const Result r = run("reproduce --quick --out " + q(report), s.root);
+  EXPECT_EQ(r.rc, 1) << r.err;
+  EXPECT_NE(r.err.find((report / "runs").string() + ": is a symbolic link"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(elsewhere)) << "wrote through the link";
+}
+
+// ---- no crash on any number ----------------------------------------------------------------------
+
+TEST_F(Faults, CountsOverTheirMaximumAndSweepsOverMemoryAreRefusedFirst) {
+  Scratch s("counts");
+  const fs::path o = s.root / "o";
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"sweep " + tiny + " --threads 65537", "--threads"},
+      {"sweep " + sweep_keys + " --threads 2147483647", "--threads"},
+      {"sweep " + sweep_keys + " --threads 99999999999999999999", "--threads"},
+      {"sweep " + sweep_keys + " --chunk 1048577", "--chunk"},
+      {"boundary --preset boundary-fmax --threads 65537", "--threads"},
+      {"reproduce --quick --threads 65537", "--threads"},
+      // 10^9 runs: --allow-large lifts the caps, not the machine's memory
+      {"sweep " + sweep_keys +
+           " --set 'sweep.mg={from=0.5,to=3,steps=31623}' --set 'sweep.fmax={from=0.5,to=3,steps=31623}' "
+           "--set sweep.initial_states=1 --allow-large",
+       "memory"}};
+  for (const auto& [args, names] : bad) {
+    const Result r = run(args + " --out " + q(o), s.root);
+    EXPECT_EQ(r.rc, 2) << args << ": " << r.err;
+    EXPECT_EQ(lines_of(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(names), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(o)) << args << " wrote something";
+  }
+  const Result ok = run("sweep " + sweep_keys + " --threads 1024 --dry-run", s.root);  // the maximum itself
+  EXPECT_EQ(ok.rc, 0) << ok.err;
+}
+
+// ---- one line for every error --------------------------------------------------------------------
+
+TEST_F(Faults, ParseErrorsAndBadValuesAreOneEscapedLine) {
+  Scratch s("one_line");
+  spit(s.root / "states.csv", "theta_0\x1b[2J,theta_1\nnot,\x01numbers\n");
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"sweep " + tiny + " --bogus --dry-run", "--bogus"},
+      {"sweep " + tiny + " --threads --dry-run", "--threads"},
+      {"simulate --preset walker2", "--out"},
+      {"sweep " + tiny + " --set \"$(printf 'model.t_end=4\\nmodel.seed=3')\" --dry-run", "more than one TOML value"},
+      {"sweep " + tiny + " --set 'model.t_end=4 model.seed=3' --dry-run", "model.t_end"},
+      {"sweep " + tiny + " --set \"$(printf 'model.t_end=\\001\\033[31m')\" --dry-run", "\\x01\\x1b[31m"},
+      {"sweep " + tiny + " --set 'sweep.initial_states_file=\"" + (s.root / "states.csv").string() +
+           "\"' --dry-run",
+       "\\x1b[2J"}};
+  for (const auto& [args, says] : bad) {
+    const Result r = run(args, s.root);
+    EXPECT_EQ(r.rc, 2) << args << ": " << r.err;
+    EXPECT_EQ(lines_of(r.err), 1) << args << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("podia: error: ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << args << ": " << r.err;
+    EXPECT_TRUE(std::none_of(r.err.begin(), r.err.end() - 1, [](char c) { return (unsigned char)c < 0x20; }))
+        << "a raw control byte in: " << r.err;
+  }
+  // a dry run checks without a folder to write into; a real one needs --out
+  EXPECT_EQ(run("sweep " + tiny + " --dry-run", s.root).rc, 0);
+  EXPECT_EQ(run("boundary --preset boundary-fmax --dry-run", s.root).rc, 0);
+  const Result r = run("sweep " + tiny, s.root);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+}
+
+// ---- movies --------------------------------------------------------------------------------------
+
+#if PODIA_HAVE_RENDER
+TEST_F(Faults, AMovieWhoseWriteFailsIsExitOneAndTheOldMovieStays) {
+  Scratch s("movie");
+  const fs::path dir = s.root / "run", log = s.root / "trace";
+  ASSERT_EQ(run("simulate --preset walker2 --set t_end=1 --no-images --movie --out " + q(dir), s.root).rc, 0);
+  if (!fs::exists(dir / "run.mp4")) GTEST_SKIP() << "this OpenCV has no H.264 encoder (it wrote run.avi)";
+  const std::string old = slurp(dir / "run.mp4");
+  for (const char* inject : {"write:error=EIO:when=2", "write:error=ENOSPC:when=1+"}) {
+    const Result r =
+        run("render --movie " + q(dir), s.root, strace_on(dir / ".run.mp4.podia.tmp.d" / "run.mp4", inject, log));
+    EXPECT_TRUE(injected(log)) << inject;
+    EXPECT_EQ(r.rc, 1) << inject << ": " << r.err;
+    EXPECT_EQ(lines_of(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find((dir / "run.mp4").string() + ": writing the movie failed"), std::string::npos) << r.err;
+    EXPECT_TRUE(slurp(dir / "run.mp4") == old) << inject << ": the old movie is gone";
+    EXPECT_FALSE(fs::exists(dir / "run.avi")) << inject << ": fell back to MJPG after a failed write";
+    EXPECT_TRUE(leftovers(dir).empty()) << leftovers(dir)[0];
+  }
+  // and with the disk well again, the movie is written (under its temporary, renamed)
+  const Result r = run("render --movie " + q(dir), s.root);
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "run.mp4"));
+  EXPECT_TRUE(leftovers(dir).empty());
+}
+#endif
 
 // ---- fuzz ---------------------------------------------------------------------------------------
 
