@@ -37,11 +37,13 @@ std::string display_key(const std::string& path) {
 }
 
 /// Keys compared first, so the message names what the user changed, not what follows from it
-/// (more initial states also change `runs` and `cells`).
+/// (more initial states also change `runs` and `cells`; a boundary's resolution, its
+/// `grid_step` and `scan`).
 const std::vector<std::string>& key_order() {
   static const std::vector<std::string> order = {
-      "sweep", "boundary",        "initial_states", "precision", "podia_version", "model",
-      "axes",  "states_per_cell", "perturb",        "kind",      "measure",       "rule"};
+      "sweep",   "boundary", "initial_states", "precision", "podia_version", "model",      "axes",
+      "states_per_cell",     "perturb",        "kind",      "measure",       "rule",       "level",
+      "resolution",          "max_starts"};
   return order;
 }
 

@@ -12,6 +12,7 @@
 #include <variant>
 
 #include "config/sweep_config.hpp"
+#include "io/io.hpp"
 #include "presets/presets.hpp"
 
 namespace podia {
@@ -247,7 +248,7 @@ TEST(Parse, SyntaxErrorNamesOriginAndLine) {
     const std::string m = e.what();
     EXPECT_NE(m.find("my.toml:2"), std::string::npos) << m;
   }
-  EXPECT_THROW(parse_toml_file("/nonexistent/podia.toml"), ConfigError);
+  EXPECT_THROW(parse_toml_file("/nonexistent/podia.toml"), podia::io::IoError);
 }
 
 TEST(Presets, EveryPresetResolvesToItsCase) {
@@ -334,10 +335,32 @@ TEST(RunConfig, BadProfileFilesGetOneLineErrorsNamingFileAndLine) {
   expect(profile_error("order", "0,0\n1,0\n1,1\n"), "line 3: x must increase strictly");
   expect(profile_error("back", "0,0\n2,0\n1,1\n"), "line 3: x must increase strictly");
   expect(profile_error("short", "x,y\n0,0\n"), "needs at least 2 rows");
-  expect(error_of("terrain = \"profile\"\nprofile_file = \"/nonexistent/ground.csv\"\n"), "cannot be read");
+  // a file that cannot be read is an OS error (exit 1), naming the file and the error
+  try {
+    (void)resolve_run(parse_toml("terrain = \"profile\"\nprofile_file = \"/nonexistent/ground.csv\"\n", "t"));
+    ADD_FAILURE() << "no error";
+  } catch (const podia::io::IoError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/ground.csv: cannot read profile_file: No such file or directory");
+  }
   expect(error_of("terrain = \"profile\"\n"), "needs a profile_file");
   EXPECT_NE(profile_error("cols2", "0,0\n1,2,3\n").find("run_config_test_cols2.csv line 2"),
             std::string::npos);
+}
+
+TEST(RunConfig, AProfileIsReadByEachResolveAndHeldByItsConfigNeverCachedByPath) {
+  const std::string path = profile_file("reread", "0,0\n1,0.5\n");
+  const std::string doc = "terrain = \"profile\"\nprofile_file = \"" + path + "\"\n";
+  const RunConfig a = resolve_run(parse_toml(doc, "t"));
+  profile_file("reread", "0,0\n1,0.25\n");  // the same path, another ground
+  const RunConfig b = resolve_run(parse_toml(doc, "t"));
+  const Terrain ta = make_terrain(a), tb = make_terrain(b);
+  EXPECT_EQ(std::get<ProfileTerrain>(ta).height(1.0), 0.5) << "a config keeps the rows it was resolved with";
+  EXPECT_EQ(std::get<ProfileTerrain>(tb).height(1.0), 0.25) << "a new resolve reads the file again";
+  EXPECT_NE(a.profile.fnv1a64, b.profile.fnv1a64);
+  EXPECT_EQ(a.profile.fnv1a64, podia::io::fnv1a64_hex("0,0\n1,0.5\n"));
+  // a config resolved beside it (a sweep's cell) shares the rows it is given, unread
+  const RunConfig c = resolve_run(parse_toml(doc + "mg = 2\n", "t"), "", &a);
+  EXPECT_EQ(c.profile.x, a.profile.x);
 }
 
 TEST(RunConfig, RoughGroundIsSeededWithTheRmsItWasAsked) {

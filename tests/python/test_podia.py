@@ -241,3 +241,39 @@ def test_the_commands_work_caps_apply_to_the_library():
         podia.sweep(preset="phase-mg-fmax", set=huge)  # refused before any work: this returns at once
     with pytest.raises(ValueError, match="allow-large"):
         podia.simulate(preset="crawl", t_end=1e6, dt=1e-4)
+
+
+def test_counts_over_their_maximum_raise_and_the_next_sweep_still_runs():
+    # (threads=100000 once made the next sweep kill the interpreter)
+    for threads in (100000, 65537, 1025):
+        with pytest.raises(ValueError, match="--threads"):
+            podia.sweep(preset="phase-mg-fmax", set=SMALL, threads=threads)
+    with pytest.raises(ValueError, match="--chunk"):
+        podia.sweep(preset="phase-mg-fmax", set=SMALL, chunk=2**20 + 1)
+    assert len(podia.sweep(preset="phase-mg-fmax", set=SMALL, threads=1).results) == 12
+
+
+def test_plot_save_goes_through_a_temporary_and_keeps_the_old_file_on_a_failure(tmp_path):
+    fig = podia.plot.run_figure(podia.simulate(preset="crawl", t_end=2))
+    target = tmp_path / "run.png"
+    target.write_bytes(b"the old figure")
+    save = fig.savefig
+
+    def fails_half_way(*args, **kwargs):  # as a full disk would, after some bytes
+        save(*args, **kwargs)
+        raise OSError(28, "No space left on device")
+
+    fig.savefig = fails_half_way
+    with pytest.raises(OSError, match="No space"):
+        podia.plot.save(fig, target)
+    assert target.read_bytes() == b"the old figure"
+    assert os.listdir(tmp_path) == ["run.png"], "a temporary was left"
+    fig.savefig = save
+    # a link at the final name is replaced by the new file; what it pointed to is untouched
+    victim = tmp_path / "victim"
+    victim.write_bytes(b"precious")
+    os.remove(target)
+    target.symlink_to(victim)
+    podia.plot.save(fig, target)
+    assert victim.read_bytes() == b"precious"
+    assert not target.is_symlink() and target.read_bytes().startswith(b"\x89PNG")
