@@ -140,6 +140,7 @@ int run_boundary(const BoundaryArgs& a, BoundaryResult* out) {
     current.assign(runs.begin() + std::ptrdiff_t(reuse), runs.end());
     const std::int64_t base = sequence + std::int64_t(reuse);
     if (!current.empty()) {
+      note_saved_before(base);  // a stop now reports the earlier rounds' rows too
       broadcast_runs(current);
       const auto r0 = std::chrono::steady_clock::now();
       backend->run(0, std::int64_t(current.size()), make,

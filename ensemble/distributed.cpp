@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "io/io.hpp"
+
 #if PODIA_HAVE_MPI
 #include <mpi.h>
 #include <unistd.h>
@@ -24,11 +26,7 @@
 
 namespace podia {
 
-std::uint64_t fingerprint(std::string_view text) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
+std::uint64_t fingerprint(std::string_view text) { return io::fnv1a64(text); }
 
 std::uint64_t sweep_key(const SweepSpec& spec, Precision precision) {
   std::string text = spec.to_json().dump();
@@ -86,6 +84,8 @@ void run_distributed(const EngineConfig& cfg, const EngineOptions& opt, std::int
 }
 
 void check_same_everywhere(std::uint64_t) {}
+
+void note_saved_before(std::int64_t) {}
 
 #else
 
@@ -191,13 +191,14 @@ std::vector<analysis::RunMeasures> integrate(const EngineConfig& cfg, const Engi
 // ---- what rank 0 says if it is stopped (a peer died, or the job was cancelled) ----------
 
 std::atomic<std::int64_t> g_saved{-1};  // runs handed to `done` so far (-1: no sweep running)
+std::atomic<std::int64_t> g_saved_before{0};  // rows already in the checkpoint before `first`
 
 void put_text(const char* s) { (void)!write(STDERR_FILENO, s, std::strlen(s)); }
 
 extern "C" void on_stop_signal(int sig) {
   // async-signal-safe only: write(2), no stdio, no allocation
   char num[24];
-  std::int64_t v = g_saved.load();
+  std::int64_t v = g_saved.load() + g_saved_before.load();
   int n = 0;
   do {
     num[sizeof num - 2 - n++] = char('0' + v % 10);
@@ -391,6 +392,8 @@ int mpi_finalize(int rc) {
   MPI_Finalize();
   return rc;
 }
+
+void note_saved_before(std::int64_t rows) { g_saved_before.store(rows); }
 
 void run_distributed(const EngineConfig& cfg, const EngineOptions& opt, std::int64_t first,
                      std::int64_t count, const std::function<RunInput(std::int64_t)>& make,

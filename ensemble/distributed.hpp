@@ -56,6 +56,11 @@ void run_distributed(
     const std::function<RunInput(std::int64_t)>& make,
     const std::function<void(std::int64_t first, std::span<const analysis::RunMeasures>)>& done);
 
+/// Rows already in the checkpoint before the runs of the next `run_distributed` (a boundary
+/// search numbers each round's runs from 0, after the earlier rounds' rows), so a stopped
+/// rank 0 counts every saved run when it says how many --resume will keep. 0 by default.
+void note_saved_before(std::int64_t rows);
+
 /// Every rank parses the sweep itself; this checks they parsed the same one before anything
 /// is written. Collective (call it on all ranks); rank 0 throws std::runtime_error naming a
 /// rank whose `key` differs from its own. Does nothing with one rank.

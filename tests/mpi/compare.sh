@@ -73,6 +73,10 @@ case $mode in
     [[ ! -f $work/mpi/results.csv ]] || fail "results.csv written by a failed job"
     kept=$(( $(wc -l < "$part") - 1 ))
     (( kept > 0 && kept < 640 )) || fail "the checkpoint holds $kept runs"
+    # rank 0's parting line counts every run the checkpoint keeps (if it lived to say it)
+    if grep -q "runs are saved in the checkpoint" "$work/killed.log"; then
+      grep -q "the first $kept runs are saved" "$work/killed.log" || fail "rank 0 miscounted the saved runs"
+    fi
     cmp -n "$(stat -c %s "$part")" "$part" "$work/one/results.csv" || fail "the checkpoint is not a prefix"
     echo "killed rank 1 with $kept runs checkpointed; resuming on 3 ranks" >&2
     mpi 3 "${large[@]}" --chunk 4 --resume --out "$work/mpi"
