@@ -578,12 +578,16 @@ TEST_F(Faults, AReadErrorAtEveryKindOfInputIsExitOneBeforeAnyWork) {
     const char* kind;
     fs::path file;
     std::string args;  // before --out
+    const char* when = "1";  // which read of the file fails
   };
+  const std::string with_states =
+      "sweep " + tiny + " --set 'sweep.initial_states_file=\"" + states.string() + "\"'";
   const std::vector<Input> inputs = {
       {"sweep config", sweep_toml, "sweep " + q(sweep_toml) + " --quiet --no-images"},
       {"simulate config", sim_toml, "simulate --config " + q(sim_toml) + " --no-images"},
-      {"initial_states_file", states,
-       "sweep " + tiny + " --set 'sweep.initial_states_file=\"" + states.string() + "\"'"},
+      {"initial_states_file", states, with_states},
+      // the read after the whole file came in, which would have said "the end": still an error
+      {"initial_states_file, its second read", states, with_states, "2"},
       {"profile_file", ground,
        "sweep " + tiny + " --set 'model.terrain=\"profile\"' --set 'model.profile_file=\"" + ground.string() +
            "\"'"},
@@ -592,7 +596,8 @@ TEST_F(Faults, AReadErrorAtEveryKindOfInputIsExitOneBeforeAnyWork) {
            ground.string() + "\"'"}};
   for (const auto& in : inputs) {
     const fs::path dir = s.root / "out", log = s.root / "trace";
-    const Result r = run(in.args + " --out " + q(dir), s.root, strace_on(in.file, "read:error=EIO:when=1", log));
+    const Result r = run(in.args + " --out " + q(dir), s.root,
+                         strace_on(in.file, std::string("read:error=EIO:when=") + in.when, log));
     EXPECT_TRUE(injected(log)) << in.kind << ": no read of " << in.file << " was failed";
     EXPECT_EQ(r.rc, 1) << in.kind << ": " << r.err;
     EXPECT_EQ(lines_of(r.err), 1) << r.err;
