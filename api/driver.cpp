@@ -87,8 +87,9 @@ void check_estimate(const std::string& what, const Estimate& e, double max_steps
 void check_fits_memory(const std::string& what, const Estimate& e) {
   const double have = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGESIZE));
   if (have > 0 && !(e.bytes <= have))  // NaN is over
-    throw ConfigError(what + ": needs about " + human_bytes(e.bytes) + " of memory, more than this machine has (" +
-                      human_bytes(have) + "); --allow-large lifts the caps, not the memory");
+    throw ConfigError(what + ": needs about " + human_bytes(e.bytes) +
+                      " of memory, more than this machine has (" + human_bytes(have) +
+                      "); --allow-large lifts the caps, not the memory");
 }
 
 Estimate sweep_estimate(const SweepSpec& spec) {
@@ -147,9 +148,11 @@ EngineOptions engine_options(const SweepRequest& r) {
   else
     throw ConfigError("--precision '" + r.precision + "': must be double or float");
   if (r.threads < 0 || r.threads > max_threads)
-    throw ConfigError("--threads " + std::to_string(r.threads) + ": must be 1 to " + std::to_string(max_threads));
-  opt.threads = r.threads > 0 ? r.threads
-                              : int(std::clamp(std::thread::hardware_concurrency(), 1u, unsigned(max_threads)));
+    throw ConfigError("--threads " + std::to_string(r.threads) + ": must be 1 to " +
+                      std::to_string(max_threads));
+  opt.threads = r.threads > 0
+                    ? r.threads
+                    : int(std::clamp(std::thread::hardware_concurrency(), 1u, unsigned(max_threads)));
   if (r.chunk < 1 || r.chunk > max_chunk)
     throw ConfigError("--chunk " + std::to_string(r.chunk) + ": must be 1 to " + std::to_string(max_chunk));
   opt.chunk = r.chunk;
@@ -181,8 +184,8 @@ void record_config(const SweepRequest& r, const ConfigText& c, SweepSpec& spec) 
 PreparedSweep prepare_sweep(const SweepRequest& r) {
   EngineOptions opt = engine_options(r);  // the flags first: nothing is read for a refused one
   const ConfigText c = config_text(r);
-  const toml::table doc = c.given ? sweep_table_text(r.preset, c.text, c.origin, r.sets)
-                                  : sweep_table(r.preset, "", r.sets);
+  const toml::table doc =
+      c.given ? sweep_table_text(r.preset, c.text, c.origin, r.sets) : sweep_table(r.preset, "", r.sets);
   PreparedSweep p{parse_sweep(doc, base_dir_of(r)), opt};
   record_config(r, c, p.spec);
   return p;

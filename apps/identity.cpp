@@ -41,9 +41,9 @@ std::string display_key(const std::string& path) {
 /// `grid_step` and `scan`).
 const std::vector<std::string>& key_order() {
   static const std::vector<std::string> order = {
-      "sweep",   "boundary", "initial_states", "precision", "podia_version", "model",      "axes",
-      "states_per_cell",     "perturb",        "kind",      "measure",       "rule",       "level",
-      "resolution",          "max_starts"};
+      "sweep",   "boundary", "initial_states",  "precision",  "podia_version",
+      "model",   "axes",     "states_per_cell", "perturb",    "kind",
+      "measure", "rule",     "level",           "resolution", "max_starts"};
   return order;
 }
 

@@ -10,13 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "api/driver.hpp"
 #include "apps/boundary_cmd.hpp"
 #include "apps/converge_cmd.hpp"
 #include "apps/reproduce_cmd.hpp"
 #include "apps/simulate_cmd.hpp"
 #include "apps/stand_cmd.hpp"
 #include "apps/sweep_cmd.hpp"
-#include "api/driver.hpp"
 #if PODIA_HAVE_RENDER
 #include "render/boundary.hpp"
 #include "render/render.hpp"
@@ -40,8 +40,8 @@ static CLI::Validator count_of(long most, const std::string& hint) {
           if (used == v.size() && n >= 1 && n <= most) return std::string();
         } catch (const std::exception&) {
         }
-        return "'" + podia::io::printable(v, 40) + "' must be a whole number from 1 to " + std::to_string(most) +
-               hint;
+        return "'" + podia::io::printable(v, 40) + "' must be a whole number from 1 to " +
+               std::to_string(most) + hint;
       },
       "INT in [1, " + std::to_string(most) + "]");
 }
@@ -56,7 +56,8 @@ static int podia_main(int argc, char** argv) {
   app.set_version_flag("--version", PODIA_VERSION);
   app.require_subcommand(1);
 
-  const CLI::Validator threads_check = count_of(podia::driver::max_threads, " (leave --threads out for every core)");
+  const CLI::Validator threads_check =
+      count_of(podia::driver::max_threads, " (leave --threads out for every core)");
   const CLI::Validator chunk_check = count_of(podia::driver::max_chunk, "");
 
   podia::SimulateArgs sa;
@@ -94,8 +95,7 @@ static int podia_main(int argc, char** argv) {
       app.add_subcommand("reproduce", "run every case of the paper and write REPORT.md beside its claims");
   repro->add_option("--out", ra.out, "output folder")->required();
   repro->add_flag("--quick", ra.quick, "coarse grids and few runs (minutes)");
-  repro->add_option("--threads", ra.threads, "worker threads (default: every core)")
-      ->check(threads_check);
+  repro->add_option("--threads", ra.threads, "worker threads (default: every core)")->check(threads_check);
   repro
       ->add_option("--units", ra.units,
                    "label the runs' figures in model units or in the paper's Table 1 units (asterias: mm, "
@@ -126,8 +126,7 @@ static int podia_main(int argc, char** argv) {
   sweep->add_option("--set", sw.sets,
                     "table.key=value (TOML value; a bare key means model.key), applied last; repeatable");
   sweep->add_option("--out", sw.out, "output folder (not needed with --dry-run)");
-  sweep->add_option("--threads", sw.threads, "worker threads (default: every core)")
-      ->check(threads_check);
+  sweep->add_option("--threads", sw.threads, "worker threads (default: every core)")->check(threads_check);
   sweep->add_option("--chunk", sw.chunk, "runs per chunk handed to a thread")->check(chunk_check);
   sweep->add_option("--isa", sw.isa, "auto, scalar, sse2, avx2, avx512");
   sweep->add_option("--precision", sw.precision, "double or float");
@@ -153,8 +152,7 @@ static int podia_main(int argc, char** argv) {
   bnd->add_option("--out", bd.out, "output folder (not needed with --dry-run)");
   bnd->add_option("--over", bd.over,
                   "a podia sweep folder of the same plane: draw boundary.png over its phase map");
-  bnd->add_option("--threads", bd.threads, "worker threads (default: every core)")
-      ->check(threads_check);
+  bnd->add_option("--threads", bd.threads, "worker threads (default: every core)")->check(threads_check);
   bnd->add_option("--chunk", bd.chunk, "runs per chunk handed to a thread")->check(chunk_check);
   bnd->add_option("--isa", bd.isa, "auto, scalar, sse2, avx2, avx512");
   bnd->add_option("--precision", bd.precision, "double or float");

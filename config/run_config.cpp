@@ -232,7 +232,8 @@ void apply_set(toml::table& into, std::string_view assignment) {
   }
   // exactly one value: "4\nseed = 3" would set a second key behind the first one's back
   if (parsed.size() != 1)
-    throw ConfigError("key '" + key + "': value '" + value + "' is more than one TOML value (give exactly one)");
+    throw ConfigError("key '" + key + "': value '" + value +
+                      "' is more than one TOML value (give exactly one)");
   // the dotted path; a "quoted" part may hold dots (sweep."rule.beta_max")
   std::vector<std::string> parts;
   std::string part;
@@ -426,7 +427,8 @@ std::pair<Table, Table> rough_table(const RunConfig& c) {
 Terrain make_terrain(const RunConfig& c) {
   switch (c.terrain) {
     case TerrainKind::profile: {
-      if (!c.profile.x) throw std::logic_error("make_terrain: a profile ground that resolve_run did not read");
+      if (!c.profile.x)
+        throw std::logic_error("make_terrain: a profile ground that resolve_run did not read");
       return ProfileTerrain{c.profile.x, c.profile.y};
     }
     case TerrainKind::rough: {

@@ -103,7 +103,8 @@ struct RunConfig {
 #define PODIA_RUN_MEMBER(key, type, def, ...) type key = def;
   PODIA_RUN_KEYS(PODIA_RUN_MEMBER)
 #undef PODIA_RUN_MEMBER
-  GroundProfile profile;  ///< terrain "profile": profile_file's rows, read once by resolve_run (copies share them)
+  /// terrain "profile": profile_file's rows, read once by resolve_run (copies share them)
+  GroundProfile profile;
 };
 
 /// The terrain the run's terrain keys describe.

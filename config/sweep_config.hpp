@@ -105,7 +105,6 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
 /// Read through io::read_input (a read error is an io::IoError); `fnv1a64`, if given, gets the
 /// file's content hash.
 std::vector<std::vector<double>> read_initial_states(const std::string& path, int feet,
-                                                     std::vector<double>& y0,
-                                                     std::string* fnv1a64 = nullptr);
+                                                     std::vector<double>& y0, std::string* fnv1a64 = nullptr);
 
 }  // namespace podia

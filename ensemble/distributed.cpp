@@ -190,7 +190,7 @@ std::vector<analysis::RunMeasures> integrate(const EngineConfig& cfg, const Engi
 
 // ---- what rank 0 says if it is stopped (a peer died, or the job was cancelled) ----------
 
-std::atomic<std::int64_t> g_saved{-1};  // runs handed to `done` so far (-1: no sweep running)
+std::atomic<std::int64_t> g_saved{-1};        // runs handed to `done` so far (-1: no sweep running)
 std::atomic<std::int64_t> g_saved_before{0};  // rows already in the checkpoint before `first`
 
 void put_text(const char* s) { (void)!write(STDERR_FILENO, s, std::strlen(s)); }

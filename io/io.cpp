@@ -7,9 +7,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -208,7 +208,8 @@ std::string printable(std::string_view text, std::size_t max_chars) {
 void refuse_link(const fs::path& path) {
   struct stat st {};
   if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode))
-    throw IoError(path, "is a symbolic link; podia does not write through one (remove it, or use another --out)");
+    throw IoError(path,
+                  "is a symbolic link; podia does not write through one (remove it, or use another --out)");
 }
 
 int register_path(const fs::path& p) {
@@ -351,11 +352,13 @@ fs::path create_subfolders(const fs::path& root, const fs::path& rel) {
     struct stat st {};
     if (::lstat(p.c_str(), &st) != 0) {
       if (errno != ENOENT) throw IoError(p, "cannot check the folder", errno);
-      if (::mkdir(p.c_str(), 0755) != 0 && errno != EEXIST) throw IoError(p, "cannot create the folder", errno);
+      if (::mkdir(p.c_str(), 0755) != 0 && errno != EEXIST)
+        throw IoError(p, "cannot create the folder", errno);
       if (::lstat(p.c_str(), &st) != 0) throw IoError(p, "cannot check the folder", errno);
     }
     if (S_ISLNK(st.st_mode))
-      throw IoError(p, "is a symbolic link; podia does not write through one (remove it, or use another --out)");
+      throw IoError(p,
+                    "is a symbolic link; podia does not write through one (remove it, or use another --out)");
     if (!S_ISDIR(st.st_mode)) throw IoError(p, "exists and is not a folder");
   }
   return p;

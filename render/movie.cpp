@@ -232,7 +232,8 @@ std::string write_movie(const RunData& r, const MovieOptions& o) {
       // is a failed write (a full disk), never a reason to try another format
       if (tmp.was_created())
         throw io::IoError(final_path, "writing the movie failed (the encoder could not write the start of " +
-                                          tmp.path().string() + "; OpenCV gives no OS error); the old movie is kept");
+                                          tmp.path().string() +
+                                          "; OpenCV gives no OS error); the old movie is kept");
       continue;
     }
     for (std::size_t k : idx) w.write(movie_frame(r, k, o));

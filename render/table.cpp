@@ -42,7 +42,9 @@ double parse_number(const std::string& cell) {
   return v;
 }
 
-Table Table::read(const std::string& path) { return parse(io::read_input(path, "the table", io::kTableBytes), path); }
+Table Table::read(const std::string& path) {
+  return parse(io::read_input(path, "the table", io::kTableBytes), path);
+}
 
 nlohmann::json read_json(const std::string& path) {
   const std::string text = io::read_input(path, "the metadata", io::kConfigBytes);

@@ -108,8 +108,9 @@ std::string strace(const std::string& inject) {
 /// strace that fails one system call on one file only (`-P FILE`: the calls on its fds), its
 /// trace in `log`, where the call it failed is marked "(INJECTED)" (see injected()).
 std::string strace_on(const fs::path& file, const std::string& inject, const fs::path& log) {
-  return "env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 strace -f -qq -o " + q(log) + " -P " +
-         q(fs::weakly_canonical(file)) + " -e trace=" + inject.substr(0, inject.find(':')) + " -e inject=" + inject;
+  return "env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 strace -f -qq -o " + q(log) +
+         " -P " + q(fs::weakly_canonical(file)) + " -e trace=" + inject.substr(0, inject.find(':')) +
+         " -e inject=" + inject;
 }
 /// Whether the trace shows the fault was injected (a test of a fault that never happened proves nothing).
 bool injected(const fs::path& log) { return slurp(log).find("(INJECTED)") != std::string::npos; }
@@ -568,8 +569,8 @@ const std::string profile_rows = "x,y\n-100,0\n0,0.05\n100,0\n";
 
 TEST_F(Faults, AReadErrorAtEveryKindOfInputIsExitOneBeforeAnyWork) {
   Scratch s("read_eio");
-  const fs::path sweep_toml = s.root / "sweep.toml", sim_toml = s.root / "sim.toml", states = s.root / "states.csv",
-                 ground = s.root / "ground.csv";
+  const fs::path sweep_toml = s.root / "sweep.toml", sim_toml = s.root / "sim.toml",
+                 states = s.root / "states.csv", ground = s.root / "ground.csv";
   spit(sweep_toml, "[model]\npreset = \"crawl\"\nt_end = 2\n[sweep]\nfmax = [0.8, 1.2]\n");
   spit(sim_toml, "preset = \"walker2\"\nt_end = 2\n");
   spit(states, states_rows);
@@ -577,7 +578,7 @@ TEST_F(Faults, AReadErrorAtEveryKindOfInputIsExitOneBeforeAnyWork) {
   struct Input {
     const char* kind;
     fs::path file;
-    std::string args;  // before --out
+    std::string args;        // before --out
     const char* when = "1";  // which read of the file fails
   };
   const std::string with_states =
@@ -592,7 +593,8 @@ TEST_F(Faults, AReadErrorAtEveryKindOfInputIsExitOneBeforeAnyWork) {
        "sweep " + tiny + " --set 'model.terrain=\"profile\"' --set 'model.profile_file=\"" + ground.string() +
            "\"'"},
       {"simulate profile_file", ground,
-       "simulate --preset walker2 --set t_end=2 --no-images --set 'terrain=\"profile\"' --set 'profile_file=\"" +
+       "simulate --preset walker2 --set t_end=2 --no-images --set 'terrain=\"profile\"' --set "
+       "'profile_file=\"" +
            ground.string() + "\"'"}};
   for (const auto& in : inputs) {
     const fs::path dir = s.root / "out", log = s.root / "trace";
@@ -614,8 +616,8 @@ TEST_F(Faults, AReadErrorOnResumeOrRenderKeepsEveryFile) {
   ASSERT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:signal=KILL:when=5")).rc, 137);
   const std::string kept = slurp(partial);
   for (const fs::path& file : {dir / ".podia-sweep.json", partial}) {
-    const Result r =
-        run("sweep " + tiny + " --resume --out " + q(dir), s.root, strace_on(file, "read:error=EIO:when=1", log));
+    const Result r = run("sweep " + tiny + " --resume --out " + q(dir), s.root,
+                         strace_on(file, "read:error=EIO:when=1", log));
     EXPECT_TRUE(injected(log)) << file;
     EXPECT_EQ(r.rc, 1) << file << ": " << r.err;
     EXPECT_EQ(lines_of(r.err), 1) << r.err;
@@ -680,14 +682,16 @@ TEST_F(Faults, ResumeAfterEditingTheProfileOrTheConfigFileIsRefusedNamingIt) {
   Scratch s("edited_inputs");
   const fs::path ground = s.root / "ground.csv", dir = s.root / "out";
   spit(ground, profile_rows);
-  const std::string args = "sweep " + tiny + " --set 'model.terrain=\"profile\"' --set 'model.profile_file=\"" +
+  const std::string args = "sweep " + tiny +
+                           " --set 'model.terrain=\"profile\"' --set 'model.profile_file=\"" +
                            ground.string() + "\"' --out " + q(dir);
   ASSERT_EQ(run(args, s.root, strace("write:signal=KILL:when=5")).rc, 137);
   spit(ground, "x,y\n-100,0\n0,0.06\n100,0\n");  // the same path, another ground
   Result r = run(args + " --resume", s.root);
   EXPECT_EQ(r.rc, 2) << r.err;
   EXPECT_EQ(lines_of(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("model.profile_file '" + ground.string() + "': its content changed"), std::string::npos)
+  EXPECT_NE(r.err.find("model.profile_file '" + ground.string() + "': its content changed"),
+            std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(dir / "results.csv"));
   spit(ground, profile_rows);  // back as it was: the sweep goes on
@@ -728,7 +732,8 @@ TEST_F(Faults, LinksWherePodiaWritesAreRefusedAndTheirTargetsUntouched) {
   const std::vector<Case> cases = {
       {"sweep " + tiny + " --out " + q(s.root / "a"), s.root / "a" / "cells.csv"},
       {"sweep " + tiny + " --out " + q(s.root / "b"), s.root / "b" / ".podia.lock"},
-      {"simulate --preset walker2 --set t_end=2 --no-images --out " + q(s.root / "c"), s.root / "c" / "events.csv"}};
+      {"simulate --preset walker2 --set t_end=2 --no-images --out " + q(s.root / "c"),
+       s.root / "c" / "events.csv"}};
   for (const auto& c : cases) {
     plant(c.link);
     const Result r = run(c.args, s.root);
@@ -788,7 +793,8 @@ TEST_F(Faults, ParseErrorsAndBadValuesAreOneEscapedLine) {
       {"sweep " + tiny + " --bogus --dry-run", "--bogus"},
       {"sweep " + tiny + " --threads --dry-run", "--threads"},
       {"simulate --preset walker2", "--out"},
-      {"sweep " + tiny + " --set \"$(printf 'model.t_end=4\\nmodel.seed=3')\" --dry-run", "more than one TOML value"},
+      {"sweep " + tiny + " --set \"$(printf 'model.t_end=4\\nmodel.seed=3')\" --dry-run",
+       "more than one TOML value"},
       {"sweep " + tiny + " --set 'model.t_end=4 model.seed=3' --dry-run", "model.t_end"},
       {"sweep " + tiny + " --set \"$(printf 'model.t_end=\\001\\033[31m')\" --dry-run", "\\x01\\x1b[31m"},
       {"sweep " + tiny + " --set 'sweep.initial_states_file=\"" + (s.root / "states.csv").string() +
@@ -821,12 +827,13 @@ TEST_F(Faults, AMovieWhoseWriteFailsIsExitOneAndTheOldMovieStays) {
   if (!fs::exists(dir / "run.mp4")) GTEST_SKIP() << "this OpenCV has no H.264 encoder (it wrote run.avi)";
   const std::string old = slurp(dir / "run.mp4");
   for (const char* inject : {"write:error=EIO:when=2", "write:error=ENOSPC:when=1+"}) {
-    const Result r =
-        run("render --movie " + q(dir), s.root, strace_on(dir / ".run.mp4.podia.tmp.d" / "run.mp4", inject, log));
+    const Result r = run("render --movie " + q(dir), s.root,
+                         strace_on(dir / ".run.mp4.podia.tmp.d" / "run.mp4", inject, log));
     EXPECT_TRUE(injected(log)) << inject;
     EXPECT_EQ(r.rc, 1) << inject << ": " << r.err;
     EXPECT_EQ(lines_of(r.err), 1) << r.err;
-    EXPECT_NE(r.err.find((dir / "run.mp4").string() + ": writing the movie failed"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find((dir / "run.mp4").string() + ": writing the movie failed"), std::string::npos)
+        << r.err;
     EXPECT_TRUE(slurp(dir / "run.mp4") == old) << inject << ": the old movie is gone";
     EXPECT_FALSE(fs::exists(dir / "run.avi")) << inject << ": fell back to MJPG after a failed write";
     EXPECT_TRUE(leftovers(dir).empty()) << leftovers(dir)[0];

@@ -340,7 +340,8 @@ TEST(RunConfig, BadProfileFilesGetOneLineErrorsNamingFileAndLine) {
     (void)resolve_run(parse_toml("terrain = \"profile\"\nprofile_file = \"/nonexistent/ground.csv\"\n", "t"));
     ADD_FAILURE() << "no error";
   } catch (const podia::io::IoError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/ground.csv: cannot read profile_file: No such file or directory");
+    EXPECT_EQ(std::string(e.what()),
+              "/nonexistent/ground.csv: cannot read profile_file: No such file or directory");
   }
   expect(error_of("terrain = \"profile\"\n"), "needs a profile_file");
   EXPECT_NE(profile_error("cols2", "0,0\n1,2,3\n").find("run_config_test_cols2.csv line 2"),

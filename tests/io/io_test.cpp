@@ -206,14 +206,14 @@ TEST(ReadInput, RefusesEverySpecialFileByItsKindWithoutBlocking) {
   Scratch s("special");
   ASSERT_EQ(::mkfifo((s.root / "fifo").c_str(), 0644), 0);  // opened for reading, it would wait for a writer
   fs::create_directories(s.root / "folder");
-  const std::vector<std::pair<fs::path, std::string>> cases = {{s.root / "fifo", "is a FIFO (named pipe), not a regular file"},
-                                                               {s.root / "folder", "is a folder"},
-                                                               {"/dev/zero", "is a character device"},
-                                                               {"/dev/null", "is a character device"}};
+  const std::vector<std::pair<fs::path, std::string>> cases = {
+      {s.root / "fifo", "is a FIFO (named pipe), not a regular file"},
+      {s.root / "folder", "is a folder"},
+      {"/dev/zero", "is a character device"},
+      {"/dev/null", "is a character device"}};
   for (const auto& [path, kind] : cases) {
     const std::string e = io_error([&] { read_input(path, "the states", 1 << 20); });
-    EXPECT_NE(e.find(path.string() + ": the states " + kind), std::string::npos)
-        << path << ": " << e;
+    EXPECT_NE(e.find(path.string() + ": the states " + kind), std::string::npos) << path << ": " << e;
   }
   // a link to a device is the device
   fs::create_symlink("/dev/zero", s.root / "zero");
@@ -235,13 +235,15 @@ TEST(ReadInput, AnOsErrorNamesTheFileTheInputAndTheError) {
     read_input(s.root / "none.toml", "the config", 100);
     FAIL() << "no error";
   } catch (const IoError& e) {
-    EXPECT_EQ(std::string(e.what()), (s.root / "none.toml").string() + ": cannot read the config: No such file or directory");
+    EXPECT_EQ(std::string(e.what()),
+              (s.root / "none.toml").string() + ": cannot read the config: No such file or directory");
     EXPECT_EQ(e.error(), ENOENT);
   }
   if (::geteuid() != 0) {  // root reads anything
     std::ofstream(s.root / "locked") << "x";
     fs::permissions(s.root / "locked", fs::perms::none);
-    EXPECT_NE(io_error([&] { read_input(s.root / "locked", "x", 100); }).find("Permission denied"), std::string::npos);
+    EXPECT_NE(io_error([&] { read_input(s.root / "locked", "x", 100); }).find("Permission denied"),
+              std::string::npos);
   }
 }
 
@@ -309,7 +311,8 @@ TEST(Links, CreateSubfoldersRefusesALinkOnTheWay) {
   Scratch s("link_sub");
   fs::create_directories(s.root / "report" / "runs");
   fs::create_directories(s.root / "elsewhere");
-  EXPECT_EQ(podia::io::create_subfolders(s.root / "report", "runs/walker2"), s.root / "report" / "runs" / "walker2");
+  EXPECT_EQ(podia::io::create_subfolders(s.root / "report", "runs/walker2"),
+            s.root / "report" / "runs" / "walker2");
   EXPECT_TRUE(fs::is_directory(s.root / "report" / "runs" / "walker2"));
   fs::create_directory_symlink(s.root / "elsewhere", s.root / "report" / "sweep");
   const std::string e = io_error([&] { podia::io::create_subfolders(s.root / "report", "sweep/inner"); });
