@@ -756,6 +756,30 @@ TEST_F(Faults, LinksWherePodiaWritesAreRefusedAndTheirTargetsUntouched) {
   EXPECT_TRUE(fs::is_empty(elsewhere)) << "wrote through the link";
 }
 
+TEST_F(Faults, ALinkPlantedAtATemporarysNameDuringARunIsNeverWrittenThrough) {
+  Scratch s("link_tmp");
+  const fs::path dir = s.root / "out", target = s.root / "target";
+  spit(target, "precious\n");
+  // the sweep is slowed (every write waits 0.3 s); once its checkpoint is there, a link is
+  // planted where cells.csv's temporary will be made (after the stale ones were removed)
+  const std::string slow =
+      "env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 timeout 120 strace -f -qq -o /dev/null "
+      "-e trace=write -e inject=write:delay_enter=300000 " +
+      q(podia_bin) + " sweep " + tiny + " --out " + q(dir) + " 2>" + q(s.root / "err");
+  const std::string script = "(" + slow + "; echo $? >" + q(s.root / "rc") + ") & " +
+                             "for i in $(seq 400); do [ -f " + q(dir / ".results.csv.partial") +
+                             " ] && break; sleep 0.02; done; ln -s " + q(target) + " " +
+                             q(dir / ".cells.csv.podia.tmp") + "; wait";
+  ASSERT_EQ(std::system(("bash -c " + q(script)).c_str()), 0);
+  EXPECT_EQ(slurp(s.root / "rc"), "1\n") << slurp(s.root / "err");
+  EXPECT_NE(
+      slurp(s.root / "err").find("cells.csv: cannot create its temporary .cells.csv.podia.tmp: File exists"),
+      std::string::npos)
+      << slurp(s.root / "err");
+  EXPECT_EQ(slurp(target), "precious\n") << "written through the planted link";
+  EXPECT_FALSE(fs::exists(dir / "results.csv"));
+}
+
 // ---- no crash on any number ----------------------------------------------------------------------
 
 TEST_F(Faults, CountsOverTheirMaximumAndSweepsOverMemoryAreRefusedFirst) {
