@@ -610,6 +610,17 @@ TEST_F(Faults, AReadErrorAtEveryKindOfInputIsExitOneBeforeAnyWork) {
   }
 }
 
+TEST_F(Faults, AnInterruptedReadIsRetriedNotAnError) {
+  Scratch s("read_eintr");
+  const fs::path toml = s.root / "sweep.toml", log = s.root / "trace";
+  spit(toml, "[model]\npreset = \"crawl\"\nt_end = 2\n[sweep]\nfmax = [0.8, 1.2]\n");
+  const Result r =
+      run("sweep " + q(toml) + " --dry-run", s.root, strace_on(toml, "read:error=EINTR:when=1", log));
+  EXPECT_TRUE(injected(log));
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("2 runs"), std::string::npos) << "the config's sweep, not the defaults: " << r.out;
+}
+
 TEST_F(Faults, AReadErrorOnResumeOrRenderKeepsEveryFile) {
   Scratch s("read_eio_resume");
   const fs::path dir = s.root / "out", partial = dir / ".results.csv.partial", log = s.root / "trace";
@@ -862,6 +873,15 @@ TEST_F(Faults, AMovieWhoseWriteFailsIsExitOneAndTheOldMovieStays) {
     EXPECT_FALSE(fs::exists(dir / "run.avi")) << inject << ": fell back to MJPG after a failed write";
     EXPECT_TRUE(leftovers(dir).empty()) << leftovers(dir)[0];
   }
+  // the encoder's writes all done, the sync of the movie fails: the same
+  const Result f = run("render --movie " + q(dir), s.root,
+                       strace_on(dir / ".run.mp4.podia.tmp.d" / "run.mp4", "fsync:error=EIO:when=1", log));
+  EXPECT_TRUE(injected(log));
+  EXPECT_EQ(f.rc, 1) << f.err;
+  EXPECT_NE(f.err.find((dir / "run.mp4").string() + ": fsync failed: Input/output error"), std::string::npos)
+      << f.err;
+  EXPECT_TRUE(slurp(dir / "run.mp4") == old) << "fsync: the old movie is gone";
+  EXPECT_TRUE(leftovers(dir).empty()) << leftovers(dir)[0];
   // and with the disk well again, the movie is written (under its temporary, renamed)
   const Result r = run("render --movie " + q(dir), s.root);
   EXPECT_EQ(r.rc, 0) << r.err;
