@@ -108,6 +108,29 @@ TEST(Sweep, BitIdenticalForAnyThreadsChunkAndInstructionSet) {
   expect_same_on_every_engine(s, base);
 }
 
+TEST(Sweep, TheSwitchRulesLanesAreBitIdenticalMixedInOneBatchOnEveryEngine) {
+  // mg 0.5, F_max 0.8, start 5 is a stall whose foot 1 is held on its switch surface from
+  // t = 2.6 (docs/model.md §1, "The push/pull switch"): under the step rule it outruns
+  // max_events; under hysteresis it swings in a limit cycle. Two bands share each batch's lanes.
+  const std::vector<std::string> grid = {"sweep.mg=[0.5,1.0]", "sweep.fmax=[0.8,1.0]",
+                                         "sweep.initial_states=8", "sweep.switch_band=[0.001,0.01]"};
+  const SweepSpec s = small_grid(grid);
+  EngineOptions ref;
+  ref.isa = Isa::scalar;
+  ref.threads = 1;
+  ref.chunk = 64;
+  const auto base = run_all(s, ref);
+  ASSERT_EQ(base.size(), 64u);
+  for (const RunMeasures& m : base) EXPECT_EQ(m.capped_steps, 0);
+  expect_same_on_every_engine(s, base);
+  // the premise: the same starts under the step rule do reach the cap
+  const SweepSpec step = small_grid({"sweep.mg=[0.5,1.0]", "sweep.fmax=[0.8,1.0]", "sweep.initial_states=8",
+                                     "model.switch_rule=\"step\"", "model.max_events=16"});
+  int capped = 0;
+  for (const RunMeasures& m : run_all(step, ref)) capped += m.capped_steps > 0;
+  EXPECT_GT(capped, 0);
+}
+
 TEST(Sweep, DenseSamplesAreBitIdenticalForAnyThreadsChunkAndInstructionSet) {
   // dt = 0.02 (mg = 1 refines it), sample_dt = 0.03 and t_end = 30.01: no multiples of dt
   const SweepSpec s = small_grid({"model.dt=0.02", "model.sample_dt=0.03", "model.t_end=30.01"});
