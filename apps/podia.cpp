@@ -3,6 +3,7 @@
 /// (images from outputs), `reproduce` (the paper's cases beside its claims) and `converge` (a preset's
 /// error against dt).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -193,6 +194,17 @@ static int podia_main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {  // one line, as every other error: what, then where to look
+    // a first word that is no option and no command is a mistyped command: say so
+    std::vector<std::string_view> commands;
+    for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; }))
+      commands.push_back(c->get_name());
+    if (argc > 1 && argv[1][0] != '-' &&
+        std::find(commands.begin(), commands.end(), std::string_view(argv[1])) == commands.end()) {
+      print_error(("unknown command '" + podia::io::printable(argv[1]) + "'" +
+                   podia::keys::did_you_mean(argv[1], commands) + " (podia --help lists the commands)")
+                      .c_str());
+      return 2;
+    }
     print_error((std::string(e.what()) + " (podia --help lists the options)").c_str());
     return 2;
   }

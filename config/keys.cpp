@@ -215,4 +215,32 @@ std::string format_markdown() {
   return out;
 }
 
+std::string did_you_mean(std::string_view got, const std::vector<std::string_view>& known) {
+  // Levenshtein distance, one row at a time
+  auto distance = [](std::string_view a, std::string_view b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diag = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        diag = up;
+      }
+    }
+    return row[b.size()];
+  };
+  std::string_view best;
+  std::size_t best_d = 3;
+  for (const std::string_view k : known) {
+    const std::size_t d = distance(got, k);
+    if (d < best_d && 2 * d < got.size()) {
+      best = k;
+      best_d = d;
+    }
+  }
+  return best.empty() ? std::string() : " (did you mean '" + std::string(best) + "'?)";
+}
+
 }  // namespace podia::keys

@@ -100,5 +100,10 @@ std::string number_text(double v);
 /// naming the key, the value and the range it broke.
 void require_value(std::string_view dotted, const Check& check, double v);
 
+/// " (did you mean 'NAME'?)" with the name of `known` nearest to `got` by edit distance, when it
+/// is near (at most 2 edits, and fewer than half of got's letters); "" when none is. For the
+/// errors that name an unknown key, preset or command.
+std::string did_you_mean(std::string_view got, const std::vector<std::string_view>& known);
+
 }  // namespace keys
 }  // namespace podia

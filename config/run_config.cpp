@@ -116,7 +116,9 @@ class Reader {
         for (const keys::Key& other : keys::table())
           if (other.name == k.str() && other.table != "sweep" && other.table != "perturb")
             fail(where_, k.str(), "unknown key here (it is " + other.dotted() + ")");
-        fail(where_, k.str(), std::string("unknown key") + std::string(hint));
+        std::vector<std::string_view> names;
+        for (const keys::Key* key : known) names.push_back(key->name);
+        fail(where_, k.str(), "unknown key" + keys::did_you_mean(k.str(), names) + std::string(hint));
       }
     }
   }
@@ -189,8 +191,8 @@ toml::table parse_toml_file(const std::string& path) {
 toml::table preset_table(std::string_view name, std::optional<std::string_view> text,
                          const std::vector<std::string_view>& known, std::string_view kind) {
   if (!text) {
-    throw ConfigError("--preset '" + std::string(name) + "': unknown " + std::string(kind) +
-                      " preset (known: " + presets::joined(known) + ")");
+    throw ConfigError("--preset '" + std::string(name) + "': unknown " + std::string(kind) + " preset" +
+                      keys::did_you_mean(name, known) + " (known: " + presets::joined(known) + ")");
   }
   return parse_toml(*text, "preset " + std::string(name));
 }

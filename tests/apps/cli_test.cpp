@@ -188,6 +188,29 @@ TEST(Cli, UnknownPresetExitsTwo) {
   EXPECT_FALSE(fs::exists(dir) && !fs::is_empty(dir));
 }
 
+TEST(Cli, AMistypedCommandPresetOrKeyIsNamedWithTheNearestName) {
+  Scratch s("did-you-mean");
+  const fs::path dir = s.root / "out";
+  auto one_line = [&](const std::string& args) {
+    EXPECT_EQ(run_podia(args, s.root / "stdout", s.root / "stderr"), 2) << args;
+    const auto err = lines(s.root / "stderr");
+    EXPECT_EQ(err.size(), 1u) << args;
+    return err.empty() ? std::string() : err[0];
+  };
+  EXPECT_EQ(
+      one_line("simulat --preset crawl"),
+      "podia: error: unknown command 'simulat' (did you mean 'simulate'?) (podia --help lists the commands)");
+  EXPECT_NE(one_line("simulate --preset crawll --out '" + dir.string() + "'").find("(did you mean 'crawl'?)"),
+            std::string::npos);
+  EXPECT_NE(one_line("simulate --preset crawl --set swtch_band=0.1 --out '" + dir.string() + "'")
+                .find("'swtch_band': unknown key (did you mean 'switch_band'?)"),
+            std::string::npos);
+  // nothing near: no suggestion
+  EXPECT_EQ(one_line("frobnicate"),
+            "podia: error: unknown command 'frobnicate' (podia --help lists the commands)");
+  EXPECT_FALSE(fs::exists(dir));
+}
+
 // Each subcommand's --help lists every preset of its family, read from the preset table: a preset
 // added there appears in the help without a second list to keep.
 TEST(Cli, HelpListsEveryPreset) {

@@ -204,6 +204,17 @@ TEST(Keys, EverySweepableKeyIsAnAxisAndEveryOtherIsRefusedByName) {
   EXPECT_GT(axes, 30);
 }
 
+TEST(Keys, DidYouMeanNamesTheNearestNameOnlyWhenItIsNear) {
+  const std::vector<std::string_view> known = {"simulate", "sweep", "stand", "mg", "gamma"};
+  EXPECT_EQ(keys::did_you_mean("simulat", known), " (did you mean 'simulate'?)");  // one deletion
+  EXPECT_EQ(keys::did_you_mean("swepe", known), " (did you mean 'sweep'?)");       // two edits
+  EXPECT_EQ(keys::did_you_mean("mgg", known), " (did you mean 'mg'?)");
+  EXPECT_EQ(keys::did_you_mean("sweeeeep", known), "");  // three edits
+  EXPECT_EQ(keys::did_you_mean("mu", known), "");        // one edit of two letters is half the word
+  EXPECT_EQ(keys::did_you_mean("", known), "");
+  EXPECT_EQ(keys::did_you_mean("gamma", {}), "");
+}
+
 TEST(Keys, KeyTableDocIsTheGeneratedOne) {
   std::ifstream in(std::string(PODIA_SOURCE_DIR) + "/docs/keys.md");
   ASSERT_TRUE(in);
