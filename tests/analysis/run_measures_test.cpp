@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -101,11 +102,93 @@ TEST(RunMeasures, TwoClustersBounce) {
   const RunMeasures m = acc.finish(Failure::none, nan, Rule{});
   EXPECT_DOUBLE_EQ(m.mean_p, 1.0);
   EXPECT_EQ(m.gait, Gait::bounce);
-  // The threshold is a parameter: p = 0.2 bounces when bounce_p = 0.2, not when 0.21.
+  // The threshold is a parameter (its edge is RuleEdges... below, on an exact mean).
   RunAccumulator crawl(feet, +1, Windows{});
   run(crawl, steady, crawl_feet());
-  EXPECT_EQ(crawl.finish(Failure::none, nan, Rule{.bounce_p = 0.2}).gait, Gait::bounce);
+  EXPECT_EQ(crawl.finish(Failure::none, nan, Rule{.bounce_p = 0.19}).gait, Gait::bounce);
   EXPECT_EQ(crawl.finish(Failure::none, nan, Rule{.bounce_p = 0.21}).gait, Gait::crawl);
+}
+
+// ---- each rule's threshold, exactly at the threshold ----------------------------------------
+// The inputs are binary fractions, so every mean is exact: p = 2 / 8 = 0.25 in every sample
+// (eight feet 0.25 rad apart, eight clusters), x = 0.25 t (0.25 t1 - 0.25 t0 = 0.25 (t1 - t0)
+// exactly, so the mean speed is 0.25 to the bit), |beta| = 0.25. A mean of 0.1 + 0.1 + ...
+// (ten clusters, p = 0.2) is 0.20000000000000148 and cannot tell `>=` from `>`.
+
+constexpr int eight = 8;
+std::vector<double> eight_clusters() {  // gaps 0.25 > pi/50: p = 2 / 8
+  std::vector<double> th;
+  for (int n = 0; n < eight; ++n) th.push_back(-1.0 + 0.25 * n);
+  return th;
+}
+State quarter_speed(double t) { return {0.25 * t, 1.0, 0.25, t, 0.5}; }
+
+TEST(RuleEdges, TheInputsGiveExactMeans) {
+  RunAccumulator acc(eight, +1, Windows{});
+  run(acc, quarter_speed, eight_clusters());
+  const RunMeasures m = acc.finish(Failure::none, nan, Rule{});
+  EXPECT_EQ(m.mean_p, 0.25);      // exactly, not near
+  EXPECT_EQ(m.mean_speed, 0.25);  // exactly
+  EXPECT_EQ(m.max_abs_beta, 0.25);
+}
+
+TEST(RuleEdges, AMeanPEqualToBouncePIsABounce) {
+  RunAccumulator acc(eight, +1, Windows{});
+  run(acc, quarter_speed, eight_clusters());
+  EXPECT_EQ(acc.finish(Failure::none, nan, Rule{.bounce_p = 0.25}).gait, Gait::bounce);  // ">="
+  EXPECT_EQ(acc.finish(Failure::none, nan, Rule{.bounce_p = std::nextafter(0.25, 1.0)}).gait, Gait::crawl);
+}
+
+TEST(RuleEdges, ASpeedEqualToStallSpeedIsNoStall) {
+  RunAccumulator acc(eight, +1, Windows{});
+  run(acc, quarter_speed, eight_clusters());
+  const RunMeasures at = acc.finish(Failure::none, nan, Rule{.stall_speed = 0.25});
+  EXPECT_EQ(at.failure, Failure::none);  // "below stall_speed" stalls; equal does not
+  EXPECT_EQ(at.gait, Gait::crawl);
+  EXPECT_EQ(acc.finish(Failure::none, nan, Rule{.stall_speed = std::nextafter(0.25, 1.0)}).failure,
+            Failure::stall);
+}
+
+TEST(RuleEdges, ATiltEqualToBetaMaxIsNoTilt) {
+  RunAccumulator at(eight, +1, Windows{}, 0.25), below(eight, +1, Windows{}, std::nextafter(0.25, 0.0));
+  run(at, quarter_speed, eight_clusters());
+  run(below, quarter_speed, eight_clusters());
+  EXPECT_EQ(at.finish(Failure::none, nan, Rule{.beta_max = 0.25}).failure, Failure::none);  // "> beta_max"
+  const RunMeasures m = below.finish(Failure::none, nan, Rule{.beta_max = std::nextafter(0.25, 0.0)});
+  EXPECT_EQ(m.failure, Failure::tilt);
+  EXPECT_EQ(m.failure_time, 0.0);  // the first sample
+}
+
+TEST(RuleEdges, AClearanceOfExactlyZeroIsATouch) {
+  const auto at_height = [](double c) {
+    return [c](double t) { return State{0.25 * t, 1.0, 0.0, t, t < 60 ? 0.5 : c}; };
+  };
+  RunAccumulator zero(eight, +1, Windows{}), tiny(eight, +1, Windows{});
+  run(zero, at_height(0.0), eight_clusters());
+  run(tiny, at_height(std::numeric_limits<double>::denorm_min()), eight_clusters());
+  const RunMeasures m = zero.finish(Failure::none, nan, Rule{});
+  EXPECT_EQ(m.failure, Failure::touch);  // "height <= 0"
+  EXPECT_EQ(m.failure_time, 60.0);
+  EXPECT_EQ(tiny.finish(Failure::none, nan, Rule{}).failure, Failure::none);
+}
+
+// ---- measure.order_eps reaches the reducer ---------------------------------------------------
+
+TEST(RunMeasures, TheOrderParametersGapIsTheWindowsOrderEps) {
+  // Eight feet 0.25 apart: eight clusters at the default eps (pi/50), one at eps = 0.25 (a gap
+  // equal to eps joins) and so p = 1 (2 / 1, capped). A reducer that kept the default gap
+  // (reduce_config not copying order_eps) reports 0.25 for both.
+  Windows w;
+  w.order_eps = 0.25;
+  EXPECT_EQ(reduce_config(w, Rule{}).order_eps, 0.25);
+  RunAccumulator wide(eight, +1, w), narrow(eight, +1, Windows{});
+  run(wide, quarter_speed, eight_clusters());
+  run(narrow, quarter_speed, eight_clusters());
+  EXPECT_EQ(wide.finish(Failure::none, nan, Rule{}).mean_p, 1.0);
+  EXPECT_EQ(narrow.finish(Failure::none, nan, Rule{}).mean_p, 0.25);
+  // and the gait follows: a bounce at the wide gap, a crawl at the default
+  EXPECT_EQ(wide.finish(Failure::none, nan, Rule{}).gait, Gait::bounce);
+  EXPECT_EQ(narrow.finish(Failure::none, nan, Rule{}).gait, Gait::crawl);
 }
 
 TEST(RunMeasures, DetachedFeetAreLeftOutOfP) {
