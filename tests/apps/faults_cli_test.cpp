@@ -107,17 +107,43 @@ struct Scratch : podia::test::Scratch {
   explicit Scratch(const std::string& name) : podia::test::Scratch("faults", name) {}
 };
 
+/// Whether strace is installed (on the PATH) at all.
+bool strace_installed() { return std::system("command -v strace >/dev/null 2>&1") == 0; }
+
+/// Whether strace can trace here (it can be installed yet refused ptrace, in a container).
+bool strace_works() { return std::system("strace -o /dev/null true >/dev/null 2>&1") == 0; }
+
+/// For a test that injects its fault with strace. Skipped only where strace is truly absent
+/// and this is not CI (CI installs it: scripts/deps.sh); installed but not working, or absent
+/// on CI, the test fails, so a fault test can never pass by not running.
+#define PODIA_NEED_STRACE()                                                                          \
+  do {                                                                                               \
+    if (!strace_installed()) {                                                                       \
+      if (std::getenv("CI") == nullptr) GTEST_SKIP() << "strace is not installed (scripts/deps.sh)"; \
+      FAIL() << "strace is not installed, and CI is set: scripts/deps.sh installs it";               \
+    }                                                                                                \
+    ASSERT_TRUE(strace_works()) << "strace is installed but cannot trace (ptrace not permitted?)";   \
+  } while (0)
+
 class Faults : public ::testing::Test {
  protected:
-  /// The uninterrupted sweep every interrupted one must equal.
+  /// The uninterrupted sweep every interrupted one must equal. Made once per process; a
+  /// failure to make it fails each test (in SetUp), never skips it: a fatal failure in
+  /// SetUpTestSuite only skips the suite's tests, and ctest would count them passed.
   static void SetUpTestSuite() {
-    ref_ = new Scratch("ref");
-    const Result r = run("sweep " + tiny + " --out " + q(ref_->root / "sweep"), ref_->root);
-    ASSERT_EQ(r.rc, 0) << r.err;
-    ASSERT_EQ(std::system(("strace -o /dev/null true 2>/dev/null")), 0)
-        << "strace is needed for the fault injection (scripts/deps.sh installs it)";
+    try {
+      ref_ = new Scratch("ref");
+      const Result r = run("sweep " + tiny + " --out " + q(ref_->root / "sweep"), ref_->root);
+      ref_error_ = r.rc == 0 ? "" : "the reference sweep exited " + std::to_string(r.rc) + ": " + r.err;
+    } catch (const std::exception& e) {
+      ref_error_ = std::string("the reference sweep could not be made: ") + e.what();
+    }
   }
   static void TearDownTestSuite() { delete ref_; }
+  void SetUp() override {
+    ASSERT_TRUE(ref_ != nullptr && ref_error_.empty()) << ref_error_;
+    ASSERT_FALSE(slurp(ref("results.csv")).empty()) << "the reference sweep wrote no results";
+  }
   static fs::path ref(const char* file) { return ref_->root / "sweep" / file; }
 
   /// The folder holds exactly the finished sweep, equal to the reference.
@@ -136,12 +162,15 @@ class Faults : public ::testing::Test {
     EXPECT_EQ(whole.compare(0, p.size(), p), 0) << "the checkpoint is not a prefix of the results";
   }
   static Scratch* ref_;
+  static std::string ref_error_;
 };
 Scratch* Faults::ref_ = nullptr;
+std::string Faults::ref_error_;
 
 // ---- write errors ---------------------------------------------------------------------------
 
 TEST_F(Faults, SweepEnospcAtEveryWriteExitsOneNamesTheFileAndResumesWhole) {
+  PODIA_NEED_STRACE();
   Scratch s("enospc");
   int failed = 0;
   bool finished = false;
@@ -171,6 +200,7 @@ TEST_F(Faults, SweepEnospcAtEveryWriteExitsOneNamesTheFileAndResumesWhole) {
 }
 
 TEST_F(Faults, SweepEioOnWriteFsyncFdatasyncAndRenameIsExitOne) {
+  PODIA_NEED_STRACE();
   Scratch s("eio");
   // write 4: a checkpoint block; fsync 1: the identity file; fsync 3: the new checkpoint;
   // fdatasync 1: the checkpoint's close; rename 1, 2: identity and checkpoint into place;
@@ -196,6 +226,7 @@ TEST_F(Faults, SweepEioOnWriteFsyncFdatasyncAndRenameIsExitOne) {
 }
 
 TEST_F(Faults, SimulateEnospcAtEveryWriteLeavesNoTemporaryAndNoHalfRun) {
+  PODIA_NEED_STRACE();
   Scratch s("sim_enospc");
   const std::set<std::string> all = {
     "trajectory.csv",
@@ -232,10 +263,12 @@ TEST_F(Faults, SimulateEnospcAtEveryWriteLeavesNoTemporaryAndNoHalfRun) {
 
 #if PODIA_HAVE_RENDER
 TEST_F(Faults, RenderEnospcAtEveryWriteLeavesNoTemporaryImage) {
+  PODIA_NEED_STRACE();
   Scratch s("render_enospc");
   const fs::path dir = s.root / "sweep";
   ASSERT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root).rc, 0);
   bool finished = false;
+  int failed = 0;
   for (int n = 1; n <= 10 && !finished; ++n) {
     for (const char* img : {"phase_p.png", "phase_bounce.png", "cost_locomotion.png", "cost_transport.png"})
       fs::remove(dir / img);
@@ -246,6 +279,7 @@ TEST_F(Faults, RenderEnospcAtEveryWriteLeavesNoTemporaryImage) {
       EXPECT_FALSE(fs::exists(dir / "cost_transport.png"));  // the same map x 20: not drawn
       continue;
     }
+    ++failed;
     EXPECT_EQ(r.rc, 1) << r.err;
     EXPECT_TRUE(r.err.find(".png") != std::string::npos || r.err.find("standard output") != std::string::npos)
         << "names the image (or the list of them printed): " << r.err;
@@ -253,12 +287,17 @@ TEST_F(Faults, RenderEnospcAtEveryWriteLeavesNoTemporaryImage) {
     EXPECT_TRUE(leftovers(dir).empty()) << "write " << n << ": " << leftovers(dir)[0];
   }
   EXPECT_TRUE(finished);
+  // the fault happened: each of render's writes failed in turn before the run that finished
+  // (an injection that missed would finish at n = 1): phase_p.png, phase_bounce.png,
+  // cost_locomotion.png, then the list of them on standard output
+  EXPECT_EQ(failed, 4) << "render makes 4 writes, and each must have failed once";
 }
 #endif
 
 // ---- kills ------------------------------------------------------------------------------------
 
 TEST_F(Faults, KilledSweepResumesByteIdenticalWithOtherThreadsChunkAndIsa) {
+  PODIA_NEED_STRACE();
   Scratch s("kill");
   for (const auto& [sig, num] :
        std::vector<std::pair<std::string, int>>{{"KILL", 9}, {"TERM", 15}, {"INT", 2}}) {
@@ -282,6 +321,7 @@ TEST_F(Faults, KilledSweepResumesByteIdenticalWithOtherThreadsChunkAndIsa) {
 }
 
 TEST_F(Faults, KillsDuringAResumeNeverDamageTheCheckpoint) {
+  PODIA_NEED_STRACE();
   Scratch s("kill_resume");
   const fs::path dir = s.root / "out", partial = dir / ".results.csv.partial";
   ASSERT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:signal=KILL:when=5")).rc, 137);
@@ -301,6 +341,7 @@ TEST_F(Faults, KillsDuringAResumeNeverDamageTheCheckpoint) {
 }
 
 TEST_F(Faults, WhatAKillMinusNineLeftIsCleanedByTheNextRun) {
+  PODIA_NEED_STRACE();
   Scratch s("stale");
   const fs::path dir = s.root / "out";
   // killed while writing the identity file: its temporary and the lock file stay behind
@@ -337,6 +378,7 @@ TEST_F(Faults, AFolderAnotherPodiaHoldsIsRefusedAtOnce) {
 }
 
 TEST_F(Faults, TwoSweepsIntoOneFolderOneRunsTheOtherIsRefused) {
+  PODIA_NEED_STRACE();
   Scratch s("two");
   const fs::path dir = s.root / "out";
   // the first is slowed (every write waits 0.3 s) so the second starts while it runs
@@ -368,6 +410,7 @@ struct Change {
 class ResumeChange : public Faults, public ::testing::WithParamInterface<Change> {};
 
 TEST_P(ResumeChange, IsRefusedNamingTheKeyAndKeepsTheCheckpoint) {
+  PODIA_NEED_STRACE();
   Scratch s(std::string("change_") + GetParam().name);
   const fs::path dir = s.root / "out", partial = dir / ".results.csv.partial";
   ASSERT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:signal=KILL:when=5")).rc, 137);
@@ -396,6 +439,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST_F(Faults, ResumeWithEditedInitialStatesFileIsRefused) {
+  PODIA_NEED_STRACE();
   Scratch s("states_file");
   const fs::path dir = s.root / "out", csv = s.root / "states.csv";
   const std::string rows =
@@ -547,6 +591,33 @@ TEST_F(Faults, BadOutThreadsAndHugeRunsAreRefusedFirstNamingTheFlag) {
 
 // ---- fuzz ---------------------------------------------------------------------------------------
 
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> v;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) v.push_back(l);
+  return v;
+}
+
+/// A damaged checkpoint `partial` that --resume accepted, against the `resumed` results.csv and
+/// the reference `whole`: the header and the row count are the reference's; every row after
+/// the checkpoint's whole rows (integrated again) and every row the damage left intact is the
+/// reference's row, byte for byte. (A row whose measures the damage changed into other valid
+/// numbers is kept as read: the checkpoint is trusted, as a resume must.)
+void expect_resumed_from(const std::string& partial, const std::string& resumed, const std::string& whole) {
+  const std::vector<std::string> got = lines(resumed), want = lines(whole);
+  const std::vector<std::string> kept = lines(partial.substr(0, partial.rfind('\n') + 1));
+  ASSERT_EQ(got.size(), want.size()) << resumed;
+  EXPECT_EQ(got[0], want[0]);
+  for (std::size_t i = 1; i < want.size(); ++i) {
+    const bool from_checkpoint = i < kept.size();
+    if (!from_checkpoint || kept[i] == want[i]) {
+      EXPECT_EQ(got[i], want[i]) << "row " << i << (from_checkpoint ? ", intact in the checkpoint" : "")
+                                 << "\ncheckpoint:\n"
+                                 << partial;
+    }
+  }
+}
+
 TEST_F(Faults, FuzzedSweepFilesStatesFilesAndCheckpointsExitZeroOrTwo) {
   Scratch s("fuzz");
   const std::string states =
@@ -561,7 +632,7 @@ TEST_F(Faults, FuzzedSweepFilesStatesFilesAndCheckpointsExitZeroOrTwo) {
       "[model]\npreset = \"crawl\"\nt_end = 4\n[sweep]\nfmax = [0.8, 1.2]\ninitial_states_file = "
       "\"states.csv\"\n";
   std::mt19937 rng(20261218);
-  int cases = 0, accepted = 0;
+  int cases = 0, accepted = 0, resumed = 0;
   auto check = [&](const std::string& what, const std::string& args) {
     const Result r = run(args, s.root);
     ++cases;
@@ -601,11 +672,17 @@ TEST_F(Faults, FuzzedSweepFilesStatesFilesAndCheckpointsExitZeroOrTwo) {
     std::string p = whole.substr(0, whole.size() * (1 + rng() % 9) / 10);
     for (int k = 0, edits = 1 + int(rng() % 3); k < edits; ++k) p = podia::test::mutate(p, rng);
     spit(dir / ".results.csv.partial", p);
-    if (check("checkpoint\n" + p, "sweep " + tiny + " --resume --out " + q(dir)) != 0 && HasFailure()) break;
+    const int rc = check("checkpoint\n" + p, "sweep " + tiny + " --resume --out " + q(dir));
+    if (rc != 0 && HasFailure()) break;
     EXPECT_TRUE(leftovers(dir).empty());
+    if (rc == 0) {  // accepted: compared with the reference
+      ++resumed;
+      expect_resumed_from(p, slurp(dir / "results.csv"), whole);
+    }
     fs::remove_all(dir);
   }
   EXPECT_EQ(cases, 152);
+  EXPECT_GT(resumed, 0) << "no damaged checkpoint was accepted, so none was compared";
   EXPECT_GT(accepted, 10) << "the mutations should leave some inputs valid";
 }
 
