@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -66,6 +67,50 @@ TEST(SweepCli, WritesTablesAndIsIdenticalForAnyThreadsAndChunk) {
   std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(s.root / "a")) names.insert(e.path().filename().string());
   EXPECT_EQ(names, (std::set<std::string>{".podia-sweep.json", "cells.csv", "results.csv", "sweep.json"}));
+  // cells.csv is the cells of this results.csv (not only the same in two sweeps): each cell's
+  // run count, failure and bounce fractions and mean p over stable runs, recomputed here
+  const auto table = [](const std::string& text) {
+    std::vector<std::map<std::string, std::string>> rows;
+    std::istringstream in(text);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> head;
+    for (std::stringstream h(line); std::getline(h, line, ',');) head.push_back(line);
+    while (std::getline(in, line)) {
+      std::map<std::string, std::string> r;
+      std::size_t i = 0;
+      for (std::stringstream c(line); std::getline(c, line, ',') && i < head.size();) r[head[i++]] = line;
+      rows.push_back(r);
+    }
+    return rows;
+  };
+  const auto results = table(a), cells = table(slurp(s.root / "a" / "cells.csv"));
+  ASSERT_EQ(cells.size(), 12u);
+  int failed_runs = 0, bounces = 0;
+  for (const auto& c : cells) {
+    int runs = 0, failed = 0, bounce = 0, stable = 0;
+    double p_sum = 0;
+    for (const auto& r : results) {
+      if (r.at("cell") != c.at("cell")) continue;
+      EXPECT_EQ(r.at("mg"), c.at("mg"));
+      EXPECT_EQ(r.at("fmax"), c.at("fmax"));
+      ++runs;
+      failed += r.at("status") == "failed";
+      bounce += r.at("gait") == "bounce";
+      if (r.at("status") == "ok") ++stable, p_sum += std::stod(r.at("mean_p"));
+    }
+    SCOPED_TRACE("cell " + c.at("cell"));
+    EXPECT_EQ(runs, 3);
+    EXPECT_EQ(std::stoi(c.at("runs")), runs);
+    EXPECT_NEAR(std::stod(c.at("fail_fraction")), double(failed) / runs, 1e-12);
+    EXPECT_NEAR(std::stod(c.at("bounce_fraction")), double(bounce) / runs, 1e-12);
+    if (stable > 0) {
+      EXPECT_NEAR(std::stod(c.at("p_mean")), p_sum / stable, 1e-12);
+    }
+    failed_runs += failed, bounces += bounce;
+  }
+  EXPECT_GT(failed_runs, 0);  // the plane holds failures and bounces, so the fractions are tested
+  EXPECT_GT(bounces, 0);
 }
 
 TEST(SweepCli, TheTimeEstimateWeighsTheFeet) {
@@ -109,6 +154,35 @@ TEST(SweepCli, ResumeAfterACutCheckpointGivesTheSameResults) {
   EXPECT_GT(j["resumed_runs"].get<int>(), 5);
   // a second sweep into a finished folder is refused without --resume
   EXPECT_EQ(run_podia("sweep " + small + " --out '" + full.string() + "'", s.root / "err"), 2);
+}
+
+TEST(SweepCli, ResumeIsRefusedForAFolderAnotherPodiaVersionWrote) {
+  // The version is part of what a sweep is (an older podia may integrate differently): the
+  // identity records it, and a folder whose recorded version is not this podia's is refused.
+  Scratch s("version");
+  const fs::path dir = s.root / "out";
+  const std::string one =
+      "--preset phase-mg-fmax --set 'sweep.mg=[1.0]' --set 'sweep.fmax=[0.8]' --set sweep.initial_states=2 "
+      "--set model.t_end=4 --set measure.metric_from=3 --set measure.metric_to=4 --set "
+      "measure.spectrum_from=2 "
+      "--set measure.spectrum_to=4 --set measure.stroke_from=2 --set measure.stroke_to=4 --no-images --quiet";
+  ASSERT_EQ(run_podia("sweep " + one + " --out '" + dir.string() + "'", s.root / "err"), 0)
+      << slurp(s.root / "err");
+  const std::string version = nlohmann::json::parse(slurp(dir / "sweep.json"))["podia_version"];
+  ASSERT_FALSE(version.empty());
+  nlohmann::json identity = nlohmann::json::parse(slurp(dir / ".podia-sweep.json"));
+  ASSERT_EQ(identity.value("podia_version", ""), version) << "the identity must record the version";
+  // the same folder resumes (nothing left to run) while the version is this podia's
+  ASSERT_EQ(run_podia("sweep " + one + " --resume --out '" + dir.string() + "'", s.root / "err"), 0)
+      << slurp(s.root / "err");
+  identity["podia_version"] = version + "-older";
+  std::ofstream(dir / ".podia-sweep.json") << identity.dump(2) << "\n";
+  const std::string before = slurp(dir / "results.csv");
+  EXPECT_EQ(run_podia("sweep " + one + " --resume --out '" + dir.string() + "'", s.root / "err"), 2);
+  const std::string err = slurp(s.root / "err");
+  EXPECT_NE(err.find("podia_version"), std::string::npos) << err;
+  EXPECT_NE(err.find(version + "-older"), std::string::npos) << "gives the recorded version: " << err;
+  EXPECT_EQ(slurp(dir / "results.csv"), before);
 }
 
 struct BadSweep {
