@@ -257,11 +257,13 @@ TEST(Sweep, TheWideMapHasTheConvergedCellFractionsAtDt001And002InDoubleAndFloat)
     SCOPED_TRACE("dt " + k.dt + (k.precision == Precision::f32 ? " float" : " double"));
     const std::vector<RunMeasures> a = run_all(grid(k.dt), {best_isa(), k.precision, 1, 64});
     ASSERT_EQ(a.size(), 128u);
-    int same_gait = 0, failing = 0, bouncing = 0;
+    int same_gait = 0, failing = 0, bouncing = 0, compared = 0, differ = 0;
     for (int cell = 0; cell < 16; ++cell) {
       int fa = 0, fb = 0, ba = 0, bb = 0;
       for (int j = 0; j < 8; ++j) {
         const RunMeasures &x = a[std::size_t(cell * 8 + j)], &y = ref[std::size_t(cell * 8 + j)];
+        ++compared;
+        differ += !same(x, y);  // another dt (or precision) integrates another trajectory
         fa += x.failure != analysis::Failure::none, fb += y.failure != analysis::Failure::none;
         ba += x.gait == analysis::Gait::bounce, bb += y.gait == analysis::Gait::bounce;
         same_gait += x.gait == y.gait;
@@ -273,11 +275,33 @@ TEST(Sweep, TheWideMapHasTheConvergedCellFractionsAtDt001And002InDoubleAndFloat)
       failing += fb, bouncing += bb;
     }
     EXPECT_GE(same_gait, k.same_gait);
+    // every run was compared, and against another integration: if the dt (or the precision)
+    // never reached the runs, `a` would be the reference itself and every check above vacuous
+    EXPECT_EQ(compared, 128);
+    EXPECT_GT(differ, 64) << "runs at dt " << k.dt << " equal to the dt = 0.0025 reference, bit for bit";
     // the grid spans the map's regimes: some runs fail, some bounce, some crawl
     EXPECT_GT(failing, 16);
     EXPECT_GT(bouncing, 4);
     EXPECT_GT(128 - failing - bouncing, 16);
   }
+}
+
+TEST(Sweep, MeasureOrderEpsReachesEveryRun) {
+  // measure.order_eps from the sweep file to the reducer of a real run: the crawl at mg = 3,
+  // F_max = 0.8 (t = 100, its seed-14 start; the default switch rule) has mean p 0.7045 at
+  // eps = 0.3 and 0.3245 at the default pi/50 (measured Dec 24). A sweep whose reducer kept the
+  // default gap would give 0.3245 for both.
+  auto mean_p = [](const std::string& eps) {
+    const std::string text = "[model]\npreset = \"crawl\"\nmg = 3\nfmax = 0.8\n" +
+                             (eps.empty() ? std::string() : "[measure]\norder_eps = " + eps + "\n");
+    const SweepSpec s = parse_sweep(sweep_table_text("", text, "test", {}));
+    EXPECT_EQ(s.runs(), 1);
+    return run_all(s, EngineOptions{}).at(0).mean_p;
+  };
+  const double wide = mean_p("0.3"), narrow = mean_p("");
+  EXPECT_NEAR(wide, 0.70448877805486143, 1e-9);
+  EXPECT_NEAR(narrow, 0.32445671535447118, 1e-9);
+  EXPECT_EQ(mean_p("0.06283185307179587"), narrow);  // pi/50 written out is the default
 }
 
 /// The ConfigError of the phase-mg-fmax preset with `sets`, or "no error".
