@@ -89,6 +89,36 @@ TEST(ReproduceCli, QuickReportHasEveryClaimOfTheTableWithAVerdict) {
     EXPECT_EQ(at[id] > podia_section, c.source == Source::podia) << id;
   }
   EXPECT_EQ(rows.size(), claims().size());
+  // every verdict is the pinned one (tests/apps/reproduce_quick_verdicts.txt): a verdict that
+  // changes fails here until it is reviewed and the table regenerated (the file says how)
+  {
+    const fs::path pinned_file =
+        fs::path(PODIA_SOURCE_DIR) / "tests" / "apps" / "reproduce_quick_verdicts.txt";
+    std::map<std::string, std::string> pinned;
+    std::string now;  // the table as this build gives it, in the file's format (its comments kept)
+    std::istringstream in(slurp_file(pinned_file));
+    for (std::string l; std::getline(in, l);) {
+      if (l.empty() || l[0] == '#') {
+        now += l + "\n";
+        continue;
+      }
+      const std::size_t sp = l.find(' ');
+      ASSERT_NE(sp, std::string::npos) << pinned_file << ": " << l;
+      pinned[l.substr(0, sp)] = l.substr(sp + 1);
+    }
+    for (const auto& [id, r] : rows) now += id + " " + r[7] + "\n";
+    std::map<std::string, std::string> got;
+    for (const auto& [id, r] : rows) got[id] = r[7];
+    if (got != pinned) {
+      const fs::path fresh = fs::path(PODIA_BINARY_DIR) / "tests" / "reproduce_quick_verdicts.txt";
+      std::ofstream(fresh) << now;
+      for (const auto& [id, v] : got)
+        EXPECT_EQ(v, pinned.count(id) ? pinned[id] : "(not pinned)") << "claim " << id;
+      for (const auto& [id, v] : pinned) EXPECT_EQ(got.count(id), 1u) << "pinned claim " << id << " is gone";
+      ADD_FAILURE() << "the quick study's verdicts changed; this build's table is in " << fresh
+                    << ": review it, then copy it over " << pinned_file;
+    }
+  }
   // the Fig. 9c claim as the paper states it, and its stable-run statistic
   const auto& c9 = rows["fig9c.light_bounce_heavy_crawl"];
   EXPECT_NE(c9[2].find("light stars bounce and heavier ones crawl"), std::string::npos) << c9[2];
