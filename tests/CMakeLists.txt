@@ -46,13 +46,16 @@ endif()
 if(TARGET podia_python)
   set(PODIA_PY_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "PODIA_EXE=$<TARGET_FILE:podia>" "MPLBACKEND=Agg")
   add_test(NAME python.podia COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  add_test(NAME examples.crawl_bounce COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/crawl_bounce.py
+  # the examples must exit 0 and print what they made (run_expect.py checks both: CTest's
+  # PASS_REGULAR_EXPRESSION alone would ignore the exit code)
+  set(PODIA_EXPECT ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.py)
+  add_test(NAME examples.crawl_bounce COMMAND ${PODIA_EXPECT} "crawl: .*bounce: .*crawl_bounce.pdf" --
+                                              ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/crawl_bounce.py
                                               --t-end 10 --out ${CMAKE_CURRENT_BINARY_DIR}/examples/crawl_bounce)
-  add_test(NAME examples.phase_map COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/phase_map.py
+  add_test(NAME examples.phase_map COMMAND ${PODIA_EXPECT} "12 runs.*phase_gait.png.*phase_bounce.svg" --
+                                           ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/phase_map.py
                                            --mg 2 --fmax 3 --states 2 --t-end 8 --out ${CMAKE_CURRENT_BINARY_DIR}/examples/phase_map)
   set_tests_properties(python.podia examples.crawl_bounce examples.phase_map PROPERTIES ENVIRONMENT "${PODIA_PY_ENV}")
-  set_tests_properties(examples.crawl_bounce PROPERTIES PASS_REGULAR_EXPRESSION "crawl: .*bounce: .*crawl_bounce.pdf")
-  set_tests_properties(examples.phase_map PROPERTIES PASS_REGULAR_EXPRESSION "12 runs.*phase_gait.png.*phase_bounce.svg")
 endif()
 # (not in a sanitizer build: the installed libpodia would need the sanitizers' runtime in every consumer)
 if(NOT PODIA_SANITIZE)
