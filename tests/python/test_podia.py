@@ -68,9 +68,13 @@ def test_simulate_equals_the_command(tmp_path):
 
 
 def test_simulate_crawl_default_measures():
+    # the crawl preset to t = 10 (windows [8, 10] and [5, 10]; the default switch rule), as
+    # `podia simulate --preset crawl --set t_end=10` gives it (Dec 24): a stable crawl
     run = podia.simulate(preset="crawl", t_end=10)
-    assert 0 <= run.measures["mean_p"] <= 1
-    assert run.verdict["status"] in ("ok", "failed")
+    assert run.measures["mean_p"] == pytest.approx(0.34099883855981433, abs=1e-9)
+    assert run.measures["mean_speed"] == pytest.approx(2.255069306090716, abs=1e-9)
+    assert run.measures["steps"] == 91
+    assert (run.verdict["status"], run.verdict["failure"], run.verdict["gait"]) == ("ok", "none", "crawl")
     assert isinstance(run.events, pd.DataFrame) and list(run.events.columns) == ["t", "foot", "kind"]
 
 
