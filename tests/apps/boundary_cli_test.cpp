@@ -114,6 +114,16 @@ TEST(BoundaryCli, ResumesAfterAKillToTheSameBytes) {
                 s.root / "err"),
       2);
   EXPECT_NE(slurp(s.root / "err").find("boundary"), std::string::npos);
+  // the podia version is part of what a search is: the identity records it, and a folder that
+  // another version wrote is refused, naming it
+  nlohmann::json identity = nlohmann::json::parse(slurp(b / ".podia-boundary.json"));
+  ASSERT_TRUE(identity.contains("podia_version") && identity["podia_version"].is_string())
+      << "the identity must record the version: " << identity.dump();
+  identity["podia_version"] = identity["podia_version"].get<std::string>() + "-older";
+  std::ofstream(b / ".podia-boundary.json") << identity.dump(2) << "\n";
+  EXPECT_EQ(run_podia("boundary " + small + " --resume --out '" + b.string() + "'", s.root / "err"), 2);
+  EXPECT_NE(slurp(s.root / "err").find("podia_version"), std::string::npos) << slurp(s.root / "err");
+  EXPECT_EQ(slurp(b / "results.csv"), slurp(a / "results.csv"));
   // and without --resume, a finished search is not overwritten
   EXPECT_EQ(run_podia("boundary " + small + " --out '" + b.string() + "'", s.root / "err"), 2);
 }
