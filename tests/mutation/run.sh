@@ -84,13 +84,63 @@ open(p, "w").write(s.replace(f, t))
 EOF
 }
 
+# Runs the test lines $1 (one per line); prints the first failing test, returns 1 if any fails.
+run_tests() {
+  local t bin arg rc first
+  while IFS= read -r t; do
+    [[ -z $t ]] && continue
+    bin=${t%% *} arg=${t#* }
+    if [[ $bin == ctest ]]; then
+      "${nice[@]}" ctest --test-dir "$build" -R "$arg" --output-on-failure >"$2.part" 2>&1
+    else
+      "${nice[@]}" "$build/tests/$bin" --gtest_filter="$arg" --gtest_brief=1 >"$2.part" 2>&1
+    fi
+    rc=$?
+    # the first failing test (gtest's "[  FAILED  ] Suite.Name" lines)
+    first=$(grep -m1 -oE '^\[  FAILED  \] [A-Za-z0-9_./]+' "$2.part" | sed 's/^\[  FAILED  \] //')
+    cat "$2.part" >>"$2" && rm -f "$2.part"
+    if ((rc != 0)); then
+      echo "$bin ${first:-$arg}"
+      return 1
+    fi
+  done <<<"$1"
+  return 0
+}
+
+selected=()
+for i in "${!ids[@]}"; do
+  if ((${#only[@]})) && [[ ! " ${only[*]} " == *" ${ids[$i]} "* ]]; then continue; fi
+  selected+=("$i")
+done
+
+# The baseline: every selected entry's tests must pass on the unmutated source, or a failure
+# under the mutant proves nothing.
+declare -A baseline=()
+all_targets=()
+for i in "${selected[@]}"; do read -ra t <<<"${builds[$i]}" && all_targets+=("${t[@]}"); done
+if ((${#all_targets[@]})); then
+  mapfile -t uniq < <(printf '%s\n' "${all_targets[@]}" | sort -u)
+  if ! "${nice[@]}" cmake --build "$build" -j2 --target "${uniq[@]}" >"$work/baseline.log" 2>&1; then
+    echo "run.sh: the unmutated source does not build ($work/baseline.log)" >&2
+    exit 1
+  fi
+fi
+for i in "${selected[@]}"; do
+  key=${tests[$i]}
+  [[ -n ${baseline[$key]+x} ]] && continue
+  if fail=$(run_tests "$key" "$work/baseline.log"); then baseline[$key]=ok; else baseline[$key]=$fail; fi
+done
+
 table=$work/table.txt
 : >"$table"
 touched=()
 printf '%-42s %-10s %s\n' "mutation" "verdict" "caught by" | tee -a "$table"
-for i in "${!ids[@]}"; do
+for i in "${selected[@]}"; do
   id=${ids[$i]} file=${files[$i]}
-  if ((${#only[@]})) && [[ ! " ${only[*]} " == *" $id "* ]]; then continue; fi
+  if [[ ${baseline[${tests[$i]}]} != ok ]]; then
+    printf '%-42s %-10s %s\n' "$id" "baseline-fails" "${baseline[${tests[$i]}]} fails unmutated" | tee -a "$table"
+    continue
+  fi
   if ! git -C "$root" diff --quiet HEAD -- "$file"; then
     printf '%-42s %-10s %s\n' "$id" "skipped" "$file has uncommitted changes" | tee -a "$table"
     continue
@@ -109,22 +159,7 @@ for i in "${!ids[@]}"; do
     continue
   fi
   verdict=survived by="-"
-  while IFS= read -r t; do
-    [[ -z $t ]] && continue
-    bin=${t%% *} arg=${t#* }
-    if [[ $bin == ctest ]]; then
-      "${nice[@]}" ctest --test-dir "$build" -R "$arg" --output-on-failure >>"$work/$id.log" 2>&1
-    else
-      "${nice[@]}" "$build/tests/$bin" --gtest_filter="$arg" --gtest_brief=1 >>"$work/$id.log" 2>&1
-    fi
-    rc=$?
-    if ((rc != 0)); then
-      # name the first failing test (gtest's "[  FAILED  ] Suite.Name" lines)
-      first=$(grep -m1 -oE '^\[  FAILED  \] [A-Za-z0-9_./]+' "$work/$id.log" | sed 's/^\[  FAILED  \] //')
-      verdict=caught by="$bin ${first:-$arg}"
-      break
-    fi
-  done <<<"${tests[$i]}"
+  if ! by=$(run_tests "${tests[$i]}" "$work/$id.log"); then verdict=caught; else by="-"; fi
   restore
   printf '%-42s %-10s %s\n' "$id" "$verdict" "$by" | tee -a "$table"
 done
