@@ -34,6 +34,27 @@ std::string error_of(const std::string& text) {
     EXPECT_EQ(msg_.find('\n'), std::string::npos) << msg_;                      \
   } while (0)
 
+TEST(RunConfig, WindowsDefaultToTheLastFifthAndTheSecondHalfOfTEnd) {
+  // docs/model.md §2: for another t_end the windows scale to the last fifth (metric) and the
+  // second half (spectrum, strokes); t_end = 40 and 10 keep every edge a whole number.
+  for (const double t_end : {40.0, 10.0}) {
+    const analysis::Windows w = resolve_windows(nullptr, t_end, 0.05);
+    EXPECT_EQ(w.metric_from, 0.8 * t_end);
+    EXPECT_EQ(w.metric_to, t_end);
+    EXPECT_EQ(w.spectrum_from, t_end / 2);
+    EXPECT_EQ(w.spectrum_to, t_end);
+    EXPECT_EQ(w.stroke_from, t_end / 2);
+    EXPECT_EQ(w.stroke_to, t_end);
+    EXPECT_EQ(w.sample_dt, 0.05);
+  }
+  // a [measure] table's window wins over the scaled default
+  const toml::table t = parse_toml("metric_from = 3\nspectrum_from = 1\n", "test");
+  const analysis::Windows w = resolve_windows(&t, 10.0, 0.05);
+  EXPECT_EQ(w.metric_from, 3.0);
+  EXPECT_EQ(w.spectrum_from, 1.0);
+  EXPECT_EQ(w.stroke_from, 5.0);
+}
+
 TEST(RunConfig, DefaultsAreTheCrawlModel) {
   const RunConfig c = resolve_run(toml::table{});
   EXPECT_EQ(c.model.feet, 10);
