@@ -21,6 +21,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -293,6 +294,40 @@ TEST_F(Faults, RenderEnospcAtEveryWriteLeavesNoTemporaryImage) {
   EXPECT_EQ(failed, 4) << "render makes 4 writes, and each must have failed once";
 }
 #endif
+
+TEST_F(Faults, EveryFileIsSyncedBeforeItIsRenamedIntoPlaceAndItsFolderAfter) {
+  // Durability cannot be seen without a power cut, so the order of the calls is checked: each
+  // file renamed into place was fsync'ed (or fdatasync'ed) first, and its folder is fsync'ed
+  // after the rename, before the next one. (A dropped fsync otherwise passes every test.)
+  PODIA_NEED_STRACE();
+  Scratch s("sync_order");
+  const fs::path dir = s.root / "out", log = s.root / "calls";
+  const Result r = run("sweep " + tiny + " --out " + q(dir), s.root,
+                       "env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 strace -f -qq -y -e "
+                       "trace=fsync,fdatasync,rename -o " +
+                           q(log));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::regex sync_call(R"re((fsync|fdatasync)\(\d+<([^>]*)>\) += 0)re"),
+      rename_call(R"re(rename\("([^"]*)", "([^"]*)"\) += 0)re");
+  std::set<std::string> synced;
+  std::string folder_due;  // the folder a rename made due for an fsync
+  int renames = 0;
+  std::istringstream in(slurp(log));
+  for (std::string l; std::getline(in, l);) {
+    std::smatch m;
+    if (std::regex_search(l, m, sync_call)) {
+      synced.insert(m[2]);
+      if (m[2] == folder_due) folder_due.clear();
+    } else if (std::regex_search(l, m, rename_call)) {
+      EXPECT_TRUE(folder_due.empty()) << "no fsync of " << folder_due << " before: " << l;
+      EXPECT_EQ(synced.count(m[1]), 1u) << "renamed before it was synced: " << l;
+      folder_due = fs::path(m[2].str()).parent_path().string();
+      ++renames;
+    }
+  }
+  EXPECT_TRUE(folder_due.empty()) << "no fsync of " << folder_due << " after the last rename";
+  EXPECT_EQ(renames, 5) << "identity, checkpoint, cells.csv, sweep.json, results.csv";
+}
 
 // ---- kills ------------------------------------------------------------------------------------
 
