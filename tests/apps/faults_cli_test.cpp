@@ -445,10 +445,14 @@ struct Change {
 class ResumeChange : public Faults, public ::testing::WithParamInterface<Change> {};
 
 TEST_P(ResumeChange, IsRefusedNamingTheKeyAndKeepsTheCheckpoint) {
-  PODIA_NEED_STRACE();
+  // an interrupted sweep, made by hand (no strace needed): the reference's identity and the
+  // first 40% of its results, the last row cut in half
   Scratch s(std::string("change_") + GetParam().name);
   const fs::path dir = s.root / "out", partial = dir / ".results.csv.partial";
-  ASSERT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:signal=KILL:when=5")).rc, 137);
+  fs::create_directories(dir);
+  fs::copy_file(ref(".podia-sweep.json"), dir / ".podia-sweep.json");
+  const std::string whole = slurp(ref("results.csv"));
+  spit(partial, whole.substr(0, whole.size() * 2 / 5));
   const std::string kept = slurp(partial);
   const Result r = run("sweep " + tiny + " " + GetParam().args + " --resume --out " + q(dir), s.root);
   EXPECT_EQ(r.rc, 2) << r.err;
