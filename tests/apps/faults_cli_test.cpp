@@ -26,6 +26,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -122,17 +123,43 @@ struct Scratch : podia::test::Scratch {
   explicit Scratch(const std::string& name) : podia::test::Scratch("faults", name) {}
 };
 
+/// Whether strace is installed (on the PATH) at all.
+bool strace_installed() { return std::system("command -v strace >/dev/null 2>&1") == 0; }
+
+/// Whether strace can trace here (it can be installed yet refused ptrace, in a container).
+bool strace_works() { return std::system("strace -o /dev/null true >/dev/null 2>&1") == 0; }
+
+/// For a test that injects its fault with strace. Skipped only where strace is truly absent
+/// and this is not CI (CI installs it: scripts/deps.sh); installed but not working, or absent
+/// on CI, the test fails, so a fault test can never pass by not running.
+#define PODIA_NEED_STRACE()                                                                          \
+  do {                                                                                               \
+    if (!strace_installed()) {                                                                       \
+      if (std::getenv("CI") == nullptr) GTEST_SKIP() << "strace is not installed (scripts/deps.sh)"; \
+      FAIL() << "strace is not installed, and CI is set: scripts/deps.sh installs it";               \
+    }                                                                                                \
+    ASSERT_TRUE(strace_works()) << "strace is installed but cannot trace (ptrace not permitted?)";   \
+  } while (0)
+
 class Faults : public ::testing::Test {
  protected:
-  /// The uninterrupted sweep every interrupted one must equal.
+  /// The uninterrupted sweep every interrupted one must equal. Made once per process; a
+  /// failure to make it fails each test (in SetUp), never skips it: a fatal failure in
+  /// SetUpTestSuite only skips the suite's tests, and ctest would count them passed.
   static void SetUpTestSuite() {
-    ref_ = new Scratch("ref");
-    const Result r = run("sweep " + tiny + " --out " + q(ref_->root / "sweep"), ref_->root);
-    ASSERT_EQ(r.rc, 0) << r.err;
-    ASSERT_EQ(std::system(("strace -o /dev/null true 2>/dev/null")), 0)
-        << "strace is needed for the fault injection (scripts/deps.sh installs it)";
+    try {
+      ref_ = new Scratch("ref");
+      const Result r = run("sweep " + tiny + " --out " + q(ref_->root / "sweep"), ref_->root);
+      ref_error_ = r.rc == 0 ? "" : "the reference sweep exited " + std::to_string(r.rc) + ": " + r.err;
+    } catch (const std::exception& e) {
+      ref_error_ = std::string("the reference sweep could not be made: ") + e.what();
+    }
   }
   static void TearDownTestSuite() { delete ref_; }
+  void SetUp() override {
+    ASSERT_TRUE(ref_ != nullptr && ref_error_.empty()) << ref_error_;
+    ASSERT_FALSE(slurp(ref("results.csv")).empty()) << "the reference sweep wrote no results";
+  }
   static fs::path ref(const char* file) { return ref_->root / "sweep" / file; }
 
   /// The folder holds exactly the finished sweep, equal to the reference.
@@ -151,12 +178,15 @@ class Faults : public ::testing::Test {
     EXPECT_EQ(whole.compare(0, p.size(), p), 0) << "the checkpoint is not a prefix of the results";
   }
   static Scratch* ref_;
+  static std::string ref_error_;
 };
 Scratch* Faults::ref_ = nullptr;
+std::string Faults::ref_error_;
 
 // ---- write errors ---------------------------------------------------------------------------
 
 TEST_F(Faults, SweepEnospcAtEveryWriteExitsOneNamesTheFileAndResumesWhole) {
+  PODIA_NEED_STRACE();
   Scratch s("enospc");
   int failed = 0;
   bool finished = false;
@@ -186,6 +216,7 @@ TEST_F(Faults, SweepEnospcAtEveryWriteExitsOneNamesTheFileAndResumesWhole) {
 }
 
 TEST_F(Faults, SweepEioOnWriteFsyncFdatasyncAndRenameIsExitOne) {
+  PODIA_NEED_STRACE();
   Scratch s("eio");
   // write 4: a checkpoint block; fsync 1: the identity file; fsync 3: the new checkpoint;
   // fdatasync 1: the checkpoint's close; rename 1, 2: identity and checkpoint into place;
@@ -211,6 +242,7 @@ TEST_F(Faults, SweepEioOnWriteFsyncFdatasyncAndRenameIsExitOne) {
 }
 
 TEST_F(Faults, SimulateEnospcAtEveryWriteLeavesNoTemporaryAndNoHalfRun) {
+  PODIA_NEED_STRACE();
   Scratch s("sim_enospc");
   const std::set<std::string> all = {
     "trajectory.csv",
@@ -247,10 +279,12 @@ TEST_F(Faults, SimulateEnospcAtEveryWriteLeavesNoTemporaryAndNoHalfRun) {
 
 #if PODIA_HAVE_RENDER
 TEST_F(Faults, RenderEnospcAtEveryWriteLeavesNoTemporaryImage) {
+  PODIA_NEED_STRACE();
   Scratch s("render_enospc");
   const fs::path dir = s.root / "sweep";
   ASSERT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root).rc, 0);
   bool finished = false;
+  int failed = 0;
   for (int n = 1; n <= 10 && !finished; ++n) {
     for (const char* img : {"phase_p.png", "phase_bounce.png", "cost_locomotion.png", "cost_transport.png"})
       fs::remove(dir / img);
@@ -261,6 +295,7 @@ TEST_F(Faults, RenderEnospcAtEveryWriteLeavesNoTemporaryImage) {
       EXPECT_FALSE(fs::exists(dir / "cost_transport.png"));  // the same map x 20: not drawn
       continue;
     }
+    ++failed;
     EXPECT_EQ(r.rc, 1) << r.err;
     EXPECT_TRUE(r.err.find(".png") != std::string::npos || r.err.find("standard output") != std::string::npos)
         << "names the image (or the list of them printed): " << r.err;
@@ -268,12 +303,51 @@ TEST_F(Faults, RenderEnospcAtEveryWriteLeavesNoTemporaryImage) {
     EXPECT_TRUE(leftovers(dir).empty()) << "write " << n << ": " << leftovers(dir)[0];
   }
   EXPECT_TRUE(finished);
+  // the fault happened: each of render's writes failed in turn before the run that finished
+  // (an injection that missed would finish at n = 1): phase_p.png, phase_bounce.png,
+  // cost_locomotion.png, then the list of them on standard output
+  EXPECT_EQ(failed, 4) << "render makes 4 writes, and each must have failed once";
 }
 #endif
+
+TEST_F(Faults, EveryFileIsSyncedBeforeItIsRenamedIntoPlaceAndItsFolderAfter) {
+  // Durability cannot be seen without a power cut, so the order of the calls is checked: each
+  // file renamed into place was fsync'ed (or fdatasync'ed) first, and its folder is fsync'ed
+  // after the rename, before the next one. (A dropped fsync otherwise passes every test.)
+  PODIA_NEED_STRACE();
+  Scratch s("sync_order");
+  const fs::path dir = s.root / "out", log = s.root / "calls";
+  const Result r = run("sweep " + tiny + " --out " + q(dir), s.root,
+                       "env ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0 strace -f -qq -y -e "
+                       "trace=fsync,fdatasync,rename -o " +
+                           q(log));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::regex sync_call(R"re((fsync|fdatasync)\(\d+<([^>]*)>\) += 0)re"),
+      rename_call(R"re(rename\("([^"]*)", "([^"]*)"\) += 0)re");
+  std::set<std::string> synced;
+  std::string folder_due;  // the folder a rename made due for an fsync
+  int renames = 0;
+  std::istringstream in(slurp(log));
+  for (std::string l; std::getline(in, l);) {
+    std::smatch m;
+    if (std::regex_search(l, m, sync_call)) {
+      synced.insert(m[2]);
+      if (m[2] == folder_due) folder_due.clear();
+    } else if (std::regex_search(l, m, rename_call)) {
+      EXPECT_TRUE(folder_due.empty()) << "no fsync of " << folder_due << " before: " << l;
+      EXPECT_EQ(synced.count(m[1]), 1u) << "renamed before it was synced: " << l;
+      folder_due = fs::path(m[2].str()).parent_path().string();
+      ++renames;
+    }
+  }
+  EXPECT_TRUE(folder_due.empty()) << "no fsync of " << folder_due << " after the last rename";
+  EXPECT_EQ(renames, 5) << "identity, checkpoint, cells.csv, sweep.json, results.csv";
+}
 
 // ---- kills ------------------------------------------------------------------------------------
 
 TEST_F(Faults, KilledSweepResumesByteIdenticalWithOtherThreadsChunkAndIsa) {
+  PODIA_NEED_STRACE();
   Scratch s("kill");
   for (const auto& [sig, num] :
        std::vector<std::pair<std::string, int>>{{"KILL", 9}, {"TERM", 15}, {"INT", 2}}) {
@@ -297,6 +371,7 @@ TEST_F(Faults, KilledSweepResumesByteIdenticalWithOtherThreadsChunkAndIsa) {
 }
 
 TEST_F(Faults, KillsDuringAResumeNeverDamageTheCheckpoint) {
+  PODIA_NEED_STRACE();
   Scratch s("kill_resume");
   const fs::path dir = s.root / "out", partial = dir / ".results.csv.partial";
   ASSERT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:signal=KILL:when=5")).rc, 137);
@@ -316,6 +391,7 @@ TEST_F(Faults, KillsDuringAResumeNeverDamageTheCheckpoint) {
 }
 
 TEST_F(Faults, WhatAKillMinusNineLeftIsCleanedByTheNextRun) {
+  PODIA_NEED_STRACE();
   Scratch s("stale");
   const fs::path dir = s.root / "out";
   // killed while writing the identity file: its temporary and the lock file stay behind
@@ -352,6 +428,7 @@ TEST_F(Faults, AFolderAnotherPodiaHoldsIsRefusedAtOnce) {
 }
 
 TEST_F(Faults, TwoSweepsIntoOneFolderOneRunsTheOtherIsRefused) {
+  PODIA_NEED_STRACE();
   Scratch s("two");
   const fs::path dir = s.root / "out";
   // the first is slowed (every write waits 0.3 s) so the second starts while it runs
@@ -383,9 +460,14 @@ struct Change {
 class ResumeChange : public Faults, public ::testing::WithParamInterface<Change> {};
 
 TEST_P(ResumeChange, IsRefusedNamingTheKeyAndKeepsTheCheckpoint) {
+  // an interrupted sweep, made by hand (no strace needed): the reference's identity and the
+  // first 40% of its results, the last row cut in half
   Scratch s(std::string("change_") + GetParam().name);
   const fs::path dir = s.root / "out", partial = dir / ".results.csv.partial";
-  ASSERT_EQ(run("sweep " + tiny + " --out " + q(dir), s.root, strace("write:signal=KILL:when=5")).rc, 137);
+  fs::create_directories(dir);
+  fs::copy_file(ref(".podia-sweep.json"), dir / ".podia-sweep.json");
+  const std::string whole = slurp(ref("results.csv"));
+  spit(partial, whole.substr(0, whole.size() * 2 / 5));
   const std::string kept = slurp(partial);
   const Result r = run("sweep " + tiny + " " + GetParam().args + " --resume --out " + q(dir), s.root);
   EXPECT_EQ(r.rc, 2) << r.err;
@@ -411,6 +493,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST_F(Faults, ResumeWithEditedInitialStatesFileIsRefused) {
+  PODIA_NEED_STRACE();
   Scratch s("states_file");
   const fs::path dir = s.root / "out", csv = s.root / "states.csv";
   const std::string rows =
@@ -892,6 +975,33 @@ TEST_F(Faults, AMovieWhoseWriteFailsIsExitOneAndTheOldMovieStays) {
 
 // ---- fuzz ---------------------------------------------------------------------------------------
 
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> v;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) v.push_back(l);
+  return v;
+}
+
+/// A damaged checkpoint `partial` that --resume accepted, against the `resumed` results.csv and
+/// the reference `whole`: the header and the row count are the reference's; every row after
+/// the checkpoint's whole rows (integrated again) and every row the damage left intact is the
+/// reference's row, byte for byte. (A row whose measures the damage changed into other valid
+/// numbers is kept as read: the checkpoint is trusted, as a resume must.)
+void expect_resumed_from(const std::string& partial, const std::string& resumed, const std::string& whole) {
+  const std::vector<std::string> got = lines(resumed), want = lines(whole);
+  const std::vector<std::string> kept = lines(partial.substr(0, partial.rfind('\n') + 1));
+  ASSERT_EQ(got.size(), want.size()) << resumed;
+  EXPECT_EQ(got[0], want[0]);
+  for (std::size_t i = 1; i < want.size(); ++i) {
+    const bool from_checkpoint = i < kept.size();
+    if (!from_checkpoint || kept[i] == want[i]) {
+      EXPECT_EQ(got[i], want[i]) << "row " << i << (from_checkpoint ? ", intact in the checkpoint" : "")
+                                 << "\ncheckpoint:\n"
+                                 << partial;
+    }
+  }
+}
+
 TEST_F(Faults, FuzzedSweepFilesStatesFilesAndCheckpointsExitZeroOrTwo) {
   Scratch s("fuzz");
   const std::string states =
@@ -906,7 +1016,7 @@ TEST_F(Faults, FuzzedSweepFilesStatesFilesAndCheckpointsExitZeroOrTwo) {
       "[model]\npreset = \"crawl\"\nt_end = 4\n[sweep]\nfmax = [0.8, 1.2]\ninitial_states_file = "
       "\"states.csv\"\n";
   std::mt19937 rng(20261218);
-  int cases = 0, accepted = 0;
+  int cases = 0, accepted = 0, resumed = 0;
   auto check = [&](const std::string& what, const std::string& args) {
     const Result r = run(args, s.root);
     ++cases;
@@ -946,11 +1056,17 @@ TEST_F(Faults, FuzzedSweepFilesStatesFilesAndCheckpointsExitZeroOrTwo) {
     std::string p = whole.substr(0, whole.size() * (1 + rng() % 9) / 10);
     for (int k = 0, edits = 1 + int(rng() % 3); k < edits; ++k) p = podia::test::mutate(p, rng);
     spit(dir / ".results.csv.partial", p);
-    if (check("checkpoint\n" + p, "sweep " + tiny + " --resume --out " + q(dir)) != 0 && HasFailure()) break;
+    const int rc = check("checkpoint\n" + p, "sweep " + tiny + " --resume --out " + q(dir));
+    if (rc != 0 && HasFailure()) break;
     EXPECT_TRUE(leftovers(dir).empty());
+    if (rc == 0) {  // accepted: compared with the reference
+      ++resumed;
+      expect_resumed_from(p, slurp(dir / "results.csv"), whole);
+    }
     fs::remove_all(dir);
   }
   EXPECT_EQ(cases, 152);
+  EXPECT_GT(resumed, 0) << "no damaged checkpoint was accepted, so none was compared";
   EXPECT_GT(accepted, 10) << "the mutations should leave some inputs valid";
 }
 
