@@ -27,7 +27,8 @@ import pandas as _pd
 
 from . import _podia
 
-__all__ = ["simulate", "sweep", "boundary", "keys", "version", "Run", "Sweep", "toml_value", "toml_document", "plot"]
+__all__ = ["simulate", "sweep", "boundary", "keys", "version", "Run", "Sweep", "Boundary", "toml_value", "toml_document",
+           "plot"]
 __version__ = _podia.version()
 
 
@@ -44,7 +45,8 @@ def toml_value(v):
     """A Python value as a TOML value, as ``--set key=VALUE`` takes it.
 
     Numbers keep every digit (``repr``), lists and tuples become arrays, dicts inline tables,
-    strings are given as they are (``terrain="wavy"`` is ``--set terrain=wavy``).
+    strings TOML strings: a path or a word is given as it is in Python (``profile_file="g.csv"``,
+    ``terrain="wavy"``), and a string where a number is due is refused (``fmax="1"``).
 
     >>> podia.toml_value([0.5, -0.5])
     '[0.5, -0.5]'
@@ -61,7 +63,7 @@ def toml_value(v):
             return "inf" if f > 0 else "-inf"
         return repr(f)
     if isinstance(v, str):
-        return v
+        return _json.dumps(v)  # a TOML basic string (JSON's escapes are TOML's)
     if isinstance(v, dict):
         return "{" + ", ".join(f"{k} = {_quoted(x)}" for k, x in v.items()) + "}"
     if isinstance(v, (list, tuple, _np.ndarray)):

@@ -281,3 +281,17 @@ def test_plot_save_goes_through_a_temporary_and_keeps_the_old_file_on_a_failure(
     podia.plot.save(fig, target)
     assert victim.read_bytes() == b"precious"
     assert not target.is_symlink() and target.read_bytes().startswith(b"\x89PNG")
+
+
+def test_keyword_values_are_python_values_and_a_string_is_no_number(tmp_path):
+    # a path and a word as Python strings, no TOML quoting by hand
+    ground = tmp_path / "g.csv"
+    ground.write_text("x,y\n-100,0\n100,0\n")
+    flat = podia.simulate(preset="crawl", t_end=2, terrain="profile", profile_file=str(ground))
+    level = podia.simulate(preset="crawl", t_end=2)
+    assert flat.x[-1] == level.x[-1]  # a level profile is the flat ground, bit for bit
+    assert podia.simulate(preset="crawl", t_end=2, switch_rule="step").status == "ok"
+    with pytest.raises(ValueError, match="fmax"):
+        podia.simulate(preset="crawl", t_end=2, fmax="1")
+    assert podia.toml_value("g.csv") == '"g.csv"'
+    assert "Boundary" in podia.__all__
