@@ -106,7 +106,8 @@ class Run:
     """One run, as ``podia simulate`` makes it.
 
     Attributes: ``t, x, y, beta, W`` (numpy arrays, one value a sample); ``theta, l, fa``
-    (shaped (N, samples): foot n's angle, length (NaN while detached) and active force);
+    (shaped (N, samples): foot n's angle, length (NaN while detached: with tau = 0 a foot
+    reattaches at once, so only while its swing ray finds no ground within l_max) and active force);
     ``events`` (a DataFrame ``t, foot, kind``); ``verdict`` (a dict: ``status``, ``failure``,
     ``failure_time``, ``gait``); ``measures`` (a dict, run.json's ``measures``);
     ``parameters`` (the resolved parameters, a dict); ``trajectory`` (a DataFrame with

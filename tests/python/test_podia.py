@@ -295,3 +295,14 @@ def test_keyword_values_are_python_values_and_a_string_is_no_number(tmp_path):
         podia.simulate(preset="crawl", t_end=2, fmax="1")
     assert podia.toml_value("g.csv") == '"g.csv"'
     assert "Boundary" in podia.__all__
+
+
+def test_a_foots_length_is_nan_only_while_its_swing_ray_finds_no_ground():
+    # tau = 0: a foot that detaches reattaches at once, so the crawl has no NaN length; a star
+    # thrown high (F_max 2.4) has feet whose rays reach no ground within l_max
+    crawl = podia.simulate(preset="crawl", t_end=5)
+    assert not np.isnan(crawl.l).any()
+    thrown = podia.simulate(preset="crawl", t_end=20, fmax=2.4)
+    hanging = np.isnan(thrown.l)
+    assert hanging.any()
+    assert (thrown.fa[hanging] == 0).all()  # a detached foot exerts no force
