@@ -46,8 +46,23 @@ struct TerrainDesc {
   StairsTerrain stairs;
 };
 
-/// Number of (feet x n) arrays in DeviceJob::feet.
-inline constexpr int feet_arrays = 27;
+/// The (feet x n) arrays of DeviceJob::feet by name, in their order there: the foot state
+/// (Feet), the event scratch (EventScratch) and the device's own scratch; `feet_arrays` counts
+/// them. The order is the layout, so a new array goes last.
+// clang-format off
+enum FootArray : int {
+  col_gx, col_gy, col_mode, col_att, col_ready, col_fmax,                   // Feet: the state
+  col_gA, col_gB, col_gC, col_dA, col_dB, col_fracA, col_fracB, col_fracC,  // EventScratch
+  col_attach_t,                                                             // the reducer's
+  col_theta,                                                                // p's sort, > 64 feet
+  col_amp, col_akp,                                                         // Feet: derived
+  col_gKe, col_gKp, col_fracKe, col_fracKp,                                 // EventScratch: kinks
+  col_seg,                                                                  // Feet: Phi's piece
+  col_gD, col_gF, col_fracD, col_fracF,                                     // EventScratch: grip
+  feet_arrays
+};
+// clang-format on
+static_assert(feet_arrays == 27, "the device's foot arrays");
 /// Order-parameter angles sort in a thread-local array up to this many feet.
 inline constexpr int local_feet = 64;
 
@@ -76,10 +91,21 @@ PODIA_HD inline Strided<double> column(const DeviceJob& job, int k, int i) {
   return {job.array(k) + i, std::ptrdiff_t(job.n)};
 }
 
-/// Instance i's foot state (arrays 0-5, and the derived amp, akp: 16, 17; seg: 22).
+/// Instance i's foot state.
 PODIA_HD inline Feet<double> feet_of(const DeviceJob& job, int i) {
-  return {column(job, 0, i), column(job, 1, i),  column(job, 2, i),  column(job, 3, i), column(job, 4, i),
-          column(job, 5, i), column(job, 16, i), column(job, 17, i), column(job, 22, i)};
+  return {column(job, col_gx, i),  column(job, col_gy, i),    column(job, col_mode, i),
+          column(job, col_att, i), column(job, col_ready, i), column(job, col_fmax, i),
+          column(job, col_amp, i), column(job, col_akp, i),   column(job, col_seg, i)};
+}
+
+/// Instance i's event scratch.
+PODIA_HD inline EventScratch<double> scratch_of(const DeviceJob& job, int i) {
+  return {column(job, col_gA, i),    column(job, col_gB, i),     column(job, col_gC, i),
+          column(job, col_dA, i),    column(job, col_dB, i),     column(job, col_fracA, i),
+          column(job, col_fracB, i), column(job, col_fracC, i),  column(job, col_gKe, i),
+          column(job, col_gKp, i),   column(job, col_fracKe, i), column(job, col_fracKp, i),
+          column(job, col_gD, i),    column(job, col_gF, i),     column(job, col_fracD, i),
+          column(job, col_fracF, i)};
 }
 
 }  // namespace podia::cuda

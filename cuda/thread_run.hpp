@@ -20,15 +20,11 @@ PODIA_HD inline void run_instance(const DeviceJob& job, const Ter& terrain, int 
   const InstanceConst ic = job.consts[i];
   LaneParams<double> p = ic.p;
   const Feet<double> f = feet_of(job, i);
-  const EventScratch<double> ev{
-      column(job, 6, i),  column(job, 7, i),  column(job, 8, i),  column(job, 9, i),
-      column(job, 10, i), column(job, 11, i), column(job, 12, i), column(job, 13, i),
-      column(job, 18, i), column(job, 19, i), column(job, 20, i), column(job, 21, i),
-      column(job, 23, i), column(job, 24, i), column(job, 25, i), column(job, 26, i)};
-  const Strided<double> attach_t = column(job, 14, i);
+  const EventScratch<double> ev = scratch_of(job, i);
+  const Strided<double> attach_t = column(job, col_attach_t, i);
   const Strided<double> spectrum_y{job.spectrum_y + i, std::ptrdiff_t(job.n)};
   double local_theta[local_feet];
-  const Strided<double> theta = N <= local_feet ? Strided<double>{local_theta, 1} : column(job, 15, i);
+  const Strided<double> theta = N <= local_feet ? Strided<double>{local_theta, 1} : column(job, col_theta, i);
   for (int n = 0; n < N; ++n) attach_t[n] = analysis::nan_value();
 
   Lanes<double> lanes = job.lanes[i];
