@@ -43,7 +43,8 @@ BoundarySettings resolve_boundary(const toml::table* table) {
   if (!table) return s;
   for (auto&& [k, v] : *table)
     if (!keys::find("boundary", k.str()))
-      fail(std::string(k.str()), "unknown key (`podia keys` lists the [boundary] keys)");
+      fail(std::string(k.str()), "unknown key" + keys::did_you_mean(k.str(), keys::names_of("boundary")) +
+                                     " (`podia keys` lists the [boundary] keys)");
 #define PODIA_READ_BOUNDARY(key, ...) \
   if (const toml::node* n = table->get(#key)) read(*n, *keys::find("boundary", #key), s.key);
   PODIA_BOUNDARY_KEYS(PODIA_READ_BOUNDARY)

@@ -176,6 +176,12 @@ std::vector<const Key*> of(std::string_view tab) {
   return v;
 }
 
+std::vector<std::string_view> names_of(std::string_view tab) {
+  std::vector<std::string_view> v;
+  for (const Key* k : of(tab)) v.push_back(k->name);
+  return v;
+}
+
 std::string format_text() {
   std::size_t w_key = 3, w_type = 4, w_def = 7, w_range = 5, w_unit = 4;
   for (const Key& k : table()) {

@@ -86,6 +86,8 @@ const std::vector<Key>& table();
 const Key* find(std::string_view table, std::string_view name);
 /// The keys of one table.
 std::vector<const Key*> of(std::string_view table);
+/// Their names (for `did_you_mean`).
+std::vector<std::string_view> names_of(std::string_view table);
 
 /// The range column of a key: its check in words, its choices ("a | b"), or "a file".
 std::string range_text(const Key& k);

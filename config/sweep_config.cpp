@@ -321,7 +321,9 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
           fail("sweep." + key, "unknown axis (a [measure] or [rule] key is 'measure.KEY' or 'rule.KEY')");
       }
       const keys::Key* row = keys::find(table, name);
-      if (!row) fail("sweep." + key, "unknown axis (`podia keys` lists the keys that may be swept)");
+      if (!row)
+        fail("sweep." + key, "unknown axis" + keys::did_you_mean(name, keys::names_of(table)) +
+                                 " (`podia keys` lists the keys that may be swept)");
       if (row->sweep == keys::Sweep::fixed)
         fail("sweep." + key,
              "cannot be swept (a " + std::string(row->type) + " shared by every run of a sweep)");
@@ -376,7 +378,8 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
           if (x < 0) fail("perturb." + key, "levels must be >= 0 (got " + num(x) + ")");
         s.axes.push_back(std::move(a));
       } else {
-        fail("perturb." + key, "unknown key (want theta0_std, fmax_std, runs)");
+        fail("perturb." + key, "unknown key" + keys::did_you_mean(key, keys::names_of("perturb")) +
+                                   " (want theta0_std, fmax_std, runs)");
       }
     }
     if (s.perturb == Perturb::none) fail("perturb", "needs theta0_std or fmax_std levels");

@@ -205,6 +205,13 @@ TEST(Cli, AMistypedCommandPresetOrKeyIsNamedWithTheNearestName) {
   EXPECT_NE(one_line("simulate --preset crawl --set swtch_band=0.1 --out '" + dir.string() + "'")
                 .find("'swtch_band': unknown key (did you mean 'switch_band'?)"),
             std::string::npos);
+  // the sweep's axes and the [boundary] table name their nearest key too
+  EXPECT_NE(
+      one_line("sweep --preset phase-mg-fmax --set sweep.fmx=[1.0] --dry-run").find("(did you mean 'fmax'?)"),
+      std::string::npos);
+  EXPECT_NE(one_line("boundary --preset boundary-fmax --set boundary.resolutin=0.1 --dry-run")
+                .find("(did you mean 'resolution'?)"),
+            std::string::npos);
   // nothing near: no suggestion
   EXPECT_EQ(one_line("frobnicate"),
             "podia: error: unknown command 'frobnicate' (podia --help lists the commands)");
