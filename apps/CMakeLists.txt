@@ -13,7 +13,7 @@ add_library(podia_files files.cpp)
 target_include_directories(podia_files PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(podia_files PUBLIC podia::io PRIVATE podia_warnings)
 
-add_executable(podia podia.cpp identity.cpp simulate_cmd.cpp sweep_cmd.cpp boundary_cmd.cpp converge_cmd.cpp reproduce_cmd.cpp reproduce_beyond.cpp stand_cmd.cpp
+add_executable(podia podia.cpp identity.cpp simulate_cmd.cpp sweep_cmd.cpp boundary_cmd.cpp converge_cmd.cpp reproduce_cmd.cpp reproduce_study.cpp reproduce_claims.cpp reproduce_report.cpp reproduce_beyond.cpp stand_cmd.cpp
                      out_folder.cpp)
 add_dependencies(podia podia_version)
 target_include_directories(podia PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
