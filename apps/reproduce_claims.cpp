@@ -142,19 +142,19 @@ std::pair<int, int> non_block_share(const SimulateResult& r) {
 
 void measure_crawl_bounce_runs(const StudyResults& R, ClaimBook& B) {
   const RunMeasures crawl = R.run("crawl").verdict, bounce = R.run("bounce").verdict;
-  B.put("fig4.crawl_start", exact(crawl.gait == Gait::crawl ? 1 : 0),
+  B.put("crawl.paper_start", exact(crawl.gait == Gait::crawl ? 1 : 0),
         std::string(analysis::to_string(crawl.gait)) + ", p = " + num(crawl.mean_p) + ", speed " +
             num(crawl.mean_speed) + ", std y " + num(crawl.y_std));
-  B.put("fig4.bounce_start", exact(bounce.gait == Gait::bounce ? 1 : 0),
+  B.put("bounce.paper_start", exact(bounce.gait == Gait::bounce ? 1 : 0),
         std::string(analysis::to_string(bounce.gait)) + ", p = " + num(bounce.mean_p) + ", peak share " +
             num(bounce.peak_share) + " at f = " + num(bounce.frequency));
   const double fc = mean_force(R.run("crawl").result), fb = mean_force(R.run("bounce").result);
-  B.put("fig4.crawl_forces_weaker", exact(fb / fc - 1),
+  B.put("crawl.forces_weaker", exact(fb / fc - 1),
         "mean |F_a| per foot: crawl " + num(fc) + ", bounce " + num(fb) + "; per unit of F_max " + num(fc) +
             " vs " + num(fb / 1.35) + " (the difference is F_max's)");
   const auto [hb, nb] = non_block_share(R.run("bounce").result);
   const auto [hc, nc] = non_block_share(R.run("crawl").result);
-  B.put("fig4.clusters_not_adjacent", exact(nb ? double(hb) / nb : kNan),
+  B.put("coordination.not_adjacent", exact(nb ? double(hb) / nb : kNan),
         std::to_string(hb) + " of " + std::to_string(nb) + " samples (crawl: " + std::to_string(hc) + " of " +
             std::to_string(nc) + ")");
 }
@@ -196,17 +196,17 @@ void measure_starts(const StudyResults& S, ClaimBook& B) {
   const auto [b1, m1] = R.count(at(1.0), is(Gait::bounce));
   const auto [c2, n2] = R.count(at(1.35), is(Gait::crawl));
   const auto [b2, m2] = R.count(at(1.35), is(Gait::bounce));
-  B.put("fig4.crawl_typical", analysis::wilson(c1, n1, L),
+  B.put("podia.crawl_typical", analysis::wilson(c1, n1, L),
         of(c1, n1) + " crawl (" + of(b1, n1) + " bounce, " + of(n1 - c1 - b1, n1) + " fail)");
-  B.put("fig4.bounce_typical", analysis::wilson(b2, n2, L),
+  B.put("podia.bounce_typical", analysis::wilson(b2, n2, L),
         of(b2, n2) + " bounce (" + of(c2, n2) + " crawl, " + of(n2 - c2 - b2, n2) + " fail)");
   B.put("podia.bounce_share_1", analysis::wilson(b1, m1, L), of(b1, m1) + " bounce at F_max = 1");
   B.put("podia.bounce_share_135", analysis::wilson(b2, m2, L), of(b2, m2) + " bounce at F_max = 1.35");
   auto field = [&](double f, Gait g, double RunMeasures::*p) {
     return R.values(at_gait(f, g), [p](const RunMeasures& m) { return m.*p; });
   };
-  for (const auto& [id, f, g, what] : {std::tuple{"fig5b.crawl_p", 1.0, Gait::crawl, " crawls "},
-                                       {"fig5b.bounce_p", 1.35, Gait::bounce, " bounces "}}) {
+  for (const auto& [id, f, g, what] : {std::tuple{"order.crawl_p", 1.0, Gait::crawl, " crawls "},
+                                       {"order.bounce_p", 1.35, Gait::bounce, " bounces "}}) {
     const auto v = field(f, g, &RunMeasures::mean_p);
     const Est e = B.boot(id, {v}, mean_of);
     B.put(id, e, "mean p of " + std::to_string(v.size()) + what + interval(e));
@@ -218,12 +218,12 @@ void measure_starts(const StudyResults& S, ClaimBook& B) {
           std::string(what) + ": bounces " + num(analysis::mean(vb)) + " (" + std::to_string(vb.size()) +
               ") vs crawls " + num(analysis::mean(vc)) + " (" + std::to_string(vc.size()) + ")");
   };
-  compare("fig5a.bounce_frequency", 1.35, 1.35, &RunMeasures::peak_share, "peak share");
-  compare("fig5a.bounce_amplitude", 1.35, 1.35, &RunMeasures::y_std, "std y");
+  compare("spectrum.bounce_frequency", 1.35, 1.35, &RunMeasures::peak_share, "peak share");
+  compare("spectrum.bounce_amplitude", 1.35, 1.35, &RunMeasures::y_std, "std y");
   compare("speed.bounce_faster", 1.35, 1.35, &RunMeasures::mean_speed, "speed at F_max = 1.35");
   compare("speed.bounce_faster_across", 1.35, 1.0, &RunMeasures::mean_speed,
           "speed, bounce 1.35 vs crawl 1.0");
-  compare("fig10.bounce_costs_more", 1.35, 1.35, &RunMeasures::cost_of_locomotion, "cost at F_max = 1.35");
+  compare("cost.bounce_costs_more", 1.35, 1.35, &RunMeasures::cost_of_locomotion, "cost at F_max = 1.35");
   const RunMeasures crawl = S.run("crawl").verdict, bounce = S.run("bounce").verdict;
   const auto vc = field(1.0, Gait::crawl, &RunMeasures::mean_stroke),
              vb = field(1.35, Gait::bounce, &RunMeasures::mean_stroke);
@@ -268,17 +268,17 @@ void measure_failure_rise(const std::string& fig, const SweepOutcome& o, ClaimBo
 
 void measure_robust_crawl(const StudyResults& S, ClaimBook& B) {
   const SweepOutcome &ric = S.sweep("robust-ic"), &rfm = S.sweep("robust-fmax");
-  measure_failure_rise("fig7", ric, B);
-  measure_failure_rise("fig8", rfm, B);
+  measure_failure_rise("robust_ic", ric, B);
+  measure_failure_rise("robust_fmax", rfm, B);
   const Runs I{ric}, F{rfm};
   const auto x = I.values(noisy_stable(I), [](const RunMeasures& m) { return m.x_displacement; });
   const auto y = I.values(noisy_stable(I), [](const RunMeasures& m) { return m.mean_height; });
   auto cv_of = [](const Groups& g) { return cv(g[0]); };
-  const Est ex = B.boot("fig7.tight_x", {x}, cv_of), ey = B.boot("fig7.tight_y", {y}, cv_of);
-  B.put("fig7.tight_x", ex,
+  const Est ex = B.boot("robust_ic.tight_x", {x}, cv_of), ey = B.boot("robust_ic.tight_y", {y}, cv_of);
+  B.put("robust_ic.tight_x", ex,
         "x-displacement " + num(analysis::mean(x)) + " +- " + num(analysis::stddev(x)) + " over " +
             std::to_string(x.size()) + " stable runs");
-  B.put("fig7.tight_y", ey,
+  B.put("robust_ic.tight_y", ey,
         "mean height " + num(analysis::mean(y)) + " +- " + num(analysis::stddev(y)) + " over " +
             std::to_string(y.size()) + " stable runs");
   const auto [kf, nf] = I.count([&I](std::size_t r, const RunMeasures&) { return I.a(r) > 1e-9; },
@@ -287,8 +287,8 @@ void measure_robust_crawl(const StudyResults& S, ClaimBook& B) {
         std::to_string(kf) + " of " + std::to_string(nf) + " runs at noise > 0 fail");
   auto sd_ratio = [](const Groups& g) { return analysis::stddev(g[0]) / analysis::stddev(g[1]); };
   for (const auto& [id, p] :
-       {std::pair<std::string, double RunMeasures::*>{"fig8.wider_x", &RunMeasures::x_displacement},
-        {"fig8.wider_p", &RunMeasures::mean_p}}) {
+       {std::pair<std::string, double RunMeasures::*>{"robust_fmax.wider_x", &RunMeasures::x_displacement},
+        {"robust_fmax.wider_p", &RunMeasures::mean_p}}) {
     const auto vf = F.values(noisy_stable(F), [p](const RunMeasures& m) { return m.*p; });
     const auto vi = I.values(noisy_stable(I), [p](const RunMeasures& m) { return m.*p; });
     const Est e = B.boot(id, {vf, vi}, sd_ratio);
@@ -341,13 +341,15 @@ void measure_substrate(const StudyResults& S, ClaimBook& B) {
 
 // ---- the phase planes -------------------------------------------------------------------
 
-/// A bootstrap of a plane's limits: each cell's runs resampled, its cells and limits recomputed.
-Est limits_boot(const ClaimBook& B, const std::string& id, const SweepOutcome& o,
-                const std::function<double(const analysis::Limits&)>& stat) {
+/// A bootstrap over the runs of each cell: every replicate resamples each cell's K runs,
+/// recomputes the cells and takes `stat` of them. K = 1 (the paper's protocol) gives the value
+/// with no spread.
+Est cells_boot(const ClaimBook& B, const std::string& id, const SweepOutcome& o, double value,
+               const std::function<double(const std::vector<analysis::CellStats>&)>& stat) {
   const Runs R{o};
   const std::size_t K = R.K();
   Est e;
-  e.value = stat(o.limits.value());
+  e.value = value;
   e.n = int(o.runs.size());
   analysis::SplitMix64 rng{claim_seed(id)};
   std::vector<analysis::CellStats> cells(o.cells.size());
@@ -359,7 +361,7 @@ Est limits_boot(const ClaimBook& B, const std::string& id, const SweepOutcome& o
       for (auto& m : pick) m = o.runs[c * K + rng.below(K)];
       cells[c] = analysis::cell_stats(pick);
     }
-    const double s = stat(analysis::stability_limits(o.axes[0].values, o.axes[1].values, cells));
+    const double s = stat(cells);
     if (std::isfinite(s)) reps.push_back(s);
   }
   if (reps.size() < 10 || !std::isfinite(e.value)) return Est{e.value, -INFINITY, INFINITY, e.n};
@@ -370,10 +372,179 @@ Est limits_boot(const ClaimBook& B, const std::string& id, const SweepOutcome& o
   return e;
 }
 
+/// A bootstrap of a plane's limits (cells_boot of `stat` of the stability limits).
+Est limits_boot(const ClaimBook& B, const std::string& id, const SweepOutcome& o,
+                const std::function<double(const analysis::Limits&)>& stat) {
+  const auto& a = o.axes[0].values;
+  const auto& b = o.axes[1].values;
+  return cells_boot(B, id, o, stat(o.limits.value()), [&](const std::vector<analysis::CellStats>& cells) {
+    return stat(analysis::stability_limits(a, b, cells));
+  });
+}
+
 double share_rows(const std::vector<double>& v) {
   int k = 0;
   for (double x : v) k += std::isfinite(x);
   return v.empty() ? kNan : double(k) / double(v.size());
+}
+
+// ---- per-row statistics: the phase maps read as the paper reads them, row by row ----------
+
+/// One value per row of a plane (axis a), NaN where the row says nothing.
+struct RowValues {
+  std::vector<double> along, value;
+};
+using RowFn = RowValues (*)(const std::vector<double>& a, const std::vector<double>& b,
+                            const std::vector<analysis::CellStats>& cells);
+enum class Combine {
+  share,  ///< the rows' values are 0 or 1: the share of 1s among the finite ones
+  slope,  ///< the least-squares slope of the values over the row coordinate
+};
+
+bool cell_stable(const analysis::CellStats& c) { return c.runs > 0 && c.fail_fraction < 0.5; }
+bool cell_bounces(const analysis::CellStats& c) {
+  return cell_stable(c) && c.bounce_fraction > c.crawl_fraction;
+}
+bool cell_crawls(const analysis::CellStats& c) {
+  return cell_stable(c) && c.crawl_fraction >= c.bounce_fraction;
+}
+
+double combine(const RowValues& r, Combine how) {
+  std::vector<double> x, y;
+  for (std::size_t i = 0; i < r.value.size(); ++i)
+    if (std::isfinite(r.value[i])) x.push_back(r.along[i]), y.push_back(r.value[i]);
+  if (how == Combine::share) return y.empty() ? kNan : analysis::mean(y);
+  if (x.size() < 2) return kNan;
+  const double mx = analysis::mean(x), my = analysis::mean(y);
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+  return sxx > 0 ? sxy / sxx : kNan;
+}
+
+std::string row_list(const RowValues& r) {
+  std::string s;
+  for (std::size_t i = 0; i < r.value.size(); ++i)
+    s += (s.empty() ? "" : ", ") + num(r.along[i], 3) + ": " + num(r.value[i], 3, "-");
+  return s;
+}
+
+/// A per-row claim: on the ensemble a bootstrap over each cell's runs; on the paper's protocol
+/// (one run a cell) Wilson's interval over the rows (share) or the regression t interval over
+/// the rows (slope).
+Est row_claim(const ClaimBook& B, const std::string& id, const SweepOutcome& o, RowFn rows, Combine how,
+              std::string& text) {
+  const auto& a = o.axes[0].values;
+  const auto& b = o.axes[1].values;
+  const RowValues r = rows(a, b, o.cells);
+  const double v = combine(r, how);
+  text = "per " + o.axes[0].name + " row: " + row_list(r);
+  if (Runs{o}.K() > 1)
+    return cells_boot(B, id, o, v, [&](const std::vector<analysis::CellStats>& cells) {
+      return combine(rows(a, b, cells), how);
+    });
+  std::vector<double> x, y;
+  for (std::size_t i = 0; i < r.value.size(); ++i)
+    if (std::isfinite(r.value[i])) x.push_back(r.along[i]), y.push_back(r.value[i]);
+  if (how == Combine::share) {
+    int k = 0;
+    for (double t : y) k += t > 0.5;
+    return analysis::wilson(k, int(y.size()), B.level());
+  }
+  return analysis::regression_slope(x, y, B.level());
+}
+
+/// The crawl-to-bounce jump of each row: 1 where the first stable cell with p >= 0.9 that
+/// follows a stable cell with p < 0.5 has a neighbour below it with p < 0.5; NaN where no such
+/// pair exists.
+RowValues abrupt_rows(const std::vector<double>& a, const std::vector<double>& b,
+                      const std::vector<analysis::CellStats>& cells) {
+  RowValues r{a, std::vector<double>(a.size(), kNan)};
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    bool low_seen = false;
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      const auto& c = cells[i * b.size() + j];
+      if (!cell_stable(c) || !std::isfinite(c.p_mean)) continue;
+      if (c.p_mean < 0.5) low_seen = true;
+      if (c.p_mean >= 0.9 && low_seen) {
+        const auto& prev = cells[i * b.size() + j - 1];  // j > 0: a low cell came before
+        r.value[i] = cell_stable(prev) && prev.p_mean < 0.5 ? 1 : 0;
+        break;
+      }
+    }
+  }
+  return r;
+}
+
+/// Each row's crawl-to-bounce transition on axis b: the midpoint between the first stable
+/// bounce-majority cell that follows a crawl-majority one and the last crawl-majority cell
+/// before it; NaN where the row has none.
+RowValues transition_rows(const std::vector<double>& a, const std::vector<double>& b,
+                          const std::vector<analysis::CellStats>& cells) {
+  RowValues r{a, std::vector<double>(a.size(), kNan)};
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    std::ptrdiff_t last_crawl = -1;
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      const auto& c = cells[i * b.size() + j];
+      if (cell_crawls(c)) last_crawl = std::ptrdiff_t(j);
+      if (cell_bounces(c) && last_crawl >= 0) {
+        r.value[i] = (b[std::size_t(last_crawl)] + b[j]) / 2;
+        break;
+      }
+    }
+  }
+  return r;
+}
+
+/// Each row's bounce region: the share of its cells that are stable and bounce-majority.
+RowValues bounce_extent_rows(const std::vector<double>& a, const std::vector<double>& b,
+                             const std::vector<analysis::CellStats>& cells) {
+  RowValues r{a, std::vector<double>(a.size(), kNan)};
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    int k = 0;
+    for (std::size_t j = 0; j < b.size(); ++j) k += cell_bounces(cells[i * b.size() + j]);
+    r.value[i] = double(k) / double(b.size());
+  }
+  return r;
+}
+
+/// Light bounce, heavy crawl along each row: 1 where the row has bounce- and crawl-majority
+/// stable cells and the bounces' mean b is below the crawls'; 0 where it has not; NaN for a
+/// row with no stable cell.
+RowValues bounce_lighter_rows(const std::vector<double>& a, const std::vector<double>& b,
+                              const std::vector<analysis::CellStats>& cells) {
+  RowValues r{a, std::vector<double>(a.size(), kNan)};
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    std::vector<double> bo, cr;
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      const auto& c = cells[i * b.size() + j];
+      if (cell_bounces(c)) bo.push_back(b[j]);
+      if (cell_crawls(c)) cr.push_back(b[j]);
+    }
+    if (bo.empty() && cr.empty()) continue;
+    r.value[i] = !bo.empty() && !cr.empty() && analysis::mean(bo) < analysis::mean(cr) ? 1 : 0;
+  }
+  return r;
+}
+
+/// The light rows (a <= 0.75) without a bounce: 1 where no cell of the row is a stable
+/// bounce-majority cell; NaN for the heavier rows.
+RowValues light_no_bounce_rows(const std::vector<double>& a, const std::vector<double>& b,
+                               const std::vector<analysis::CellStats>& cells) {
+  RowValues r{a, std::vector<double>(a.size(), kNan)};
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i] > 0.75 + 1e-9) continue;
+    bool any = false;
+    for (std::size_t j = 0; j < b.size(); ++j) any = any || cell_bounces(cells[i * b.size() + j]);
+    r.value[i] = any ? 0 : 1;
+  }
+  return r;
+}
+
+void put_row_claim(ClaimBook& B, const std::string& id, const SweepOutcome& o, RowFn rows, Combine how) {
+  std::string text;
+  const Est e = row_claim(B, id, o, rows, how, text);
+  B.put(id, e, (how == Combine::share ? "share of rows " : "slope over rows ") + interval(e) + "; " + text);
 }
 
 /// Crawl, then bounce: per row (axis a), the mean b of bounces minus that of crawls, over the
@@ -389,10 +560,21 @@ void crawl_then_bounce(ClaimBook& B, const std::string& id, const SweepOutcome& 
       if (std::isfinite(up[ia]) && R.b(r) > up[ia]) continue;
       (o.runs[r].gait == Gait::bounce ? bo : cr).push_back(R.b(r));
     }
-    if (cr.size() >= 2 && bo.size() >= 2) {
+    if (R.K() == 1 && !cr.empty() && !bo.empty())  // the paper's protocol: one row, one difference
+      groups.push_back({analysis::mean(bo) - analysis::mean(cr)});
+    else if (cr.size() >= 2 && bo.size() >= 2) {
       groups.push_back(bo);
       groups.push_back(cr);
     }
+  }
+  if (R.K() == 1 && !groups.empty()) {  // a bootstrap over the rows' differences
+    std::vector<double> d;
+    for (const auto& g : groups) d.push_back(g[0]);
+    const Est e = B.boot(id, {d}, mean_of);
+    B.put(id, e,
+          "mean F_max of bounces minus crawls, averaged over " + std::to_string(d.size()) +
+              " rows: " + interval(e));
+    return;
   }
   if (groups.empty()) {
     B.put(id, Est{kNan, kNan, kNan, 0}, "no row with both crawls and bounces");
@@ -409,55 +591,40 @@ void crawl_then_bounce(ClaimBook& B, const std::string& id, const SweepOutcome& 
             " rows: " + interval(e));
 }
 
-/// The bounce share of stable runs where `first` holds of the coordinate on `axis`, minus
-/// where `second` holds (Newcombe).
-void bounce_share_diff(ClaimBook& B, const std::string& id, const SweepOutcome& o, int axis,
-                       const std::function<bool(double)>& first, const std::function<bool(double)>& second,
-                       const std::string& names) {
-  const Runs R{o};
-  auto coord = [&](std::size_t r) { return axis == 0 ? R.a(r) : R.b(r); };
-  const auto [k1, n1] = R.count(
-      [&](std::size_t r, const RunMeasures& m) { return first(coord(r)) && stable(m); }, is(Gait::bounce));
-  const auto [k2, n2] = R.count(
-      [&](std::size_t r, const RunMeasures& m) { return second(coord(r)) && stable(m); }, is(Gait::bounce));
-  const auto [f1, t1] = R.count([&](std::size_t r, const RunMeasures&) { return first(coord(r)); },
-                                [](const RunMeasures& m) { return !stable(m); });
-  const auto [f2, t2] = R.count([&](std::size_t r, const RunMeasures&) { return second(coord(r)); },
-                                [](const RunMeasures& m) { return !stable(m); });
-  B.put(id, analysis::newcombe(k1, n1, k2, n2, B.level()),
-        names + ": " + std::to_string(k1) + "/" + std::to_string(n1) + " vs " + std::to_string(k2) + "/" +
-            std::to_string(n2) + " stable runs bounce (failed, excluded: " + std::to_string(f1) + "/" +
-            std::to_string(t1) + " and " + std::to_string(f2) + "/" + std::to_string(t2) + ")");
-}
-
-void measure_plane_mg_fmax(const StudyResults& S, ClaimBook& B) {
-  const SweepOutcome& pa = S.sweep("phase-mg-fmax");
+void plane_mg_fmax(const SweepOutcome& pa, ClaimBook& B) {
   const Runs R{pa};
   const double fmin = pa.axes[1].values.front();
   const auto [kf, nf] =
       R.count([&](std::size_t r, const RunMeasures&) { return std::abs(R.b(r) - fmin) < 1e-9; },
               [](const RunMeasures& m) { return !stable(m); });
-  B.put("fig9a.weak_unstable", analysis::wilson(kf, nf, B.level()),
+  B.put("phase_mg_fmax.weak_unstable", analysis::wilson(kf, nf, B.level()),
         std::to_string(kf) + " of " + std::to_string(nf) + " runs fail at F_max = " + num(fmin));
   std::string rows;
   for (double v : pa.limits.value().upper.value) rows += (rows.empty() ? "" : ", ") + num(v, 2);
-  B.put("fig9a.strong_unstable",
-        limits_boot(B, "fig9a.strong_unstable", pa,
-                    [](const analysis::Limits& l) { return share_rows(l.upper.value); }),
-        "upper limit per mg row: " + rows);
-  crawl_then_bounce(B, "fig9a.crawl_then_bounce", pa);
-  bounce_share_diff(
-      B, "fig9a.bounce_min_weight", pa, 0, [](double mg) { return mg >= 1.5 - 1e-9; },
-      [](double mg) { return mg <= 0.75 + 1e-9; }, "mg >= 1.5 vs mg <= 0.75");
-  const auto [kt, nt] = R.count([](std::size_t, const RunMeasures& m) { return stable(m); },
-                                [](const RunMeasures& m) { return m.mean_p >= 0.5 && m.mean_p < 0.9; });
-  B.put("fig9a.abrupt_jump", analysis::wilson(kt, nt, B.level()),
-        std::to_string(kt) + " of " + std::to_string(nt) + " stable runs have p in [0.5, 0.9)");
+  const Est su = R.K() > 1
+                     ? limits_boot(B, "phase_mg_fmax.strong_unstable", pa,
+                                   [](const analysis::Limits& l) { return share_rows(l.upper.value); })
+                     : [&] {
+                         int k = 0;
+                         for (double v : pa.limits.value().upper.value) k += std::isfinite(v);
+                         return analysis::wilson(k, int(pa.limits.value().upper.value.size()), B.level());
+                       }();
+  B.put("phase_mg_fmax.strong_unstable", su, "upper limit per mg row: " + rows);
+  crawl_then_bounce(B, "phase_mg_fmax.crawl_then_bounce", pa);
+  put_row_claim(B, "phase_mg_fmax.bounce_min_weight", pa, light_no_bounce_rows, Combine::share);
+  put_row_claim(B, "phase_mg_fmax.abrupt_jump", pa, abrupt_rows, Combine::share);
+}
+
+void measure_plane_mg_fmax(const StudyResults& S, ClaimBook& B) {
+  plane_mg_fmax(S.sweep("phase-mg-fmax"), B);
+  B.paper_protocol(true);
+  plane_mg_fmax(S.sweep("phase-mg-fmax-paper"), B);
+  B.paper_protocol(false);
 }
 
 /// The t interval of the slope of one boundary kind's column estimates, over mg in [lo, hi).
-Est boundary_slope(const BoundaryResult& bd, double level, const std::string& kind, double lo, double hi,
-                   std::string& text) {
+Est boundary_slope(const BoundaryResult& bd, const std::string& folder, double level, const std::string& kind,
+                   double lo, double hi, std::string& text) {
   std::vector<double> x, y;
   for (const BoundaryFit& f : bd.fits)
     if (f.kind == kind)
@@ -465,53 +632,96 @@ Est boundary_slope(const BoundaryResult& bd, double level, const std::string& ki
         if (std::isfinite(f.curve.value[i]) && f.curve.along[i] >= lo && f.curve.along[i] < hi)
           x.push_back(f.curve.along[i]), y.push_back(f.curve.value[i]);
   Est e = analysis::regression_slope(x, y, level);
-  text = "podia boundary (boundary-mg-fmax/boundary.csv): " + kind + " limit at " + std::to_string(x.size()) +
+  text = "podia boundary (" + folder + "/boundary.csv): " + kind + " limit at " + std::to_string(x.size()) +
          " mg columns" + (x.empty() ? "" : " in " + num(x.front(), 3) + " .. " + num(x.back(), 3)) +
          ", slope " + interval(e) + " (" + std::to_string(bd.runs) + " runs)";
   e.n = int(bd.runs);
   return e;
 }
 
-void measure_boundary(const StudyResults& S, ClaimBook& B) {
+/// The upper limit's grid slope on the (mg, F_max) plane of each random start alone: the k-th
+/// run of every cell, for the first `most` starts.
+std::string single_start_slopes(const SweepOutcome& o, std::size_t most) {
+  const Runs R{o};
+  std::vector<double> slopes;
+  for (std::size_t k = 0; k < std::min(most, R.K()); ++k) {
+    std::vector<analysis::CellStats> cells(o.cells.size());
+    for (std::size_t c = 0; c < o.cells.size(); ++c)
+      cells[c] = analysis::cell_stats(std::span<const RunMeasures>(&o.runs[c * R.K() + k], 1));
+    slopes.push_back(analysis::stability_limits(o.axes[0].values, o.axes[1].values, cells).upper.slope);
+  }
+  std::string s;
+  for (double v : slopes) s += (s.empty() ? "" : ", ") + num(v, 2);
+  std::vector<double> fin;
+  for (double v : slopes)
+    if (std::isfinite(v)) fin.push_back(v);
+  std::sort(fin.begin(), fin.end());
+  if (fin.empty()) return "no start alone has an upper-limit slope";
+  return "the upper limit's grid slope of each of the first " + std::to_string(slopes.size()) +
+         " random starts alone (phase-mg-fmax, the k-th run of every cell): " + s + "; range " +
+         num(fin.front(), 2) + " .. " + num(fin.back(), 2);
+}
+
+void boundary_claims(const BoundaryResult& bd, const std::string& folder, ClaimBook& B,
+                     const std::string& extra) {
   std::string ut;
-  const Est us = boundary_slope(S.boundary, B.level(), "upper", -1e300, 1e300, ut);
-  B.put("fig9a.upper_slope", us, ut);
-  B.put("podia.upper_slope", us, ut);
+  const Est us = boundary_slope(bd, folder, B.level(), "upper", -1e300, 1e300, ut);
+  B.put("phase_mg_fmax.upper_slope", us, ut + extra);
+  if (!B.paper_protocol()) B.put("podia.upper_slope", us, ut);
   for (const bool light : {true, false}) {
     std::string t;
     const Est e =
-        boundary_slope(S.boundary, B.level(), "lower", light ? -1e300 : 1.75, light ? 1.75 : 1e300, t);
-    B.put(light ? "fig9a.lower_rises_light" : "fig9a.lower_flat_heavy", e, t);
+        boundary_slope(bd, folder, B.level(), "lower", light ? -1e300 : 1.75, light ? 1.75 : 1e300, t);
+    B.put(light ? "phase_mg_fmax.lower_rises_light" : "phase_mg_fmax.lower_flat_heavy", e, t);
   }
 }
 
-void measure_plane_gamma_fmax(const StudyResults& S, ClaimBook& B) {
-  const SweepOutcome& pb = S.sweep("phase-gamma-fmax");
-  const Est e = limits_boot(B, "fig9b.bounded", pb, [](const analysis::Limits& l) {
+void measure_boundary(const StudyResults& S, ClaimBook& B) {
+  boundary_claims(S.boundary, "boundary-mg-fmax", B, "");
+  B.paper_protocol(true);
+  boundary_claims(S.boundary_paper, "boundary-mg-fmax-paper", B,
+                  "; " + single_start_slopes(S.sweep("phase-mg-fmax"), 16));
+  B.paper_protocol(false);
+}
+
+void plane_gamma_fmax(const SweepOutcome& pb, ClaimBook& B) {
+  auto bounded = [](const analysis::Limits& l) {
     int k = 0;
     for (std::size_t i = 0; i < l.lower.value.size(); ++i)
       k += std::isfinite(l.lower.value[i]) && std::isfinite(l.upper.value[i]);
     return l.lower.value.empty() ? kNan : double(k) / double(l.lower.value.size());
-  });
+  };
   const auto& lm = pb.limits.value();
+  int k = 0;
+  for (std::size_t i = 0; i < lm.lower.value.size(); ++i)
+    k += std::isfinite(lm.lower.value[i]) && std::isfinite(lm.upper.value[i]);
+  const Est e = Runs{pb}.K() > 1 ? limits_boot(B, "phase_gamma_fmax.bounded", pb, bounded)
+                                 : analysis::wilson(k, int(lm.lower.value.size()), B.level());
   std::string s;
   for (std::size_t i = 0; i < lm.lower.value.size(); ++i)
     s += (s.empty() ? "" : ", ") + num(lm.lower.value[i], 2) + "-" + num(lm.upper.value[i], 2);
-  B.put("fig9b.bounded", e, "stable F_max band per gamma row: " + s);
-  crawl_then_bounce(B, "fig9b.crawl_then_bounce", pb);
-  bounce_share_diff(
-      B, "fig9b.gamma_brings_crawl_back", pb, 0, [](double g) { return g <= 40 + 1e-9; },
-      [](double g) { return g >= 70 - 1e-9; }, "gamma <= 40 vs gamma >= 70");
+  B.put("phase_gamma_fmax.bounded", e, "stable F_max band per gamma row: " + s);
+  crawl_then_bounce(B, "phase_gamma_fmax.crawl_then_bounce", pb);
+  put_row_claim(B, "phase_gamma_fmax.gamma_brings_crawl_back", pb, transition_rows, Combine::slope);
+}
+
+void measure_plane_gamma_fmax(const StudyResults& S, ClaimBook& B) {
+  plane_gamma_fmax(S.sweep("phase-gamma-fmax"), B);
+  B.paper_protocol(true);
+  plane_gamma_fmax(S.sweep("phase-gamma-fmax-paper"), B);
+  B.paper_protocol(false);
+}
+
+void plane_gamma_mg(const SweepOutcome& pc, ClaimBook& B) {
+  put_row_claim(B, "phase_gamma_mg.gamma_shrinks_bounce", pc, bounce_extent_rows, Combine::slope);
+  put_row_claim(B, "phase_gamma_mg.light_bounce_heavy_crawl", pc, bounce_lighter_rows, Combine::share);
 }
 
 void measure_plane_gamma_mg(const StudyResults& S, ClaimBook& B) {
-  const SweepOutcome& pc = S.sweep("phase-gamma-mg");
-  bounce_share_diff(
-      B, "fig9c.gamma_shrinks_bounce", pc, 0, [](double g) { return g <= 40 + 1e-9; },
-      [](double g) { return g >= 70 - 1e-9; }, "gamma <= 40 vs gamma >= 70");
-  bounce_share_diff(
-      B, "fig9c.light_bounce_heavy_crawl", pc, 1, [](double mg) { return mg <= 1.5 + 1e-9; },
-      [](double mg) { return mg >= 2 - 1e-9; }, "mg <= 1.5 vs mg >= 2");
+  plane_gamma_mg(S.sweep("phase-gamma-mg"), B);
+  B.paper_protocol(true);
+  plane_gamma_mg(S.sweep("phase-gamma-mg-paper"), B);
+  B.paper_protocol(false);
 }
 
 void measure_cost(const StudyResults& S, ClaimBook& B) {
@@ -524,12 +734,12 @@ void measure_cost(const StudyResults& S, ClaimBook& B) {
       }
   std::vector<double> idx(p.size());
   std::iota(idx.begin(), idx.end(), 0.0);
-  const Est e = B.boot("fig10.cost_correlates_p", {idx}, [&](const Groups& g) {
+  const Est e = B.boot("cost.correlates_p", {idx}, [&](const Groups& g) {
     std::vector<double> a, b;
     for (double i : g[0]) a.push_back(p[std::size_t(i)]), b.push_back(cost[std::size_t(i)]);
     return analysis::spearman(a, b);
   });
-  B.put("fig10.cost_correlates_p", e,
+  B.put("cost.correlates_p", e,
         "Spearman rho " + interval(e) + " over " + std::to_string(p.size()) + " stable runs");
 }
 
@@ -545,7 +755,13 @@ void ClaimBook::put(const std::string& id, const analysis::Estimate& e, std::str
   if (!analysis::find_claim(id)) throw std::logic_error("reproduce: no claim '" + id + "' in the table");
   if (allowed_ && std::find(allowed_->begin(), allowed_->end(), id) == allowed_->end())
     throw std::logic_error("reproduce: claim '" + id + "' is not in its group's list");
-  out_[id] = {e, std::move(text)};
+  if (paper_) {
+    out_[id].paper = Estimated{e, std::move(text)};
+    return;
+  }
+  Measured& m = out_[id];
+  m.e = e;
+  m.text = std::move(text);
 }
 
 analysis::Estimate ClaimBook::boot(
@@ -563,7 +779,7 @@ const std::vector<ClaimGroup>& claim_groups() {
        measure_walker},
       {"crawl and bounce at the paper's start",
        {"crawl", "bounce"},
-       {"fig4.crawl_start", "fig4.bounce_start", "fig4.crawl_forces_weaker", "fig4.clusters_not_adjacent"},
+       {"crawl.paper_start", "bounce.paper_start", "crawl.forces_weaker", "coordination.not_adjacent"},
        measure_crawl_bounce_runs},
       {"terrain",
        {"crawl", "wavy-fine", "wavy-long", "stairs-wide", "stairs-narrow"},
@@ -572,15 +788,14 @@ const std::vector<ClaimGroup>& claim_groups() {
        measure_terrain},
       {"random starts",
        {"starts", "crawl", "bounce"},
-       {"fig4.crawl_typical", "fig4.bounce_typical", "podia.bounce_share_1", "podia.bounce_share_135",
-        "fig5b.crawl_p", "fig5b.bounce_p", "fig5a.bounce_frequency", "fig5a.bounce_amplitude",
-        "speed.bounce_faster", "speed.bounce_faster_across", "fig10.bounce_costs_more",
-        "stroke.crawl_longer"},
+       {"podia.crawl_typical", "podia.bounce_typical", "podia.bounce_share_1", "podia.bounce_share_135",
+        "order.crawl_p", "order.bounce_p", "spectrum.bounce_frequency", "spectrum.bounce_amplitude",
+        "speed.bounce_faster", "speed.bounce_faster_across", "cost.bounce_costs_more", "stroke.crawl_longer"},
        measure_starts},
       {"the crawl's robustness",
        {"robust-ic", "robust-fmax"},
-       {"fig7.failure_rises", "fig8.failure_rises", "fig7.tight_x", "fig7.tight_y", "podia.robust_ic_rare",
-        "fig8.wider_x", "fig8.wider_p"},
+       {"robust_ic.failure_rises", "robust_fmax.failure_rises", "robust_ic.tight_x", "robust_ic.tight_y",
+        "podia.robust_ic_rare", "robust_fmax.wider_x", "robust_fmax.wider_p"},
        measure_robust_crawl},
       {"the bounce's robustness to noise",
        {"robust-ic-bounce", "robust-fmax-bounce"},
@@ -592,26 +807,25 @@ const std::vector<ClaimGroup>& claim_groups() {
        {"bounce.robust_weak_substrate", "bounce.lost_strong_substrate"},
        measure_substrate},
       {"the (mg, F_max) plane",
-       {"phase-mg-fmax"},
-       {"fig9a.weak_unstable", "fig9a.strong_unstable", "fig9a.crawl_then_bounce", "fig9a.bounce_min_weight",
-        "fig9a.abrupt_jump"},
+       {"phase-mg-fmax", "phase-mg-fmax-paper"},
+       {"phase_mg_fmax.weak_unstable", "phase_mg_fmax.strong_unstable", "phase_mg_fmax.crawl_then_bounce",
+        "phase_mg_fmax.bounce_min_weight", "phase_mg_fmax.abrupt_jump"},
        measure_plane_mg_fmax},
       {"the (mg, F_max) limits",
-       {"boundary-mg-fmax"},
-       {"fig9a.upper_slope", "podia.upper_slope", "fig9a.lower_rises_light", "fig9a.lower_flat_heavy"},
+       {"boundary-mg-fmax", "boundary-mg-fmax-paper", "phase-mg-fmax"},
+       {"phase_mg_fmax.upper_slope", "podia.upper_slope", "phase_mg_fmax.lower_rises_light",
+        "phase_mg_fmax.lower_flat_heavy"},
        measure_boundary},
       {"the (gamma, F_max) plane",
-       {"phase-gamma-fmax"},
-       {"fig9b.bounded", "fig9b.crawl_then_bounce", "fig9b.gamma_brings_crawl_back"},
+       {"phase-gamma-fmax", "phase-gamma-fmax-paper"},
+       {"phase_gamma_fmax.bounded", "phase_gamma_fmax.crawl_then_bounce",
+        "phase_gamma_fmax.gamma_brings_crawl_back"},
        measure_plane_gamma_fmax},
       {"the (gamma, mg) plane",
-       {"phase-gamma-mg"},
-       {"fig9c.gamma_shrinks_bounce", "fig9c.light_bounce_heavy_crawl"},
+       {"phase-gamma-mg", "phase-gamma-mg-paper"},
+       {"phase_gamma_mg.gamma_shrinks_bounce", "phase_gamma_mg.light_bounce_heavy_crawl"},
        measure_plane_gamma_mg},
-      {"cost",
-       {"phase-mg-fmax", "phase-gamma-fmax", "phase-gamma-mg"},
-       {"fig10.cost_correlates_p"},
-       measure_cost},
+      {"cost", {"phase-mg-fmax", "phase-gamma-fmax", "phase-gamma-mg"}, {"cost.correlates_p"}, measure_cost},
   };
   return groups;
 }
@@ -622,7 +836,7 @@ Measurements measure_claims(const StudyResults& R, const ReproduceSizes& Z) {
   for (const ClaimGroup& g : claim_groups()) {
     for (std::string_view study : g.reads)
       if (!R.runs.count(std::string(study)) && !R.sweeps.count(std::string(study)) && study != "stand" &&
-          study != "boundary-mg-fmax")
+          study != "boundary-mg-fmax" && study != "boundary-mg-fmax-paper")
         throw std::logic_error("reproduce: group '" + std::string(g.name) + "' reads no study '" +
                                std::string(study) + "'");
     book.open(g.claims);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -15,10 +16,19 @@
 
 namespace podia {
 
-/// What podia measured for one claim.
+/// One estimate and the numbers behind it, in words.
+struct Estimated {
+  analysis::Estimate e;
+  std::string text;
+};
+
+/// What podia measured for one claim: on the ensemble (random starts in every cell, the
+/// report's main verdict) and, for the phase planes, on the paper's protocol too (its one start
+/// in every cell: "In all cases the initial condition is the same as in Fig. 4").
 struct Measured {
   analysis::Estimate e;
   std::string text;  ///< the numbers behind the estimate, in words
+  std::optional<Estimated> paper;
 };
 using Measurements = std::map<std::string, Measured>;
 
@@ -28,6 +38,9 @@ class ClaimBook {
  public:
   ClaimBook(const ReproduceSizes& Z, Measurements& out) : Z_(Z), out_(out) {}
   void open(const std::vector<std::string_view>& allowed) { allowed_ = &allowed; }
+  /// From here on put() records the paper's protocol (true) or the ensemble (false).
+  void paper_protocol(bool on) { paper_ = on; }
+  bool paper_protocol() const { return paper_; }
   void put(const std::string& id, const analysis::Estimate& e, std::string text);
   double level() const { return Z_.level; }
   int replicates() const { return Z_.replicates; }
@@ -39,6 +52,7 @@ class ClaimBook {
   const ReproduceSizes& Z_;
   Measurements& out_;
   const std::vector<std::string_view>* allowed_ = nullptr;
+  bool paper_ = false;
 };
 
 /// A claim's bootstrap seed: its id hashed (FNV-1a), so each claim draws its own stream.

@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <vector>
 
 namespace podia {
 
@@ -7,7 +8,11 @@ struct ReproduceArgs {
   std::string out;
   bool quick = false;  ///< coarse grids and fewer runs: seconds, not the full study
   int threads = 0;
-  std::string units = "model";  ///< the runs' figures: model, or asterias (the paper's Table 1 units)
+  bool movies = false;  ///< the movies of S1-S9 (off the study's critical path unless asked)
+  bool sensitivity =
+      false;  ///< also every claim under each open choice (docs/reproduce.md), at the quick sizes
+  std::vector<std::string> sets;  ///< `--set`s applied to every run and sweep (--sensitivity's variants)
+  std::string units = "model";    ///< the runs' figures: model, or asterias (the paper's Table 1 units)
 };
 
 /// How many runs each study of the report takes (docs/reproduce.md). The quick grids are

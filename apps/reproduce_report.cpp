@@ -81,32 +81,51 @@ void preamble(std::ostringstream& md, const ReproduceArgs& a, const ReproduceSiz
      << Z.mg_steps << " mg, " << Z.states << " initial states a cell.\n\n";
 }
 
-/// One source's claims as a table; returns the counts of each verdict.
-std::array<int, 4> claims_table(std::ostringstream& md, analysis::Source src, const Measurements& got,
-                                const std::string& pct) {
-  std::array<int, 4> count{};
+std::string estimate_text(const analysis::Estimate& e) {
+  return e.exact ? num(e.value) + " (exact)" : num(e.value) + " [" + num(e.lo) + ", " + num(e.hi) + "]";
+}
+
+std::string verdict_text(Verdict v) {
+  return v == Verdict::differs ? "**differs**" : std::string(analysis::to_string(v));
+}
+
+/// The verdicts of one source's claims: on the ensemble (count) and on the paper's protocol.
+struct Counts {
+  std::array<int, 4> ensemble{}, paper{};
+};
+
+/// One source's claims as a table.
+Counts claims_table(std::ostringstream& md, analysis::Source src, const Measurements& got,
+                    const std::string& pct) {
+  Counts count;
   md << "| claim | where | the paper says | podia measures | runs | estimate [" << pct
-     << " interval] | rule | verdict | measured |\n|---|---|---|---|---|---|---|---|---|\n";
+     << " interval] | rule | verdict | on the paper's start | measured "
+        "|\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const analysis::ClaimSpec& c : analysis::claims()) {
     if (c.source != src) continue;
     const auto it = got.find(std::string(c.id));
     Verdict v = Verdict::not_run;
-    std::string est = "-", n = "-", measured;
+    std::string est = "-", n = "-", measured, paper = "-";
     if (it != got.end()) {
       const analysis::Estimate& e = it->second.e;
       v = analysis::decide(e, c.decision);
-      est = e.exact ? num(e.value) + " (exact)" : num(e.value) + " [" + num(e.lo) + ", " + num(e.hi) + "]";
+      est = estimate_text(e);
       n = std::to_string(e.n);
       measured = it->second.text;
+      if (const auto& p = it->second.paper) {
+        const Verdict pv = analysis::decide(p->e, c.decision);
+        ++count.paper[int(pv)];
+        paper = verdict_text(pv) + ": " + estimate_text(p->e) + ", n = " + std::to_string(p->e.n) + "; " +
+                p->text;
+      }
     } else {
       measured = c.why_not.empty() ? std::string("not computed by this report") : std::string(c.why_not);
     }
-    ++count[int(v)];
-    const std::string vs = v == Verdict::differs ? "**differs**" : std::string(analysis::to_string(v));
+    ++count.ensemble[int(v)];
     const std::string how = c.why_not.empty() ? cell(c.measure) + "; " + cell(c.statistic) : std::string("-");
     md << "| `" << c.id << "` | " << cell(c.where) << " | " << cell(c.says) << " | " << how << " | " << n
        << " | " << est << " | " << (v == Verdict::not_run ? std::string("-") : analysis::describe(c.decision))
-       << " | " << vs << " | " << cell(measured) << " |\n";
+       << " | " << verdict_text(v) << " | " << cell(paper) << " | " << cell(measured) << " |\n";
   }
   return count;
 }
@@ -139,9 +158,9 @@ void figures(std::ostringstream& md) {
 /// The paper's supplemental movies beside podia's.
 void movies(std::ostringstream& md, const fs::path& dir, const ReproduceArgs& a, const StudyResults& R) {
   md << "\n## Movies\n\n";
-  if (a.quick) {
-    md << "The quick study makes no movies; `podia reproduce` (full) writes one for each of the paper's "
-          "supplemental movies S1-S9.\n";
+  if (a.quick || !a.movies) {
+    md << "This report made no movies (no claim needs them); `podia reproduce --movies` (the full study) "
+          "writes one for each of the paper's supplemental movies S1-S9.\n";
     return;
   }
   auto movie_of = [&](const std::string& folder) {
@@ -166,6 +185,63 @@ void movies(std::ostringstream& md, const fs::path& dir, const ReproduceArgs& a,
 
 }  // namespace
 
+std::string sensitivity_section(const Measurements& base, const std::vector<Variant>& variants,
+                                double seconds) {
+  std::ostringstream md;
+  md << "## What each verdict rests on\n\n"
+     << "`podia reproduce --sensitivity`: the quick study run again with one open choice of docs/model.md "
+        "changed at a time (each variant's folders under `sensitivity/`), in "
+     << num(seconds, 3)
+     << " s. A cell names the verdict on random starts, then on the paper's start where the "
+        "claim has one. A claim is **robust** when no single change turns an agreement into a difference or "
+        "back (bold); a change to or from *inconclusive* (italic) is listed as moving it.\n\n";
+  md << "| variant | what changes | seconds |\n|---|---|---|\n";
+  for (const Variant& v : variants)
+    md << "| `" << v.name << "` | " << cell(v.what) << " | " << num(v.seconds, 3) << " |\n";
+  md << "\n| claim | defaults |";
+  for (const Variant& v : variants) md << " `" << v.name << "` |";
+  md << " rests on |\n|---|---|";
+  for (std::size_t i = 0; i < variants.size(); ++i) md << "---|";
+  md << "---|\n";
+  auto verdicts = [](const analysis::ClaimSpec& c, const Measurements& got) {
+    const auto it = got.find(std::string(c.id));
+    if (it == got.end()) return std::pair{Verdict::not_run, Verdict::not_run};
+    const Verdict p = it->second.paper ? analysis::decide(it->second.paper->e, c.decision) : Verdict::not_run;
+    return std::pair{analysis::decide(it->second.e, c.decision), p};
+  };
+  auto text = [](std::pair<Verdict, Verdict> v) {
+    std::string s = std::string(analysis::to_string(v.first));
+    if (v.second != Verdict::not_run) s += " / " + std::string(analysis::to_string(v.second));
+    return s;
+  };
+  auto opposite = [](Verdict a, Verdict b) {
+    return (a == Verdict::agrees && b == Verdict::differs) || (a == Verdict::differs && b == Verdict::agrees);
+  };
+  int robust = 0, total = 0;
+  for (const analysis::ClaimSpec& c : analysis::claims()) {
+    if (!c.why_not.empty()) continue;
+    const auto b = verdicts(c, base);
+    md << "| `" << c.id << "` | " << text(b) << " |";
+    std::string flips, moved_by;
+    for (const Variant& v : variants) {
+      const auto x = verdicts(c, v.got);
+      const bool flip = opposite(b.first, x.first) || opposite(b.second, x.second);
+      const bool moved = x != b;
+      md << " " << (flip ? "**" + text(x) + "**" : moved ? "*" + text(x) + "*" : text(x)) << " |";
+      if (flip)
+        flips += (flips.empty() ? "" : ", ") + v.name;
+      else if (moved)
+        moved_by += (moved_by.empty() ? "" : ", ") + v.name;
+    }
+    ++total;
+    robust += flips.empty();
+    md << " " << (flips.empty() ? "robust" : "flipped by " + flips)
+       << (moved_by.empty() ? "" : "; moved by " + moved_by) << " |\n";
+  }
+  md << "\n" << robust << " of " << total << " measured claims are robust to every single change.\n\n";
+  return md.str();
+}
+
 ReportText write_report(const fs::path& dir, const ReproduceArgs& a, const ReproduceSizes& Z,
                         const StudyResults& R, const Measurements& got, const std::string& beyond,
                         double wall) {
@@ -174,14 +250,21 @@ ReportText write_report(const fs::path& dir, const ReproduceArgs& a, const Repro
   preamble(md, a, Z, R, wall);
   md << "## The paper's claims\n\n";
   ReportText out;
-  out.paper = claims_table(md, analysis::Source::paper, got, pct);
+  const Counts counts = claims_table(md, analysis::Source::paper, got, pct);
+  out.paper = counts.ensemble;
   const auto& c = out.paper;
+  const auto& p = counts.paper;
   md << "\n"
      << c[0] << " agree, " << c[1] << " differ, " << c[2] << " inconclusive, " << c[3] << " not run, of "
-     << c[0] + c[1] + c[2] + c[3] << " claims.\n\n"
+     << c[0] + c[1] + c[2] + c[3] << " claims (the verdict column: random starts in every cell).\n\n"
+     << "On the paper's own protocol (\"In all cases the initial condition is the same as in Fig. 4\": the "
+        "preset's one start in every cell of each phase plane, and a boundary search from that one start), "
+     << p[0] + p[1] + p[2] + p[3] << " phase-plane claims: " << p[0] << " agree, " << p[1] << " differ, "
+     << p[2] << " inconclusive.\n\n"
      << "A verdict **differs** is a finding to report, not an error.\n\n"
-     << "## podia's own expectations (docs/model.md §5: podia's earlier measurements, not claims of the "
-        "paper)\n\n";
+     << "## podia's own expectations and generalisations (docs/model.md §5: podia's earlier measurements, "
+        "and "
+        "questions the paper does not ask; not claims of the paper)\n\n";
   claims_table(md, analysis::Source::podia, got, pct);
   figures(md);
   movies(md, dir, a, R);

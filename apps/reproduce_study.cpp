@@ -82,12 +82,13 @@ void run_singles(const fs::path& dir, const ReproduceArgs& a, StudyResults& R, S
     SimulateArgs s;
     s.preset = name;
     s.out = io::create_subfolders(dir, fs::path("runs") / name).string();  // a link there is refused
-    s.movie = !a.quick && !r.movie.empty();
+    s.movie = a.movies && !a.quick && !r.movie.empty();
+    s.sets = a.sets;
     s.quiet = true;
     s.units = a.units;
     run_simulate(s, &R.runs[name]);  // replaces an earlier run's files in that folder, nothing else
   }
-  clock.lap(a.quick ? "single runs" : "single runs and their movies");
+  clock.lap(a.movies && !a.quick ? "single runs and their movies" : "single runs");
   clock.say("stand");
   StandArgs s;
   s.out = io::create_subfolders(dir, "runs/stand").string();
@@ -103,6 +104,7 @@ void run_sweep_study(const fs::path& dir, const ReproduceArgs& a, const Reproduc
   SweepArgs s;
   s.preset = std::string(st.preset);
   s.sets = st.sets(Z);
+  s.sets.insert(s.sets.end(), a.sets.begin(), a.sets.end());
   s.out = io::create_subfolders(dir, folder).string();
   s.quiet = true;
   s.threads = a.threads;
@@ -115,22 +117,26 @@ void run_sweep_study(const fs::path& dir, const ReproduceArgs& a, const Reproduc
   clock.lap("sweep " + folder + " (" + std::to_string(o.runs.size()) + " runs)");
 }
 
-/// The (mg, F_max) plane's limits found directly (podia boundary, preset boundary-mg-fmax).
-/// Quick: 9 mg columns, resolution 0.05, 8 starts a probe (the full: the preset, 100 columns
-/// to 0.01, 16 starts).
-void run_boundary_study(const fs::path& dir, const ReproduceArgs& a, StudyResults& R, StageClock& clock) {
-  clock.say("boundary boundary-mg-fmax");
+/// The (mg, F_max) plane's limits found directly (podia boundary, preset boundary-mg-fmax),
+/// into DIR/FOLDER, drawn over DIR/OVER's phase map. Quick: 9 mg columns, resolution 0.05,
+/// 8 starts a probe (the full: the preset, 100 columns to 0.01, 16 starts); `single`: the
+/// paper's one start a probe.
+void run_boundary_study(const fs::path& dir, const ReproduceArgs& a, const std::string& folder,
+                        const std::string& over, bool single, BoundaryResult& out, StageClock& clock) {
+  clock.say("boundary " + folder);
   BoundaryArgs b;
   b.preset = "boundary-mg-fmax";
   if (a.quick)
     b.sets = {"sweep.mg={from=0.5,to=3.0,steps=9}", "sweep.initial_states=8", "boundary.resolution=0.05"};
-  b.out = io::create_subfolders(dir, "boundary-mg-fmax").string();
-  b.over = (dir / "phase-mg-fmax").string();  // boundary.png over that plane's phase map
+  if (single) b.sets.push_back("sweep.initial_states=1");
+  b.sets.insert(b.sets.end(), a.sets.begin(), a.sets.end());
+  b.out = io::create_subfolders(dir, folder).string();
+  b.over = (dir / over).string();  // boundary.png over that plane's phase map
   b.quiet = true;
   b.threads = a.threads;
   clear_boundary_outputs(b.out);
-  run_boundary(b, &R.boundary);
-  clock.lap("boundary boundary-mg-fmax (" + std::to_string(R.boundary.runs) + " runs)");
+  run_boundary(b, &out);
+  clock.lap("boundary " + folder + " (" + std::to_string(out.runs) + " runs)");
 }
 
 std::string exact_list(const std::vector<double>& v) {
@@ -247,7 +253,7 @@ const std::vector<SweepStudy>& sweep_studies() {
       // the bounce start on wavy substrates of rising amplitude (S6-S9): deterministic runs
       {"substrate-bounce-fine", "phase-mg-fmax", [](const ReproduceSizes&) { return substrate("1.0"); }},
       {"substrate-bounce-long", "phase-mg-fmax", [](const ReproduceSizes&) { return substrate("5.0"); }},
-      // the phase planes (Fig. 10)
+      // the phase planes (Fig. 10): random starts, and the paper's protocol (its one start in every cell)
       {"phase-mg-fmax", "phase-mg-fmax",
        [](const ReproduceSizes& Z) {
          return plane("mg", range(0.5, 3.0, Z.mg_steps), "fmax", range(0.2, 3.2, Z.fmax_steps), Z.states);
@@ -264,6 +270,21 @@ const std::vector<SweepStudy>& sweep_studies() {
          return plane("gamma", range(10, 100, Z.gamma_steps), "mg", range(0.5, 3.0, Z.mg_steps), Z.states);
        },
        true},
+      {"phase-mg-fmax-paper", "phase-mg-fmax",
+       [](const ReproduceSizes& Z) {
+         return plane("mg", range(0.5, 3.0, Z.mg_steps), "fmax", range(0.2, 3.2, Z.fmax_steps), 1);
+       },
+       true},
+      {"phase-gamma-fmax-paper", "phase-gamma-fmax",
+       [](const ReproduceSizes& Z) {
+         return plane("gamma", range(10, 100, Z.gamma_steps), "fmax", range(0.2, 3.2, Z.fmax_steps), 1);
+       },
+       true},
+      {"phase-gamma-mg-paper", "phase-gamma-mg",
+       [](const ReproduceSizes& Z) {
+         return plane("gamma", range(10, 100, Z.gamma_steps), "mg", range(0.5, 3.0, Z.mg_steps), 1);
+       },
+       true},
   };
   return list;
 }
@@ -273,8 +294,9 @@ StudyResults run_studies(const fs::path& dir, const ReproduceArgs& a, const Repr
   StageClock clock{R.spent};
   run_singles(dir, a, R, clock);
   for (const SweepStudy& st : sweep_studies()) run_sweep_study(dir, a, Z, st, R, clock);
-  run_boundary_study(dir, a, R, clock);
-  if (!a.quick) run_robust_movies(dir, R, clock);
+  run_boundary_study(dir, a, "boundary-mg-fmax", "phase-mg-fmax", false, R.boundary, clock);
+  run_boundary_study(dir, a, "boundary-mg-fmax-paper", "phase-mg-fmax-paper", true, R.boundary_paper, clock);
+  if (a.movies && !a.quick) run_robust_movies(dir, R, clock);
   return R;
 }
 

@@ -44,9 +44,10 @@ struct RobustMovie {
 struct StudyResults {
   std::map<std::string, driver::RunOutput> runs;  ///< by preset
   StandOutcome stand;
-  std::map<std::string, SweepOutcome> sweeps;         ///< by folder
-  BoundaryResult boundary;                            ///< boundary-mg-fmax
-  std::vector<RobustMovie> robust_movies;             ///< S6-S9, when movies are made
+  std::map<std::string, SweepOutcome> sweeps;  ///< by folder
+  BoundaryResult boundary;                     ///< boundary-mg-fmax
+  BoundaryResult boundary_paper;               ///< boundary-mg-fmax-paper: the paper's one start a probe
+  std::vector<RobustMovie> robust_movies;      ///< S6-S9, when movies are made
   std::vector<std::pair<std::string, double>> spent;  ///< wall seconds, stage by stage
 
   const SweepOutcome& sweep(const std::string& folder) const { return sweeps.at(folder); }

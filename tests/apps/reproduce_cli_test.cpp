@@ -1,8 +1,8 @@
 // apps/reproduce_cmd.cpp: `podia reproduce --quick` writes REPORT.md with one row for every
 // claim of analysis/claims.hpp (none silently dropped), each with its run count, estimate and
-// verdict; the Fig. 9c claim as the paper states it; the machine and time; the figures it
-// names. Run again into its own folder, it replaces its outputs and keeps a user's files.
-// `podia stand`: the standing foot's files and its refusals.
+// verdict, on random starts and (the phase planes) on the paper's own start; the Fig. 10c claim
+// as the paper states it; the machine and time; the figures it names. Run again into its own folder, it
+// replaces its outputs and keeps a user's files. `podia stand`: the standing foot's files and its refusals.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -56,14 +56,14 @@ TEST(ReproduceCli, QuickReportHasEveryClaimOfTheTableWithAVerdict) {
   fs::remove_all(dir);
   ASSERT_EQ(run_cmd("reproduce --quick --out '" + dir.string() + "'"), 0);
   const std::string report = slurp_file(dir / "REPORT.md");
-  // rows: | `id` | where | says | measures | runs | estimate | rule | verdict | measured |
+  // rows: | `id` | where | says | measures | runs | estimate | rule | verdict | paper's start | measured |
   std::map<std::string, std::vector<std::string>> rows;
   std::map<std::string, std::size_t> at;
   std::istringstream lines(report);
   for (std::string l; std::getline(lines, l);)
     if (l.rfind("| `", 0) == 0) {
       const auto c = cells_of(l);
-      ASSERT_GE(c.size(), 8u) << l;
+      ASSERT_GE(c.size(), 10u) << l;
       const std::string id = c[0].substr(1, c[0].size() - 2);
       EXPECT_EQ(rows.count(id), 0u) << "twice: " << id;
       rows[id] = c;
@@ -80,7 +80,14 @@ TEST(ReproduceCli, QuickReportHasEveryClaimOfTheTableWithAVerdict) {
                 verdict == "not run")
         << id << ": " << verdict;
     // "not run" only for a claim the table says podia cannot test, and then with its reason
-    EXPECT_EQ(verdict == "not run", !c.why_not.empty()) << id << " " << r[8];
+    EXPECT_EQ(verdict == "not run", !c.why_not.empty()) << id << " " << r[9];
+    // every phase-plane claim also has a verdict on the paper's protocol (one start a cell), no other claim
+    const bool plane = id.rfind("phase_", 0) == 0;
+    EXPECT_EQ(r[8] != "-", plane) << id << ": " << r[8];
+    if (plane)
+      EXPECT_TRUE(r[8].rfind("agrees: ", 0) == 0 || r[8].rfind("**differs**: ", 0) == 0 ||
+                  r[8].rfind("inconclusive: ", 0) == 0)
+          << id << ": " << r[8];
     if (verdict != "not run") {
       EXPECT_GE(std::stoi(r[4]), 1) << id;                                   // a run count
       EXPECT_NE(r[5].find_first_of("0123456789"), std::string::npos) << id;  // an estimate
@@ -106,9 +113,13 @@ TEST(ReproduceCli, QuickReportHasEveryClaimOfTheTableWithAVerdict) {
       ASSERT_NE(sp, std::string::npos) << pinned_file << ": " << l;
       pinned[l.substr(0, sp)] = l.substr(sp + 1);
     }
-    for (const auto& [id, r] : rows) now += id + " " + r[7] + "\n";
+    // "<ensemble verdict>", and " / <paper's-start verdict>" for a phase-plane claim
+    auto both = [](const std::vector<std::string>& r) {
+      return r[8] == "-" ? r[7] : r[7] + " / " + r[8].substr(0, r[8].find(':'));
+    };
+    for (const auto& [id, r] : rows) now += id + " " + both(r) + "\n";
     std::map<std::string, std::string> got;
-    for (const auto& [id, r] : rows) got[id] = r[7];
+    for (const auto& [id, r] : rows) got[id] = both(r);
     if (got != pinned) {
       const fs::path fresh = fs::path(PODIA_BINARY_DIR) / "tests" / "reproduce_quick_verdicts.txt";
       std::ofstream(fresh) << now;
@@ -119,14 +130,27 @@ TEST(ReproduceCli, QuickReportHasEveryClaimOfTheTableWithAVerdict) {
                     << ": review it, then copy it over " << pinned_file;
     }
   }
-  // the Fig. 9c claim as the paper states it, and its stable-run statistic
-  const auto& c9 = rows["fig9c.light_bounce_heavy_crawl"];
-  EXPECT_NE(c9[2].find("light stars bounce and heavier ones crawl"), std::string::npos) << c9[2];
-  EXPECT_NE(c9[8].find("stable runs bounce (failed, excluded"), std::string::npos) << c9[8];
+  // the Fig. 10c claim quoted as the paper states it, read row by row on both protocols
+  const auto& c10 = rows["phase_gamma_mg.light_bounce_heavy_crawl"];
+  EXPECT_NE(c10[2].find("at lower load mg, the sea star bounces but as mg increases"), std::string::npos)
+      << c10[2];
+  EXPECT_NE(c10[9].find("per gamma row: "), std::string::npos) << c10[9];
+  EXPECT_NE(c10[8].find("per gamma row: "), std::string::npos) << c10[8];
+  // the paper's protocol: its planes, one run a cell, beside the ensemble's
+  for (const char* plane : {"phase-mg-fmax-paper", "phase-gamma-fmax-paper", "phase-gamma-mg-paper"})
+    EXPECT_TRUE(fs::exists(dir / plane / "results.csv")) << plane;
+  EXPECT_NE(report.find("On the paper's own protocol"), std::string::npos);
+  // the spread of single starts' upper slopes, beside the paper start's boundary search
+  EXPECT_NE(rows["phase_mg_fmax.upper_slope"][8].find("boundary-mg-fmax-paper/boundary.csv"),
+            std::string::npos);
+  EXPECT_NE(rows["phase_mg_fmax.upper_slope"][8].find("random starts alone"), std::string::npos);
+  // a generalisation of the paper's figure is podia's, not the paper's
+  EXPECT_EQ(podia::analysis::find_claim("podia.crawl_typical")->source, Source::podia);
   EXPECT_EQ(report.find("needs enough weight"), std::string::npos);
   // the (mg, F_max) slope claims rest on the boundary search, whose tables are in the folder
-  for (const char* id : {"fig9a.upper_slope", "fig9a.lower_rises_light", "fig9a.lower_flat_heavy"})
-    EXPECT_NE(rows[id][8].find("podia boundary (boundary-mg-fmax/boundary.csv)"), std::string::npos) << id;
+  for (const char* id :
+       {"phase_mg_fmax.upper_slope", "phase_mg_fmax.lower_rises_light", "phase_mg_fmax.lower_flat_heavy"})
+    EXPECT_NE(rows[id][9].find("podia boundary (boundary-mg-fmax/boundary.csv)"), std::string::npos) << id;
   EXPECT_TRUE(fs::exists(dir / "boundary-mg-fmax" / "boundary.csv"));
   EXPECT_TRUE(fs::exists(dir / "boundary-mg-fmax" / "results.csv"));
   // how long and on what
@@ -175,6 +199,52 @@ TEST(ReproduceCli, QuickReportHasEveryClaimOfTheTableWithAVerdict) {
   const std::string again = slurp_file(dir / "REPORT.md");
   auto tables = [](const std::string& r) { return r.substr(r.find("## The paper's claims")); };
   EXPECT_EQ(tables(again), tables(report)) << "the verdicts are deterministic";
+  fs::remove_all(dir);
+}
+
+// --sensitivity: the quick study again under each open choice, each variant's --set recorded in
+// its own folders, and a table that names what flips each claim.
+TEST(ReproduceCli, SensitivityTableNamesWhatFlipsEachClaim) {
+  const fs::path dir = fs::temp_directory_path() / ("podia_sensitivity_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  ASSERT_EQ(run_cmd("reproduce --quick --sensitivity --out '" + dir.string() + "'"), 0);
+  const std::string report = slurp_file(dir / "REPORT.md");
+  const std::size_t at = report.find("## What each verdict rests on");
+  ASSERT_NE(at, std::string::npos);
+  const std::vector<std::string> variants = {"body-9",    "bounce-p-0.6", "stall-0.1", "beta-max-0.4",
+                                             "eps-pi-25", "dt-0.005",     "starts-16", "switch-step"};
+  for (const auto& v : variants) {
+    EXPECT_NE(report.find("| `" + v + "` |", at), std::string::npos) << v;
+    EXPECT_TRUE(fs::exists(dir / "sensitivity" / v / "phase-mg-fmax" / "results.csv")) << v;
+  }
+  // each variant's change is what its runs recorded
+  EXPECT_NE(
+      slurp_file(dir / "sensitivity" / "dt-0.005" / "phase-mg-fmax" / "sweep.json").find("\"dt\": 0.005"),
+      std::string::npos);
+  EXPECT_NE(
+      slurp_file(dir / "sensitivity" / "bounce-p-0.6" / "starts" / "sweep.json").find("\"bounce_p\": 0.6"),
+      std::string::npos);
+  EXPECT_NE(slurp_file(dir / "sensitivity" / "starts-16" / "phase-mg-fmax" / "sweep.json")
+                .find("\"states_per_cell\": 16"),
+            std::string::npos);
+  // one row a measured claim, each ending in what it rests on
+  int rows = 0;
+  std::istringstream lines(report.substr(at));
+  std::string bounce_p_row;
+  for (std::string l; std::getline(lines, l);) {
+    if (l.rfind("| `", 0) != 0 ||
+        l.find("| robust") == std::string::npos && l.find("| flipped by") == std::string::npos)
+      continue;
+    ++rows;
+    EXPECT_EQ(cells_of(l).size(), variants.size() + 3) << l;
+    if (l.rfind("| `order.bounce_p` |", 0) == 0) bounce_p_row = l;
+  }
+  int measured = 0;
+  for (const auto& c : claims()) measured += c.why_not.empty();
+  EXPECT_EQ(rows, measured);
+  // a lower bounce threshold admits bounces of lower p: the mean p of the bounces falls below the
+  // claim's 0.95
+  EXPECT_NE(bounce_p_row.find("flipped by bounce-p-0.6"), std::string::npos) << bounce_p_row;
   fs::remove_all(dir);
 }
 
