@@ -24,8 +24,8 @@ namespace podia::analysis {
   X(spectrum_to, double, 100.0, ge(0), group, "T", "t_end", "end of the vertical-spectrum window")        \
   X(stroke_from, double, 50.0, ge(0), group, "T", "0.5 t_end", "start of the power-stroke window")        \
   X(stroke_to, double, 100.0, ge(0), group, "T", "t_end", "end of the power-stroke window")               \
-  X(order_eps, double, std::numbers::pi / 50, open(0, std::numbers::pi), group, "rad", "pi/50",           \
-    "order parameter: a gap wider than this starts a new cluster")
+  X(order_eps, double, std::numbers::pi / 50, open(0, std::numbers::pi), group, "rad",                    \
+    "pi/50 x min(1, 10/N)", "order parameter: a gap wider than this starts a new cluster")
 
 /// The thresholds of the failure and gait rules, each declared once (as above).
 #define PODIA_RULE_KEYS(X)                                                              \

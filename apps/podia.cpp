@@ -98,9 +98,11 @@ static int podia_main(int argc, char** argv) {
       app.add_subcommand("reproduce", "run every case of the paper and write REPORT.md beside its claims");
   repro->add_option("--out", ra.out, "output folder")->required();
   repro->add_flag("--quick", ra.quick, "coarse grids and few runs (seconds)");
-  repro->add_flag("--movies", ra.movies, "also the movies of the paper's S1-S9 (the full study only; minutes)");
-  repro->add_flag("--sensitivity", ra.sensitivity,
-                  "also every claim under each open choice of docs/model.md, one at a time (quick studies; minutes)");
+  repro->add_flag("--movies", ra.movies,
+                  "also the movies of the paper's S1-S9 (the full study only; minutes)");
+  repro->add_flag(
+      "--sensitivity", ra.sensitivity,
+      "also every claim under each open choice of docs/model.md, one at a time (quick studies; minutes)");
   repro->add_option("--threads", ra.threads, "worker threads (default: every core)")->check(threads_check);
   repro
       ->add_option("--units", ra.units,

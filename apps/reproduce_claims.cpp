@@ -9,6 +9,7 @@
 
 #include "analysis/cells.hpp"
 #include "analysis/claims.hpp"
+#include "analysis/order.hpp"
 #include "apps/report_text.hpp"
 
 namespace podia {
@@ -159,17 +160,127 @@ void measure_crawl_bounce_runs(const StudyResults& R, ClaimBook& B) {
             std::to_string(nc) + ")");
 }
 
+/// p from the sample rows with t in [from, to): the mean over samples of the order parameter of
+/// the feet's angles (the finite ones).
+double p_between(const SimulateResult& r, double from, double to) {
+  double s = 0;
+  int n = 0;
+  std::vector<double> th;
+  for (std::size_t i = 0; i < r.rows(); ++i) {
+    const double* row = &r.samples[i * r.columns()];
+    if (row[0] < from || row[0] >= to) continue;
+    th.clear();
+    for (int f = 0; f < r.feet; ++f)
+      if (std::isfinite(row[5 + f])) th.push_back(row[5 + f]);
+    const double p = analysis::order_parameter(th);
+    if (std::isfinite(p)) s += p, ++n;
+  }
+  return n ? s / n : kNan;
+}
+
+/// Emergence: p late against p early, for the bounce at the paper's start (the crawl's p by
+/// window beside it).
+void measure_emergence(const StudyResults& R, ClaimBook& B) {
+  const SimulateResult &b = R.run("bounce").result, &c = R.run("crawl").result;
+  const double b0 = p_between(b, 0, 10), b1 = p_between(b, 80, 100.0001);
+  std::string crawl;
+  for (const auto& [from, to] :
+       {std::pair{0.0, 10.0}, {10.0, 30.0}, {30.0, 50.0}, {50.0, 80.0}, {80.0, 100.0001}})
+    crawl += (crawl.empty() ? "" : ", ") + num(from, 3) + "-" + num(std::min(to, 100.0), 3) + ": " +
+             num(p_between(c, from, to));
+  B.put("coordination.emerges", exact(b1 - b0),
+        "bounce start: p over [0, 10) " + num(b0) + ", over [80, 100] " + num(b1) +
+            "; the crawl's p by window " + crawl);
+}
+
+/// Attachment durations (attach to the same foot's next detach) of the crawl at the paper's
+/// start, attached at t >= 50: their coefficient of variation.
+void measure_durations(const StudyResults& R, ClaimBook& B) {
+  const SimulateResult& c = R.run("crawl").result;
+  std::vector<double> since(std::size_t(c.feet), kNan), d;
+  for (const EventRecord& e : c.events) {
+    const std::size_t f = std::size_t(e.foot);
+    if (e.kind == EventKind::attach) since[f] = e.t;
+    if (e.kind == EventKind::detach) {
+      if (std::isfinite(since[f]) && since[f] >= 50) d.push_back(e.t - since[f]);
+      since[f] = kNan;
+    }
+  }
+  std::sort(d.begin(), d.end());
+  const double cvd = d.size() > 1 ? cv(d) : kNan;
+  B.put("attachment.durations_emerge", exact(cvd, int(d.size())),
+        std::to_string(d.size()) + " attachments, durations " +
+            (d.empty() ? std::string("-") : num(d.front()) + " .. " + num(d.back())) + ", mean " +
+            num(d.empty() ? kNan : analysis::mean(d)) + ", CV " + num(cvd));
+}
+
+/// The walker's bobbing: the std of y over t > 25.
+void measure_walker_bobs(const StudyResults& R, ClaimBook& B) {
+  const SimulateResult& w = R.run("walker2").result;
+  std::vector<double> y;
+  for (std::size_t i = 0; i < w.rows(); ++i) {
+    const double* row = &w.samples[i * w.columns()];
+    if (row[0] > 25) y.push_back(row[2]);
+  }
+  const double sd = y.size() > 1 ? analysis::stddev(y) : kNan;
+  B.put("walker.bobs", exact(sd),
+        "std of y over t > 25: " + num(sd) + " (mean y " + num(y.empty() ? kNan : analysis::mean(y)) +
+            "), x(" + num(w.final.t) + ") = " + num(w.final.body.x, 4));
+}
+
+double correlation(const std::vector<double>& a, const std::vector<double>& c) {
+  if (a.size() < 3) return kNan;
+  const double ma = analysis::mean(a), mc = analysis::mean(c);
+  double sac = 0, saa = 0, scc = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    sac += (a[i] - ma) * (c[i] - mc), saa += (a[i] - ma) * (a[i] - ma), scc += (c[i] - mc) * (c[i] - mc);
+  return saa > 0 && scc > 0 ? sac / std::sqrt(saa * scc) : kNan;
+}
+
+/// The bounce's two clusters in anti-phase: the feet split by the sign of the correlation of
+/// their sin(theta) over [50, 100] with foot 1's, and the correlation of the two groups' mean
+/// series (-1: anti-phase).
+void measure_antiphase_clusters(const StudyResults& R, ClaimBook& B) {
+  const SimulateResult& b = R.run("bounce").result;
+  const std::size_t N = std::size_t(b.feet);
+  std::vector<std::vector<double>> s(N);
+  for (std::size_t i = 0; i < b.rows(); ++i) {
+    const double* row = &b.samples[i * b.columns()];
+    if (row[0] < 50) continue;
+    bool ok = true;
+    for (std::size_t f = 0; f < N; ++f) ok = ok && std::isfinite(row[5 + f]);
+    if (!ok) continue;
+    for (std::size_t f = 0; f < N; ++f) s[f].push_back(std::sin(row[5 + f]));
+  }
+  std::vector<int> group(N);
+  std::string names[2];
+  for (std::size_t f = 0; f < N; ++f) {
+    group[f] = correlation(s[0], s[f]) >= 0 ? 0 : 1;
+    names[group[f]] += (names[group[f]].empty() ? "" : " ") + std::to_string(f + 1);
+  }
+  const std::size_t n = s[0].size();
+  std::vector<double> mean[2] = {std::vector<double>(n, 0), std::vector<double>(n, 0)};
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t f = 0; f < N; ++f) mean[group[f]][i] += s[f][i];
+  const double r = names[0].empty() || names[1].empty() ? kNan : correlation(mean[0], mean[1]);
+  B.put("bounce.antiphase_clusters", exact(r, int(n)),
+        "feet {" + names[0] + "} and {" + names[1] +
+            "}: correlation of their mean sin(theta) over [50, 100] " + num(r) + " (-1: anti-phase)");
+}
+
 void measure_terrain(const StudyResults& R, ClaimBook& B) {
   const RunMeasures crawl = R.run("crawl").verdict;
   double worst = -1e300, best = 1e300;
-  for (const char* t : {"wavy-fine", "wavy-long", "stairs-wide", "stairs-narrow"}) {
+  for (const char* t : {"wavy-fine", "wavy-long", "stairs-wide", "stairs-narrow", "stairs-narrow-h0.25"}) {
     const RunMeasures m = R.run(t).verdict;
     const bool ok = stable(m) && m.mean_speed > 0;
     std::string id = std::string("terrain.") + t;
     std::replace(id.begin(), id.end(), '-', '_');
+    if (id == "terrain.stairs_narrow_h0.25") id = "terrain.stairs_narrow_text";
     B.put(id, exact(ok ? 1 : 0),
           std::string(analysis::to_string(m.gait)) + ", speed " + num(m.mean_speed) + " (flat " +
               num(crawl.mean_speed) + ")");
+    if (id == "terrain.stairs_narrow_text") continue;  // podia.terrain_slowdown: the paper's four grounds
     const double slow = 1 - m.mean_speed / crawl.mean_speed;
     worst = std::max(worst, slow);
     best = std::min(best, slow);
@@ -214,9 +325,16 @@ void measure_starts(const StudyResults& S, ClaimBook& B) {
   auto compare = [&](const std::string& id, double fb, double fc, double RunMeasures::*p, const char* what) {
     const auto vb = field(fb, Gait::bounce, p), vc = field(fc, Gait::crawl, p);
     const Est e = B.boot(id, {vb, vc}, diff_means);
+    // Cohen's d: the difference over the pooled standard deviation
+    const double nb = double(vb.size()), nc = double(vc.size());
+    const double sp = nb > 1 && nc > 1 ? std::sqrt(((nb - 1) * std::pow(analysis::stddev(vb), 2) +
+                                                    (nc - 1) * std::pow(analysis::stddev(vc), 2)) /
+                                                   (nb + nc - 2))
+                                       : kNan;
     B.put(id, e,
           std::string(what) + ": bounces " + num(analysis::mean(vb)) + " (" + std::to_string(vb.size()) +
-              ") vs crawls " + num(analysis::mean(vc)) + " (" + std::to_string(vc.size()) + ")");
+              ") vs crawls " + num(analysis::mean(vc)) + " (" + std::to_string(vc.size()) +
+              "), effect size d = " + num(sp > 0 ? (analysis::mean(vb) - analysis::mean(vc)) / sp : kNan));
   };
   compare("spectrum.bounce_frequency", 1.35, 1.35, &RunMeasures::peak_share, "peak share");
   compare("spectrum.bounce_amplitude", 1.35, 1.35, &RunMeasures::y_std, "std y");
@@ -224,6 +342,18 @@ void measure_starts(const StudyResults& S, ClaimBook& B) {
   compare("speed.bounce_faster_across", 1.35, 1.0, &RunMeasures::mean_speed,
           "speed, bounce 1.35 vs crawl 1.0");
   compare("cost.bounce_costs_more", 1.35, 1.35, &RunMeasures::cost_of_locomotion, "cost at F_max = 1.35");
+  // the paper's own comparison: the crawl at F_max = 1 against the bounce at 1.35
+  compare("spectrum.bounce_frequency_across", 1.35, 1.0, &RunMeasures::peak_share,
+          "peak share, bounce 1.35 vs crawl 1.0");
+  compare("spectrum.bounce_amplitude_across", 1.35, 1.0, &RunMeasures::y_std,
+          "std y, bounce 1.35 vs crawl 1.0");
+  compare("cost.bounce_costs_more_across", 1.35, 1.0, &RunMeasures::cost_of_locomotion,
+          "cost, bounce 1.35 vs crawl 1.0");
+  // and both gaits at F_max = 1
+  compare("podia.bounce_speed_at_1", 1.0, 1.0, &RunMeasures::mean_speed, "speed at F_max = 1");
+  compare("podia.bounce_frequency_at_1", 1.0, 1.0, &RunMeasures::peak_share, "peak share at F_max = 1");
+  compare("podia.bounce_amplitude_at_1", 1.0, 1.0, &RunMeasures::y_std, "std y at F_max = 1");
+  compare("podia.bounce_cost_at_1", 1.0, 1.0, &RunMeasures::cost_of_locomotion, "cost at F_max = 1");
   const RunMeasures crawl = S.run("crawl").verdict, bounce = S.run("bounce").verdict;
   const auto vc = field(1.0, Gait::crawl, &RunMeasures::mean_stroke),
              vb = field(1.35, Gait::bounce, &RunMeasures::mean_stroke);
@@ -777,20 +907,27 @@ const std::vector<ClaimGroup>& claim_groups() {
        {"walker2"},
        {"walker.antiphase", "podia.walker_speed", "podia.walker_stride"},
        measure_walker},
+      {"the walker's bobbing", {"walker2"}, {"walker.bobs"}, measure_walker_bobs},
+      {"coordination over time", {"crawl", "bounce"}, {"coordination.emerges"}, measure_emergence},
+      {"attachment durations", {"crawl"}, {"attachment.durations_emerge"}, measure_durations},
+      {"the bounce's clusters", {"bounce"}, {"bounce.antiphase_clusters"}, measure_antiphase_clusters},
       {"crawl and bounce at the paper's start",
        {"crawl", "bounce"},
        {"crawl.paper_start", "bounce.paper_start", "crawl.forces_weaker", "coordination.not_adjacent"},
        measure_crawl_bounce_runs},
       {"terrain",
-       {"crawl", "wavy-fine", "wavy-long", "stairs-wide", "stairs-narrow"},
+       {"crawl", "wavy-fine", "wavy-long", "stairs-wide", "stairs-narrow", "stairs-narrow-h0.25"},
        {"terrain.wavy_fine", "terrain.wavy_long", "terrain.stairs_wide", "terrain.stairs_narrow",
-        "podia.terrain_slowdown"},
+        "terrain.stairs_narrow_text", "podia.terrain_slowdown"},
        measure_terrain},
       {"random starts",
        {"starts", "crawl", "bounce"},
        {"podia.crawl_typical", "podia.bounce_typical", "podia.bounce_share_1", "podia.bounce_share_135",
         "order.crawl_p", "order.bounce_p", "spectrum.bounce_frequency", "spectrum.bounce_amplitude",
-        "speed.bounce_faster", "speed.bounce_faster_across", "cost.bounce_costs_more", "stroke.crawl_longer"},
+        "speed.bounce_faster", "speed.bounce_faster_across", "cost.bounce_costs_more", "stroke.crawl_longer",
+        "spectrum.bounce_frequency_across", "spectrum.bounce_amplitude_across",
+        "cost.bounce_costs_more_across", "podia.bounce_speed_at_1", "podia.bounce_frequency_at_1",
+        "podia.bounce_amplitude_at_1", "podia.bounce_cost_at_1"},
        measure_starts},
       {"the crawl's robustness",
        {"robust-ic", "robust-fmax"},

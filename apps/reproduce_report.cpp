@@ -133,7 +133,7 @@ Counts claims_table(std::ostringstream& md, analysis::Source src, const Measurem
 void figures(std::ostringstream& md) {
   md << "\n## Figures\n\n";
   for (const RunStudy& r : run_studies_list())
-    md << "- `" << r.preset << "`: ![" << r.preset << "](runs/" << r.preset << "/run.png)\n";
+    md << "- `" << r.name() << "`: ![" << r.name() << "](runs/" << r.name() << "/run.png)\n";
   md << "- `stand`: the standing foot's trace and cycle times in `runs/stand/` (`trace.csv`, `cycles.csv`)\n";
   for (const char* s : {"robust-ic", "robust-fmax", "robust-ic-bounce", "robust-fmax-bounce"})
     md << "- `" << s << "`: ![" << s << "](" << s << "/robustness.png)\n";

@@ -77,13 +77,14 @@ void clear_boundary_outputs(const fs::path& dir) {
 
 void run_singles(const fs::path& dir, const ReproduceArgs& a, StudyResults& R, StageClock& clock) {
   for (const RunStudy& r : run_studies_list()) {
-    const std::string name(r.preset);
+    const std::string name = r.name();
     clock.say("run " + name);
     SimulateArgs s;
-    s.preset = name;
+    s.preset = std::string(r.preset);
     s.out = io::create_subfolders(dir, fs::path("runs") / name).string();  // a link there is refused
     s.movie = a.movies && !a.quick && !r.movie.empty();
-    s.sets = a.sets;
+    for (std::string_view set : r.sets) s.sets.emplace_back(set);
+    s.sets.insert(s.sets.end(), a.sets.begin(), a.sets.end());
     s.quiet = true;
     s.units = a.units;
     run_simulate(s, &R.runs[name]);  // replaces an earlier run's files in that folder, nothing else
@@ -231,9 +232,11 @@ void run_robust_movies(const fs::path& dir, StudyResults& R, StageClock& clock) 
 }  // namespace
 
 const std::vector<RunStudy>& run_studies_list() {
-  static const std::vector<RunStudy> list = {{"walker2", "S1"},    {"crawl", "S2"},   {"bounce", "S3"},
-                                             {"wavy-fine", "S4"},  {"wavy-long", ""}, {"stairs-wide", "S5"},
-                                             {"stairs-narrow", ""}};
+  static const std::vector<RunStudy> list = {
+      {"walker2", "S1"},     {"crawl", "S2"},
+      {"bounce", "S3"},      {"wavy-fine", "S4"},
+      {"wavy-long", ""},     {"stairs-wide", "S5"},
+      {"stairs-narrow", ""}, {"stairs-narrow", "", "stairs-narrow-h0.25", {"stair_height=0.25"}}};
   return list;
 }
 

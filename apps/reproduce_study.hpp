@@ -20,9 +20,13 @@ namespace podia {
 /// One single run: a preset at the paper's start (its figure; its movie with --movies).
 struct RunStudy {
   std::string_view preset;
-  std::string_view movie;  ///< the paper's supplemental movie it stands for, or empty
+  std::string_view movie;                   ///< the paper's supplemental movie it stands for, or empty
+  std::string_view folder = {};             ///< DIR/runs/FOLDER (empty: the preset's name)
+  std::vector<std::string_view> sets = {};  ///< `--set`s on top of the preset
+  std::string name() const { return std::string(folder.empty() ? preset : folder); }
 };
-/// walker2, crawl, bounce, the wavy and the stair grounds.
+/// walker2, crawl, bounce, the wavy and the stair grounds (the narrow stairs at the caption's
+/// h = 0.2 and at the text's 0.25).
 const std::vector<RunStudy>& run_studies_list();
 
 /// One sweep: `podia sweep --preset PRESET --set ...` into DIR/FOLDER.
@@ -42,7 +46,7 @@ struct RobustMovie {
 
 /// What the studies found, typed.
 struct StudyResults {
-  std::map<std::string, driver::RunOutput> runs;  ///< by preset
+  std::map<std::string, driver::RunOutput> runs;  ///< by name (RunStudy::name)
   StandOutcome stand;
   std::map<std::string, SweepOutcome> sweeps;  ///< by folder
   BoundaryResult boundary;                     ///< boundary-mg-fmax

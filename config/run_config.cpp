@@ -521,8 +521,9 @@ RunConfig resolve_run(const toml::table& table, std::string_view where, const Ru
   return c;
 }
 
-analysis::Windows resolve_windows(const toml::table* table, double t_end, double sample_dt) {
+analysis::Windows resolve_windows(const toml::table* table, double t_end, double sample_dt, int feet) {
   analysis::Windows w;
+  if (feet > 10) w.order_eps = std::numbers::pi / 50 * (10.0 / feet);
   w.metric_from = 0.8 * t_end;
   w.metric_to = t_end;
   w.spectrum_from = w.stroke_from = 0.5 * t_end;
@@ -569,7 +570,8 @@ SimulateConfig resolve_simulate(const toml::table& doc) {
   model.erase("rule");
   SimulateConfig s;
   s.run = resolve_run(model);
-  s.windows = resolve_windows(measure ? measure->as_table() : nullptr, s.run.t_end, s.run.sample_dt);
+  s.windows = resolve_windows(measure ? measure->as_table() : nullptr, s.run.t_end, s.run.sample_dt,
+                              s.run.model.feet);
   s.rule = resolve_rule(rule ? rule->as_table() : nullptr);
   return s;
 }

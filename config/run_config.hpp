@@ -144,8 +144,10 @@ RunConfig resolve_run(const toml::table& model, std::string_view where = "",
 /// The measure windows of a run ending at t_end: the paper's for t_end = 100 ([80, 100];
 /// [50, 100] for the spectrum and the strokes), scaled to another end time (the last fifth,
 /// the second half), then the keys of `table` (a [measure] table; may be null), checked to
-/// lie inside [0, t_end]. `sample_dt` is the run's.
-analysis::Windows resolve_windows(const toml::table* table, double t_end, double sample_dt);
+/// lie inside [0, t_end]. `sample_dt` is the run's. The order parameter's gap defaults to
+/// pi/50 for up to 10 feet and pi/50 x 10/N above (docs/model.md §4, "Many feet"), so that a
+/// thousand feet's clusters are told apart as ten feet's are.
+analysis::Windows resolve_windows(const toml::table* table, double t_end, double sample_dt, int feet = 10);
 /// The failure and gait rule: the defaults, then the keys of `table` (a [rule] table; may be null).
 analysis::Rule resolve_rule(const toml::table* table);
 

@@ -272,7 +272,7 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
   if (const toml::table* r = doc.get_as<toml::table>("rule")) s.rule_table = *r;
   s.base = resolve_run(s.model_table, "model.");
   s.model_json = podia::to_json(s.base);
-  s.windows = resolve_windows(&s.measure_table, s.base.t_end, s.base.sample_dt);
+  s.windows = resolve_windows(&s.measure_table, s.base.t_end, s.base.sample_dt, s.base.model.feet);
   s.rule = resolve_rule(&s.rule_table);
   const int N = s.base.model.feet;
 
@@ -335,11 +335,11 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
             toml::table probe = s.model_table;
             probe.insert_or_assign(name, x);
             const RunConfig rc = resolve_run(probe, "model.", &s.base);
-            resolve_windows(&s.measure_table, rc.t_end, rc.sample_dt);
+            resolve_windows(&s.measure_table, rc.t_end, rc.sample_dt, rc.model.feet);
           } else if (table == "measure") {
             toml::table probe = s.measure_table;
             probe.insert_or_assign(name, x);
-            resolve_windows(&probe, s.base.t_end, s.base.sample_dt);
+            resolve_windows(&probe, s.base.t_end, s.base.sample_dt, s.base.model.feet);
           } else {
             toml::table probe = s.rule_table;
             probe.insert_or_assign(name, x);
@@ -449,7 +449,7 @@ CellConfig SweepConfig::cell(std::int64_t c) const {
   try {
     out.run = model_changed ? resolve_run(model, "model.", &base) : base;
     out.windows = model_changed || measure_changed
-                      ? resolve_windows(&measure, out.run.t_end, out.run.sample_dt)
+                      ? resolve_windows(&measure, out.run.t_end, out.run.sample_dt, out.run.model.feet)
                       : windows;
     out.rule = rule_changed ? resolve_rule(&rule_t) : rule;
   } catch (const ConfigError& e) {

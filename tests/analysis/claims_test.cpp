@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <set>
 #include <string>
@@ -169,27 +170,46 @@ TEST(ClaimsTable, PodiasOwnNumbersAreNotThePapers) {
   }
 }
 
-TEST(ClaimsTable, Fig9cIsStatedAsThePaperStatesIt) {
-  // Fig. 9c: at F_max = 1.5, for a given gamma, light stars bounce and heavier ones crawl.
-  const ClaimSpec* c = find_claim("fig9c.light_bounce_heavy_crawl");
+TEST(ClaimsTable, Fig10cIsStatedAsThePaperStatesIt) {
+  // Fig. 10c: "for a given gamma, at lower load mg, the sea star bounces but as mg increases, it
+  // transitions to crawling": quoted, and read row by row (one gamma row at a time)
+  const ClaimSpec* c = find_claim("phase_gamma_mg.light_bounce_heavy_crawl");
   ASSERT_NE(c, nullptr);
   EXPECT_EQ(c->source, Source::paper);
+  EXPECT_EQ(std::string(c->where), "Fig. 10c");
   const std::string says(c->says), measure(c->measure);
-  EXPECT_NE(says.find("light stars bounce"), std::string::npos) << says;
-  EXPECT_NE(says.find("heavier ones crawl"), std::string::npos) << says;
+  EXPECT_NE(says.find("\"For a given gamma, at lower load mg, the sea star bounces"), std::string::npos)
+      << says;
   EXPECT_EQ(says.find("needs enough weight"), std::string::npos) << says;
-  // the statistic is light minus heavy, among stable runs, and the claim is that it is positive
-  EXPECT_NE(measure.find("stable runs only"), std::string::npos) << measure;
-  EXPECT_LT(measure.find("mg <= 1.5"), measure.find("minus at mg >= 2")) << measure;
+  EXPECT_NE(measure.find("each gamma row"), std::string::npos) << measure;
   EXPECT_EQ(c->decision.kind, Decision::Kind::above);
-  EXPECT_EQ(c->decision.a, 0);
-  EXPECT_EQ(decide({0.3, 0.2, 0.4, 100}, c->decision), Verdict::agrees);      // light bounce more
-  EXPECT_EQ(decide({-0.3, -0.4, -0.2, 100}, c->decision), Verdict::differs);  // heavy bounce more
-  // no claim of the paper says bouncing needs enough weight in Fig. 9c
+  EXPECT_EQ(c->decision.a, 0.5);
+  EXPECT_EQ(decide({0.8, 0.6, 0.95, 19}, c->decision), Verdict::agrees);   // most rows bounce light
+  EXPECT_EQ(decide({0.2, 0.05, 0.4, 19}, c->decision), Verdict::differs);  // most rows do not
+  // no claim of the paper says bouncing needs enough weight in Fig. 10c
   for (const ClaimSpec& k : claims())
-    if (std::string(k.where).find("9c") != std::string::npos) {
+    if (std::string(k.where).find("10c") != std::string::npos) {
       EXPECT_EQ(std::string(k.says).find("enough weight"), std::string::npos) << k.id;
     }
+}
+
+// Ids name no figure (the figure is in `where`, as the supplied paper numbers them), and no
+// claim of the paper is podia's generalisation of it.
+TEST(ClaimsTable, IdsCarryNoFigureNumberAndWhereNumbersThePapersFigures) {
+  for (const ClaimSpec& k : claims()) {
+    const std::string id(k.id);
+    EXPECT_FALSE(id.size() > 3 && id.rfind("fig", 0) == 0 && std::isdigit(static_cast<unsigned char>(id[3])))
+        << id;
+    if (k.source == Source::paper) EXPECT_EQ(std::string(k.where).find("generalis"), std::string::npos) << id;
+  }
+  EXPECT_EQ(std::string(find_claim("robust_ic.tight_x")->where), "Fig. 6c");
+  EXPECT_EQ(std::string(find_claim("robust_fmax.failure_rises")->where), "Fig. 7a");
+  EXPECT_EQ(std::string(find_claim("terrain.wavy_fine")->where), "Fig. 8a, S4");
+  EXPECT_EQ(std::string(find_claim("terrain.stairs_wide")->where), "Fig. 9a, S5");
+  EXPECT_EQ(std::string(find_claim("phase_mg_fmax.upper_slope")->where), "Fig. 10a");
+  EXPECT_EQ(std::string(find_claim("cost.correlates_p")->where), "Fig. 11, Sec. IV");
+  EXPECT_EQ(find_claim("podia.crawl_typical")->source, Source::podia);
+  EXPECT_EQ(find_claim("podia.bounce_typical")->source, Source::podia);
 }
 
 TEST(ClaimsTable, ClaimsPodiaCannotTestSayWhy) {

@@ -56,6 +56,22 @@ TEST(RunConfig, WindowsDefaultToTheLastFifthAndTheSecondHalfOfTEnd) {
   EXPECT_EQ(w.stroke_from, 5.0);
 }
 
+TEST(RunConfig, OrderGapScalesWithOneOverNAboveTenFeet) {
+  // docs/model.md §4, "Many feet": pi/50 up to ten feet, pi/50 x 10/N above, a given key wins
+  const double pi50 = std::numbers::pi / 50;
+  for (const int n : {2, 10}) EXPECT_EQ(resolve_windows(nullptr, 100, 0.05, n).order_eps, pi50) << n;
+  EXPECT_EQ(resolve_windows(nullptr, 100, 0.05, 1000).order_eps, pi50 * (10.0 / 1000));
+  EXPECT_EQ(resolve_windows(nullptr, 100, 0.05, 20).order_eps, pi50 / 2);
+  const toml::table t = parse_toml("order_eps = 0.1\n", "test");
+  EXPECT_EQ(resolve_windows(&t, 100, 0.05, 1000).order_eps, 0.1);
+  // a run's config carries it through: the asterias preset's thousand feet
+  toml::table m;
+  m.insert("feet", 1000);
+  m.insert("spacing", 0.01);
+  const SimulateConfig sc = resolve_simulate(m);
+  EXPECT_EQ(sc.windows.order_eps, pi50 * 0.01);
+}
+
 TEST(RunConfig, DefaultsAreTheCrawlModel) {
   const RunConfig c = resolve_run(toml::table{});
   EXPECT_EQ(c.model.feet, 10);
