@@ -92,3 +92,15 @@ if(PODIA_CLANG_FORMAT)
 else()
   message(STATUS "podia: clang-format not found; the format test is left out (scripts/deps.sh installs it)")
 endif()
+
+# Golden values from an integrator that shares no code with podia (tests/golden/README.md):
+# podia simulate on the walker, the crawl, the bounce and the fine wavy ground against
+# tests/golden/golden.csv, within tolerances set by podia's measured error at dt and dt/2;
+# and the same comparison with a 5% change of k_p, which must be caught in every case.
+if(Python_EXECUTABLE)
+  add_test(NAME golden.reference COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_test.py
+                                         $<TARGET_FILE:podia>)
+  add_test(NAME golden.catches_a_5pct_change COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_test.py
+                                                     $<TARGET_FILE:podia> --set kp=1.05 --expect-mismatch)
+  set_tests_properties(golden.reference golden.catches_a_5pct_change PROPERTIES LABELS golden)
+endif()
