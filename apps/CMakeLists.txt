@@ -13,14 +13,18 @@ add_library(podia_files files.cpp)
 target_include_directories(podia_files PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(podia_files PUBLIC podia::io PRIVATE podia_warnings)
 
-add_executable(podia podia.cpp identity.cpp simulate_cmd.cpp sweep_cmd.cpp boundary_cmd.cpp converge_cmd.cpp reproduce_cmd.cpp reproduce_beyond.cpp stand_cmd.cpp
-                     out_folder.cpp)
-add_dependencies(podia podia_version)
-target_include_directories(podia PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The command line is a library (podia_main, apps/cli.hpp) with `main` beside it (apps/main.cpp),
+# so the fuzz test (tests/fuzz/) can run it in forked children without loading a process each time.
+add_library(podia_cli STATIC podia.cpp identity.cpp simulate_cmd.cpp sweep_cmd.cpp boundary_cmd.cpp converge_cmd.cpp
+                             reproduce_cmd.cpp reproduce_beyond.cpp stand_cmd.cpp out_folder.cpp)
+add_dependencies(podia_cli podia_version)
+target_include_directories(podia_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # --backend: podia::backend decides cpu / mpi / cuda (and links podia::cuda where it was built)
-target_link_libraries(podia PRIVATE podia::driver podia::ensemble podia::presets podia::backend podia::io podia_files CLI11::CLI11
-                                    podia_warnings)
+target_link_libraries(podia_cli PUBLIC podia::driver podia::ensemble podia::presets podia::backend podia::io podia_files
+                                       CLI11::CLI11 PRIVATE podia_warnings)
 if(TARGET podia::render)
-  target_link_libraries(podia PRIVATE podia::render)
-  target_compile_definitions(podia PRIVATE PODIA_HAVE_RENDER=1)
+  target_link_libraries(podia_cli PUBLIC podia::render)
+  target_compile_definitions(podia_cli PRIVATE PODIA_HAVE_RENDER=1)
 endif()
+add_executable(podia main.cpp)
+target_link_libraries(podia PRIVATE podia_cli podia_warnings)

@@ -14,6 +14,7 @@
 
 #include "api/driver.hpp"
 #include "apps/boundary_cmd.hpp"
+#include "apps/cli.hpp"
 #include "apps/converge_cmd.hpp"
 #include "apps/reproduce_cmd.hpp"
 #include "apps/simulate_cmd.hpp"
@@ -54,7 +55,7 @@ static void print_error(const char* what) {
   std::fprintf(stderr, "podia: error: %s\n", podia::io::printable(what).c_str());
 }
 
-static int podia_main(int argc, char** argv) {
+int podia_main(int argc, char** argv) {
   CLI::App app{"podia: ensemble simulator of sea-star locomotion (Heydari et al.)"};
   app.set_version_flag("--version", PODIA_VERSION);
   app.require_subcommand(1);
@@ -265,23 +266,4 @@ static int podia_main(int argc, char** argv) {
     return 1;
   }
   return 0;
-}
-
-/// Under mpirun/srun every rank runs this; `podia sweep` spreads its runs across them.
-int main(int argc, char** argv) {
-  podia::io::install_signal_cleanup();  // SIGINT/SIGTERM: remove temporaries and locks, then die of the
-                                        // signal
-  try {
-    podia::mpi_init(&argc, &argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "podia: error: %s\n", e.what());
-    return 2;
-  }
-  int rc = podia_main(argc, argv);
-  // what was printed must have been written, too (a full disk under a redirected stdout)
-  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-    std::fprintf(stderr, "podia: error: standard output: write failed: %s\n", std::strerror(errno));
-    if (rc == 0) rc = 1;
-  }
-  return podia::mpi_finalize(rc);  // a failed rank aborts the whole job
 }
