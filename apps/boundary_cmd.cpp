@@ -85,7 +85,12 @@ int run_boundary(const BoundaryArgs& a, BoundaryResult* out) {
   const fs::path dir(a.out);
   const fs::path partial = dir / ".results.csv.partial";
   const fs::path identity_file = dir / kBoundaryIdentityFile;
-  const auto lock = claim_out(dir);
+  // what the folder held before, so that a search refused after its runs (no crossing) leaves
+  // it as it was (docs/failure.md)
+  const bool had_dir = fs::exists(dir);
+  const bool had_identity = had_dir && fs::exists(identity_file);
+  const bool had_partial = had_dir && fs::exists(partial);
+  auto lock = claim_out(dir);
   if (holds_run(dir))
     throw ConfigError("--out '" + a.out + "': holds a podia simulate run; a boundary needs its own folder");
   if (fs::exists(dir / ".podia-sweep.json"))
@@ -93,6 +98,7 @@ int run_boundary(const BoundaryArgs& a, BoundaryResult* out) {
   const nlohmann::json identity = work_identity("boundary", spec.to_json(), spec.grid, a.precision);
   const SweepSpec seq = sequence_spec(spec.grid);
   std::vector<analysis::RunMeasures> kept;
+  std::string original_partial;  // the checkpoint --resume found, byte for byte
   if (a.resume) {
     if (fs::exists(identity_file)) {
       const std::string d = identity_difference(read_identity(identity_file, "the search"), identity);
@@ -104,6 +110,7 @@ int run_boundary(const BoundaryArgs& a, BoundaryResult* out) {
                         ", so it cannot be checked to be this search");
     }
     if (fs::exists(partial)) {
+      original_partial = io::read_input(partial, "the checkpoint", io::kTableBytes);
       try {
         kept = read_results(partial.string(), seq);
       } catch (const std::logic_error&) {
@@ -167,6 +174,22 @@ int run_boundary(const BoundaryArgs& a, BoundaryResult* out) {
   BoundaryResult R;
   try {
     R = find_boundaries(spec, runner);
+  } catch (const ConfigError&) {
+    // refused after its runs (no crossing in any column): exit 2 leaves the folder as it was.
+    // The checkpoint this search made goes (or the one --resume found comes back, byte for
+    // byte), so do the identity it wrote and the folder if it made it.
+    current.clear();
+    broadcast_runs(current);
+    checkpoint.close();
+    if (had_partial)
+      io::write_atomic(partial, original_partial);
+    else
+      io::remove_file(partial);
+    if (!had_identity) io::remove_file(identity_file);
+    lock.reset();
+    std::error_code ec;
+    if (!had_dir) fs::remove(dir, ec);  // only if empty: nothing else is ever deleted
+    throw;
   } catch (...) {
     current.clear();
     broadcast_runs(current);  // the other ranks stop

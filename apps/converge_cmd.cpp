@@ -83,7 +83,12 @@ int run_converge(const ConvergeArgs& a) {
                       presets::joined(presets::run_preset_names()) + ")");
   }
   if (!(std::isfinite(a.tol) && a.tol > 0)) throw ConfigError("--tol: must be a number > 0");
-  if (!a.out.empty()) check_out(a.out);
+  if (!a.out.empty()) {
+    check_out(a.out);
+    // refused now, before the runs, not after them
+    if (holds_sweep(a.out) || holds_run(a.out))
+      throw ConfigError("--out '" + a.out + "': holds a podia sweep or run; converge needs its own folder");
+  }
   const std::vector<double> dts = parse_dts(a.dts_given ? a.dts : "0.04,0.02,0.01,0.005,0.0025");
   const double dt_ref = dts.back() / 4;
   // the preset with the user's keys: its sample_dt and t_end hold for every rung
@@ -102,6 +107,22 @@ int run_converge(const ConvergeArgs& a) {
     driver::resolve_run_request({a.preset, "", sets});
   }
   const driver::RunOutput ref = run_at(a, dt_ref, sample_dt);
+  // a reference that stops before its first sample (a run that fails at once) leaves nothing
+  // to compare: every error would read 0
+  if (ref.result.rows() < 2) {
+    const auto g = [](double v) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.6g", v);
+      return std::string(b);
+    };
+    if (ref.verdict.failure == analysis::Failure::none)
+      throw ConfigError("converge: the reference run has no sample after t = 0 (sample_dt = " + g(sample_dt) +
+                        ", t_end = " + g(t_end) + "): nothing to compare");
+    throw ConfigError("converge: the reference run (dt = " + g(dt_ref) + ") failed (" +
+                      std::string(analysis::to_string(ref.verdict.failure)) +
+                      " at t = " + g(ref.verdict.failure_time) +
+                      ") before its first sample at t = " + g(sample_dt) + ": nothing to compare");
+  }
   std::vector<Rung> rungs;
   for (double dt : dts) {
     Rung r;

@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -183,6 +185,61 @@ TEST(BoundaryCli, BadDocumentsAreOneLineErrorsWithExit2) {
   expect_refused("--set 'sweep.fmax=[0.5,1.0]'", "sweep.fmax");
   expect_refused("--set 'sweep.seed={from=0,to=9,steps=3}' --set 'sweep.order=[\"seed\"]'", "sweep");
   expect_refused("--set boundary.measure=\"mean_p\" --set boundary.level=7", "no crossing");  // none in range
+}
+
+/// Every name under `dir` with its bytes (a folder: "dir").
+std::map<std::string, std::string> contents(const fs::path& dir) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    m[fs::relative(e.path(), dir).string()] = e.is_directory() ? "dir" : slurp(e.path());
+  return m;
+}
+
+// A search that finds no crossing is refused (exit 2) after its runs, and leaves the folder as
+// it was: no folder where there was none, an existing one with only what it held, and a
+// checkpoint --resume found back byte for byte (docs/failure.md).
+TEST(BoundaryCli, ASearchThatFindsNothingLeavesTheFolderAsItWas) {
+  Scratch s("nothing");
+  const std::string none = small + "--set boundary.measure=\"mean_p\" --set boundary.level=7 ";
+  const fs::path fresh = s.root / "fresh";
+  EXPECT_EQ(run_podia("boundary " + none + "--out '" + fresh.string() + "'", s.root / "err"), 2);
+  EXPECT_NE(slurp(s.root / "err").find("no crossing"), std::string::npos) << slurp(s.root / "err");
+  EXPECT_FALSE(fs::exists(fresh)) << "a refused search left the folder it made";
+
+  const fs::path held = s.root / "held";
+  fs::create_directories(held / "sub");
+  std::ofstream(held / "notes.txt") << "mine\n";
+  const auto before = contents(held);
+  EXPECT_EQ(run_podia("boundary " + none + "--out '" + held.string() + "'", s.root / "err"), 2);
+  EXPECT_EQ(contents(held), before);
+
+  // a checkpoint of this very search, left by a SIGTERM mid-scan (--chunk 1: a row at a time;
+  // the term comes once a row is in): --resume integrates the rest, finds nothing, and puts the
+  // checkpoint back byte for byte, the identity beside it
+  const fs::path part = s.root / "part";
+  const std::string slow = none + "--set sweep.initial_states=32 --set model.t_end=50 --threads 1 --chunk 1 ";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string cmd =
+        "exec '" + podia_bin + "' boundary " + slow + "--out '" + part.string() + "' 2>/dev/null";
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  for (int i = 0; i < 60000; ++i) {  // until the checkpoint holds a row (or the search ended)
+    const std::string p = slurp(part / ".results.csv.partial");
+    if (std::count(p.begin(), p.end(), '\n') >= 2 || ::waitpid(pid, nullptr, WNOHANG) == pid) break;
+    ::usleep(1000);
+  }
+  ::kill(pid, SIGTERM);
+  ::waitpid(pid, nullptr, 0);
+  ASSERT_TRUE(fs::exists(part / ".podia-boundary.json")) << "the search ended before the term";
+  const auto left = contents(part);
+  ASSERT_TRUE(left.count(".results.csv.partial"));
+  EXPECT_EQ(run_podia("boundary " + slow + "--resume --out '" + part.string() + "'", s.root / "err"), 2)
+      << slurp(s.root / "err");
+  EXPECT_NE(slurp(s.root / "err").find("no crossing"), std::string::npos) << slurp(s.root / "err");
+  EXPECT_EQ(contents(part), left);
 }
 
 }  // namespace

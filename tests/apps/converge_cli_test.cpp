@@ -95,4 +95,33 @@ TEST(ConvergeCli, BadInputIsRefusedWithOneLine) {
   }
 }
 
+// Refused before any run, not after the ladder: a folder that holds a run or a sweep, and a
+// reference run that stops before its first sample (there is nothing to compare, and every
+// error would read 0). Either leaves the folder as it was.
+TEST(ConvergeCli, RefusalsLeaveTheFolderAsItWas) {
+  Scratch s("refused");
+  const fs::path run = s.root / "run", err = s.root / "stderr";
+  ASSERT_EQ(
+      run_podia("simulate --preset walker2 --set t_end=1 --no-images --out '" + run.string() + "'", err), 0);
+  const std::string traj = slurp(run / "trajectory.csv");
+  EXPECT_EQ(
+      run_podia("converge --preset walker2 --set t_end=1 --out '" + run.string() + "'", "/dev/null", err), 2);
+  EXPECT_NE(slurp(err).find("holds a podia sweep or run"), std::string::npos) << slurp(err);
+  EXPECT_EQ(slurp(run / "trajectory.csv"), traj);
+  EXPECT_FALSE(fs::exists(run / "convergence.csv"));
+
+  // F_max = 1e9 throws the walker into the ground at once: the reference has no sample past t = 0
+  const fs::path out = s.root / "out";
+  const fs::path sout = s.root / "stdout";
+  EXPECT_EQ(run_podia("converge --preset walker2 --set t_end=1 --set fmax=1e9 --no-images --out '" +
+                          out.string() + "'",
+                      sout, err),
+            2);
+  const std::string msg = slurp(err);
+  EXPECT_NE(msg.find("before its first sample"), std::string::npos) << msg;
+  EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
+  EXPECT_EQ(slurp(sout), "") << "the refused ladder printed a table";
+  EXPECT_FALSE(fs::exists(out));
+}
+
 }  // namespace
