@@ -71,6 +71,9 @@ RunData read_run(const std::string& dir) {
     throw std::runtime_error(t.source() + ": " + std::to_string(r.feet) + " theta columns but " +
                              std::to_string(r.l.size()) + " l columns");
   if (r.fa.empty()) r.fa.assign(std::size_t(r.feet), std::vector<double>(r.t.size(), 0.0));
+  if (int(r.fa.size()) != r.feet)  // (a damaged header once made render read past the fa columns)
+    throw std::runtime_error(t.source() + ": " + std::to_string(r.feet) + " theta columns but " +
+                             std::to_string(r.fa.size()) + " fa columns");
   if (r.t.empty()) throw std::runtime_error(t.source() + ": no samples");
 
   const nlohmann::json p = r.run.value("parameters", nlohmann::json::object());

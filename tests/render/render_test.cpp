@@ -355,6 +355,24 @@ TEST(RunFigure, MissingColumnThrows) {
   }
 }
 
+// Found by the fuzz (tests/fuzz/fuzz_cli.cpp): a damaged fa_ column name (fa}1) left fewer fa
+// columns than feet, and drawing the run read past them (a segfault); now a one-line error.
+TEST(RunFigure, FewerForceColumnsThanFeetThrows) {
+  const fs::path d = out_dir("bad_fa");
+  write(d / "trajectory.csv",
+        "t,x,y,beta,W,theta_0,theta_1,l_0,l_1,fa_0,fa}1\n0,0,1,0,0,0.1,-0.1,1.1,1.1,0.5,0.5\n"
+        "0.05,0.01,1,0,0,0.1,-0.1,1.1,1.1,0.5,0.5\n");
+  try {
+    render_run_dir(d.string(), false);
+    FAIL() << "no throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("trajectory.csv: 2 theta columns but 1 fa columns"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(d / "run.png"));
+}
+
 TEST(Markup, SymbolsSubscriptsAndPlainText) {
   EXPECT_EQ(axis_symbol("fmax"), "$F_{max}$");
   EXPECT_EQ(axis_symbol("gamma"), "$gamma$");
