@@ -93,6 +93,14 @@ else()
   message(STATUS "podia: clang-format not found; the format test is left out (scripts/deps.sh installs it)")
 endif()
 
+# The command-line fuzz (issue 32): 2,200 mutated inputs of every kind podia reads, from a fixed
+# seed, each through podia_main in a forked child (tests/fuzz/fuzz_cli.cpp). Label `fuzz`;
+# `build/tests/podia_fuzz_cli --scale K` tries K times as many.
+add_executable(podia_fuzz_cli fuzz/fuzz_cli.cpp)
+target_link_libraries(podia_fuzz_cli PRIVATE podia_cli podia_warnings)
+add_test(NAME fuzz.cli COMMAND podia_fuzz_cli)
+set_tests_properties(fuzz.cli PROPERTIES LABELS fuzz TIMEOUT 600)
+
 # Golden values from an integrator that shares no code with podia (tests/golden/README.md):
 # podia simulate on the walker, the crawl, the bounce and the fine wavy ground against
 # tests/golden/golden.csv, within tolerances set by podia's measured error at dt and dt/2;
