@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Write tests/golden/golden.csv from reference.py's results and podia's measured errors.
 
-    reference.py CASE --h 1e-5 --json REF/CASE-1e-5.json     # for every case (minutes each)
-    reference.py CASE --h 2e-5 --json REF/CASE-2e-5.json     # the reference's own error
+    reference.py CASE --h 1e-5 --json REF/CASE-fine.json     # for every case (minutes each)
+    reference.py CASE --h 1e-4 --json REF/CASE-coarse.json   # the reference's own error
     make_golden.py PODIA REF [--out golden.csv]
 
 For every case it runs podia at its default dt (0.01) and at dt/2, takes podia's error
@@ -44,7 +44,7 @@ def main():
         with tempfile.TemporaryDirectory() as tmp:
             for k, dt in (("dt", a.dt), ("dt2", a.dt / 2), ("dt4", a.dt / 4)):
                 runs[k] = golden_test.run_podia(a.podia, case, [f"dt={dt!r}"], os.path.join(tmp, k))
-        want = []  # (quantity, t, reference, reference at 2h)
+        want = []  # (quantity, t, reference, reference at 10 h)
         for s, s2 in zip(fine["samples"], coarse["samples"]):
             assert abs(s["t"] - s2["t"]) < 1e-12
             if abs(s["t"] - round(s["t"])) < 1e-9 and s["t"] > 0:
@@ -77,7 +77,8 @@ def main():
 # RK4 at a fixed step h = 1e-5, every event (detach, reattach, the push/pull switch with
 # switch_band = 1e-3, touch) and every kink of Phi located by bisection on the step length to
 # 1e-13 in time, samples landing exactly on t = k sample_dt. Commands:
-#   tests/golden/reference.py CASE --h 1e-5 --json REF/CASE-1e-05.json   (and --h 2e-5)
+#   tests/golden/reference.py CASE --h 1e-5 --json REF/CASE-fine.json
+#   tests/golden/reference.py CASE --h 1e-4 --json REF/CASE-coarse.json
 #   tests/golden/make_golden.py build/apps/podia REF
 # for CASE in walker2, crawl, bounce, wavy-fine (the presets, each with its start as an
 # explicit theta0 and a short t_end). Made {datetime.date.today().isoformat()} at commit {commit}
@@ -87,12 +88,15 @@ def main():
 # Columns: reference is the value at h = 1e-5 (x, y, beta, W of the body at sample time t;
 # the run measures of run.json over the default windows for t_end). err_dt, err_dt2 and
 # err_dt4 are podia's errors against it at dt = {a.dt:g}, {a.dt / 2:g} and {a.dt / 4:g};
-# ref_err is |reference(h) - reference(2h)|, an upper bound of the reference's own error.
+# ref_err is |reference(h = 1e-5) - reference(h = 1e-4)|: the error of the h = 1e-4 run, about
+# 1e4 times the h = 1e-5 run's at fourth order, and far below podia's errors.
 # Tolerance: {SAFETY:g} x max(err_dt, err_dt2), floored at 1e-10 x max(1, |reference|); the counts
 # (steps, strokes) exactly. podia's scheme is fourth order (docs/model.md §6), so err_dt2 is
 # about err_dt / 16 and the tolerance is a few times the error podia makes at its default dt:
-# room for a rounding-level change in where podia's steps fall, and a thousand times below
-# what a 5% change of a model constant moves (golden_test.py --set kp=1.05 --expect-mismatch).
+# room for a rounding-level change in where podia's steps fall. A 5% change of a model constant
+# is far outside: with kp = 1.05 the median error of x, y and W is 800 (bounce) to 1e5 (walker)
+# tolerances, and 118 of the 136 values fail (the ctest golden.catches_a_5pct_change); so do
+# 112-125 with fmax, l_c, l_o, cx or dtheta moved 5%, and 65 with switch_band 5% wider.
 """
     with open(a.out, "w") as f:
         f.write(head)
