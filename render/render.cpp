@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "render/grid_map.hpp"
 #include "render/movie.hpp"
@@ -16,12 +18,10 @@ namespace fs = std::filesystem;
 std::vector<std::string> render_sweep_dir(const std::string& dir) {
   if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": not a directory");
   const Sweep s = read_sweep(dir);
-  std::vector<std::string> out;
-  auto save = [&](const cv::Mat& img, const char* name) {
-    const std::string path = (fs::path(dir) / name).string();
-    save_png(img, path);
-    out.push_back(path);
-  };
+  // every figure is drawn before the first is saved: a table that cannot be drawn (a damaged
+  // cells.csv) fails the command with the folder as it was, not with some images redrawn
+  std::vector<std::pair<cv::Mat, const char*>> figures;
+  auto save = [&](cv::Mat img, const char* name) { figures.emplace_back(std::move(img), name); };
   if (s.kind == "montecarlo") {
     save(robustness_figure(s), "robustness.png");
   } else if (s.kind == "grid") {
@@ -36,6 +36,12 @@ std::vector<std::string> render_sweep_dir(const std::string& dir) {
     }
   } else {
     throw std::runtime_error((fs::path(dir) / "sweep.json").string() + ": unknown kind '" + s.kind + "'");
+  }
+  std::vector<std::string> out;
+  for (const auto& [img, name] : figures) {
+    const std::string path = (fs::path(dir) / name).string();
+    save_png(img, path);
+    out.push_back(path);
   }
   return out;
 }

@@ -9,10 +9,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <set>
+#include <sstream>
 #include <string>
 #include <tuple>
 
@@ -267,6 +269,34 @@ TEST(GridMap, MalformedCellsThrowNamingTheFile) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("cells.csv: no column"), std::string::npos) << e.what();
   }
+}
+
+// Found by the fuzz (tests/fuzz/fuzz_cli.cpp): a cells.csv without the cost column drew the p
+// and bounce maps and then failed, leaving two images redrawn by a failed command. Every
+// figure is drawn before the first is saved: the folder is as it was.
+TEST(GridMap, AFigureThatCannotBeDrawnLeavesTheImagesAsTheyWere) {
+  const fs::path d = grid_sweep("no_cost", 3, 3);
+  std::string cells;
+  {
+    std::ifstream in(d / "cells.csv");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    cells = ss.str();
+  }
+  const std::size_t at = cells.find("cost_mean");
+  ASSERT_NE(at, std::string::npos);
+  write(d / "cells.csv", cells.replace(at, 9, "cost_gone"));
+  write(d / "phase_p.png", "an old image");
+  try {
+    render_sweep_dir(d.string());
+    FAIL() << "no throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no column 'cost_mean'"), std::string::npos) << e.what();
+  }
+  std::ifstream old(d / "phase_p.png");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(old), {}), "an old image");
+  EXPECT_FALSE(fs::exists(d / "phase_bounce.png"));
+  EXPECT_FALSE(fs::exists(d / "cost_locomotion.png"));
 }
 
 TEST(SweepFigures, MonteCarloRobustness) {
