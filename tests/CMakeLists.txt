@@ -92,3 +92,23 @@ if(PODIA_CLANG_FORMAT)
 else()
   message(STATUS "podia: clang-format not found; the format test is left out (scripts/deps.sh installs it)")
 endif()
+
+# The command-line fuzz (issue 32): 2,200 mutated inputs of every kind podia reads, from a fixed
+# seed, each through podia_main in a forked child (tests/fuzz/fuzz_cli.cpp). Label `fuzz`;
+# `build/tests/podia_fuzz_cli --scale K` tries K times as many.
+add_executable(podia_fuzz_cli fuzz/fuzz_cli.cpp)
+target_link_libraries(podia_fuzz_cli PRIVATE podia_cli podia_warnings)
+add_test(NAME fuzz.cli COMMAND podia_fuzz_cli)
+set_tests_properties(fuzz.cli PROPERTIES LABELS fuzz TIMEOUT 600)
+
+# Golden values from an integrator that shares no code with podia (tests/golden/README.md):
+# podia simulate on the walker, the crawl, the bounce and the fine wavy ground against
+# tests/golden/golden.csv, within tolerances set by podia's measured error at dt and dt/2;
+# and the same comparison with a 5% change of k_p, which must be caught in every case.
+if(Python_EXECUTABLE)
+  add_test(NAME golden.reference COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_test.py
+                                         $<TARGET_FILE:podia>)
+  add_test(NAME golden.catches_a_5pct_change COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden_test.py
+                                                     $<TARGET_FILE:podia> --set kp=1.05 --expect-mismatch)
+  set_tests_properties(golden.reference golden.catches_a_5pct_change PROPERTIES LABELS golden)
+endif()

@@ -9,10 +9,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <set>
+#include <sstream>
 #include <string>
 #include <tuple>
 
@@ -269,6 +271,34 @@ TEST(GridMap, MalformedCellsThrowNamingTheFile) {
   }
 }
 
+// Found by the fuzz (tests/fuzz/fuzz_cli.cpp): a cells.csv without the cost column drew the p
+// and bounce maps and then failed, leaving two images redrawn by a failed command. Every
+// figure is drawn before the first is saved: the folder is as it was.
+TEST(GridMap, AFigureThatCannotBeDrawnLeavesTheImagesAsTheyWere) {
+  const fs::path d = grid_sweep("no_cost", 3, 3);
+  std::string cells;
+  {
+    std::ifstream in(d / "cells.csv");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    cells = ss.str();
+  }
+  const std::size_t at = cells.find("cost_mean");
+  ASSERT_NE(at, std::string::npos);
+  write(d / "cells.csv", cells.replace(at, 9, "cost_gone"));
+  write(d / "phase_p.png", "an old image");
+  try {
+    render_sweep_dir(d.string());
+    FAIL() << "no throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no column 'cost_mean'"), std::string::npos) << e.what();
+  }
+  std::ifstream old(d / "phase_p.png");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(old), {}), "an old image");
+  EXPECT_FALSE(fs::exists(d / "phase_bounce.png"));
+  EXPECT_FALSE(fs::exists(d / "cost_locomotion.png"));
+}
+
 TEST(SweepFigures, MonteCarloRobustness) {
   const fs::path d = out_dir("montecarlo");
   write(d / "sweep.json",
@@ -353,6 +383,24 @@ TEST(RunFigure, MissingColumnThrows) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("trajectory.csv: no column 'y'"), std::string::npos) << e.what();
   }
+}
+
+// Found by the fuzz (tests/fuzz/fuzz_cli.cpp): a damaged fa_ column name (fa}1) left fewer fa
+// columns than feet, and drawing the run read past them (a segfault); now a one-line error.
+TEST(RunFigure, FewerForceColumnsThanFeetThrows) {
+  const fs::path d = out_dir("bad_fa");
+  write(d / "trajectory.csv",
+        "t,x,y,beta,W,theta_0,theta_1,l_0,l_1,fa_0,fa}1\n0,0,1,0,0,0.1,-0.1,1.1,1.1,0.5,0.5\n"
+        "0.05,0.01,1,0,0,0.1,-0.1,1.1,1.1,0.5,0.5\n");
+  try {
+    render_run_dir(d.string(), false);
+    FAIL() << "no throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("trajectory.csv: 2 theta columns but 1 fa columns"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(d / "run.png"));
 }
 
 TEST(Markup, SymbolsSubscriptsAndPlainText) {
