@@ -30,14 +30,6 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
-# MPI is optional: without it `podia sweep` runs in one process, as before.
-option(PODIA_WITH_MPI "Distribute podia sweep across MPI ranks (mpirun, srun) when MPI is found" ON)
-if(PODIA_WITH_MPI)
-  find_package(MPI COMPONENTS CXX)
-  if(NOT MPI_CXX_FOUND)
-    message(STATUS "podia: MPI not found, sweeps run in one process (PODIA_WITH_MPI has no effect)")
-  endif()
-endif()
 
 # No fused multiply-add unless written (lane::fma): the SIMD lanes stay bit-identical to the scalar path.
 add_compile_options(-ffp-contract=off)
@@ -66,6 +58,16 @@ add_subdirectory(config)
 add_subdirectory(presets)
 add_subdirectory(analysis)
 add_subdirectory(ensemble)
+# MPI is optional: without it `podia sweep` runs in one process, as before. It is found after
+# ensemble/, so podia::ensemble (hence libpodia, the Python module and `podia`) is the one-process
+# build; apps/ builds `podia-mpi`, the command with ensemble/'s MPI translation units.
+option(PODIA_WITH_MPI "Build podia-mpi, which spreads podia sweep across MPI ranks (mpirun, srun), when MPI is found" ON)
+if(PODIA_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "podia: MPI not found, sweeps run in one process (PODIA_WITH_MPI has no effect)")
+  endif()
+endif()
 
 # The CUDA backend (cuda/, podia::cuda). Its host half (the driver and the host emulator of the
 # GPU's math) builds everywhere, so CPU-only CI runs tests/cuda; only the kernel translation unit
@@ -85,6 +87,13 @@ if(PODIA_WITH_CUDA)
     message(STATUS "podia: no CUDA compiler found; the CUDA backend has its host emulator only")
   endif()
 endif()
+# The optional parts that link large libraries are modules opened at run time (backend/module.hpp):
+# libpodia_cuda.so (cuda/) and libpodia_render.so (render/, through apps/). The build tree keeps
+# them where an installed tree does, relative to the binaries: <libdir>/podia.
+set(PODIA_MODULE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/podia)
+set(PODIA_MODULE_BUILD_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/podia)
+# where `cmake --install` puts the Python module: Debian's python3 reads <prefix>/lib/python3/dist-packages
+set(PODIA_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING "the module's folder under the prefix")
 add_subdirectory(cuda)
 add_subdirectory(backend)  # cpu / mpi / cuda behind one interface: after cuda/, which it links
 add_subdirectory(api)      # the one driver (podia::driver) and the public library (podia::podia)
@@ -97,8 +106,6 @@ if(PODIA_WITH_PYTHON)
   set(PYBIND11_FINDPYTHON ON)
   find_package(pybind11 CONFIG QUIET)
   if(Python_FOUND AND pybind11_FOUND)
-    # where `cmake --install` puts the module: Debian's python3 reads <prefix>/lib/python3/dist-packages
-    set(PODIA_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING "the module's folder under the prefix")
     add_subdirectory(python)
   else()
     message(STATUS "podia: Python 3 or pybind11 not found; building without the Python module")

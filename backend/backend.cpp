@@ -1,9 +1,8 @@
 #include "backend/backend.hpp"
 
+#include "backend/module.hpp"
 #include "config/run_config.hpp"  // ConfigError
-#if PODIA_HAVE_CUDA
-#include "cuda/backend.hpp"
-#endif
+#include "cuda/module_api.hpp"
 
 namespace podia {
 namespace {
@@ -37,15 +36,25 @@ class CpuBackend final : public Backend {
   Distributed world_;
 };
 
-#if PODIA_HAVE_CUDA
+/// The CUDA backend's module (libpodia_cuda.so), opened on the first ask; nullptr with `why`
+/// when it is not installed or does not open (no libcudart on this machine).
+const cuda::ModuleApi* cuda_module(std::string* why) {
+  std::string w;
+  auto* api = static_cast<const cuda::ModuleApi*>(module::open(cuda::kModuleFile, cuda::kModuleEntry, &w));
+  if (!api && why)
+    *why = "the CUDA backend (" + std::string(cuda::kModuleFile) + ", package podia-cuda) " + w;
+  return api;
+}
+
 class CudaBackend final : public Backend {
  public:
-  CudaBackend(const EngineConfig& cfg, const EngineOptions& opt) : cfg_(cfg), opt_(opt) {}
+  CudaBackend(const cuda::ModuleApi* api, const EngineConfig& cfg, const EngineOptions& opt)
+      : api_(api), cfg_(cfg), opt_(opt) {}
   void run(std::int64_t first, std::int64_t count, const Make& make, const Done& done) override {
-    cuda::run_ensemble_cuda(cfg_, first, count, make, done);
+    api_->run_ensemble_cuda(cfg_, first, count, make, done);
   }
   nlohmann::json describe() const override {
-    return {{"backend", "cuda"},          {"device", cuda::device_description()},
+    return {{"backend", "cuda"},          {"device", api_->device_description()},
             {"isa", to_string(opt_.isa)}, {"lanes", lane_width(opt_.isa, opt_.precision)},
             {"threads", opt_.threads},    {"chunk", opt_.chunk}};
   }
@@ -54,10 +63,10 @@ class CudaBackend final : public Backend {
   }
 
  private:
+  const cuda::ModuleApi* api_;
   EngineConfig cfg_;
   EngineOptions opt_;
 };
-#endif
 
 }  // namespace
 
@@ -67,20 +76,15 @@ std::unique_ptr<Backend> make_backend(const std::string& which, const EngineConf
   if (which != "cpu" && which != "cuda" && which != "auto")
     throw ConfigError("--backend '" + which + "': must be cpu, cuda or auto");
   bool use_cuda = false;
+  const cuda::ModuleApi* api = nullptr;
   if (which != "cpu") {
-#if PODIA_HAVE_CUDA
     std::string why;
-    const bool gpu = cuda::cuda_available(&why);
+    api = cuda_module(&why);
+    const bool gpu = api && api->cuda_available(&why);
     if (which == "cuda" && !gpu) throw ConfigError("--backend cuda: " + why);
     if (which == "cuda" && opt.precision != Precision::f64)
       throw ConfigError("--backend cuda: runs in double precision only (drop --precision float)");
     use_cuda = gpu && opt.precision == Precision::f64;
-#else
-    if (which == "cuda")
-      throw ConfigError(
-          "--backend cuda: this podia was built without CUDA (configure with -DPODIA_WITH_CUDA=ON where nvcc "
-          "is installed)");
-#endif
   }
   if (groups > 1 && use_cuda) {  // the device integrates one engine group
     if (which == "cuda")
@@ -100,9 +104,7 @@ std::unique_ptr<Backend> make_backend(const std::string& which, const EngineConf
     if (which == "cuda") throw ConfigError("--backend cuda: not with several MPI ranks (use --backend cpu)");
     use_cuda = false;
   }
-#if PODIA_HAVE_CUDA
-  if (use_cuda) return std::make_unique<CudaBackend>(cfg, opt);
-#endif
+  if (use_cuda) return std::make_unique<CudaBackend>(api, cfg, opt);
   return std::make_unique<CpuBackend>(cfg, opt, world);
 }
 

@@ -61,3 +61,13 @@ if(PODIA_HAVE_CUDA_DEVICE)
   target_link_libraries(podia_cuda_bench PRIVATE podia::cuda podia::presets podia::config)
   target_compile_options(podia_cuda_bench PRIVATE -Wall -Wextra -Wno-maybe-uninitialized)
 endif()
+
+# libpodia_cuda.so: the backend as a module that backend/backend.cpp opens at run time, so only
+# it links libcudart (module.cpp's podia_cuda_entry is its one exported symbol; podia's own
+# libraries are linked in whole and kept private to it).
+add_library(podia_cuda_module MODULE module.cpp)
+set_target_properties(podia_cuda_module PROPERTIES OUTPUT_NAME podia_cuda LIBRARY_OUTPUT_DIRECTORY ${PODIA_MODULE_BUILD_DIR}
+                                                   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(podia_cuda_module PRIVATE podia::cuda)
+target_link_options(podia_cuda_module PRIVATE -Wl,--exclude-libs,ALL -Wl,-Bsymbolic -Wl,--no-undefined)
+target_compile_options(podia_cuda_module PRIVATE -Wall -Wextra -Wno-maybe-uninitialized)
