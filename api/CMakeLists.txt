@@ -1,6 +1,6 @@
 # podia_driver: the one driver of a sweep and of a run in memory (driver.hpp), which the
 # commands (apps/), the public library and the Python module all call.
-add_library(podia_driver driver.cpp)
+add_library(podia_driver driver.cpp measures.cpp)
 add_library(podia::driver ALIAS podia_driver)
 add_dependencies(podia_driver podia_version)  # podia_version.hpp (apps/CMakeLists.txt)
 target_include_directories(podia_driver PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_BINARY_DIR}/apps/generated)

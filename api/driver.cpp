@@ -384,11 +384,13 @@ SimulateConfig resolve_run_request(const RunRequest& r) {
   return resolve_simulate(run_table(r.preset, r.config, r.sets));  // preset < file < --set
 }
 
-RunOutput simulate_run(const SimulateConfig& sc) {
+RunOutput simulate_run(const SimulateConfig& sc, const std::function<void(double, double)>& progress) {
   RunOutput o{sc, {}, {}, 0};
   const RunConfig& cfg = sc.run;
   const auto t0 = std::chrono::steady_clock::now();
-  o.result = simulate(cfg, 0, sc.rule);
+  std::function<void(double)> on_sample;
+  if (progress) on_sample = [&](double t) { progress(t, cfg.t_end); };
+  o.result = simulate(cfg, 0, sc.rule, on_sample);
   RunInput in;
   in.model = cfg.model;
   in.initial = initial_state(cfg, o.result.theta0);

@@ -198,7 +198,9 @@ struct RunOutput {
 
 /// Integrates one resolved run and gives the sweep's verdict on it: the same engine, windows
 /// and rule as a one-run sweep, so failure clause, failure time and gait are the sweep's.
-RunOutput simulate_run(const SimulateConfig& sc);
+/// `progress(t, t_end)`, when given, is called after every sample of the run (an exception it
+/// throws stops it); the verdict's pass after it calls nothing.
+RunOutput simulate_run(const SimulateConfig& sc, const std::function<void(double, double)>& progress = {});
 
 /// run.json's "status": status, failed, failure, failure_time, gait, integrator_stop.
 nlohmann::json run_status(const RunOutput& o);

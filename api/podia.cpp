@@ -39,7 +39,7 @@ Run simulate(const SimulateOptions& o) {
   return checked([&] {
     const SimulateConfig sc = driver::resolve_run_request({o.preset, o.config, o.set});
     driver::check_run_caps(sc.run, o.allow_large);
-    const driver::RunOutput run = driver::simulate_run(sc);
+    const driver::RunOutput run = driver::simulate_run(sc, o.progress);
     const SimulateResult& r = run.result;
     Run out;
     out.feet = r.feet;

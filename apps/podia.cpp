@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "api/driver.hpp"
+#include "api/measures.hpp"
 #include "apps/boundary_cmd.hpp"
 #include "apps/converge_cmd.hpp"
 #include "apps/reproduce_cmd.hpp"
@@ -122,6 +123,10 @@ static int podia_main(int argc, char** argv) {
   auto* keys_cmd = app.add_subcommand(
       "keys", "list every parameter key: table, type, default, range, unit, whether a sweep may vary it");
   keys_cmd->add_flag("--markdown", keys_markdown, "as a Markdown table (docs/keys.md's)");
+  bool measures_markdown = false;
+  auto* measures_cmd = app.add_subcommand(
+      "measures", "list every column of results.csv and cells.csv: type, unit (model units) and meaning");
+  measures_cmd->add_flag("--markdown", measures_markdown, "as a Markdown table");
 
   podia::SweepArgs sw;
   auto* sweep = app.add_subcommand(
@@ -216,6 +221,13 @@ static int podia_main(int argc, char** argv) {
   try {
     if (*keys_cmd) {
       std::fputs((keys_markdown ? podia::keys::format_markdown() : podia::keys::format_text()).c_str(),
+                 stdout);
+      return 0;
+    }
+    if (*measures_cmd) {
+      std::fputs((measures_markdown ? podia::driver::format_measures_markdown()
+                                    : podia::driver::format_measures_text())
+                     .c_str(),
                  stdout);
       return 0;
     }

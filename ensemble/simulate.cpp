@@ -59,7 +59,8 @@ struct Recorder {  // events.csv's events (a capped step is counted by the run's
 };
 }  // namespace
 
-SimulateResult simulate(const RunConfig& c, std::uint64_t run, const analysis::Rule& rule) {
+SimulateResult simulate(const RunConfig& c, std::uint64_t run, const analysis::Rule& rule,
+                        const std::function<void(double t)>& on_sample) {
   SimulateResult r;
   r.feet = c.model.feet;
   r.theta0 = initial_angles(c, run);
@@ -86,6 +87,7 @@ SimulateResult simulate(const RunConfig& c, std::uint64_t run, const analysis::R
           if (b.lanes.alive < 0.5 && b.lanes.fail_time < t) return;  // frozen: the record ends
           unpack(b, 0, now);
           sample_row(c.model, now, t, r.samples);
+          if (on_sample) on_sample(t);
         });
       },
       make_terrain(c));

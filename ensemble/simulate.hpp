@@ -1,6 +1,7 @@
 #pragma once
 /// One run end to end on the scalar reference path: `podia simulate`.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "config/run_config.hpp"
@@ -36,8 +37,11 @@ std::vector<double> initial_angles(const RunConfig& c, std::uint64_t run);
 Instance initial_state(const RunConfig& c, const std::vector<double>& theta0);
 
 /// Integrates one run to t_end (or to its failure) and records samples and events; the
-/// integrator stops at the rule's tilt backstop (rule.beta_max).
-SimulateResult simulate(const RunConfig& c, std::uint64_t run = 0, const analysis::Rule& rule = {});
+/// integrator stops at the rule's tilt backstop (rule.beta_max). `on_sample(t)`, when given,
+/// is called after every sample is recorded (the Python module's progress and Ctrl-C: an
+/// exception it throws ends the run there and leaves simulate); it changes no result.
+SimulateResult simulate(const RunConfig& c, std::uint64_t run = 0, const analysis::Rule& rule = {},
+                        const std::function<void(double t)>& on_sample = {});
 
 /// Appends one sample row (t, x, y, beta, W, theta_n, l_n, fa_n) of state s to `out`.
 void sample_row(const Model& m, const Instance& s, double t, std::vector<double>& out);

@@ -7,7 +7,7 @@ target_include_directories(podia_python PRIVATE ${PROJECT_SOURCE_DIR}/api/includ
 target_link_libraries(podia_python PRIVATE podia::driver podia_warnings)
 
 # the pure-Python half, copied beside the compiled one
-set(PODIA_PY_SOURCES podia/__init__.py podia/plot.py)
+set(PODIA_PY_SOURCES podia/__init__.py podia/plot.py podia/__init__.pyi podia/plot.pyi podia/py.typed)
 set(PODIA_PY_OUT)
 foreach(f ${PODIA_PY_SOURCES})
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/${f}
@@ -18,5 +18,5 @@ endforeach()
 add_custom_target(podia_python_files ALL DEPENDS ${PODIA_PY_OUT})
 add_dependencies(podia_python podia_python_files)
 
-install(TARGETS podia_python LIBRARY DESTINATION ${PODIA_PYTHON_INSTALL_DIR}/podia COMPONENT python)
-install(FILES ${PODIA_PY_SOURCES} DESTINATION ${PODIA_PYTHON_INSTALL_DIR}/podia COMPONENT python)
+install(TARGETS podia_python LIBRARY DESTINATION ${PODIA_PYTHON_INSTALL_DIR}/podia COMPONENT podia)
+install(FILES ${PODIA_PY_SOURCES} DESTINATION ${PODIA_PYTHON_INSTALL_DIR}/podia COMPONENT podia)

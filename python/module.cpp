@@ -7,10 +7,16 @@
 #include <pybind11/stl.h>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <exception>
+#include <memory>
+#include <mutex>
 #include <optional>
+#include <thread>
 
+#include "api/measures.hpp"
 #include "podia/podia.hpp"
 
 namespace py = pybind11;
@@ -163,6 +169,94 @@ auto interruptible(podia::api::SweepOptions& o, const std::optional<py::function
   return r;
 }
 
+/// One simulate, interruptible: the run integrates on a thread of its own while this (the
+/// caller's) thread waits with the GIL released, waking every 0.1 s to let Python handle its
+/// signals (PyErr_CheckSignals: Ctrl-C raises KeyboardInterrupt here) and to call
+/// `progress(t, t_end)`. On an interruption, or an exception from `progress`, the run is told
+/// to stop at its next sample; if it is past its samples (the verdict's pass), it finishes in
+/// the background and its result is dropped, so the call returns within about 0.1 s either way.
+struct SimulateJob {
+  podia::api::SimulateOptions options;
+  std::atomic<bool> stop{false};
+  std::atomic<double> t{0}, t_end{0};
+  std::mutex m;
+  std::condition_variable cv;
+  bool done = false;
+  podia::api::Run result;
+  std::exception_ptr error;
+};
+
+podia::api::Run simulate_interruptible(const std::string& preset, const std::string& config,
+                                       const std::vector<std::string>& sets, bool allow_large,
+                                       const std::optional<py::function>& progress) {
+  auto job = std::make_shared<SimulateJob>();
+  SimulateJob* j = job.get();
+  j->options.preset = preset;
+  j->options.config = config;
+  j->options.set = sets;
+  j->options.allow_large = allow_large;
+  j->options.progress = [j](double t, double t_end) {
+    if (j->stop.load()) throw Stop{};
+    j->t.store(t);
+    j->t_end.store(t_end);
+  };
+  std::thread worker([job] {
+    try {
+      job->result = podia::api::simulate(job->options);
+    } catch (...) {
+      job->error = std::current_exception();
+    }
+    const std::lock_guard lock(job->m);
+    job->done = true;
+    job->cv.notify_all();
+  });
+  double reported = -1;
+  for (;;) {
+    bool finished = false;
+    {
+      py::gil_scoped_release release;
+      std::unique_lock lock(j->m);
+      finished = j->cv.wait_for(lock, std::chrono::milliseconds(100), [j] { return j->done; });
+    }
+    if (finished) break;
+    bool raised = PyErr_CheckSignals() != 0;  // Ctrl-C: KeyboardInterrupt is now set
+    if (!raised && progress && j->t.load() != reported) {
+      reported = j->t.load();
+      try {
+        (*progress)(reported, j->t_end.load());
+      } catch (py::error_already_set& e) {
+        e.restore();
+        raised = true;
+      }
+    }
+    if (raised) {
+      j->stop.store(true);
+      {
+        py::gil_scoped_release release;
+        std::unique_lock lock(j->m);
+        finished = j->cv.wait_for(lock, std::chrono::milliseconds(500), [j] { return j->done; });
+      }
+      if (finished)
+        worker.join();
+      else
+        worker.detach();  // in the verdict's pass: it ends by itself; `job` keeps what it uses alive
+      throw py::error_already_set();
+    }
+  }
+  worker.join();
+  if (job->error) {
+    try {
+      std::rethrow_exception(job->error);
+    } catch (const Stop&) {  // cannot happen without stop: treated as an interruption
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
+      throw py::error_already_set();
+    }
+  }
+  if (progress && j->t_end.load() > 0 && reported != j->t_end.load())
+    (*progress)(j->t.load(), j->t_end.load());  // the last sample, so a bar ends full
+  return std::move(job->result);
+}
+
 /// Binds a search over a grid (`podia.sweep`, `podia.boundary`): the same arguments, run with
 /// the GIL released and Ctrl-C honoured; `to_dict` turns its result into a dict.
 template <class Result>
@@ -208,18 +302,27 @@ PYBIND11_MODULE(_podia, m) {
     }
     return out;
   });
+  m.def("measures", [] {
+    py::list out;
+    for (const auto& r : podia::driver::measure_table()) {
+      py::dict d;
+      d["table"] = r.table;
+      d["column"] = r.column;
+      d["type"] = r.type;
+      d["unit"] = r.unit;
+      d["meaning"] = r.meaning;
+      out.append(d);
+    }
+    return out;
+  });
   m.def(
       "simulate",
       [](const std::string& preset, const std::string& config, const std::vector<std::string>& sets,
-         bool allow_large) {
-        podia::api::Run r;
-        {
-          py::gil_scoped_release release;
-          r = podia::api::simulate({preset, config, sets, allow_large});
-        }
-        return run_dict(r);
+         bool allow_large, std::optional<py::function> progress) {
+        return run_dict(simulate_interruptible(preset, config, sets, allow_large, progress));
       },
-      py::arg("preset"), py::arg("config"), py::arg("sets"), py::arg("allow_large") = false);
+      py::arg("preset"), py::arg("config"), py::arg("sets"), py::arg("allow_large") = false,
+      py::arg("progress") = py::none());
   def_search(m, "sweep", &podia::api::sweep, &sweep_dict);
   def_search(m, "boundary", &podia::api::boundary, &boundary_dict);
 }

@@ -21,14 +21,15 @@ import io as _io
 import json as _json
 import math as _math
 import os as _os
+import re as _re
 
 import numpy as _np
 import pandas as _pd
 
 from . import _podia
 
-__all__ = ["simulate", "sweep", "boundary", "keys", "version", "Run", "Sweep", "Boundary", "toml_value", "toml_document",
-           "plot"]
+__all__ = ["simulate", "sweep", "boundary", "keys", "measures", "version", "Run", "Sweep", "Boundary", "toml_value",
+           "toml_document", "plot"]
 __version__ = _podia.version()
 
 
@@ -94,6 +95,35 @@ def toml_document(tables):
     return "\n".join(lines) + "\n"
 
 
+# The command's flags in a message, as the Python call's arguments (the same check said in
+# the caller's words): --preset 'x' -> preset='x', pass --allow-large -> pass allow_large=True.
+_WORDS = [(_re.compile(p), r) for p, r in (
+    (r"--allow-large", "allow_large=True"),
+    (r"--(preset|backend|precision|isa) '([^']*)'", r"\1='\2'"),
+    (r"--(backend|precision|isa) (\w+)", r"\1='\2'"),
+    (r"--(threads|chunk) (-?\d+)", r"\1=\2"),
+    (r"--set '([^']*)'", r"set entry '\1'"),
+)]
+
+
+def _python_words(message):
+    for pattern, repl in _WORDS:
+        message = pattern.sub(repl, message)
+    return message
+
+
+def _call(fn, *args):
+    """``fn(*args)`` with a ValueError's message in Python's words (same type, same text
+    otherwise)."""
+    try:
+        return fn(*args)
+    except ValueError as e:
+        words = _python_words(str(e))
+        if words == str(e):
+            raise
+        raise type(e)(words) from None
+
+
 def _sets(set_, keys_):
     """``--set`` strings from a dict of dotted keys and from keyword arguments."""
     out = []
@@ -108,7 +138,9 @@ class Run:
     Attributes: ``t, x, y, beta, W`` (numpy arrays, one value a sample); ``theta, l, fa``
     (shaped (N, samples): foot n's angle, length (NaN while detached: with tau = 0 a foot
     reattaches at once, so only while its swing ray finds no ground within l_max) and active force);
-    ``events`` (a DataFrame ``t, foot, kind``); ``verdict`` (a dict: ``status``, ``failure``,
+    ``attached`` and ``mode`` (shaped (N, samples): whether foot n is attached at each sample, and
+    its mode there: 1 pushing, -1 pulling, 0 detached; the state after every event up to and at the
+    sample's time); ``events`` (a DataFrame ``t, foot, kind``); ``verdict`` (a dict: ``status``, ``failure``,
     ``failure_time``, ``gait``); ``measures`` (a dict, run.json's ``measures``);
     ``parameters`` (the resolved parameters, a dict); ``trajectory`` (a DataFrame with
     trajectory.csv's columns); ``json`` (run.json's content, less the wall time and the final
@@ -128,6 +160,7 @@ class Run:
         self.events = _pd.DataFrame({"t": _np.asarray(d["event_t"], dtype=float),
                                      "foot": _np.asarray(d["event_foot"], dtype=_np.int64),
                                      "kind": _pd.Series(d["event_kind"], dtype=object)})
+        self.attached, self.mode = _foot_states(n, self.t, self.events)
         self.verdict = {"status": d["status"], "failure": d["failure"],
                         "failure_time": d["failure_time"], "gait": d["gait"]}
         self.status, self.failure, self.gait = d["status"], d["failure"], d["gait"]
@@ -145,6 +178,37 @@ class Run:
         v = self.verdict
         what = v["gait"] if v["status"] == "ok" else f"{v['failure']} at t = {v['failure_time']:g}"
         return f"<podia.Run {self.feet} feet, {len(self.t)} samples, {len(self.events)} events, {v['status']}: {what}>"
+
+
+def _foot_states(feet, t, events):
+    """(attached, mode) per foot and sample from the events: the state after the last event at
+    or before each sample (events at one time apply in their order: detach then attach is a
+    reattachment)."""
+    attached = _np.zeros((feet, len(t)), dtype=bool)
+    mode = _np.zeros((feet, len(t)), dtype=_np.int8)
+    kinds = events["kind"].to_numpy()
+    times = events["t"].to_numpy()
+    feet_of = events["foot"].to_numpy()
+    for n in range(feet):
+        sel = feet_of == n
+        et, ek = times[sel], kinds[sel]
+        att, push = _np.zeros(len(et), dtype=bool), _np.zeros(len(et), dtype=bool)
+        a, p = False, False
+        for i, k in enumerate(ek):
+            if k == "attach":
+                a = True
+            elif k == "detach":
+                a = False
+            elif k == "push":
+                p = True
+            elif k == "pull":
+                p = False
+            att[i], push[i] = a, p
+        idx = _np.searchsorted(et, t, side="right") - 1
+        have = idx >= 0
+        attached[n, have] = att[idx[have]]
+        mode[n, have] = _np.where(att[idx[have]], _np.where(push[idx[have]], 1, -1), 0)
+    return attached, mode
 
 
 class Sweep:
@@ -165,6 +229,43 @@ class Sweep:
         self.summary = self.metadata.get("summary", {})
         self.limits = self.metadata.get("limits")
         self.axes = [a["name"] for a in self.metadata.get("axes", [])]
+
+    def to_xarray(self):
+        """The sweep as an ``xarray.Dataset`` over its axes: every cells.csv column on the axes
+        (``ds.bounce_fraction.plot()``), and every results.csv measure on the axes and ``state``
+        (a cell's runs), each with its unit and meaning as attributes (``units``,
+        ``long_name``: :func:`measures`). ``ds.to_netcdf(path)`` writes it where netCDF4 or
+        h5netcdf is installed. Needs xarray (Debian: python3-xarray).
+
+        >>> ds = s.to_xarray()
+        >>> ds.bounce_fraction.sel(mg=1.5).values  # doctest: +SKIP
+        """
+        try:
+            import xarray as _xr  # noqa: F401 (pandas' to_xarray imports it)
+        except ImportError as e:
+            raise ImportError("podia: Sweep.to_xarray needs xarray (Debian: apt install python3-xarray; "
+                              "or pip install xarray)") from e
+        axes = list(self.axes)
+        if not axes:
+            raise ValueError("to_xarray: this sweep has no axes")
+        cells = self.cells.drop(columns=["cell"]).set_index(axes).to_xarray()
+        runs = self.results.drop(columns=["run", "cell"]).set_index(axes + ["state"]).to_xarray()
+        ds = _xr.merge([cells, runs.drop_vars([v for v in runs.data_vars if v in cells.data_vars])])
+        info = measures()
+        for table, part in (("cells", cells), ("results", runs)):
+            rows = info[info["table"] == table].set_index("column")
+            for v in part.data_vars:
+                if v in rows.index:
+                    ds[v].attrs.update(units=rows.loc[v, "unit"], long_name=rows.loc[v, "meaning"])
+        keys_ = keys().set_index("key")
+        for a in axes:
+            k = a if "." in a else f"model.{a}"
+            if k in keys_.index:
+                ds[a].attrs.update(units=keys_.loc[k, "unit"], long_name=keys_.loc[k, "meaning"])
+        ds["state"].attrs.update(long_name="a cell's run (initial state or perturbation draw)")
+        ds.attrs.update(podia_version=self.metadata.get("podia_version", ""), preset=self.metadata.get("preset", ""),
+                        kind=self.metadata.get("kind", ""))
+        return ds
 
     def __repr__(self):
         s = self.summary
@@ -206,7 +307,7 @@ class Boundary:
                 f"{' over ' + self.outer if self.outer else ''}; {self.runs} runs (a grid: {self.grid_runs})>")
 
 
-def simulate(preset="crawl", config=None, set=None, allow_large=False, **keys):
+def simulate(preset="crawl", config=None, set=None, allow_large=False, progress=None, **keys):
     """One run on the scalar reference path, as ``podia simulate --preset PRESET``.
 
     ``preset``: a run preset (``podia simulate --help`` lists every one) or None; ``config``:
@@ -221,9 +322,13 @@ def simulate(preset="crawl", config=None, set=None, allow_large=False, **keys):
 
     ``allow_large``: run even when the estimated steps or memory are over the command's caps
     (``--allow-large``); otherwise such a run raises ValueError before any work.
+    ``progress``: called as ``progress(t, t_end)`` about every 0.1 s while the run integrates,
+    and once at its end (an exception it raises stops the run and comes out of simulate).
+    Ctrl-C stops the run within about 0.1 s with KeyboardInterrupt; the GIL is released
+    meanwhile, so other Python threads run.
     """
-    return Run(_podia.simulate(preset or "", _os.fspath(config) if config else "", _sets(set, keys),
-                               bool(allow_large)))
+    return Run(_call(_podia.simulate, preset or "", _os.fspath(config) if config else "", _sets(set, keys),
+                     bool(allow_large), progress))
 
 
 def sweep(config=None, preset=None, set=None, threads=0, precision="double", isa="auto", chunk=64,
@@ -247,8 +352,8 @@ def sweep(config=None, preset=None, set=None, threads=0, precision="double", isa
     (16, 2)
     """
     path, text = _config("sweep", config, preset)
-    return Sweep(_podia.sweep(preset or "", path, text, _sets(set, {}), int(threads), int(chunk), precision, isa,
-                              backend, progress, bool(allow_large)))
+    return Sweep(_call(_podia.sweep, preset or "", path, text, _sets(set, {}), int(threads), int(chunk), precision,
+                       isa, backend, progress, bool(allow_large)))
 
 
 def boundary(config=None, preset=None, set=None, threads=0, precision="double", isa="auto", chunk=64,
@@ -269,8 +374,8 @@ def boundary(config=None, preset=None, set=None, threads=0, precision="double", 
     >>> b.boundary[["kind", "estimate", "interval_lo", "interval_hi"]]  # doctest: +SKIP
     """
     path, text = _config("boundary", config, preset)
-    return Boundary(_podia.boundary(preset or "", path, text, _sets(set, {}), int(threads), int(chunk), precision,
-                                    isa, backend, progress, bool(allow_large)))
+    return Boundary(_call(_podia.boundary, preset or "", path, text, _sets(set, {}), int(threads), int(chunk),
+                          precision, isa, backend, progress, bool(allow_large)))
 
 
 def _config(what, config, preset):
@@ -288,6 +393,19 @@ def __getattr__(name):
         import importlib
         return importlib.import_module(".plot", __name__)
     raise AttributeError(f"module 'podia' has no attribute '{name}'")
+
+
+def measures():
+    """Every column of results.csv (one row a run: ``Sweep.results``) and cells.csv (one row a
+    cell: ``Sweep.cells``) with its type, unit and meaning, as a DataFrame ``table, column,
+    type, unit, meaning`` (what ``podia measures`` prints). Units are model units: L = l_max -
+    l_min, T, F = k_p L, rad; ``-`` for none; ``<axes>`` stands for the sweep's axes.
+
+    >>> m = podia.measures().set_index("column")
+    >>> m.loc["mean_speed", "unit"]
+    'L/T'
+    """
+    return _pd.DataFrame(_podia.measures(), columns=["table", "column", "type", "unit", "meaning"])
 
 
 def keys():

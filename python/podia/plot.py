@@ -72,11 +72,23 @@ def _grid(sweep, column):
 
 
 def _edges(v):
-    """Cell edges around sorted centres (half-way between; one step beyond the ends)."""
+    """Cell edges around sorted centres (half-way between; one step beyond the ends). An axis
+    with one value has no step to take: its edges are -0.5 and 0.5 around position 0 (see
+    :func:`_one_value_axis`), not a range made up around the value."""
     if len(v) == 1:
-        return _np.array([v[0] - 0.5, v[0] + 0.5])
+        return _np.array([-0.5, 0.5])
     mid = (v[1:] + v[:-1]) / 2
     return _np.concatenate([[2 * v[0] - mid[0]], mid, [2 * v[-1] - mid[-1]]])
+
+
+def _one_value_axis(axis, name, values):
+    """An axis of one value drawn as what it is: one tick at the value, no range around it."""
+    if len(values) != 1:
+        return False
+    axis.set_ticks([0])
+    axis.set_ticklabels([f"{values[0]:g}"])
+    axis.set_label_text(f"{name} (one value)")
+    return True
 
 
 def gait_of_cells(cells, fail_threshold=0.5):
@@ -114,18 +126,27 @@ def phase_map(sweep, kind="gait", value="bounce_fraction", limits=True, ax=None,
         fig.colorbar(mesh, ax=ax, label=value)
     else:
         raise ValueError(f"phase map: kind '{kind}': must be gait or fraction")
+    one_a = _one_value_axis(ax.xaxis, a, av)
+    one_b = _one_value_axis(ax.yaxis, b, bv)
     lim = sweep.limits
-    if limits and lim:
+    if limits and lim and not one_b:  # a limit is a value along b: none to draw on a one-value b
         for name, style in (("lower", "k--"), ("upper", "k-"), ("boundary", "w:")):
             curve = lim.get(name) or {}
             x = _np.asarray(curve.get("along", []), dtype=float)
             y = _np.asarray([_np.nan if v is None else v for v in curve.get("value", [])], dtype=float)
-            if len(x) and _np.isfinite(y).any():
-                ax.plot(x, y, style, lw=1.5, label=name)
+            if one_a:
+                x = _np.zeros_like(x)
+            ok = _np.isfinite(x) & _np.isfinite(y)
+            if ok.sum() >= 2:
+                ax.plot(x[ok], y[ok], style, lw=1.5, label=name)
+            elif ok.sum() == 1:  # one point: a marker, so that the legend names what is drawn
+                ax.plot(x[ok], y[ok], style[0] + "o", ms=6, label=name)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(loc="upper left", fontsize="small")
-    ax.set_xlabel(a)
-    ax.set_ylabel(b)
+    if not one_a:
+        ax.set_xlabel(a)
+    if not one_b:
+        ax.set_ylabel(b)
     ax.set_title(f"{len(sweep.results)} runs, {len(sweep.cells)} cells")
     if path is not None:
         save(fig, path, formats)
@@ -171,26 +192,38 @@ def robustness(sweep, path=None, formats=("png", "pdf", "svg")):
     return fig
 
 
-def run_figure(run, path=None, formats=("png", "pdf", "svg")):
+def run_figure(run, path=None, formats=("png", "pdf", "svg"), window=None):
     """The figure of one run (a :class:`podia.Run`): the body's path, the tilt, the foot
-    angles, lengths and active forces against time, the events as ticks.
+    angles, lengths and active forces against time, the events as ticks. ``window=(a, b)``:
+    only the samples and events with a <= t <= b (the path too), on a time axis from a to b.
 
     >>> fig = podia.plot.run_figure(podia.simulate(preset="crawl", t_end=20), path="run.pdf")  # doctest: +SKIP
     """
+    t = run.t
+    keep = _np.ones(len(t), dtype=bool)
+    ev = run.events
+    if window is not None:
+        a, b = (float(w) for w in window)
+        if not a < b:
+            raise ValueError(f"run_figure: window=({a:g}, {b:g}) must have a < b")
+        keep = (t >= a) & (t <= b)
+        if not keep.any():
+            raise ValueError(f"run_figure: no samples in window=({a:g}, {b:g}) (the run has t = {t[0]:g} .. {t[-1]:g})")
+        ev = ev[(ev["t"] >= a) & (ev["t"] <= b)]
+    t = t[keep]
     fig = _Figure(figsize=(10, 8), layout="constrained")
     axes = fig.subplots(3, 2)
-    axes[0, 0].plot(run.x, run.y, color="#1f3b5a")
+    axes[0, 0].plot(run.x[keep], run.y[keep], color="#1f3b5a")
     axes[0, 0].set_xlabel("x")
     axes[0, 0].set_ylabel("y")
     axes[0, 0].set_title("path of the body")
-    axes[0, 1].plot(run.t, run.beta, color="#1f3b5a")
+    axes[0, 1].plot(t, run.beta[keep], color="#1f3b5a")
     axes[0, 1].set_ylabel("beta (rad)")
     for ax, data, name in ((axes[1, 0], run.theta, "theta (rad)"), (axes[1, 1], run.l, "l"),
                            (axes[2, 0], run.fa, "fa")):
         for n in range(run.feet):
-            ax.plot(run.t, data[n], lw=0.7)
+            ax.plot(t, data[n][keep], lw=0.7)
         ax.set_ylabel(name)
-    ev = run.events
     kinds = sorted(ev["kind"].unique()) if len(ev) else []
     for i, k in enumerate(kinds):
         e = ev[ev["kind"] == k]
@@ -200,6 +233,8 @@ def run_figure(run, path=None, formats=("png", "pdf", "svg")):
         axes[2, 1].legend(loc="upper right", fontsize="x-small", ncol=len(kinds))
     for ax in (axes[0, 1], axes[1, 0], axes[1, 1], axes[2, 0], axes[2, 1]):
         ax.set_xlabel("t")
+        if window is not None:
+            ax.set_xlim(a, b)
     v = run.verdict
     fig.suptitle(f"{run.feet} feet: {v['status']}, {v['gait'] if v['status'] == 'ok' else v['failure']}")
     if path is not None:

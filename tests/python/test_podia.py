@@ -112,6 +112,7 @@ def test_threads_chunk_and_isa_do_not_change_results():
 
 
 def test_bad_keys_and_values_raise_value_error_in_the_commands_words(tmp_path):
+    """The command's message, but for its flags, which are said as the call's arguments."""
     with pytest.raises(ValueError) as e:
         podia.simulate(preset="crawl", mg=-1.0)
     msg = str(e.value)
@@ -124,7 +125,7 @@ def test_bad_keys_and_values_raise_value_error_in_the_commands_words(tmp_path):
         podia.simulate(preset="crawl", no_such_key=1)
     with pytest.raises(ValueError, match="nope"):
         podia.sweep(preset="nope")
-    with pytest.raises(ValueError, match="--precision"):
+    with pytest.raises(ValueError, match="precision='half'"):
         podia.sweep(preset="phase-mg-fmax", set=SMALL, precision="half")
 
 
@@ -241,18 +242,18 @@ def test_boundary_bad_input_raises_value_error(tmp_path):
 
 def test_the_commands_work_caps_apply_to_the_library():
     huge = {"sweep.initial_states": 1000, "sweep.mg": {"from": 0.5, "to": 3.0, "steps": 1000}, "t_end": 100}
-    with pytest.raises(ValueError, match="allow-large"):
+    with pytest.raises(ValueError, match="allow_large=True"):
         podia.sweep(preset="phase-mg-fmax", set=huge)  # refused before any work: this returns at once
-    with pytest.raises(ValueError, match="allow-large"):
+    with pytest.raises(ValueError, match="allow_large=True"):
         podia.simulate(preset="crawl", t_end=1e6, dt=1e-4)
 
 
 def test_counts_over_their_maximum_raise_and_the_next_sweep_still_runs():
     # (threads=100000 once made the next sweep kill the interpreter)
     for threads in (100000, 65537, 1025):
-        with pytest.raises(ValueError, match="--threads"):
+        with pytest.raises(ValueError, match=f"threads={threads}"):
             podia.sweep(preset="phase-mg-fmax", set=SMALL, threads=threads)
-    with pytest.raises(ValueError, match="--chunk"):
+    with pytest.raises(ValueError, match="chunk=1048577"):
         podia.sweep(preset="phase-mg-fmax", set=SMALL, chunk=2**20 + 1)
     assert len(podia.sweep(preset="phase-mg-fmax", set=SMALL, threads=1).results) == 12
 

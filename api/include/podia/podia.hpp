@@ -49,6 +49,10 @@ struct SimulateOptions {
   std::string config;            ///< a TOML file, or empty
   std::vector<std::string> set;  ///< "key=value" as --set (TOML values): "mg=2", "rule.beta_max=0.3"
   bool allow_large = false;      ///< run even over the command's caps on steps and memory
+  /// Called as progress(t, t_end) after every sample of the run, from the thread that calls
+  /// simulate; an exception it throws stops the run and leaves simulate (the Python module's
+  /// progress= and Ctrl-C). The verdict's pass after the samples calls nothing.
+  std::function<void(double t, double t_end)> progress;
 };
 
 /// One event of a run.
