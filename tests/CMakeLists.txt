@@ -22,6 +22,10 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")  # the AVX-512 lane checks, ru
 endif()
 podia_test_folder(io podia::io podia::tables podia::ensemble podia::presets)
 podia_test_folder(backend podia::backend podia::presets)
+target_compile_definitions(podia_backend_test PRIVATE PODIA_MODULE_BUILD_DIR="${PODIA_MODULE_BUILD_DIR}")
+if(TARGET podia_render_module)
+  add_dependencies(podia_backend_test podia_render_module)
+endif()
 podia_test_folder(analysis podia::analysis)
 podia_test_folder(ensemble podia::ensemble podia::presets podia::analysis)
 podia_test_folder(apps podia::kernels podia::analysis podia::presets)
@@ -65,8 +69,15 @@ find_program(PODIA_DPKG_DEB dpkg-deb)
 if(PODIA_DPKG_DEB)
   add_test(NAME install.package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/package_test.sh ${PROJECT_BINARY_DIR}
                                         ${Python_EXECUTABLE})
-  # both install the whole tree; one at a time
+  # both install the whole tree; one at a time. 77: no root for the scratch root's mount namespace
   set_tests_properties(install.consumer install.package PROPERTIES RESOURCE_LOCK podia_install)
+  set_tests_properties(install.package PROPERTIES LABELS package SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+if(TARGET podia_python)
+  # pyproject.toml: pip install into a venv, building in this tree (setup.py)
+  add_test(NAME install.pip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/pip_test.sh ${PROJECT_SOURCE_DIR}
+                                    ${PROJECT_BINARY_DIR} ${Python_EXECUTABLE})
+  set_tests_properties(install.pip PROPERTIES LABELS package RESOURCE_LOCK podia_install TIMEOUT 300)
 endif()
 endif()
 

@@ -6,8 +6,11 @@
 
 #include <bit>
 #include <cstdint>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
+#include "backend/module.hpp"
 #include "config/run_config.hpp"
 #include "ensemble/sweep.hpp"
 
@@ -75,6 +78,38 @@ TEST(Backend, ABackendThisBuildOrMachineCannotGiveIsBadInput) {
                ConfigError);
   // auto with several ranks integrates on the CPUs
   EXPECT_EQ(make_backend("auto", s.engine(), opt, Distributed{0, 2})->describe()["backend"], "cpu");
+}
+
+// The CUDA backend is the module libpodia_cuda.so, opened at run time (backend/module.hpp).
+// Where it is not installed, cuda fails with one line naming it and auto stays on the CPU.
+// (Each test runs in a process of its own: module::open remembers what it found.)
+TEST(Backend, WithoutTheCudaModuleCudaSaysSoInOneLineAndAutoRunsOnTheCpu) {
+  ::setenv("PODIA_MODULE_DIR", "/nonexistent/podia-modules", 1);
+  const SweepSpec s = small_sweep();
+  const EngineOptions opt{Isa::scalar, Precision::f64, 1, 8};
+  try {
+    make_backend("cuda", s.engine(), opt, Distributed{});
+    ADD_FAILURE() << "cuda without its module";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("libpodia_cuda.so"), std::string::npos) << m;
+    EXPECT_NE(m.find("is not installed"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+  EXPECT_EQ(make_backend("auto", s.engine(), opt, Distributed{})->describe()["backend"], "cpu");
+  ::unsetenv("PODIA_MODULE_DIR");
+}
+
+TEST(Backend, AModuleFromAnotherBuildOrWithoutItsEntryIsRefused) {
+  // this build's module folder holds the render module, whose entry is not the CUDA one
+  ::setenv("PODIA_MODULE_DIR", PODIA_MODULE_BUILD_DIR, 1);
+  std::string why;
+  EXPECT_EQ(module::open("libpodia_render.so", "podia_cuda_entry", &why), nullptr);
+  EXPECT_NE(why.find("another build"), std::string::npos) << why;
+  EXPECT_EQ(module::open("libpodia_nothing.so", "x", &why), nullptr);
+  EXPECT_EQ(why, "is not installed");
+  EXPECT_NE(module::abi_tag().find("podia-module-1"), std::string::npos);
+  ::unsetenv("PODIA_MODULE_DIR");
 }
 
 }  // namespace
