@@ -59,7 +59,8 @@ case $mode in
       sleep 0.05
     done
     victim=""
-    for c in $(pgrep -x podia); do  # rank 1 of this job: its environment carries our tag
+    # rank 1 of this job: its environment carries our tag (under mpirun, podia execs podia-mpi)
+    for c in $(pgrep -x 'podia(-mpi)?'); do
       env=$(tr '\0' '\n' < "/proc/$c/environ" 2>/dev/null) || continue
       grep -qx "PODIA_TEST_TAG=$work" <<< "$env" && grep -qx OMPI_COMM_WORLD_RANK=1 <<< "$env" && victim=$c
     done
