@@ -141,7 +141,8 @@ class Run:
     ``attached`` and ``mode`` (shaped (N, samples): whether foot n is attached at each sample, and
     its mode there: 1 pushing, -1 pulling, 0 detached; the state after every event up to and at the
     sample's time); ``events`` (a DataFrame ``t, foot, kind``); ``verdict`` (a dict: ``status``, ``failure``,
-    ``failure_time``, ``gait``); ``measures`` (a dict, run.json's ``measures``);
+    ``failure_time``, ``gait``); ``measures`` (a dict, run.json's ``measures``, with NaN where
+    run.json has null: a measure without a value is NaN everywhere in Python);
     ``parameters`` (the resolved parameters, a dict); ``trajectory`` (a DataFrame with
     trajectory.csv's columns); ``json`` (run.json's content, less the wall time and the final
     state).
@@ -165,7 +166,9 @@ class Run:
                         "failure_time": d["failure_time"], "gait": d["gait"]}
         self.status, self.failure, self.gait = d["status"], d["failure"], d["gait"]
         self.failure_time = d["failure_time"]
-        self.measures = _json.loads(d["measures_json"])
+        # run.json writes a measure with no value (NaN) as null: here it is NaN again, as in
+        # verdict["failure_time"] and the sweep's tables, so one test (math.isnan) fits all
+        self.measures = {k: _math.nan if v is None else v for k, v in _json.loads(d["measures_json"]).items()}
         self.parameters = _json.loads(d["parameters_json"])
         self.json = _json.loads(d["json"])
 

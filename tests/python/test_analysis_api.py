@@ -172,3 +172,10 @@ def test_ctrl_c_interrupts_a_simulate_within_a_second():
     with pytest.raises(KeyboardInterrupt):  # and Python's own handler is in place
         os.kill(os.getpid(), signal.SIGINT)
         time.sleep(1)
+
+
+def test_a_measure_without_a_value_is_nan_in_the_run_as_in_its_verdict():
+    ok = podia.simulate(preset="crawl", t_end=5)
+    assert ok.json["measures"]["failure_time"] is None  # run.json's null
+    assert np.isnan(ok.measures["failure_time"]) and np.isnan(ok.verdict["failure_time"])
+    assert not any(v is None for v in ok.measures.values())

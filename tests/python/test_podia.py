@@ -5,6 +5,7 @@ command and PYTHONPATH to build/python."""
 
 import io
 import json
+import math
 import os
 import signal
 import subprocess
@@ -60,7 +61,10 @@ def test_simulate_equals_the_command(tmp_path):
     assert run.events["kind"].tolist() == ev["kind"].tolist()
     assert run.events["foot"].tolist() == ev["foot"].tolist()
     doc = json.loads((tmp_path / "run.json").read_text())
-    assert run.measures == doc["measures"]
+    # the file's null (no value) is NaN in Python, as verdict["failure_time"] and the tables' nan
+    assert run.measures.keys() == doc["measures"].keys()
+    for k, v in doc["measures"].items():
+        assert (math.isnan(run.measures[k]) if v is None else run.measures[k] == v), k
     assert run.parameters == doc["parameters"]
     for k in ("status", "failure", "gait"):
         assert run.verdict[k] == doc["status"][k]
