@@ -93,6 +93,12 @@ if(NOT PODIA_SANITIZE AND Python_EXECUTABLE)
   add_test(NAME docs.blocks COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_blocks.py
                                     ${PODIA_DOCS_ARGS})
   set_tests_properties(docs.blocks PROPERTIES TIMEOUT 300)
+  if(TARGET podia_python)
+    # docs/python.md's python blocks, each alone in a fresh interpreter: self-contained, and current
+    add_test(NAME docs.python_blocks COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_python_blocks.py
+                                             ${PROJECT_SOURCE_DIR}/docs/python.md)
+    set_tests_properties(docs.python_blocks PROPERTIES TIMEOUT 300 ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+  endif()
 endif()
 
 # The whole tree follows .clang-format (scripts/check_format.sh --fix rewrites what does not).
