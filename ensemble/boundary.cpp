@@ -17,35 +17,6 @@ namespace {
   throw ConfigError("key '" + key + "': " + what);
 }
 
-/// A run measure by its name (the names of RunMeasures' fields and of results.csv's columns).
-double field(const analysis::RunMeasures& m, BoundaryMeasure which) {
-  switch (which) {
-    case BoundaryMeasure::mean_p:
-      return m.mean_p;
-    case BoundaryMeasure::mean_speed:
-      return m.mean_speed;
-    case BoundaryMeasure::mean_height:
-      return m.mean_height;
-    case BoundaryMeasure::x_displacement:
-      return m.x_displacement;
-    case BoundaryMeasure::y_std:
-      return m.y_std;
-    case BoundaryMeasure::band_amplitude:
-      return m.band_amplitude;
-    case BoundaryMeasure::frequency:
-      return m.frequency;
-    case BoundaryMeasure::cost_of_locomotion:
-      return m.cost_of_locomotion;
-    case BoundaryMeasure::cost_of_transport:
-      return m.cost_of_transport;
-    case BoundaryMeasure::mean_stroke:
-      return m.mean_stroke;
-    case BoundaryMeasure::limits:
-      break;
-  }
-  return analysis::RunMeasures::nan;
-}
-
 /// One bracket of one statistic in one column: grid indices a < b whose probes differ in side.
 struct Bracket {
   int column;
@@ -199,7 +170,7 @@ ProbeValue probe_value(Statistic stat, BoundaryMeasure measure, std::span<const 
       double sum = 0, sq = 0;
       int c = 0;
       for (const auto& m : runs)
-        if (const double v = field(m, measure); std::isfinite(v)) sum += v, sq += v * v, ++c;
+        if (const double v = measure_value(m, measure); std::isfinite(v)) sum += v, sq += v * v, ++c;
       if (c == 0) return {nan, nan, 0};
       const double mean = sum / c;
       const double var = c > 1 ? std::max(0.0, (sq - c * mean * mean) / (c - 1)) : nan;

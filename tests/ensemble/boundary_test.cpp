@@ -244,6 +244,42 @@ TEST(Boundary, FindsSeveralCrossingsInOneColumnAndAMeasuresMean) {
   EXPECT_DOUBLE_EQ(Rb.crossings[1].bracket_hi, 0.8);
 }
 
+TEST(Boundary, EveryNumberMeasureOfTheRunMeasuresListCanBeSearched) {
+  // push_work (once missing from a hand list) is the inner value: it rises through 0.62 once
+  const BoundarySpec s = spec_of(std::string(kOneAxis) + "measure = \"push_work\"\nlevel = 0.62\n");
+  const RoundRunner work = [&s](const std::vector<std::int64_t>& runs) {
+    std::vector<analysis::RunMeasures> out;
+    for (std::int64_t r : runs) {
+      analysis::RunMeasures m;
+      m.push_work = s.inner_value(int((r / s.grid.states) % s.inner_points()));
+      out.push_back(m);
+    }
+    return out;
+  };
+  const BoundaryResult R = find_boundaries(s, work);
+  ASSERT_EQ(R.crossings.size(), 1u);
+  EXPECT_EQ(R.crossings[0].kind, "rise");
+  EXPECT_NEAR(R.crossings[0].estimate, 0.62, 1e-12);
+  // every double or int field is a word of boundary.measure, read back as that field
+  analysis::RunMeasures m;
+  m.pull_fraction = 0.25, m.x_total = 7.5, m.steps = 3;
+  for (const char* name : {"pull_fraction", "x_total", "steps"}) {
+    const BoundarySpec b = spec_of(std::string(kOneAxis) + "measure = \"" + name + "\"\nlevel = 2.0\n");
+    EXPECT_EQ(to_string(b.settings.measure), name);
+  }
+  EXPECT_EQ(measure_value(m, spec_of(std::string(kOneAxis) + "measure = \"x_total\"\n").settings.measure),
+            7.5);
+  EXPECT_EQ(measure_value(m, spec_of(std::string(kOneAxis) + "measure = \"steps\"\n").settings.measure), 3.0);
+  std::size_t fields = 0;
+#define PODIA_X(...) ++fields;
+  PODIA_RUN_MEASURES(PODIA_X)
+#undef PODIA_X
+  EXPECT_EQ(searchable_measures.size(), fields - 2);  // all but failure and gait
+  // the failure clause and the gait are what measure = "limits" follows, not a mean
+  for (const char* name : {"failure", "gait"})
+    EXPECT_THROW(spec_of(std::string(kOneAxis) + "measure = \"" + name + "\"\n"), ConfigError) << name;
+}
+
 TEST(Boundary, SeedsAColumnFromItsNeighboursAndFallsBackToAScan) {
   // three mg columns; stable runs bounce from x = 0.1 + 0.2 mg and fail from 0.6 + 0.2 mg (+ a hair)
   const std::string doc =
