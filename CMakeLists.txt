@@ -87,6 +87,7 @@ if(PODIA_WITH_CUDA)
 endif()
 add_subdirectory(cuda)
 add_subdirectory(backend)  # cpu / mpi / cuda behind one interface: after cuda/, which it links
+add_subdirectory(study)    # what a study is (the boundary search): above execution, below the driver
 add_subdirectory(api)      # the one driver (podia::driver) and the public library (podia::podia)
 if(PODIA_WITH_PYTHON)
   # Debian's interpreter has the python3-* packages; a pyenv python3 earlier on PATH may not

@@ -4,7 +4,7 @@ add_library(podia_driver driver.cpp)
 add_library(podia::driver ALIAS podia_driver)
 add_dependencies(podia_driver podia_version)  # podia_version.hpp (apps/CMakeLists.txt)
 target_include_directories(podia_driver PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${PROJECT_BINARY_DIR}/apps/generated)
-target_link_libraries(podia_driver PUBLIC podia::ensemble podia::backend podia::config podia::analysis podia::tables
+target_link_libraries(podia_driver PUBLIC podia::ensemble podia::study podia::backend podia::config podia::analysis podia::tables
                                    PRIVATE podia_warnings)
 
 # podia::podia: the public library, <podia/podia.hpp> (plain types only). Shared, with every

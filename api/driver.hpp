@@ -17,10 +17,10 @@
 #include "analysis/run_measures.hpp"
 #include "backend/backend.hpp"
 #include "config/run_config.hpp"
-#include "ensemble/boundary.hpp"
 #include "ensemble/engine.hpp"
 #include "ensemble/simulate.hpp"
 #include "ensemble/sweep.hpp"
+#include "study/boundary.hpp"
 
 namespace podia::driver {
 

@@ -15,10 +15,10 @@
 #include "apps/out_folder.hpp"
 #include "backend/backend.hpp"
 #include "config/boundary_config.hpp"
-#include "ensemble/boundary.hpp"
 #include "ensemble/distributed.hpp"
 #include "io/io.hpp"
 #include "io/results_io.hpp"
+#include "study/boundary.hpp"
 #if PODIA_HAVE_RENDER
 #include "render/boundary.hpp"
 #endif

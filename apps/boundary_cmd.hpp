@@ -15,7 +15,7 @@ struct BoundaryArgs {
   bool allow_large = false;  ///< lift the caps on estimated work and memory
 };
 
-/// `podia boundary`: finds the boundaries (ensemble/boundary.hpp) and writes boundary.csv,
+/// `podia boundary`: finds the boundaries (study/boundary.hpp) and writes boundary.csv,
 /// results.csv (the probes' runs, as a sweep's rows), probes.csv (their cell statistics),
 /// boundary.json (+ boundary.png). The same layering, presets, checkpoint, --resume, lock and
 /// exit codes as `podia sweep`. With `out`, the search's crossings and fits are handed back too

@@ -1,6 +1,6 @@
 #pragma once
 /// A boundary document (`podia boundary`): a sweep document (config/sweep_config.hpp) plus a
-/// [boundary] table (config/boundary_keys.hpp). Only the input lives here; ensemble/boundary.hpp
+/// [boundary] table (config/boundary_keys.hpp). Only the input lives here; study/boundary.hpp
 /// turns it into probes.
 #include <toml++/toml.h>
 

@@ -2,11 +2,11 @@
 #
 # Each SIMD width is compiled in its own file with its own flags, and chosen at run time
 # (engine.cpp), so one binary runs on AVX2 and AVX-512 machines alike (the x86-64-v3 baseline, top level).
-add_library(podia_ensemble simulate.cpp engine.cpp runner_sse2.cpp sweep.cpp distributed.cpp boundary.cpp)
+add_library(podia_ensemble simulate.cpp engine.cpp runner_sse2.cpp sweep.cpp distributed.cpp)
 add_library(podia::ensemble ALIAS podia_ensemble)
 target_include_directories(podia_ensemble PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(podia_ensemble PUBLIC podia::kernels podia::config podia::analysis podia::presets TBB::tbb
-                                     PRIVATE podia_warnings Eigen3::Eigen)
+                                     PRIVATE podia_warnings)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_sources(podia_ensemble PRIVATE runner_avx2.cpp runner_avx512.cpp)
   set_source_files_properties(runner_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
@@ -18,5 +18,5 @@ endif()
 # distributed.cpp is one process without MPI, and master/worker over MPI ranks with it.
 if(PODIA_WITH_MPI AND TARGET MPI::MPI_CXX)
   target_link_libraries(podia_ensemble PRIVATE MPI::MPI_CXX)
-  set_source_files_properties(distributed.cpp boundary.cpp PROPERTIES COMPILE_DEFINITIONS PODIA_HAVE_MPI=1)
+  set_source_files_properties(distributed.cpp PROPERTIES COMPILE_DEFINITIONS PODIA_HAVE_MPI=1)
 endif()

@@ -429,4 +429,16 @@ void check_same_everywhere(std::uint64_t key) {
 
 #endif
 
+void broadcast_runs(std::vector<std::int64_t>& runs) {
+#if PODIA_HAVE_MPI
+  if (Distributed::world().size <= 1) return;
+  long long n = (long long)runs.size();
+  MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  runs.resize(std::size_t(n));
+  if (n > 0) MPI_Bcast(runs.data(), int(n), MPI_INT64_T, 0, MPI_COMM_WORLD);
+#else
+  (void)runs;
+#endif
+}
+
 }  // namespace podia

@@ -15,6 +15,7 @@
 #include <functional>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "analysis/run_measures.hpp"
 #include "ensemble/engine.hpp"
@@ -65,6 +66,11 @@ void note_saved_before(std::int64_t rows);
 /// is written. Collective (call it on all ranks); rank 0 throws std::runtime_error naming a
 /// rank whose `key` differs from its own. Does nothing with one rank.
 void check_same_everywhere(std::uint64_t key);
+
+/// An MPI job's rounds (a boundary search's, study/boundary.hpp): rank 0's list of runs,
+/// copied to every rank (collective; call it on all ranks; nothing with one rank). The other
+/// ranks integrate each round's runs through the same Backend call; an empty list ends the search.
+void broadcast_runs(std::vector<std::int64_t>& runs);
 
 /// FNV-1a of a text: the same on every rank and build.
 std::uint64_t fingerprint(std::string_view text);

@@ -1,7 +1,7 @@
-// ensemble/boundary.hpp: the probe scheduler. Bisection on synthetic statistics whose
+// study/boundary.hpp: the probe scheduler. Bisection on synthetic statistics whose
 // crossings can be worked out by hand, the seeding of a column from its neighbours, the
 // errors of bad boundary documents, and real probes equal to the grid sweep's cells bit for bit.
-#include "ensemble/boundary.hpp"
+#include "study/boundary.hpp"
 
 #include <gtest/gtest.h>
 
@@ -59,7 +59,9 @@ BoundaryResult upper_search(int steps, const std::string& extra, const std::vect
       "}\ninitial_states = 4\n[boundary]\nresolution = 0.1\n" + extra);
   BoundaryResult R = find_boundaries(s, synthetic(s, [thr](int k, double) { return thr[std::size_t(k)]; }));
   EXPECT_GE(R.crossings.size(), 1u);
-  if (!R.crossings.empty()) EXPECT_EQ(R.crossings[0].kind, "upper");
+  if (!R.crossings.empty()) {
+    EXPECT_EQ(R.crossings[0].kind, "upper");
+  }
   return R;
 }
 

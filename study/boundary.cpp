@@ -1,14 +1,9 @@
-#include "ensemble/boundary.hpp"
+#include "study/boundary.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <set>
-
-#include "ensemble/distributed.hpp"
-#if PODIA_HAVE_MPI
-#include <mpi.h>
-#endif
 
 namespace podia {
 namespace {
@@ -769,18 +764,6 @@ nlohmann::json to_json(const BoundaryFit& f) {
   j["intercept_se"] = num(f.intercept_se);
   j["slope_interval"] = {num(f.curve.slope - 1.96 * f.slope_se), num(f.curve.slope + 1.96 * f.slope_se)};
   return j;
-}
-
-void broadcast_runs(std::vector<std::int64_t>& runs) {
-#if PODIA_HAVE_MPI
-  if (Distributed::world().size <= 1) return;
-  long long n = (long long)runs.size();
-  MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
-  runs.resize(std::size_t(n));
-  if (n > 0) MPI_Bcast(runs.data(), int(n), MPI_INT64_T, 0, MPI_COMM_WORLD);
-#else
-  (void)runs;
-#endif
 }
 
 }  // namespace podia
