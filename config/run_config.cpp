@@ -12,8 +12,8 @@
 #include <type_traits>
 #include <utility>
 
-#include "ensemble/random.hpp"  // header only: the counter-based draws of the rough ground
 #include "io/io.hpp"
+#include "kernels/random.hpp"   // the rough ground's draws
 #include "presets/presets.hpp"  // presets::joined
 
 namespace podia {
@@ -395,12 +395,12 @@ GroundProfile read_profile(const std::string& path, std::string_view where) {
 /// k_j ~ Normal(0, 1/l^2), phi_j uniform), tabulated every l/16 on [-extent, extent].
 std::pair<Table, Table> make_rough(const RunConfig& c) {
   constexpr int K = 64;
-  constexpr std::uint64_t stream = 4;  // beside ensemble/random.hpp's three streams
   const double h = c.rough_rms, l = c.rough_length, ext = c.rough_extent;
   std::vector<double> k(K), phase(K);
   for (int j = 0; j < K; ++j) {
-    k[std::size_t(j)] = random::normal(c.rough_seed, 0, stream, std::uint64_t(j)) / l;
-    phase[std::size_t(j)] = 2 * std::numbers::pi * random::uniform(c.rough_seed, 1, stream, std::uint64_t(j));
+    k[std::size_t(j)] = random::normal(c.rough_seed, 0, random::rough_ground, std::uint64_t(j)) / l;
+    phase[std::size_t(j)] =
+        2 * std::numbers::pi * random::uniform(c.rough_seed, 1, random::rough_ground, std::uint64_t(j));
   }
   const double dx = l / 16;
   const auto n = std::size_t(std::ceil(2 * ext / dx)) + 1;

@@ -5,8 +5,8 @@
 #include <numbers>
 
 #include "ensemble/driver.hpp"
-#include "ensemble/random.hpp"
 #include "kernels/foot.hpp"
+#include "kernels/random.hpp"
 #include "kernels/trig.hpp"
 
 namespace podia {

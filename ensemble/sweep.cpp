@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "ensemble/random.hpp"
 #include "ensemble/simulate.hpp"
+#include "kernels/random.hpp"
 
 namespace podia {
 
