@@ -54,17 +54,52 @@ static void print_error(const char* what) {
   std::fprintf(stderr, "podia: error: %s\n", podia::io::printable(what).c_str());
 }
 
-static int podia_main(int argc, char** argv) {
-  CLI::App app{"podia: ensemble simulator of sea-star locomotion (Heydari et al.)"};
-  app.set_version_flag("--version", PODIA_VERSION);
-  app.require_subcommand(1);
+namespace {
 
+/// Every command's options, bound to its arguments; `add` declares them in the order --help lists them.
+struct Commands {
+  podia::SimulateArgs sa;
+  std::string render_dir, render_units = "model";
+  bool render_movie = false;
+  podia::ReproduceArgs ra;
+  podia::StandArgs st;
+  bool keys_markdown = false;
+  podia::SweepArgs sw;
+  podia::BoundaryArgs bd;
+  podia::ConvergeArgs cv;
+  CLI::App *sim = nullptr, *render = nullptr, *repro = nullptr, *stand = nullptr, *keys = nullptr,
+           *sweep = nullptr, *bnd = nullptr, *conv = nullptr;
+  CLI::Option* conv_dts = nullptr;
+
+  void add(CLI::App& app);
+  void add_simulate(CLI::App& app);
+  void add_render(CLI::App& app);
+  void add_reproduce(CLI::App& app, const CLI::Validator& threads_check);
+  void add_stand(CLI::App& app);
+  void add_keys(CLI::App& app);
+  void add_sweep(CLI::App& app, const CLI::Validator& threads_check, const CLI::Validator& chunk_check);
+  void add_boundary(CLI::App& app, const CLI::Validator& threads_check, const CLI::Validator& chunk_check);
+  void add_converge(CLI::App& app);
+  /// Runs the command that was parsed; a ConfigError or another exception propagates.
+  int dispatch();
+};
+
+void Commands::add(CLI::App& app) {
   const CLI::Validator threads_check =
       count_of(podia::driver::max_threads, " (leave --threads out for every core)");
   const CLI::Validator chunk_check = count_of(podia::driver::max_chunk, "");
+  add_simulate(app);
+  add_render(app);
+  add_reproduce(app, threads_check);
+  add_stand(app);
+  add_keys(app);
+  add_sweep(app, threads_check, chunk_check);
+  add_boundary(app, threads_check, chunk_check);
+  add_converge(app);
+}
 
-  podia::SimulateArgs sa;
-  auto* sim = app.add_subcommand("simulate", "integrate one run; write trajectory.csv, events.csv, run.json");
+void Commands::add_simulate(CLI::App& app) {
+  sim = app.add_subcommand("simulate", "integrate one run; write trajectory.csv, events.csv, run.json");
   sim->add_option("--preset", sa.preset,
                   "a run preset: " + podia::presets::joined(podia::presets::run_preset_names()));
   sim->add_option("--config", sa.config, "a TOML file of parameter keys")->check(CLI::ExistingFile);
@@ -78,23 +113,22 @@ static int podia_main(int argc, char** argv) {
                   "label run.png in model units or in the paper's Table 1 units (asterias: mm, s, mN; "
                   "docs/model.md)")
       ->check(CLI::IsMember({"model", "asterias"}));
+}
 
-  std::string render_dir;
-  bool render_movie = false;
-  auto* render_cmd =
-      app.add_subcommand("render", "redraw the images of a sweep or run folder without rerunning");
-  render_cmd->add_option("DIR", render_dir, "a podia sweep or podia simulate output folder")->required();
-  render_cmd->add_flag("--movie", render_movie, "for a run folder, also write run.mp4");
-  std::string render_units = "model";
-  render_cmd
+void Commands::add_render(CLI::App& app) {
+  render = app.add_subcommand("render", "redraw the images of a sweep or run folder without rerunning");
+  render->add_option("DIR", render_dir, "a podia sweep or podia simulate output folder")->required();
+  render->add_flag("--movie", render_movie, "for a run folder, also write run.mp4");
+  render
       ->add_option(
           "--units", render_units,
           "for a run folder: label run.png in model units or in the paper's Table 1 units (asterias: "
           "mm, s, mN; docs/model.md)")
       ->check(CLI::IsMember({"model", "asterias"}));
+}
 
-  podia::ReproduceArgs ra;
-  auto* repro =
+void Commands::add_reproduce(CLI::App& app, const CLI::Validator& threads_check) {
+  repro =
       app.add_subcommand("reproduce", "run every case of the paper and write REPORT.md beside its claims");
   repro->add_option("--out", ra.out, "output folder")->required();
   repro->add_flag("--quick", ra.quick, "coarse grids and few runs (minutes)");
@@ -104,9 +138,10 @@ static int podia_main(int argc, char** argv) {
                    "label the runs' figures in model units or in the paper's Table 1 units (asterias: mm, "
                    "s, mN); the report's numbers stay in model units")
       ->check(CLI::IsMember({"model", "asterias"}));
+}
 
-  podia::StandArgs st;
-  auto* stand = app.add_subcommand(
+void Commands::add_stand(CLI::App& app) {
+  stand = app.add_subcommand(
       "stand", "the standing foot (docs/model.md §7): one vertical foot under weight; trace and cycle times");
   stand->add_option("--out", st.out, "output folder")->required();
   stand->add_option("--mg", st.mg, "weight (default 0.3; the foot rises from l_min only below 0.5)");
@@ -114,14 +149,17 @@ static int podia_main(int argc, char** argv) {
   stand->add_option("--fmax", st.fmax, "peak active force (default 2)");
   stand->add_option("--t-end", st.t_end, "end time (default 40)");
   stand->add_option("--dt", st.dt, "RK4 step, events located inside it (default 1e-3)");
+}
 
-  bool keys_markdown = false;
-  auto* keys_cmd = app.add_subcommand(
+void Commands::add_keys(CLI::App& app) {
+  keys = app.add_subcommand(
       "keys", "list every parameter key: table, type, default, range, unit, whether a sweep may vary it");
-  keys_cmd->add_flag("--markdown", keys_markdown, "as a Markdown table (docs/keys.md's)");
+  keys->add_flag("--markdown", keys_markdown, "as a Markdown table (docs/keys.md's)");
+}
 
-  podia::SweepArgs sw;
-  auto* sweep = app.add_subcommand(
+void Commands::add_sweep(CLI::App& app, const CLI::Validator& threads_check,
+                         const CLI::Validator& chunk_check) {
+  sweep = app.add_subcommand(
       "sweep", "integrate a parameter sweep or Monte Carlo study; write results.csv, cells.csv, sweep.json");
   sweep->add_option("config", sw.config, "sweep TOML file")->check(CLI::ExistingFile);
   sweep->add_option("--preset", sw.preset,
@@ -140,9 +178,11 @@ static int podia_main(int argc, char** argv) {
   sweep->add_flag("--allow-large", sw.allow_large,
                   "run even when the estimated steps or memory are over the caps");
   sweep->add_flag("--dry-run", sw.dry_run, "resolve and check the sweep, print its size; write nothing");
+}
 
-  podia::BoundaryArgs bd;
-  auto* bnd = app.add_subcommand(
+void Commands::add_boundary(CLI::App& app, const CLI::Validator& threads_check,
+                            const CLI::Validator& chunk_check) {
+  bnd = app.add_subcommand(
       "boundary",
       "find where a cell statistic crosses a level along an axis (stability limits, "
       "crawl/bounce transition) by scan and bisection; write boundary.csv, results.csv, boundary.json");
@@ -166,9 +206,10 @@ static int podia_main(int argc, char** argv) {
   bnd->add_flag("--allow-large", bd.allow_large,
                 "run even when the estimated steps or memory are over the caps");
   bnd->add_flag("--dry-run", bd.dry_run, "resolve and check the search, print its size; write nothing");
+}
 
-  podia::ConvergeArgs cv;
-  auto* conv = app.add_subcommand(
+void Commands::add_converge(CLI::App& app) {
+  conv = app.add_subcommand(
       "converge",
       "run a simulate preset at a ladder of dt against a fine reference: errors, observed orders, the dt for "
       "a tolerance; write convergence.csv, convergence.json, convergence.png");
@@ -178,85 +219,105 @@ static int podia_main(int argc, char** argv) {
   conv->add_option("--set", cv.sets, "key=value (TOML value), applied last; repeatable");
   conv->add_option("--out", cv.out, "output folder (without it: print the table only)");
   conv->add_option("--tol", cv.tol, "max error in x and y to find a dt for (default 1e-3)");
-  auto* conv_dts = conv->add_option(
+  conv_dts = conv->add_option(
       "--dts", cv.dts,
       "the ladder, comma-separated (default 0.04,0.02,0.01,0.005,0.0025; reference: a quarter of "
       "the finest)");
   conv->add_flag("!--no-images", cv.images, "do not draw convergence.png");
   conv->add_flag("--allow-large", cv.allow_large, "run even when the estimated steps are over the cap");
+}
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
+/// `podia render DIR`: the images of a boundary, sweep or run folder, redrawn from its files.
+int render_folder(const std::string& render_dir, bool render_movie, const std::string& render_units) {
+#if PODIA_HAVE_RENDER
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(render_dir)) throw ConfigError("render: '" + render_dir + "' is not a folder");
+  const podia::io::FolderLock lock(render_dir);  // not while a sweep or run is writing there
+  if (!lock.locked())
+    throw ConfigError("render: another podia is writing into '" + render_dir + "'; wait for it");
+  podia::io::remove_stale_temporaries(render_dir);
+  std::vector<std::string> made;
+  if (fs::exists(fs::path(render_dir) / "boundary.csv"))
+    made = podia::render::render_boundary_dir(render_dir);
+  else if (fs::exists(fs::path(render_dir) / "results.csv"))
+    made = podia::render::render_sweep_dir(render_dir);
+  else if (fs::exists(fs::path(render_dir) / "trajectory.csv"))
+    made = podia::render::render_run_dir(render_dir, render_movie, 2000, render_units);
+  else
+    throw ConfigError("render: '" + render_dir +
+                      "' holds neither a sweep (results.csv) nor a run (trajectory.csv)");
+  for (const auto& f : made) std::printf("%s\n", f.c_str());
+  return 0;
+#else
+  (void)render_dir, (void)render_movie, (void)render_units;
+  throw ConfigError("render: this build has no render/ (OpenCV)");
+#endif
+}
+
+int Commands::dispatch() {
+  if (*keys) {
+    std::fputs((keys_markdown ? podia::keys::format_markdown() : podia::keys::format_text()).c_str(), stdout);
+    return 0;
+  }
+  if (*sim) return podia::run_simulate(sa);
+  if (*conv) {
+    cv.dts_given = conv_dts->count() > 0;  // an empty --dts "" is refused, not the default
+    return podia::run_converge(cv);
+  }
+  if (*repro) return podia::run_reproduce(ra);
+  if (*stand) return podia::run_stand(st);
+  if (*render) return render_folder(render_dir, render_movie, render_units);
+  if (*bnd) {
+    if (bd.config.empty() == bd.preset.empty())
+      throw ConfigError("boundary: give a CONFIG.toml or --preset NAME (one of them)");
+    return podia::run_boundary(bd);
+  }
+  if (*sweep) {
+    if (sw.config.empty() == sw.preset.empty())
+      throw ConfigError("sweep: give a CONFIG.toml or --preset NAME (one of them)");
+    return podia::run_sweep(sw);
+  }
+  return 0;
+}
+
+/// A parse error as one line (a mistyped command named as such, with the nearest command);
+/// help and version print as CLI11 prints them. Returns the exit code.
+int parse_failed(CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
+  if (dynamic_cast<const CLI::CallForHelp*>(&e) || dynamic_cast<const CLI::CallForAllHelp*>(&e) ||
+      dynamic_cast<const CLI::CallForVersion*>(&e))
     return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {  // one line, as every other error: what, then where to look
-    // a first word that is no option and no command is a mistyped command: say so
-    std::vector<std::string_view> commands;
-    for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; }))
-      commands.push_back(c->get_name());
-    if (argc > 1 && argv[1][0] != '-' &&
-        std::find(commands.begin(), commands.end(), std::string_view(argv[1])) == commands.end()) {
-      print_error(("unknown command '" + podia::io::printable(argv[1]) + "'" +
-                   podia::keys::did_you_mean(argv[1], commands) + " (podia --help lists the commands)")
-                      .c_str());
-      return 2;
-    }
-    print_error((std::string(e.what()) + " (podia --help lists the options)").c_str());
+  // a first word that is no option and no command is a mistyped command: say so
+  std::vector<std::string_view> commands;
+  for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; }))
+    commands.push_back(c->get_name());
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::find(commands.begin(), commands.end(), std::string_view(argv[1])) == commands.end()) {
+    print_error(("unknown command '" + podia::io::printable(argv[1]) + "'" +
+                 podia::keys::did_you_mean(argv[1], commands) + " (podia --help lists the commands)")
+                    .c_str());
     return 2;
   }
-  // only sweeps are spread over MPI ranks: the other ranks leave everything else to rank 0
-  if (!*sweep && !*bnd && !podia::Distributed::world().root()) return 0;
+  print_error((std::string(e.what()) + " (podia --help lists the options)").c_str());
+  return 2;
+}
+
+}  // namespace
+
+static int podia_main(int argc, char** argv) {
+  CLI::App app{"podia: ensemble simulator of sea-star locomotion (Heydari et al.)"};
+  app.set_version_flag("--version", PODIA_VERSION);
+  app.require_subcommand(1);
+  Commands c;
+  c.add(app);
   try {
-    if (*keys_cmd) {
-      std::fputs((keys_markdown ? podia::keys::format_markdown() : podia::keys::format_text()).c_str(),
-                 stdout);
-      return 0;
-    }
-    if (*sim) return podia::run_simulate(sa);
-    if (*conv) {
-      cv.dts_given = conv_dts->count() > 0;  // an empty --dts "" is refused, not the default
-      return podia::run_converge(cv);
-    }
-    if (*repro) return podia::run_reproduce(ra);
-    if (*stand) return podia::run_stand(st);
-    if (*render_cmd) {
-#if PODIA_HAVE_RENDER
-      namespace fs = std::filesystem;
-      if (!fs::is_directory(render_dir)) throw ConfigError("render: '" + render_dir + "' is not a folder");
-      const podia::io::FolderLock lock(render_dir);  // not while a sweep or run is writing there
-      if (!lock.locked())
-        throw ConfigError("render: another podia is writing into '" + render_dir + "'; wait for it");
-      podia::io::remove_stale_temporaries(render_dir);
-      std::vector<std::string> made;
-      if (fs::exists(fs::path(render_dir) / "boundary.csv"))
-        made = podia::render::render_boundary_dir(render_dir);
-      else if (fs::exists(fs::path(render_dir) / "results.csv"))
-        made = podia::render::render_sweep_dir(render_dir);
-      else if (fs::exists(fs::path(render_dir) / "trajectory.csv"))
-        made = podia::render::render_run_dir(render_dir, render_movie, 2000, render_units);
-      else
-        throw ConfigError("render: '" + render_dir +
-                          "' holds neither a sweep (results.csv) nor a run (trajectory.csv)");
-      for (const auto& f : made) std::printf("%s\n", f.c_str());
-      return 0;
-#else
-      throw ConfigError("render: this build has no render/ (OpenCV)");
-#endif
-    }
-    if (*bnd) {
-      if (bd.config.empty() == bd.preset.empty())
-        throw ConfigError("boundary: give a CONFIG.toml or --preset NAME (one of them)");
-      return podia::run_boundary(bd);
-    }
-    if (*sweep) {
-      if (sw.config.empty() == sw.preset.empty())
-        throw ConfigError("sweep: give a CONFIG.toml or --preset NAME (one of them)");
-      return podia::run_sweep(sw);
-    }
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return parse_failed(app, e, argc, argv);
+  }
+  // only sweeps are spread over MPI ranks: the other ranks leave everything else to rank 0
+  if (!*c.sweep && !*c.bnd && !podia::Distributed::world().root()) return 0;
+  try {
+    return c.dispatch();
   } catch (const ConfigError& e) {
     print_error(e.what());
     return 2;
@@ -264,7 +325,6 @@ static int podia_main(int argc, char** argv) {
     print_error(e.what());
     return 1;
   }
-  return 0;
 }
 
 /// Under mpirun/srun every rank runs this; `podia sweep` spreads its runs across them.
