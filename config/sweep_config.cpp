@@ -248,15 +248,11 @@ toml::table finish_sweep_table(toml::table t, const std::vector<std::string>& se
   return t;
 }
 
-SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_dir) {
-  for (auto&& [k, v] : doc) {
-    const std::string key(k.str());
-    if (key != "model" && key != "sweep" && key != "perturb" && key != "measure" && key != "rule")
-      fail(key, "unknown table (want model, sweep, perturb, measure, rule)");
-    if (!v.is_table()) fail(key, "must be a table");
-  }
-  SweepConfig s;
-  // [model], optionally starting from a run preset
+namespace {
+
+/// The run tables: [model] (optionally starting from a run preset), [measure] and [rule],
+/// resolved into the sweep's base run, windows and rule.
+void read_run_tables(const toml::table& doc, SweepConfig& s) {
   if (const toml::table* m = doc.get_as<toml::table>("model")) {
     if (const toml::node* p = m->get("preset")) {
       if (!p->is_string()) fail("model.preset", "must be a string");
@@ -274,121 +270,119 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
   s.model_json = podia::to_json(s.base);
   s.windows = resolve_windows(&s.measure_table, s.base.t_end, s.base.sample_dt);
   s.rule = resolve_rule(&s.rule_table);
-  const int N = s.base.model.feet;
+}
 
-  // [sweep]
-  bool states_given = false;
-  if (const toml::table* sw = doc.get_as<toml::table>("sweep")) {
-    // toml++ iterates keys alphabetically; axes follow `order` (which sweep_table fills with
-    // the order they were written in), then any other axis alphabetically.
-    std::vector<std::string> order;
-    if (const toml::node* o = sw->get("order")) {
-      const toml::array* a = o->as_array();
-      if (!a) fail("sweep.order", "must be a list of axis names");
-      for (const toml::node& e : *a) {
-        if (!e.is_string()) fail("sweep.order", "must be a list of axis names");
-        const std::string name = *e.value<std::string>();
-        if (!sw->contains(name)) fail("sweep.order", "names '" + name + "', which is not an axis");
-        order.push_back(name);
-      }
-    }
-    std::vector<std::pair<std::string, const toml::node*>> items;
-    for (const std::string& name : order) items.emplace_back(name, sw->get(name));
-    for (auto&& [k, v] : *sw)
-      if (k.str() != "order" && std::find(order.begin(), order.end(), std::string(k.str())) == order.end())
-        items.emplace_back(std::string(k.str()), &v);
-    for (auto&& [key, vp] : items) {
-      const toml::node& v = *vp;
-      if (key == "initial_states") {
-        s.states = int(whole(v, "sweep.initial_states", 1, 1000000));
-        states_given = true;
-        continue;
-      }
-      if (key == "initial_states_file") {
-        if (!v.is_string()) fail("sweep.initial_states_file", "must be a path");
-        std::filesystem::path p = *v.value<std::string>();
-        if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
-        s.states_file = p.string();
-        continue;
-      }
-      // an axis: "KEY" (a model key), "measure.KEY" or "rule.KEY"
-      std::string table = "model", name = key;
-      if (const auto dot = key.find('.'); dot != std::string::npos) {
-        table = key.substr(0, dot);
-        name = key.substr(dot + 1);
-        if (table == "model") fail("sweep." + key, "write a model key as '" + name + "'");
-        if (table != "measure" && table != "rule")
-          fail("sweep." + key, "unknown axis (a [measure] or [rule] key is 'measure.KEY' or 'rule.KEY')");
-      }
-      const keys::Key* row = keys::find(table, name);
-      if (!row)
-        fail("sweep." + key, "unknown axis" + keys::did_you_mean(name, keys::names_of(table)) +
-                                 " (`podia keys` lists the keys that may be swept)");
-      if (row->sweep == keys::Sweep::fixed)
-        fail("sweep." + key,
-             "cannot be swept (a " + std::string(row->type) + " shared by every run of a sweep)");
-      Axis a{key, axis_values(v, "sweep." + key), row->sweep};
-      // Every value must make a valid cell: check each one alone as its table would.
-      for (double x : a.values) {
-        try {
-          if (table == "model") {
-            toml::table probe = s.model_table;
-            probe.insert_or_assign(name, x);
-            const RunConfig rc = resolve_run(probe, "model.", &s.base);
-            resolve_windows(&s.measure_table, rc.t_end, rc.sample_dt);
-          } else if (table == "measure") {
-            toml::table probe = s.measure_table;
-            probe.insert_or_assign(name, x);
-            resolve_windows(&probe, s.base.t_end, s.base.sample_dt);
-          } else {
-            toml::table probe = s.rule_table;
-            probe.insert_or_assign(name, x);
-            resolve_rule(&probe);
-          }
-        } catch (const ConfigError& e) {
-          fail("sweep." + key, "value " + num(x) + " is invalid: " + e.what());
-        }
-      }
-      s.axes.push_back(std::move(a));
+/// [sweep]'s entries in axis order: `order` (which sweep_table fills with the order they were
+/// written in; toml++ iterates keys alphabetically), then any other alphabetically.
+std::vector<std::pair<std::string, const toml::node*>> sweep_items(const toml::table& sw) {
+  std::vector<std::string> order;
+  if (const toml::node* o = sw.get("order")) {
+    const toml::array* a = o->as_array();
+    if (!a) fail("sweep.order", "must be a list of axis names");
+    for (const toml::node& e : *a) {
+      if (!e.is_string()) fail("sweep.order", "must be a list of axis names");
+      const std::string name = *e.value<std::string>();
+      if (!sw.contains(name)) fail("sweep.order", "names '" + name + "', which is not an axis");
+      order.push_back(name);
     }
   }
-  if (!s.states_file.empty()) {
-    // a file of starts overrides a count (e.g. a preset's initial_states)
-    std::string hash;
-    s.state_theta = read_initial_states(s.states_file, N, s.state_y0, &hash);
-    s.states = int(s.state_theta.size());
-    s.inputs["sweep.initial_states_file"] = {{"file", s.states_file}, {"fnv1a64", hash}};
-  }
-  if (s.base.terrain == TerrainKind::profile)
-    s.inputs["model.profile_file"] = {{"file", s.base.profile_file}, {"fnv1a64", s.base.profile.fnv1a64}};
+  std::vector<std::pair<std::string, const toml::node*>> items;
+  for (const std::string& name : order) items.emplace_back(name, sw.get(name));
+  for (auto&& [k, v] : sw)
+    if (k.str() != "order" && std::find(order.begin(), order.end(), std::string(k.str())) == order.end())
+      items.emplace_back(std::string(k.str()), &v);
+  return items;
+}
 
-  // [perturb]
-  if (const toml::table* pt = doc.get_as<toml::table>("perturb")) {
-    int runs = 0;
-    for (auto&& [k, v] : *pt) {
-      const std::string key(k.str());
-      if (key == "runs") {
-        runs = int(whole(v, "perturb.runs", 1, 1000000));
-      } else if (key == "theta0_std" || key == "fmax_std") {
-        if (s.perturb != Perturb::none)
-          fail("perturb." + key, "only one of theta0_std and fmax_std at a time");
-        s.perturb = key == "theta0_std" ? Perturb::theta0 : Perturb::fmax;
-        Axis a{key, axis_values(v, "perturb." + key), keys::Sweep::lane};
-        for (double x : a.values)
-          if (x < 0) fail("perturb." + key, "levels must be >= 0 (got " + num(x) + ")");
-        s.axes.push_back(std::move(a));
+/// One axis of [sweep]: "KEY" (a model key), "measure.KEY" or "rule.KEY"; every value must make
+/// a valid cell, checked alone as its table would be.
+Axis read_axis(const SweepConfig& s, const std::string& key, const toml::node& v) {
+  std::string table = "model", name = key;
+  if (const auto dot = key.find('.'); dot != std::string::npos) {
+    table = key.substr(0, dot);
+    name = key.substr(dot + 1);
+    if (table == "model") fail("sweep." + key, "write a model key as '" + name + "'");
+    if (table != "measure" && table != "rule")
+      fail("sweep." + key, "unknown axis (a [measure] or [rule] key is 'measure.KEY' or 'rule.KEY')");
+  }
+  const keys::Key* row = keys::find(table, name);
+  if (!row)
+    fail("sweep." + key, "unknown axis" + keys::did_you_mean(name, keys::names_of(table)) +
+                             " (`podia keys` lists the keys that may be swept)");
+  if (row->sweep == keys::Sweep::fixed)
+    fail("sweep." + key, "cannot be swept (a " + std::string(row->type) + " shared by every run of a sweep)");
+  Axis a{key, axis_values(v, "sweep." + key), row->sweep};
+  for (double x : a.values) {
+    try {
+      if (table == "model") {
+        toml::table probe = s.model_table;
+        probe.insert_or_assign(name, x);
+        const RunConfig rc = resolve_run(probe, "model.", &s.base);
+        resolve_windows(&s.measure_table, rc.t_end, rc.sample_dt);
+      } else if (table == "measure") {
+        toml::table probe = s.measure_table;
+        probe.insert_or_assign(name, x);
+        resolve_windows(&probe, s.base.t_end, s.base.sample_dt);
       } else {
-        fail("perturb." + key, "unknown key" + keys::did_you_mean(key, keys::names_of("perturb")) +
-                                   " (want theta0_std, fmax_std, runs)");
+        toml::table probe = s.rule_table;
+        probe.insert_or_assign(name, x);
+        resolve_rule(&probe);
       }
+    } catch (const ConfigError& e) {
+      fail("sweep." + key, "value " + num(x) + " is invalid: " + e.what());
     }
-    if (s.perturb == Perturb::none) fail("perturb", "needs theta0_std or fmax_std levels");
-    if (states_given || !s.states_file.empty())
-      fail("perturb.runs", "a Monte Carlo sweep takes perturb.runs, not initial states");
-    s.states = runs > 0 ? runs : 20;
   }
+  return a;
+}
 
-  // the grid's size, without overflow
+/// [sweep]: the initial states (a count or a file) and the axes. Returns whether a count of
+/// initial states was given.
+bool read_sweep_table(const toml::table& sw, SweepConfig& s, const std::string& base_dir) {
+  bool states_given = false;
+  for (auto&& [key, vp] : sweep_items(sw)) {
+    const toml::node& v = *vp;
+    if (key == "initial_states") {
+      s.states = int(whole(v, "sweep.initial_states", 1, 1000000));
+      states_given = true;
+    } else if (key == "initial_states_file") {
+      if (!v.is_string()) fail("sweep.initial_states_file", "must be a path");
+      std::filesystem::path p = *v.value<std::string>();
+      if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+      s.states_file = p.string();
+    } else {
+      s.axes.push_back(read_axis(s, key, v));
+    }
+  }
+  return states_given;
+}
+
+/// [perturb]: one family of Monte Carlo levels and the runs a level.
+void read_perturb_table(const toml::table& pt, SweepConfig& s, bool states_given) {
+  int runs = 0;
+  for (auto&& [k, v] : pt) {
+    const std::string key(k.str());
+    if (key == "runs") {
+      runs = int(whole(v, "perturb.runs", 1, 1000000));
+    } else if (key == "theta0_std" || key == "fmax_std") {
+      if (s.perturb != Perturb::none) fail("perturb." + key, "only one of theta0_std and fmax_std at a time");
+      s.perturb = key == "theta0_std" ? Perturb::theta0 : Perturb::fmax;
+      Axis a{key, axis_values(v, "perturb." + key), keys::Sweep::lane};
+      for (double x : a.values)
+        if (x < 0) fail("perturb." + key, "levels must be >= 0 (got " + num(x) + ")");
+      s.axes.push_back(std::move(a));
+    } else {
+      fail("perturb." + key, "unknown key" + keys::did_you_mean(key, keys::names_of("perturb")) +
+                                 " (want theta0_std, fmax_std, runs)");
+    }
+  }
+  if (s.perturb == Perturb::none) fail("perturb", "needs theta0_std or fmax_std levels");
+  if (states_given || !s.states_file.empty())
+    fail("perturb.runs", "a Monte Carlo sweep takes perturb.runs, not initial states");
+  s.states = runs > 0 ? runs : 20;
+}
+
+/// The grid's cells, checked without overflow against max_sweep_runs (runs too).
+std::int64_t checked_cells(const SweepConfig& s) {
   std::int64_t cells = 1;
   for (const Axis& a : s.axes) {
     if (cells > max_sweep_runs / std::int64_t(a.values.size()))
@@ -398,7 +392,35 @@ SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_d
   if (cells > max_sweep_runs / s.states)
     fail("sweep.initial_states", "makes more than " + std::to_string(max_sweep_runs) + " runs (" +
                                      std::to_string(cells) + " cells x " + std::to_string(s.states) + ")");
+  return cells;
+}
 
+}  // namespace
+
+SweepConfig parse_sweep_config(const toml::table& doc, const std::string& base_dir) {
+  for (auto&& [k, v] : doc) {
+    const std::string key(k.str());
+    if (key != "model" && key != "sweep" && key != "perturb" && key != "measure" && key != "rule")
+      fail(key, "unknown table (want model, sweep, perturb, measure, rule)");
+    if (!v.is_table()) fail(key, "must be a table");
+  }
+  SweepConfig s;
+  read_run_tables(doc, s);
+  const int N = s.base.model.feet;
+  bool states_given = false;
+  if (const toml::table* sw = doc.get_as<toml::table>("sweep"))
+    states_given = read_sweep_table(*sw, s, base_dir);
+  if (!s.states_file.empty()) {
+    // a file of starts overrides a count (e.g. a preset's initial_states)
+    std::string hash;
+    s.state_theta = read_initial_states(s.states_file, N, s.state_y0, &hash);
+    s.states = int(s.state_theta.size());
+    s.inputs["sweep.initial_states_file"] = {{"file", s.states_file}, {"fnv1a64", hash}};
+  }
+  if (s.base.terrain == TerrainKind::profile)
+    s.inputs["model.profile_file"] = {{"file", s.base.profile_file}, {"fnv1a64", s.base.profile.fnv1a64}};
+  if (const toml::table* pt = doc.get_as<toml::table>("perturb")) read_perturb_table(*pt, s, states_given);
+  const std::int64_t cells = checked_cells(s);
   // Every cell must resolve: a value that is fine alone may not be with another axis's
   // (l_min and l_max, a refused stiffness). Checked now, naming the cell, before anything
   // is written; a grid this large is checked cell by cell as its runs are made instead.
