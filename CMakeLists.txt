@@ -60,6 +60,8 @@ endif()
 add_library(podia_warnings INTERFACE)
 target_compile_options(podia_warnings INTERFACE -Wall -Wextra -Wno-maybe-uninitialized)
 
+include(cmake/podia_isa.cmake)  # the per-ISA flags, once, and podia_isa_family
+
 add_subdirectory(io)
 add_subdirectory(kernels)
 add_subdirectory(config)

@@ -10,13 +10,9 @@ target_link_libraries(podia_bench_common PUBLIC podia::ensemble podia::config PR
 add_executable(podia_bench bench_main.cpp kernel_scalar.cpp kernel_sse2.cpp)
 target_link_libraries(podia_bench PRIVATE podia_bench_common podia::ensemble benchmark::benchmark podia_warnings)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set(podia_bench_avx512 "-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-mavx512vl;-Wno-uninitialized")
-  target_sources(podia_bench PRIVATE kernel_avx2.cpp kernel_avx512.cpp fma_avx2.cpp fma_avx512.cpp)
-  set_source_files_properties(kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-  set_source_files_properties(kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS "${podia_bench_avx512}")
+  podia_isa_family(podia_bench kernel)
   # The FMA probe must fuse x * y + z (xsimd 8.1's avx512 fma is generic): contract=fast here only.
-  set_source_files_properties(fma_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=fast")
-  set_source_files_properties(fma_avx512.cpp PROPERTIES COMPILE_OPTIONS "${podia_bench_avx512};-ffp-contract=fast")
+  podia_isa_family(podia_bench fma -ffp-contract=fast)
   target_compile_definitions(podia_bench PRIVATE PODIA_BENCH_X86=1)
 endif()
 

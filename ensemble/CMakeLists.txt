@@ -7,12 +7,8 @@ add_library(podia::ensemble ALIAS podia_ensemble)
 target_include_directories(podia_ensemble PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(podia_ensemble PUBLIC podia::kernels podia::config podia::analysis podia::presets TBB::tbb
                                      PRIVATE podia_warnings)
+podia_isa_family(podia_ensemble runner)  # runner_avx2.cpp, runner_avx512.cpp (cmake/podia_isa.cmake)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_sources(podia_ensemble PRIVATE runner_avx2.cpp runner_avx512.cpp)
-  set_source_files_properties(runner_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-  set_source_files_properties(runner_avx512.cpp PROPERTIES COMPILE_OPTIONS
-                              "-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-mavx512vl;-Wno-uninitialized")
-  # (GCC 12 warns inside its own avx512fintrin.h, about the _mm512_undefined_* xsimd uses.)
   target_compile_definitions(podia_ensemble PUBLIC PODIA_HAVE_AVX2=1 PODIA_HAVE_AVX512=1)
 endif()
 # distributed.cpp is one process without MPI, and master/worker over MPI ranks with it.

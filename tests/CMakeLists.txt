@@ -15,9 +15,7 @@ endfunction()
 
 podia_test_folder(kernels podia::kernels podia::presets)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")  # the AVX-512 lane checks, run where the CPU has it
-  target_sources(podia_kernels_test PRIVATE kernels/lane_avx512.cpp)
-  set_source_files_properties(kernels/lane_avx512.cpp PROPERTIES COMPILE_OPTIONS
-                              "-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-mavx512vl;-Wno-uninitialized")
+  podia_isa_file(podia_kernels_test kernels/lane_avx512.cpp avx512)
   target_compile_definitions(podia_kernels_test PRIVATE PODIA_TEST_AVX512=1)
 endif()
 podia_test_folder(io podia::io podia::tables podia::ensemble podia::presets)
