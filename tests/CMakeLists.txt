@@ -83,6 +83,16 @@ if(NOT PODIA_SANITIZE AND Python_EXECUTABLE)
   set_tests_properties(docs.blocks PROPERTIES TIMEOUT 300)
 endif()
 
+# The house has no arrow that runs back up: every `#include "folder/..."` against docs/design.md's
+# table of what each folder includes and its floors (tests/layers/check_includes.py); the self
+# test checks that an arrow up a floor fails it.
+if(Python_EXECUTABLE)
+  add_test(NAME layers.includes COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_includes.py
+                                        ${PROJECT_SOURCE_DIR})
+  add_test(NAME layers.self_test COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_includes.py
+                                         --self-test)
+endif()
+
 # The whole tree follows .clang-format (scripts/check_format.sh --fix rewrites what does not).
 find_program(PODIA_CLANG_FORMAT clang-format)
 if(PODIA_CLANG_FORMAT)
