@@ -244,13 +244,343 @@ void draw_foot_axis(cv::Mat& img, const Axes& ax, int N, const std::string& titl
   draw_text_up(img, "foot $n$", {ax.r.x - 7 - w - 6 - 8, ax.r.y + ax.r.height / 2}, kLabelScale);
 }
 
+/// What every panel of run.png shares: the run (in model units and as shown), the units, the
+/// image, and the time windows.
+struct Figure {
+  const RunData& r0;  ///< in model units (the spectrum is taken from these)
+  const RunData& r;   ///< in the units shown
+  const Units& u;
+  cv::Mat& img;
+  double T;             ///< the time unit: the windows below are in model time units
+  std::size_t ns, a;    ///< samples; the first of the last 5 time units
+  int N;                ///< feet
+  double tb, te;        ///< first and last sample time
+  bool lines;           ///< per-foot lines; beyond 10 feet the per-foot panels are rasters
+  std::string tl, win;  ///< the t label; ", t in [a, te]" for the windowed panels
+  std::string L(const std::string& sym) const { return u.label(sym, 'L'); }
+  cv::Scalar foot_color(int n) const { return series_color(n, N); }
+};
+
+/// The snapshots' row: the body at `count` times, each in its own inset centred on it, equal scales.
+struct Snapshots {
+  int count = 5, gap = 34, inset_w;
+  double win_w, win_below, win_above, scale;
+  std::vector<std::size_t> at;
+};
+
+/// The body at the snapshots' times along its path.
+void draw_snapshots(const Figure& f, const cv::Rect& rect, const Snapshots& sn) {
+  const RunData& r = f.r;
+  cv::Mat& img = f.img;
+  const Units& u = f.u;
+  draw_text(img,
+            "the body at " + std::to_string(sn.count) + " times along its path (equal scales on both axes)",
+            {rect.x + rect.width / 2, rect.y - 24}, kLabelScale, 0, 1);
+  for (int k = 0; k < sn.count; ++k) {
+    const std::size_t i = sn.at[std::size_t(k)];
+    const cv::Rect ir(rect.x + k * (sn.inset_w + sn.gap), rect.y, sn.inset_w, rect.height);
+    const double cx = std::isfinite(r.x[i]) ? r.x[i] : 0.0, cy = std::isfinite(r.y[i]) ? r.y[i] : 0.0;
+    const double hh = 0.5 * ir.height / sn.scale, mid = cy + 0.5 * (sn.win_above - sn.win_below);
+    Axes ax = make_axes(ir, {cx - 0.5 * sn.win_w, cx + 0.5 * sn.win_w}, {mid - hh, mid + hh});
+    std::vector<double> tx, ty;
+    r.terrain.outline(ax.x0, ax.x1, 300, tx, ty);
+    std::vector<double> floor(tx.size(), ax.y0 - 1.0);
+    fill_band(img, ax, tx, floor, ty, kSand, 0.6);
+    draw_axes(img, ax, f.L("$x$"), k == 0 ? f.L("$y$") : "",
+              "$t$ = " + fmt_num(r.t[i], 4) + (u.physical() ? " s" : ""));
+    plot_line(img, ax, tx, ty, kDarkSand, 2);
+    plot_line(img, ax, r.x, r.y, cv::Scalar(170, 170, 170), 1);
+    draw_body(img, ax, r, i, cv::Scalar(90, 140, 230), cv::Scalar(30, 60, 150));
+  }
+}
+
+/// The centre of mass path over the ground.
+void draw_path(const Figure& f, const cv::Rect& rect) {
+  const RunData& r = f.r;
+  cv::Mat& img = f.img;
+  // y scaled on its own (the bobbing of a crawl is a few hundredths of the path's length)
+  const cv::Vec2d xr = auto_range(r.x, 0.02), yr = auto_range(r.y, 0.1);
+  const Axes ax = make_axes(rect, xr, yr);
+  std::vector<double> tx, ty;
+  r.terrain.outline(xr[0], xr[1], 800, tx, ty);
+  std::vector<double> floor(tx.size(), yr[0] - 1.0);
+  fill_band(img, ax, tx, floor, ty, kSand, 0.6);
+  draw_axes(img, ax, f.L("$x$"), f.L("$y$"), "centre of mass path $(x, y)$, $y$ stretched");
+  plot_line(img, ax, tx, ty, kDarkSand, 2);
+  plot_line(img, ax, r.x, r.y, kBlue, 1);
+}
+
+/// The body tilt against time.
+void draw_tilt(const Figure& f, const cv::Rect& rect) {
+  const RunData& r = f.r;
+  cv::Mat& img = f.img;
+  const double tb = f.tb, te = f.te;
+  const Axes ax = make_axes(rect, {tb, te}, auto_range(r.beta, 0.08));
+  draw_axes(img, ax, f.tl, "$beta$ (rad)", "body tilt $beta(t)$");
+  plot_line(img, ax, r.t, r.beta, kBlue, 1);
+}
+
+/// Foot angles, lengths or forces (`id`): one line a foot over the last window, or a raster.
+void draw_foot_series(const Figure& f, const cv::Rect& rect, const std::string& id) {
+  const RunData& r = f.r;
+  cv::Mat& img = f.img;
+  const std::size_t ns = f.ns, a = f.a;
+  const int N = f.N;
+  const double tb = f.tb, te = f.te;
+  const Units& u = f.u;
+  const auto& q = id == "angles" ? r.theta : id == "lengths" ? r.l : r.fa;
+  const bool sine = id == "angles";
+  if (f.lines) {
+    std::vector<std::vector<double>> v(q.size());
+    std::vector<double> all;
+    if (id == "lengths") all = {r.l_min, r.l_max};
+    if (id == "forces") all = {0.0};
+    const std::vector<double> marks = all;
+    for (std::size_t n = 0; n < q.size(); ++n) {
+      v[n] = slice(q[n], a, ns);
+      if (sine)
+        for (auto& e : v[n]) e = std::sin(e);
+      all.insert(all.end(), v[n].begin(), v[n].end());
+    }
+    const Axes ax = make_axes(rect, {r.t[a], te}, auto_range(all, 0.06));
+    const std::string ttl = sine              ? "foot angles $sin theta_n(t)$"
+                            : id == "lengths" ? "foot lengths $l_n(t)$ (gaps: detached)"
+                                              : "active forces $F_{a,n}(t)$ (> 0 push, < 0 pull)";
+    draw_axes(img, ax, f.tl,
+              sine              ? "$sin theta_n$"
+              : id == "lengths" ? f.L("$l_n$")
+                                : u.label("$F_{a,n}$", 'F'),
+              ttl + f.win);
+    const auto ts = slice(r.t, a, ns);
+    for (double m : marks) plot_line(img, ax, {r.t[a], te}, {m, m}, cv::Scalar(150, 150, 150), 1);
+    for (std::size_t n = 0; n < v.size(); ++n) plot_line(img, ax, ts, v[n], f.foot_color(int(n)), 1);
+  } else {  // many feet: a foot x time raster of the quantity, viridis, whole run
+    std::vector<double> all;
+    for (const auto& f : q)
+      for (double e : f) all.push_back(sine ? std::sin(e) : e);
+    const cv::Vec2d rg = auto_range(all, 0.0);
+    const Axes ax = make_axes(rect, {tb, te}, {0, 1});
+    const std::string what = sine ? "$sin theta_n$" : id == "lengths" ? "$l_n$" : "$F_{a,n}$";
+    draw_foot_axis(
+        img, ax, N,
+        what + " (viridis from " + fmt_num(rg[0], 3) + " to " + fmt_num(rg[1], 3) + "; white: detached)",
+        f.tl);
+    draw_raster(img, ax, r, [&](int n, std::size_t i) {
+      double v = q[std::size_t(n)][i];
+      if (!std::isfinite(v)) return cv::Scalar(255, 255, 255);
+      if (sine) v = std::sin(v);
+      const cv::Vec3b c = viridis((v - rg[0]) / (rg[1] - rg[0]));
+      return cv::Scalar(c[0], c[1], c[2]);
+    });
+    cv::rectangle(img, ax.r, kBlack, 1);
+  }
+}
+
+/// Each foot's state (push, pull, detached) against time: the whole run, or its end (`id` raster-end).
+void draw_state_raster(const Figure& f, const cv::Rect& rect, const std::string& id) {
+  const RunData& r = f.r;
+  cv::Mat& img = f.img;
+  const int N = f.N;
+  const double T = f.T, tb = f.tb, te = f.te;
+  const Units& u = f.u;
+  const bool end = id == "raster-end";
+  const double z0 = end ? std::max(tb, te - 10.0 * T) : tb;
+  const Axes ax = make_axes(rect, {z0, te}, {0, 1});
+  draw_foot_axis(img, ax, N,
+                 end ? "the same over the last " + fmt_num(te - z0, 3) + (u.physical() ? " s" : " time units")
+                     : "each foot's state over the whole run: push, pull or detached",
+                 f.tl);
+  draw_raster(img, ax, r, [&](int n, std::size_t i) { return foot_state_color(foot_state(r, n, i)); });
+  cv::rectangle(img, ax.r, kBlack, 1);
+}
+
+/// The fractions of the feet pulling and pushing, as running means.
+void draw_pulling(const Figure& f, const cv::Rect& rect) {
+  const RunData& r = f.r;
+  cv::Mat& img = f.img;
+  const std::size_t ns = f.ns;
+  const int N = f.N;
+  const double T = f.T, tb = f.tb, te = f.te;
+  const Units& u = f.u;
+  std::vector<double> pull(ns), push(ns);
+  for (std::size_t i = 0; i < ns; ++i) {
+    int kp = 0, kq = 0;
+    for (int n = 0; n < N; ++n) {
+      const FootState st = foot_state(r, n, i);
+      kp += st == FootState::pull;
+      kq += st == FootState::push;
+    }
+    pull[i] = double(kp) / N;
+    push[i] = double(kq) / N;
+  }
+  const Axes ax = make_axes(rect, {tb, te}, {-0.02, 1.02});
+  draw_axes(img, ax, f.tl, "fraction of feet",
+            "fraction of the feet pulling and pushing (mean over " +
+                (u.physical() ? fmt_num(T, 2) + " s)" : std::string("1 time unit)")));
+  plot_line(img, ax, r.t, moving_mean(r.t, push, 1.0 * T), foot_state_color(FootState::push), 2);
+  plot_line(img, ax, r.t, moving_mean(r.t, pull, 1.0 * T), foot_state_color(FootState::pull), 2);
+  draw_legend(
+      img, ax,
+      {{"pushing", foot_state_color(FootState::push)}, {"pulling", foot_state_color(FootState::pull)}});
+}
+
+/// The order parameter against time, its running mean and its mean over the metric window.
+void draw_order(const Figure& f, const cv::Rect& rect) {
+  const RunData& r = f.r;
+  cv::Mat& img = f.img;
+  const std::size_t ns = f.ns;
+  const int N = f.N;
+  const double T = f.T, tb = f.tb, te = f.te;
+  const Units& u = f.u;
+  std::vector<double> p(ns);
+  for (std::size_t i = 0; i < ns; ++i) {
+    std::vector<double> ang(static_cast<std::size_t>(N));
+    for (int n = 0; n < N; ++n) ang[std::size_t(n)] = r.theta[std::size_t(n)][i];
+    p[i] = order_parameter(ang, kPi / 50);
+  }
+  const double m0 = te >= 100.0 * T ? 80.0 * T : tb + 0.8 * (te - tb);
+  double sum = 0;
+  int cnt = 0;
+  for (std::size_t i = first_at(r.t, m0); i < ns; ++i)
+    if (std::isfinite(p[i])) sum += p[i], ++cnt;
+  const double pm = cnt ? sum / cnt : kNaN;
+  const Axes ax = make_axes(rect, {tb, te}, {0.0, 1.5});
+  draw_axes(img, ax, f.tl, "$p$",
+            "order parameter $p(t)$; mean over [" + fmt_num(m0, 3) + ", " + fmt_num(te, 3) +
+                "] = " + (cnt ? fmt_num(pm, 3) : std::string("nan")),
+            {}, {0.0, 0.2, 0.4, 0.6, 0.8, 1.0});
+  plot_line(img, ax, r.t, p, cv::Scalar(225, 200, 175), 1);
+  plot_line(img, ax, r.t, moving_mean(r.t, p, 5.0 * T), kBlue, 2);
+  if (cnt) plot_line(img, ax, {m0, te}, {pm, pm}, kRed, 2);
+  draw_legend(
+      img, ax,
+      {{"$p(t)$", cv::Scalar(225, 200, 175)},
+       {u.physical() ? "running mean over " + fmt_num(5 * T, 2) + " s" : std::string("5-unit running mean"),
+        kBlue},
+       {"mean over [" + fmt_num(m0, 3) + ", " + fmt_num(te, 3) + "]", kRed}},
+      0);
+}
+
+/// The spectrum of y over the second half of the run.
+void draw_spectrum(const Figure& f, const cv::Rect& rect) {
+  cv::Mat& img = f.img;
+  const double T = f.T;
+  const Units& u = f.u;
+  Spectrum s = y_spectrum(f.r0);
+  for (double& fq : s.freq) fq /= T;
+  for (double& v : s.amp) v *= u.L;
+  s.t0 *= T, s.t1 *= T;
+  std::string ttl = "spectrum of $y$, $t$ in [" + fmt_num(s.t0, 3) + ", " + fmt_num(s.t1, 3) + "]";
+  if (s.freq.empty()) {
+    const Axes ax = make_axes(rect, {0, 1}, {0, 1});
+    draw_axes(img, ax, u.label("frequency $f$", 'f'), "$|Y(f)|$ / peak", ttl + ": too few samples");
+    return;
+  }
+  double total = 0, acc = 0, peak = 0;
+  std::size_t kp = 0;
+  for (std::size_t k = 0; k < s.amp.size(); ++k) {
+    total += s.amp[k] * s.amp[k];
+    if (s.amp[k] > peak) peak = s.amp[k], kp = k;
+  }
+  std::size_t kmax = s.amp.size() - 1;
+  for (std::size_t k = 0; k < s.amp.size(); ++k) {
+    acc += s.amp[k] * s.amp[k];
+    if (acc >= 0.995 * total) {
+      kmax = k;
+      break;
+    }
+  }
+  const double fmax = std::min(
+      s.freq.back(),
+      std::max({1.4 * s.freq[kmax], 1.5 * s.freq[kp], s.freq[std::min<std::size_t>(s.freq.size() - 1, 9)]}));
+  const Axes ax = make_axes(rect, {0.0, fmax}, {0.0, 1.08});
+  draw_axes(img, ax, u.physical() ? "frequency $f$ (Hz)" : "frequency $f$ (1 / time)", "$|Y(f)|$ / peak",
+            ttl + ": peak $f$ = " + fmt_num(s.freq[kp], 3) + ", amplitude " + fmt_num(peak, 3) +
+                (u.physical() ? " " + u.len : std::string()));
+  std::vector<double> fr{0.0}, m{0.0};
+  fr.insert(fr.end(), s.freq.begin(), s.freq.end());
+  for (double v : s.amp) m.push_back(peak > 0 ? v / peak : 0.0);
+  plot_line(img, ax, fr, m, kBlue, 1);
+  plot_dots(img, ax, {s.freq[kp]}, {1.0}, kRed, 4);
+}
+
+/// The foot angles on the unit circle at one time, and the foot colours.
+void draw_circle(const Figure& f, const cv::Rect& rect) {
+  const RunData& r = f.r;
+  cv::Mat& img = f.img;
+  const std::size_t ns = f.ns;
+  const int N = f.N;
+  const double T = f.T, tb = f.tb, te = f.te;
+  const Units& u = f.u;
+  const cv::Rect pr = rect;
+  const double ts = te >= 50.0 * T && tb <= 50.0 * T ? 50.0 * T : 0.5 * (tb + te);
+  const std::size_t i = std::min(ns - 1, first_at(r.t, ts));
+  double tmax = 0;
+  for (const auto& th : r.theta)
+    for (double v : th)
+      if (std::isfinite(v)) tmax = std::max(tmax, std::abs(v));
+  if (tmax == 0) tmax = 1;
+  const int side = pr.height;
+  const cv::Point c(pr.x + side / 2 + 10, pr.y + side / 2);
+  const int rad = side / 2 - 18;
+  cv::rectangle(img, pr, kBlack, 1);
+  cv::circle(img, c, rad, cv::Scalar(120, 120, 120), 1, cv::LINE_AA);
+  cv::line(img, {c.x - rad - 6, c.y}, {c.x + rad + 6, c.y}, kGridGrey, 1);
+  cv::line(img, {c.x, c.y - rad - 6}, {c.x, c.y + rad + 6}, kGridGrey, 1);
+  std::vector<double> ang;
+  for (int n = 0; n < N; ++n) {
+    const double th = r.theta[std::size_t(n)][i];
+    ang.push_back(th);
+    if (!std::isfinite(th)) continue;
+    const double phi = kPi * th / tmax;
+    const cv::Point q(int(std::lround(c.x + rad * std::cos(phi))),
+                      int(std::lround(c.y - rad * std::sin(phi))));
+    cv::circle(img, q, 6, f.foot_color(n), cv::FILLED, cv::LINE_AA);
+    cv::circle(img, q, 6, kBlack, 1, cv::LINE_AA);
+    if (N <= 20) {  // the foot's number just outside the circle (feet in one cluster fan out)
+      int same = 0;
+      for (int m = 0; m < n; ++m) {
+        const double o = r.theta[std::size_t(m)][i];
+        same += std::isfinite(o) && std::abs(o - th) * kPi / tmax < 0.12;
+      }
+      const double rr = rad + 12 + 11 * same;
+      draw_text(img, foot_name(n),
+                {int(std::lround(c.x + rr * std::cos(phi))), int(std::lround(c.y - rr * std::sin(phi)))},
+                0.38, 0, 0);
+    }
+  }
+  draw_text(img,
+            "foot angles on the unit circle at $t$ = " + fmt_num(r.t[i], 4) + (u.physical() ? " s" : "") +
+                ", $p$ = " + fmt_num(order_parameter(ang, kPi / 50), 3),
+            {pr.x + pr.width / 2, pr.y - 6}, kLabelScale, 0, 1);
+  const int kx = c.x + rad + 78;
+  draw_text(img, "$phi_n = pi theta_n / theta_{max}$", {kx, pr.y + 8}, kTickScale, -1, -1);
+  draw_text(img, "$theta_{max}$ = " + fmt_num(tmax, 3) + " rad (whole run)", {kx, pr.y + 28}, kTickScale, -1,
+            -1);
+  draw_text(img, "foot colours (all panels):", {kx, pr.y + 50}, kTickScale, -1, -1);
+  const int rows = std::max(1, (pr.height - 78) / 16);
+  if (N <= 2 * rows && N <= 20) {
+    for (int n = 0; n < N; ++n) {
+      const int cc = n / rows, row = n % rows;
+      const cv::Point at(kx + cc * 90, pr.y + 78 + row * 16);
+      cv::line(img, {at.x, at.y}, {at.x + 18, at.y}, f.foot_color(n), 3, cv::LINE_AA);
+      draw_text(img, "foot " + foot_name(n), {at.x + 24, at.y}, kTickScale, -1, 0);
+    }
+  } else {  // many feet: a hue ramp from foot 1 to foot N
+    const int w = pr.x + pr.width - kx - 20;
+    for (int k = 0; k < w; ++k)
+      cv::line(img, {kx + k, pr.y + 74}, {kx + k, pr.y + 88},
+               f.foot_color(int(std::lround(double(k) / (w - 1) * (N - 1)))), 1);
+    draw_text(img, "foot 1", {kx, pr.y + 94}, kTickScale, -1, -1);
+    draw_text(img, "foot " + std::to_string(N), {kx + w, pr.y + 94}, kTickScale, 1, -1);
+  }
+}
+
 }  // namespace
 
 cv::Mat run_figure(const RunData& r0, const Units& u) {
   const RunData r = in_units(r0, u);
   const double T = u.T;  // the time windows below are in model time units
-  auto L = [&](const std::string& sym) { return u.label(sym, 'L'); };
-  const std::string tl = u.label("$t$", 'T');
   const std::size_t ns = r.samples();
   const int N = r.feet;
   const double tb = r.t.front(), te = r.t.back();
@@ -263,17 +593,16 @@ cv::Mat run_figure(const RunData& r0, const Units& u) {
   const int line_h = text_box("Ag", kTitleScale).height + 8;
   const int title_h = 10 + int(title.size()) * line_h + line_h;  // + the key row
 
-  // the snapshots: the body at nsnap times, each in its own inset centred on it, equal scales
-  const int nsnap = 5, snap_gap = 34;
-  std::vector<std::size_t> snaps;
-  for (int k = 0; k < nsnap; ++k)
-    snaps.push_back(std::min(ns - 1, first_at(r.t, tb + (te - tb) * k / (nsnap - 1))));
+  // the snapshots: the body at sn.count times, each in its own inset centred on it, equal scales
+  Snapshots sn;
+  for (int k = 0; k < sn.count; ++k)
+    sn.at.push_back(std::min(ns - 1, first_at(r.t, tb + (te - tb) * k / (sn.count - 1))));
   const double D = std::max(r.body_length, 0.0);
-  const double win_w = std::max(D + 2 * r.l_max + 1.0, 4.0);
-  const double win_below = r.l_max + 0.5, win_above = std::max(0.16 * D, 0.5) + 0.5;
-  const int inset_w = (full_w - (nsnap - 1) * snap_gap) / nsnap;
-  const double sscale = inset_w / win_w;
-  const int strip_h = std::clamp(int(std::lround((win_below + win_above) * sscale)), 100, 260);
+  sn.win_w = std::max(D + 2 * r.l_max + 1.0, 4.0);
+  sn.win_below = r.l_max + 0.5, sn.win_above = std::max(0.16 * D, 0.5) + 0.5;
+  sn.inset_w = (full_w - (sn.count - 1) * sn.gap) / sn.count;
+  sn.scale = sn.inset_w / sn.win_w;
+  const int strip_h = std::clamp(int(std::lround((sn.win_below + sn.win_above) * sn.scale)), 100, 260);
   const int raster_h = std::clamp(14 * N, 120, 420);
 
   // rows: a full-width panel takes a row of its own, half panels pair up
@@ -308,257 +637,41 @@ cv::Mat run_figure(const RunData& r0, const Units& u) {
                    {"pull", foot_state_color(FootState::pull)},
                    {"detached", cv::Scalar(170, 170, 170)},
                    {"body", cv::Scalar(90, 140, 230)}});
-  auto foot_color = [&](int n) { return series_color(n, N); };
-  const bool lines = N <= 10;  // per-foot lines; beyond 10 feet the per-foot panels are rasters
   const double w0 = std::max(tb, te - 5.0 * T);
   const std::size_t a = first_at(r.t, w0);
-  const std::string win = ", $t$ in [" + fmt_num(r.t[a], 3) + ", " + fmt_num(te, 3) + "]";
-
+  const Figure f{r0,
+                 r,
+                 u,
+                 img,
+                 T,
+                 ns,
+                 a,
+                 N,
+                 tb,
+                 te,
+                 N <= 10,
+                 u.label("$t$", 'T'),
+                 ", $t$ in [" + fmt_num(r.t[a], 3) + ", " + fmt_num(te, 3) + "]"};
   for (const Slot& sl : slots) {
     const std::string& id = sl.id;
-    if (id == "snapshots") {
-      draw_text(img,
-                "the body at " + std::to_string(nsnap) + " times along its path (equal scales on both axes)",
-                {sl.r.x + sl.r.width / 2, sl.r.y - 24}, kLabelScale, 0, 1);
-      for (int k = 0; k < nsnap; ++k) {
-        const std::size_t i = snaps[std::size_t(k)];
-        const cv::Rect ir(sl.r.x + k * (inset_w + snap_gap), sl.r.y, inset_w, sl.r.height);
-        const double cx = std::isfinite(r.x[i]) ? r.x[i] : 0.0, cy = std::isfinite(r.y[i]) ? r.y[i] : 0.0;
-        const double hh = 0.5 * ir.height / sscale, mid = cy + 0.5 * (win_above - win_below);
-        Axes ax = make_axes(ir, {cx - 0.5 * win_w, cx + 0.5 * win_w}, {mid - hh, mid + hh});
-        std::vector<double> tx, ty;
-        r.terrain.outline(ax.x0, ax.x1, 300, tx, ty);
-        std::vector<double> floor(tx.size(), ax.y0 - 1.0);
-        fill_band(img, ax, tx, floor, ty, kSand, 0.6);
-        draw_axes(img, ax, L("$x$"), k == 0 ? L("$y$") : "",
-                  "$t$ = " + fmt_num(r.t[i], 4) + (u.physical() ? " s" : ""));
-        plot_line(img, ax, tx, ty, kDarkSand, 2);
-        plot_line(img, ax, r.x, r.y, cv::Scalar(170, 170, 170), 1);
-        draw_body(img, ax, r, i, cv::Scalar(90, 140, 230), cv::Scalar(30, 60, 150));
-      }
-    } else if (id == "path") {
-      // y scaled on its own (the bobbing of a crawl is a few hundredths of the path's length)
-      const cv::Vec2d xr = auto_range(r.x, 0.02), yr = auto_range(r.y, 0.1);
-      const Axes ax = make_axes(sl.r, xr, yr);
-      std::vector<double> tx, ty;
-      r.terrain.outline(xr[0], xr[1], 800, tx, ty);
-      std::vector<double> floor(tx.size(), yr[0] - 1.0);
-      fill_band(img, ax, tx, floor, ty, kSand, 0.6);
-      draw_axes(img, ax, L("$x$"), L("$y$"), "centre of mass path $(x, y)$, $y$ stretched");
-      plot_line(img, ax, tx, ty, kDarkSand, 2);
-      plot_line(img, ax, r.x, r.y, kBlue, 1);
-    } else if (id == "tilt") {
-      const Axes ax = make_axes(sl.r, {tb, te}, auto_range(r.beta, 0.08));
-      draw_axes(img, ax, tl, "$beta$ (rad)", "body tilt $beta(t)$");
-      plot_line(img, ax, r.t, r.beta, kBlue, 1);
-    } else if (id == "angles" || id == "lengths" || id == "forces") {
-      const auto& q = id == "angles" ? r.theta : id == "lengths" ? r.l : r.fa;
-      const bool sine = id == "angles";
-      if (lines) {
-        std::vector<std::vector<double>> v(q.size());
-        std::vector<double> all;
-        if (id == "lengths") all = {r.l_min, r.l_max};
-        if (id == "forces") all = {0.0};
-        const std::vector<double> marks = all;
-        for (std::size_t n = 0; n < q.size(); ++n) {
-          v[n] = slice(q[n], a, ns);
-          if (sine)
-            for (auto& e : v[n]) e = std::sin(e);
-          all.insert(all.end(), v[n].begin(), v[n].end());
-        }
-        const Axes ax = make_axes(sl.r, {r.t[a], te}, auto_range(all, 0.06));
-        const std::string ttl = sine              ? "foot angles $sin theta_n(t)$"
-                                : id == "lengths" ? "foot lengths $l_n(t)$ (gaps: detached)"
-                                                  : "active forces $F_{a,n}(t)$ (> 0 push, < 0 pull)";
-        draw_axes(img, ax, tl,
-                  sine              ? "$sin theta_n$"
-                  : id == "lengths" ? L("$l_n$")
-                                    : u.label("$F_{a,n}$", 'F'),
-                  ttl + win);
-        const auto ts = slice(r.t, a, ns);
-        for (double m : marks) plot_line(img, ax, {r.t[a], te}, {m, m}, cv::Scalar(150, 150, 150), 1);
-        for (std::size_t n = 0; n < v.size(); ++n) plot_line(img, ax, ts, v[n], foot_color(int(n)), 1);
-      } else {  // many feet: a foot x time raster of the quantity, viridis, whole run
-        std::vector<double> all;
-        for (const auto& f : q)
-          for (double e : f) all.push_back(sine ? std::sin(e) : e);
-        const cv::Vec2d rg = auto_range(all, 0.0);
-        const Axes ax = make_axes(sl.r, {tb, te}, {0, 1});
-        const std::string what = sine ? "$sin theta_n$" : id == "lengths" ? "$l_n$" : "$F_{a,n}$";
-        draw_foot_axis(
-            img, ax, N,
-            what + " (viridis from " + fmt_num(rg[0], 3) + " to " + fmt_num(rg[1], 3) + "; white: detached)",
-            tl);
-        draw_raster(img, ax, r, [&](int n, std::size_t i) {
-          double v = q[std::size_t(n)][i];
-          if (!std::isfinite(v)) return cv::Scalar(255, 255, 255);
-          if (sine) v = std::sin(v);
-          const cv::Vec3b c = viridis((v - rg[0]) / (rg[1] - rg[0]));
-          return cv::Scalar(c[0], c[1], c[2]);
-        });
-        cv::rectangle(img, ax.r, kBlack, 1);
-      }
-    } else if (id == "raster" || id == "raster-end") {
-      const bool end = id == "raster-end";
-      const double z0 = end ? std::max(tb, te - 10.0 * T) : tb;
-      const Axes ax = make_axes(sl.r, {z0, te}, {0, 1});
-      draw_foot_axis(
-          img, ax, N,
-          end ? "the same over the last " + fmt_num(te - z0, 3) + (u.physical() ? " s" : " time units")
-              : "each foot's state over the whole run: push, pull or detached",
-          tl);
-      draw_raster(img, ax, r, [&](int n, std::size_t i) { return foot_state_color(foot_state(r, n, i)); });
-      cv::rectangle(img, ax.r, kBlack, 1);
-    } else if (id == "pulling") {
-      std::vector<double> pull(ns), push(ns);
-      for (std::size_t i = 0; i < ns; ++i) {
-        int kp = 0, kq = 0;
-        for (int n = 0; n < N; ++n) {
-          const FootState st = foot_state(r, n, i);
-          kp += st == FootState::pull;
-          kq += st == FootState::push;
-        }
-        pull[i] = double(kp) / N;
-        push[i] = double(kq) / N;
-      }
-      const Axes ax = make_axes(sl.r, {tb, te}, {-0.02, 1.02});
-      draw_axes(img, ax, tl, "fraction of feet",
-                "fraction of the feet pulling and pushing (mean over " +
-                    (u.physical() ? fmt_num(T, 2) + " s)" : std::string("1 time unit)")));
-      plot_line(img, ax, r.t, moving_mean(r.t, push, 1.0 * T), foot_state_color(FootState::push), 2);
-      plot_line(img, ax, r.t, moving_mean(r.t, pull, 1.0 * T), foot_state_color(FootState::pull), 2);
-      draw_legend(
-          img, ax,
-          {{"pushing", foot_state_color(FootState::push)}, {"pulling", foot_state_color(FootState::pull)}});
-    } else if (id == "order") {
-      std::vector<double> p(ns);
-      for (std::size_t i = 0; i < ns; ++i) {
-        std::vector<double> ang(static_cast<std::size_t>(N));
-        for (int n = 0; n < N; ++n) ang[std::size_t(n)] = r.theta[std::size_t(n)][i];
-        p[i] = order_parameter(ang, kPi / 50);
-      }
-      const double m0 = te >= 100.0 * T ? 80.0 * T : tb + 0.8 * (te - tb);
-      double sum = 0;
-      int cnt = 0;
-      for (std::size_t i = first_at(r.t, m0); i < ns; ++i)
-        if (std::isfinite(p[i])) sum += p[i], ++cnt;
-      const double pm = cnt ? sum / cnt : kNaN;
-      const Axes ax = make_axes(sl.r, {tb, te}, {0.0, 1.5});
-      draw_axes(img, ax, tl, "$p$",
-                "order parameter $p(t)$; mean over [" + fmt_num(m0, 3) + ", " + fmt_num(te, 3) +
-                    "] = " + (cnt ? fmt_num(pm, 3) : std::string("nan")),
-                {}, {0.0, 0.2, 0.4, 0.6, 0.8, 1.0});
-      plot_line(img, ax, r.t, p, cv::Scalar(225, 200, 175), 1);
-      plot_line(img, ax, r.t, moving_mean(r.t, p, 5.0 * T), kBlue, 2);
-      if (cnt) plot_line(img, ax, {m0, te}, {pm, pm}, kRed, 2);
-      draw_legend(img, ax,
-                  {{"$p(t)$", cv::Scalar(225, 200, 175)},
-                   {u.physical() ? "running mean over " + fmt_num(5 * T, 2) + " s"
-                                 : std::string("5-unit running mean"),
-                    kBlue},
-                   {"mean over [" + fmt_num(m0, 3) + ", " + fmt_num(te, 3) + "]", kRed}},
-                  0);
-    } else if (id == "spectrum") {
-      Spectrum s = y_spectrum(r0);
-      for (double& f : s.freq) f /= T;
-      for (double& v : s.amp) v *= u.L;
-      s.t0 *= T, s.t1 *= T;
-      std::string ttl = "spectrum of $y$, $t$ in [" + fmt_num(s.t0, 3) + ", " + fmt_num(s.t1, 3) + "]";
-      if (s.freq.empty()) {
-        const Axes ax = make_axes(sl.r, {0, 1}, {0, 1});
-        draw_axes(img, ax, u.label("frequency $f$", 'f'), "$|Y(f)|$ / peak", ttl + ": too few samples");
-        continue;
-      }
-      double total = 0, acc = 0, peak = 0;
-      std::size_t kp = 0;
-      for (std::size_t k = 0; k < s.amp.size(); ++k) {
-        total += s.amp[k] * s.amp[k];
-        if (s.amp[k] > peak) peak = s.amp[k], kp = k;
-      }
-      std::size_t kmax = s.amp.size() - 1;
-      for (std::size_t k = 0; k < s.amp.size(); ++k) {
-        acc += s.amp[k] * s.amp[k];
-        if (acc >= 0.995 * total) {
-          kmax = k;
-          break;
-        }
-      }
-      const double fmax =
-          std::min(s.freq.back(), std::max({1.4 * s.freq[kmax], 1.5 * s.freq[kp],
-                                            s.freq[std::min<std::size_t>(s.freq.size() - 1, 9)]}));
-      const Axes ax = make_axes(sl.r, {0.0, fmax}, {0.0, 1.08});
-      draw_axes(img, ax, u.physical() ? "frequency $f$ (Hz)" : "frequency $f$ (1 / time)", "$|Y(f)|$ / peak",
-                ttl + ": peak $f$ = " + fmt_num(s.freq[kp], 3) + ", amplitude " + fmt_num(peak, 3) +
-                    (u.physical() ? " " + u.len : std::string()));
-      std::vector<double> f{0.0}, m{0.0};
-      f.insert(f.end(), s.freq.begin(), s.freq.end());
-      for (double v : s.amp) m.push_back(peak > 0 ? v / peak : 0.0);
-      plot_line(img, ax, f, m, kBlue, 1);
-      plot_dots(img, ax, {s.freq[kp]}, {1.0}, kRed, 4);
-    } else if (id == "circle") {
-      const cv::Rect pr = sl.r;
-      const double ts = te >= 50.0 * T && tb <= 50.0 * T ? 50.0 * T : 0.5 * (tb + te);
-      const std::size_t i = std::min(ns - 1, first_at(r.t, ts));
-      double tmax = 0;
-      for (const auto& th : r.theta)
-        for (double v : th)
-          if (std::isfinite(v)) tmax = std::max(tmax, std::abs(v));
-      if (tmax == 0) tmax = 1;
-      const int side = pr.height;
-      const cv::Point c(pr.x + side / 2 + 10, pr.y + side / 2);
-      const int rad = side / 2 - 18;
-      cv::rectangle(img, pr, kBlack, 1);
-      cv::circle(img, c, rad, cv::Scalar(120, 120, 120), 1, cv::LINE_AA);
-      cv::line(img, {c.x - rad - 6, c.y}, {c.x + rad + 6, c.y}, kGridGrey, 1);
-      cv::line(img, {c.x, c.y - rad - 6}, {c.x, c.y + rad + 6}, kGridGrey, 1);
-      std::vector<double> ang;
-      for (int n = 0; n < N; ++n) {
-        const double th = r.theta[std::size_t(n)][i];
-        ang.push_back(th);
-        if (!std::isfinite(th)) continue;
-        const double phi = kPi * th / tmax;
-        const cv::Point q(int(std::lround(c.x + rad * std::cos(phi))),
-                          int(std::lround(c.y - rad * std::sin(phi))));
-        cv::circle(img, q, 6, foot_color(n), cv::FILLED, cv::LINE_AA);
-        cv::circle(img, q, 6, kBlack, 1, cv::LINE_AA);
-        if (N <= 20) {  // the foot's number just outside the circle (feet in one cluster fan out)
-          int same = 0;
-          for (int m = 0; m < n; ++m) {
-            const double o = r.theta[std::size_t(m)][i];
-            same += std::isfinite(o) && std::abs(o - th) * kPi / tmax < 0.12;
-          }
-          const double rr = rad + 12 + 11 * same;
-          draw_text(img, foot_name(n),
-                    {int(std::lround(c.x + rr * std::cos(phi))), int(std::lround(c.y - rr * std::sin(phi)))},
-                    0.38, 0, 0);
-        }
-      }
-      draw_text(img,
-                "foot angles on the unit circle at $t$ = " + fmt_num(r.t[i], 4) + (u.physical() ? " s" : "") +
-                    ", $p$ = " + fmt_num(order_parameter(ang, kPi / 50), 3),
-                {pr.x + pr.width / 2, pr.y - 6}, kLabelScale, 0, 1);
-      const int kx = c.x + rad + 78;
-      draw_text(img, "$phi_n = pi theta_n / theta_{max}$", {kx, pr.y + 8}, kTickScale, -1, -1);
-      draw_text(img, "$theta_{max}$ = " + fmt_num(tmax, 3) + " rad (whole run)", {kx, pr.y + 28}, kTickScale,
-                -1, -1);
-      draw_text(img, "foot colours (all panels):", {kx, pr.y + 50}, kTickScale, -1, -1);
-      const int rows = std::max(1, (pr.height - 78) / 16);
-      if (N <= 2 * rows && N <= 20) {
-        for (int n = 0; n < N; ++n) {
-          const int cc = n / rows, row = n % rows;
-          const cv::Point at(kx + cc * 90, pr.y + 78 + row * 16);
-          cv::line(img, {at.x, at.y}, {at.x + 18, at.y}, foot_color(n), 3, cv::LINE_AA);
-          draw_text(img, "foot " + foot_name(n), {at.x + 24, at.y}, kTickScale, -1, 0);
-        }
-      } else {  // many feet: a hue ramp from foot 1 to foot N
-        const int w = pr.x + pr.width - kx - 20;
-        for (int k = 0; k < w; ++k)
-          cv::line(img, {kx + k, pr.y + 74}, {kx + k, pr.y + 88},
-                   foot_color(int(std::lround(double(k) / (w - 1) * (N - 1)))), 1);
-        draw_text(img, "foot 1", {kx, pr.y + 94}, kTickScale, -1, -1);
-        draw_text(img, "foot " + std::to_string(N), {kx + w, pr.y + 94}, kTickScale, 1, -1);
-      }
-    }
+    if (id == "snapshots")
+      draw_snapshots(f, sl.r, sn);
+    else if (id == "path")
+      draw_path(f, sl.r);
+    else if (id == "tilt")
+      draw_tilt(f, sl.r);
+    else if (id == "angles" || id == "lengths" || id == "forces")
+      draw_foot_series(f, sl.r, id);
+    else if (id == "raster" || id == "raster-end")
+      draw_state_raster(f, sl.r, id);
+    else if (id == "pulling")
+      draw_pulling(f, sl.r);
+    else if (id == "order")
+      draw_order(f, sl.r);
+    else if (id == "spectrum")
+      draw_spectrum(f, sl.r);
+    else if (id == "circle")
+      draw_circle(f, sl.r);
   }
   return img;
 }
