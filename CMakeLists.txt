@@ -52,6 +52,8 @@ endif()
 add_library(podia_warnings INTERFACE)
 target_compile_options(podia_warnings INTERFACE -Wall -Wextra -Wno-maybe-uninitialized)
 
+include(cmake/podia_isa.cmake)  # the per-ISA flags, once, and podia_isa_family
+
 add_subdirectory(io)
 add_subdirectory(kernels)
 add_subdirectory(config)
@@ -96,6 +98,7 @@ set(PODIA_MODULE_BUILD_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/podia)
 set(PODIA_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING "the module's folder under the prefix")
 add_subdirectory(cuda)
 add_subdirectory(backend)  # cpu / mpi / cuda behind one interface: after cuda/, which it links
+add_subdirectory(study)    # what a study is (the boundary search): above execution, below the driver
 add_subdirectory(api)      # the one driver (podia::driver) and the public library (podia::podia)
 if(PODIA_WITH_PYTHON)
   # Debian's interpreter has the python3-* packages; a pyenv python3 earlier on PATH may not

@@ -47,9 +47,9 @@ foreach(m podia_cuda_module podia_render_module)  # the modules a run may open, 
 endforeach()
 
 if(PODIA_WITH_MPI AND TARGET MPI::MPI_CXX)
-  # ensemble/'s two MPI translation units again, with MPI: their objects come before
-  # libpodia_ensemble.a's, so the linker takes these and never the one-process ones
-  add_library(podia_ensemble_mpi OBJECT ${PROJECT_SOURCE_DIR}/ensemble/distributed.cpp ${PROJECT_SOURCE_DIR}/ensemble/boundary.cpp)
+  # ensemble/'s MPI translation unit again, with MPI: its objects come before
+  # libpodia_ensemble.a's, so the linker takes them and never the one-process ones
+  add_library(podia_ensemble_mpi OBJECT ${PROJECT_SOURCE_DIR}/ensemble/distributed.cpp)
   target_compile_definitions(podia_ensemble_mpi PRIVATE PODIA_HAVE_MPI=1)
   target_link_libraries(podia_ensemble_mpi PRIVATE podia::ensemble Eigen3::Eigen MPI::MPI_CXX podia_warnings)
   add_executable(podia_mpi main.cpp $<TARGET_OBJECTS:podia_ensemble_mpi>)

@@ -10,7 +10,7 @@
 #include "apps/out_folder.hpp"
 #include "apps/report_text.hpp"
 #include "apps/simulate_cmd.hpp"
-#include "ensemble/random.hpp"
+#include "kernels/random.hpp"
 #include "io/io.hpp"
 #if PODIA_HAVE_RENDER
 #include "render/phase_extras.hpp"

@@ -13,7 +13,7 @@
 #include "apps/reproduce_cmd.hpp"
 #include "apps/stand_cmd.hpp"
 #include "apps/sweep_cmd.hpp"
-#include "ensemble/boundary.hpp"
+#include "study/boundary.hpp"
 
 namespace podia {
 

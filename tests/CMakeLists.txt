@@ -15,9 +15,7 @@ endfunction()
 
 podia_test_folder(kernels podia::kernels podia::presets)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")  # the AVX-512 lane checks, run where the CPU has it
-  target_sources(podia_kernels_test PRIVATE kernels/lane_avx512.cpp)
-  set_source_files_properties(kernels/lane_avx512.cpp PROPERTIES COMPILE_OPTIONS
-                              "-mavx2;-mfma;-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-mavx512vl;-Wno-uninitialized")
+  podia_isa_file(podia_kernels_test kernels/lane_avx512.cpp avx512)
   target_compile_definitions(podia_kernels_test PRIVATE PODIA_TEST_AVX512=1)
 endif()
 podia_test_folder(io podia::io podia::tables podia::ensemble podia::presets)
@@ -28,6 +26,7 @@ if(TARGET podia_render_module)
 endif()
 podia_test_folder(analysis podia::analysis)
 podia_test_folder(ensemble podia::ensemble podia::presets podia::analysis)
+podia_test_folder(study podia::study podia::presets)
 podia_test_folder(apps podia::kernels podia::analysis podia::presets)
 podia_test_folder(config podia::config podia::presets)
 if(TARGET podia::render)
@@ -99,6 +98,16 @@ if(NOT PODIA_SANITIZE AND Python_EXECUTABLE)
                                              ${PROJECT_SOURCE_DIR}/docs/python.md)
     set_tests_properties(docs.python_blocks PROPERTIES TIMEOUT 300 ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
   endif()
+endif()
+
+# The house has no arrow that runs back up: every `#include "folder/..."` against docs/design.md's
+# table of what each folder includes and its floors (tests/layers/check_includes.py); the self
+# test checks that an arrow up a floor fails it.
+if(Python_EXECUTABLE)
+  add_test(NAME layers.includes COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_includes.py
+                                        ${PROJECT_SOURCE_DIR})
+  add_test(NAME layers.self_test COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_includes.py
+                                         --self-test)
 endif()
 
 # The whole tree follows .clang-format (scripts/check_format.sh --fix rewrites what does not).

@@ -9,7 +9,12 @@
 namespace podia::random {
 
 /// Streams: independent families of draws of one run.
-enum Stream : std::uint64_t { theta_draw = 1, theta_noise = 2, fmax_noise = 3 };
+enum Stream : std::uint64_t {
+  theta_draw = 1,   ///< a run's initial angles (ensemble/simulate.cpp)
+  theta_noise = 2,  ///< Monte Carlo noise on the initial angles (ensemble/sweep.cpp)
+  fmax_noise = 3,   ///< Monte Carlo noise on the per-foot F_max (ensemble/sweep.cpp)
+  rough_ground = 4  ///< the rough ground's wave numbers and phases (config/run_config.cpp)
+};
 
 constexpr std::uint64_t mix64(std::uint64_t z) {
   z += 0x9e3779b97f4a7c15ull;

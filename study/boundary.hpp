@@ -148,9 +148,4 @@ std::vector<BoundaryFit> fit_boundaries(const BoundarySpec& spec, const std::vec
 
 nlohmann::json to_json(const BoundaryFit& f);
 
-/// An MPI job's rounds: rank 0's list of grid runs, copied to every rank (collective; call it
-/// on all ranks; nothing with one rank). The other ranks integrate each round's runs through
-/// the same Backend call; an empty list ends the search.
-void broadcast_runs(std::vector<std::int64_t>& runs);
-
 }  // namespace podia
