@@ -69,8 +69,8 @@ struct Commands {
   podia::SweepArgs sw;
   podia::BoundaryArgs bd;
   podia::ConvergeArgs cv;
-  CLI::App *sim = nullptr, *render = nullptr, *repro = nullptr, *stand = nullptr, *keys = nullptr, *measures = nullptr,
-           *sweep = nullptr, *bnd = nullptr, *conv = nullptr;
+  CLI::App *sim = nullptr, *render = nullptr, *repro = nullptr, *stand = nullptr, *keys = nullptr,
+           *measures = nullptr, *sweep = nullptr, *bnd = nullptr, *conv = nullptr;
   CLI::Option* conv_dts = nullptr;
 
   void add(CLI::App& app);
@@ -134,7 +134,8 @@ void Commands::add_reproduce(CLI::App& app, const CLI::Validator& threads_check)
       app.add_subcommand("reproduce", "run every case of the paper and write REPORT.md beside its claims");
   repro->add_option("--out", ra.out, "output folder")->required();
   repro->add_flag("--quick", ra.quick, "coarse grids and few runs (seconds)");
-  repro->add_flag("--movies", ra.movies, "also the movies of the paper's S1-S9 (the full study only; minutes)");
+  repro->add_flag("--movies", ra.movies,
+                  "also the movies of the paper's S1-S9 (the full study only; minutes)");
   repro->add_flag(
       "--sensitivity", ra.sensitivity,
       "also every claim under each open choice of docs/model.md, one at a time (quick studies; minutes)");
@@ -269,10 +270,10 @@ int Commands::dispatch() {
     return 0;
   }
   if (*measures) {
-    std::fputs(
-        (measures_markdown ? podia::driver::format_measures_markdown() : podia::driver::format_measures_text())
-            .c_str(),
-        stdout);
+    std::fputs((measures_markdown ? podia::driver::format_measures_markdown()
+                                  : podia::driver::format_measures_text())
+                   .c_str(),
+               stdout);
     return 0;
   }
   if (*sim) return podia::run_simulate(sa);

@@ -10,8 +10,8 @@
 #include "apps/out_folder.hpp"
 #include "apps/report_text.hpp"
 #include "apps/simulate_cmd.hpp"
-#include "kernels/random.hpp"
 #include "io/io.hpp"
+#include "kernels/random.hpp"
 #if PODIA_HAVE_RENDER
 #include "render/phase_extras.hpp"
 #endif

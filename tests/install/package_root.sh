@@ -11,6 +11,9 @@ done
 for f in /usr/lib/*-linux-gnu/libmpi*.so* /usr/lib/*-linux-gnu/libopen-pal.so* /usr/lib/*-linux-gnu/libopen-rte.so*; do
   [ -f "$f" ] && [ ! -L "$f" ] && mount --bind "$tmp/empty" "$f"  # Open MPI's libraries, empty
 done
+# /etc is the host's: a maintainer script or trigger run without a chroot (ldconfig) would
+# rewrite the host's loader cache while CUDA is hidden. A copy of /etc for this namespace only.
+mkdir -p "$tmp/etc" && cp -a /etc/. "$tmp/etc/" && mount --bind "$tmp/etc" /etc
 for lib in libcudart.so.13 libmpi.so.40; do  # what the loader finds now
   if "$py" -c "import ctypes; ctypes.CDLL('$lib')" 2>/dev/null; then echo "$lib still loads"; exit 1; fi
 done
