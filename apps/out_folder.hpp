@@ -28,9 +28,9 @@ bool holds_sweep(const std::filesystem::path& dir);  ///< results.csv, its check
 inline constexpr const char* kRunFiles[] = {"trajectory.csv", "events.csv", "run.json",
                                             "run.png",        "run.mp4",    "run.avi"};
 /// The images a sweep folder may hold.
-inline constexpr const char* kSweepImages[] = {"phase_p.png",         "phase_bounce.png",
-                                               "cost_locomotion.png", "cost_transport.png",
-                                               "sweep_1d.png",        "robustness.png"};
+inline constexpr const char* kSweepImages[] = {"phase_p.png",    "phase_bounce.png",    "phase_gait.png",
+                                               "phase_fail.png", "cost_locomotion.png", "cost_transport.png",
+                                               "sweep_1d.png",   "robustness.png"};
 
 /// The work caps (Estimate, check_estimate) live with the driver (api/driver.hpp): the library
 /// applies them too.

@@ -12,9 +12,6 @@
 #include "apps/simulate_cmd.hpp"
 #include "io/io.hpp"
 #include "kernels/random.hpp"
-#if PODIA_HAVE_RENDER
-#include "render/phase_extras.hpp"
-#endif
 
 namespace podia {
 namespace {
@@ -112,9 +109,6 @@ void run_sweep_study(const fs::path& dir, const ReproduceArgs& a, const Reproduc
   clear_sweep_outputs(s.out);
   SweepOutcome& o = R.sweeps[folder];
   run_sweep(s, &o);
-#if PODIA_HAVE_RENDER
-  if (st.phase_plane) render::render_phase_extras((dir / folder).string());  // phase_gait.png, phase_fail.png
-#endif
   clock.lap("sweep " + folder + " (" + std::to_string(o.runs.size()) + " runs)");
 }
 

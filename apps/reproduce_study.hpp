@@ -33,7 +33,7 @@ const std::vector<RunStudy>& run_studies_list();
 struct SweepStudy {
   std::string_view folder, preset;
   std::vector<std::string> (*sets)(const ReproduceSizes&);
-  bool phase_plane = false;  ///< a two-axis plane: its gait and failure maps are drawn too
+  bool phase_plane = false;  ///< a two-axis plane (the report links its five maps)
 };
 /// In the order they run: the random starts, the four robustness studies, the substrates, the
 /// three phase planes.

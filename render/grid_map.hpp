@@ -61,6 +61,10 @@ cv::Mat draw_grid_map(const GridMapSpec& spec);
 enum class GridQuantity { p, bounce, cost_locomotion, cost_transport };
 /// The spec render_sweep_dir draws for `q` (the tests use it to find cells and the colour range).
 GridMapSpec grid_map_spec(const Sweep& s, GridQuantity q);
+/// The two categorical maps of a two-axis grid (render/phase_extras.cpp): each cell's gait
+/// (unstable, crawl or bounce) and its failure fraction.
+cv::Mat gait_map(const Sweep& s);
+cv::Mat fail_map(const Sweep& s);
 /// Its file name: phase_p.png, phase_bounce.png, cost_locomotion.png, cost_transport.png.
 const char* grid_map_file(GridQuantity q);
 

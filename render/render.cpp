@@ -31,6 +31,8 @@ std::vector<std::string> render_sweep_dir(const std::string& dir) {
       // map, so it is not drawn; GridQuantity::cost_transport still draws it on request)
       for (GridQuantity q : {GridQuantity::p, GridQuantity::bounce, GridQuantity::cost_locomotion})
         save(draw_grid_map(grid_map_spec(s, q)), grid_map_file(q));
+      save(gait_map(s), "phase_gait.png");  // the categorical gait map, as the paper's Fig. 10
+      save(fail_map(s), "phase_fail.png");
     } else if (s.axes.size() == 1) {
       save(line_sweep_figure(s), "sweep_1d.png");
     }

@@ -286,12 +286,13 @@ TEST_F(Faults, RenderEnospcAtEveryWriteLeavesNoTemporaryImage) {
   bool finished = false;
   int failed = 0;
   for (int n = 1; n <= 10 && !finished; ++n) {
-    for (const char* img : {"phase_p.png", "phase_bounce.png", "cost_locomotion.png", "cost_transport.png"})
+    for (const char* img : {"phase_p.png", "phase_bounce.png", "cost_locomotion.png", "cost_transport.png",
+                            "phase_gait.png", "phase_fail.png"})
       fs::remove(dir / img);
     const Result r = run("render " + q(dir), s.root, strace("write:error=ENOSPC:when=" + std::to_string(n)));
     if (r.rc == 0) {
       finished = true;
-      EXPECT_TRUE(fs::exists(dir / "cost_locomotion.png"));  // the last map drawn
+      EXPECT_TRUE(fs::exists(dir / "phase_fail.png"));       // the last map drawn
       EXPECT_FALSE(fs::exists(dir / "cost_transport.png"));  // the same map x 20: not drawn
       continue;
     }
@@ -305,8 +306,8 @@ TEST_F(Faults, RenderEnospcAtEveryWriteLeavesNoTemporaryImage) {
   EXPECT_TRUE(finished);
   // the fault happened: each of render's writes failed in turn before the run that finished
   // (an injection that missed would finish at n = 1): phase_p.png, phase_bounce.png,
-  // cost_locomotion.png, then the list of them on standard output
-  EXPECT_EQ(failed, 4) << "render makes 4 writes, and each must have failed once";
+  // cost_locomotion.png, phase_gait.png, phase_fail.png, then the list of them on standard output
+  EXPECT_EQ(failed, 6) << "render makes 6 writes, and each must have failed once";
 }
 #endif
 

@@ -208,9 +208,17 @@ TEST(Table, OrderParameterByHand) {
 TEST(GridMap, ThreeByThree) {
   const fs::path d = grid_sweep("grid3x3", 3, 3);
   const auto files = render_sweep_dir(d.string());
-  ASSERT_EQ(files.size(), 3u);  // cost_transport.png is the cost map x the window: not drawn
+  ASSERT_EQ(files.size(), 5u);  // cost_transport.png is the cost map x the window: not drawn
   for (const auto& f : files) EXPECT_TRUE(fs::exists(f)) << f;
   EXPECT_FALSE(fs::exists(d / "cost_transport.png"));
+  // podia sweep draws the categorical gait map and the failure map too, the same pixels as
+  // render_phase_extras (what podia reproduce drew them with)
+  const cv::Mat gait = read_png((d / "phase_gait.png").string()),
+                fail = read_png((d / "phase_fail.png").string());
+  const fs::path again = grid_sweep("grid3x3_extras", 3, 3);
+  ASSERT_EQ(render_phase_extras(again.string()).size(), 2u);
+  EXPECT_EQ(cv::norm(gait, read_png((again / "phase_gait.png").string()), cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(fail, read_png((again / "phase_fail.png").string()), cv::NORM_INF), 0);
   for (GridQuantity q : {GridQuantity::p, GridQuantity::bounce, GridQuantity::cost_locomotion})
     check_grid_map(d, q);
   // drawn on request, it is a map of its own
