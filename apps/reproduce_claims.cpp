@@ -539,17 +539,22 @@ bool cell_crawls(const analysis::CellStats& c) {
   return cell_stable(c) && c.crawl_fraction >= c.bounce_fraction;
 }
 
-double combine(const RowValues& r, Combine how) {
+/// The rows' finite (coordinate, value) pairs.
+std::pair<std::vector<double>, std::vector<double>> finite_rows(const RowValues& r) {
   std::vector<double> x, y;
   for (std::size_t i = 0; i < r.value.size(); ++i)
     if (std::isfinite(r.value[i])) x.push_back(r.along[i]), y.push_back(r.value[i]);
-  if (how == Combine::share) return y.empty() ? kNan : analysis::mean(y);
-  if (x.size() < 2) return kNan;
-  const double mx = analysis::mean(x), my = analysis::mean(y);
-  double sxy = 0, sxx = 0;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
-  return sxx > 0 ? sxy / sxx : kNan;
+  return {x, y};
+}
+
+double combine(const RowValues& r, Combine how) {
+  if (how == Combine::share) {
+    const auto y = finite_rows(r).second;
+    return y.empty() ? kNan : analysis::mean(y);
+  }
+  analysis::LimitCurve line{r.along, r.value, 0, 0, 0, 0};  // the limits' least-squares fit
+  analysis::fit_line(line);
+  return line.slope;
 }
 
 std::string row_list(const RowValues& r) {
@@ -573,9 +578,7 @@ Est row_claim(const ClaimBook& B, const std::string& id, const SweepOutcome& o, 
     return cells_boot(B, id, o, v, [&](const std::vector<analysis::CellStats>& cells) {
       return combine(rows(a, b, cells), how);
     });
-  std::vector<double> x, y;
-  for (std::size_t i = 0; i < r.value.size(); ++i)
-    if (std::isfinite(r.value[i])) x.push_back(r.along[i]), y.push_back(r.value[i]);
+  const auto [x, y] = finite_rows(r);
   if (how == Combine::share) {
     int k = 0;
     for (double t : y) k += t > 0.5;
@@ -721,6 +724,15 @@ void crawl_then_bounce(ClaimBook& B, const std::string& id, const SweepOutcome& 
             " rows: " + interval(e));
 }
 
+/// A plane's claims on random starts (FOLDER), then on the paper's protocol (FOLDER-paper).
+void both_protocols(const StudyResults& S, ClaimBook& B, const std::string& folder,
+                    void (*claims)(const SweepOutcome&, ClaimBook&)) {
+  claims(S.sweep(folder), B);
+  B.paper_protocol(true);
+  claims(S.sweep(folder + "-paper"), B);
+  B.paper_protocol(false);
+}
+
 void plane_mg_fmax(const SweepOutcome& pa, ClaimBook& B) {
   const Runs R{pa};
   const double fmin = pa.axes[1].values.front();
@@ -746,10 +758,7 @@ void plane_mg_fmax(const SweepOutcome& pa, ClaimBook& B) {
 }
 
 void measure_plane_mg_fmax(const StudyResults& S, ClaimBook& B) {
-  plane_mg_fmax(S.sweep("phase-mg-fmax"), B);
-  B.paper_protocol(true);
-  plane_mg_fmax(S.sweep("phase-mg-fmax-paper"), B);
-  B.paper_protocol(false);
+  both_protocols(S, B, "phase-mg-fmax", plane_mg_fmax);
 }
 
 /// The t interval of the slope of one boundary kind's column estimates, over mg in [lo, hi).
@@ -836,10 +845,7 @@ void plane_gamma_fmax(const SweepOutcome& pb, ClaimBook& B) {
 }
 
 void measure_plane_gamma_fmax(const StudyResults& S, ClaimBook& B) {
-  plane_gamma_fmax(S.sweep("phase-gamma-fmax"), B);
-  B.paper_protocol(true);
-  plane_gamma_fmax(S.sweep("phase-gamma-fmax-paper"), B);
-  B.paper_protocol(false);
+  both_protocols(S, B, "phase-gamma-fmax", plane_gamma_fmax);
 }
 
 void plane_gamma_mg(const SweepOutcome& pc, ClaimBook& B) {
@@ -848,10 +854,7 @@ void plane_gamma_mg(const SweepOutcome& pc, ClaimBook& B) {
 }
 
 void measure_plane_gamma_mg(const StudyResults& S, ClaimBook& B) {
-  plane_gamma_mg(S.sweep("phase-gamma-mg"), B);
-  B.paper_protocol(true);
-  plane_gamma_mg(S.sweep("phase-gamma-mg-paper"), B);
-  B.paper_protocol(false);
+  both_protocols(S, B, "phase-gamma-mg", plane_gamma_mg);
 }
 
 void measure_cost(const StudyResults& S, ClaimBook& B) {
