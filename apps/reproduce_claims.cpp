@@ -548,13 +548,16 @@ std::pair<std::vector<double>, std::vector<double>> finite_rows(const RowValues&
 }
 
 double combine(const RowValues& r, Combine how) {
-  if (how == Combine::share) {
-    const auto y = finite_rows(r).second;
-    return y.empty() ? kNan : analysis::mean(y);
-  }
-  analysis::LimitCurve line{r.along, r.value, 0, 0, 0, 0};  // the limits' least-squares fit
-  analysis::fit_line(line);
-  return line.slope;
+  const auto [x, y] = finite_rows(r);
+  if (how == Combine::share) return y.empty() ? kNan : analysis::mean(y);
+  // the least-squares slope in closed form: exactly 0 for equal values (analysis::fit_line's QR
+  // solve gives -4e-18 there, a sign the "> 0" rules would read)
+  if (x.size() < 2) return kNan;
+  const double mx = analysis::mean(x), my = analysis::mean(y);
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+  return sxx > 0 ? sxy / sxx : kNan;
 }
 
 std::string row_list(const RowValues& r) {
